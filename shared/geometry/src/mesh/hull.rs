@@ -1,0 +1,113 @@
+//! The 3-D convex hull of a point set, incremental: start from a tetrahedron of extreme
+//! points, add each point outside the current hull by replacing the faces it sees with a
+//! cone over their horizon. Points within the tolerance of the hull are left out.
+
+use std::collections::HashSet;
+
+use nalgebra::Point3;
+
+use super::plane::Plane;
+
+/// The triangles of the convex hull of `points`, counter-clockwise seen from outside,
+/// with points closer than `eps` to the hull treated as on it (and not used). Returns no
+/// triangle when the points are all within `eps` of one plane.
+///
+/// ```
+/// use nalgebra::Point3;
+/// use pingrip_geometry::mesh::convex_hull;
+/// let cube: Vec<Point3<f64>> = (0..8)
+///     .map(|i| Point3::new((i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64))
+///     .collect();
+/// assert_eq!(convex_hull(&cube, 1e-9).len(), 12);
+/// ```
+pub fn convex_hull(points: &[Point3<f64>], eps: f64) -> Vec<[usize; 3]> {
+    let Some(start) = initial_tetrahedron(points, eps) else {
+        return Vec::new();
+    };
+    let inside = nalgebra::center(
+        &nalgebra::center(&points[start[0]], &points[start[1]]),
+        &nalgebra::center(&points[start[2]], &points[start[3]]),
+    );
+    let mut faces: Vec<([usize; 3], Plane)> = Vec::new();
+    for skip in 0..4 {
+        let mut t = [0; 3];
+        let mut k = 0;
+        for (j, &v) in start.iter().enumerate() {
+            if j != skip {
+                t[k] = v;
+                k += 1;
+            }
+        }
+        let mut face = oriented(points, t);
+        if face.1.distance(&inside) > 0.0 {
+            face = oriented(points, [t[0], t[2], t[1]]);
+        }
+        faces.push(face);
+    }
+    for (p, point) in points.iter().enumerate() {
+        if start.contains(&p) {
+            continue;
+        }
+        let (visible, kept): (Vec<_>, Vec<_>) = faces
+            .into_iter()
+            .partition(|(_, plane)| plane.distance(point) > eps);
+        faces = kept;
+        if visible.is_empty() {
+            continue;
+        }
+        let edges: HashSet<(usize, usize)> = visible
+            .iter()
+            .flat_map(|(t, _)| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .collect();
+        for (t, _) in &visible {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if !edges.contains(&(b, a)) {
+                    faces.push(oriented(points, [a, b, p]));
+                }
+            }
+        }
+    }
+    faces.into_iter().map(|(t, _)| t).collect()
+}
+
+/// Triangle `t` with the plane its counter-clockwise order faces.
+fn oriented(points: &[Point3<f64>], t: [usize; 3]) -> ([usize; 3], Plane) {
+    let [a, b, c] = t.map(|v| points[v]);
+    let n = (b - a).cross(&(c - a));
+    let norm = n.norm();
+    let normal = if norm > 0.0 { n / norm } else { n };
+    (t, Plane::through(normal, &a))
+}
+
+/// Four points spanning a tetrahedron thicker than `eps`: the lowest point, the one
+/// farthest from it, the one farthest from their line, the one farthest from their plane.
+fn initial_tetrahedron(points: &[Point3<f64>], eps: f64) -> Option<[usize; 4]> {
+    let argmax = |f: &dyn Fn(&Point3<f64>) -> f64| {
+        (0..points.len()).map(|i| (i, f(&points[i]))).fold(
+            None,
+            |best: Option<(usize, f64)>, (i, d)| match best {
+                Some((_, bd)) if bd >= d => best,
+                _ => Some((i, d)),
+            },
+        )
+    };
+    let i0 = (0..points.len()).min_by(|&i, &j| {
+        let (p, q) = (points[i], points[j]);
+        p.x.total_cmp(&q.x)
+            .then(p.y.total_cmp(&q.y))
+            .then(p.z.total_cmp(&q.z))
+    })?;
+    let p0 = points[i0];
+    let (i1, d1) = argmax(&|p| (p - p0).norm())?;
+    if d1 <= eps {
+        return None;
+    }
+    let dir = (points[i1] - p0) / d1;
+    let (i2, d2) = argmax(&|p| (p - p0).cross(&dir).norm())?;
+    if d2 <= eps {
+        return None;
+    }
+    let normal = dir.cross(&(points[i2] - p0)).normalize();
+    let (i3, d3) = argmax(&|p| normal.dot(&(p - p0)).abs())?;
+    (d3 > eps).then_some([i0, i1, i2, i3])
+}

@@ -1,0 +1,132 @@
+//! What the caller chooses when loading: unit, format, tolerance.
+
+use std::fmt;
+use std::path::Path;
+use std::str::FromStr;
+
+use super::error::{MeshError, MeshErrorKind};
+
+/// The length unit of a mesh file's coordinates.
+///
+/// ```
+/// use pingrip_geometry::mesh::Unit;
+/// let unit: Unit = "in".parse().unwrap();
+/// assert_eq!(unit.to_mm(), 25.4);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Unit {
+    /// Millimetre (the internal unit).
+    #[default]
+    Mm,
+    /// Centimetre.
+    Cm,
+    /// Metre.
+    M,
+    /// Inch (25.4 mm).
+    In,
+}
+
+impl Unit {
+    /// How many millimetres one unit is.
+    pub fn to_mm(self) -> f64 {
+        match self {
+            Unit::Mm => 1.0,
+            Unit::Cm => 10.0,
+            Unit::M => 1000.0,
+            Unit::In => 25.4,
+        }
+    }
+
+    /// The name accepted by [`FromStr`] (`mm`, `cm`, `m`, `in`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Unit::Mm => "mm",
+            Unit::Cm => "cm",
+            Unit::M => "m",
+            Unit::In => "in",
+        }
+    }
+}
+
+impl fmt::Display for Unit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A unit name that is not one of `mm`, `cm`, `m`, `in`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown unit {0:?} (expected mm, cm, m or in)")]
+pub struct ParseUnitError(pub String);
+
+impl FromStr for Unit {
+    type Err = ParseUnitError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "mm" => Ok(Unit::Mm),
+            "cm" => Ok(Unit::Cm),
+            "m" => Ok(Unit::M),
+            "in" => Ok(Unit::In),
+            _ => Err(ParseUnitError(s.to_owned())),
+        }
+    }
+}
+
+/// The file format of a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MeshFormat {
+    /// Wavefront OBJ (`v` and `f` statements).
+    Obj,
+    /// Object File Format (`OFF` header, counts, vertices, faces).
+    Off,
+    /// STL, ASCII or binary (told apart by content).
+    Stl,
+}
+
+impl MeshFormat {
+    /// The format named by the file extension (case-insensitive).
+    ///
+    /// ```
+    /// use pingrip_geometry::mesh::MeshFormat;
+    /// assert_eq!(MeshFormat::from_path("a/B.STL".as_ref()).unwrap(), MeshFormat::Stl);
+    /// ```
+    pub fn from_path(path: &Path) -> Result<Self, MeshError> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("obj") => Ok(MeshFormat::Obj),
+            Some("off") => Ok(MeshFormat::Off),
+            Some("stl") => Ok(MeshFormat::Stl),
+            _ => Err(MeshError::new(
+                MeshErrorKind::UnsupportedFormat,
+                &path.display().to_string(),
+                None,
+                "unsupported file extension (expected .obj, .off or .stl)",
+            )),
+        }
+    }
+}
+
+/// How to read a mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadOptions {
+    /// Unit of the file's coordinates; everything is converted to mm.
+    pub unit: Unit,
+    /// Coplanarity tolerance, relative to the bounding-box diagonal: triangles merge into
+    /// one planar face when their normals differ by at most this angle (radians) and their
+    /// vertices lie within this fraction of the diagonal of the face plane. The same length
+    /// is the threshold for zero-area faces, touching triangles and collinear vertices.
+    pub coplanar_tolerance: f64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions {
+            unit: Unit::Mm,
+            coplanar_tolerance: 1e-6,
+        }
+    }
+}

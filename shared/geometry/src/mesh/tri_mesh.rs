@@ -1,0 +1,200 @@
+//! The triangle mesh under validation: fan-triangulated polygons, unused vertices dropped,
+//! and what is needed to name a face, a vertex or a line in an error.
+
+use nalgebra::Point3;
+
+use super::error::{MeshError, MeshErrorKind};
+use super::plane::{Tolerance, area_vector};
+use super::raw::{Origin, RawMesh};
+
+/// A triangle mesh in mm with the provenance of every triangle and vertex.
+#[derive(Debug, Clone)]
+pub(crate) struct TriMesh {
+    /// File (or part) name for messages.
+    pub file: String,
+    /// Vertex positions (mm), every one used by a triangle.
+    pub vertices: Vec<Point3<f64>>,
+    /// Triangles (vertex indices).
+    pub triangles: Vec<[usize; 3]>,
+    /// Where each triangle came from.
+    pub origins: Vec<Origin>,
+    /// Tolerances of this load.
+    pub tol: Tolerance,
+    /// Line of each vertex in the file, where there is one.
+    vertex_lines: Vec<Option<usize>>,
+    /// Number of each vertex in the file's own numbering.
+    vertex_numbers: Vec<Option<usize>>,
+}
+
+impl TriMesh {
+    /// Triangulates the polygons of `raw` (already in mm and with duplicate positions
+    /// merged), rejecting polygons with a repeated vertex and triangles of zero area.
+    /// Returns the mesh and the number of unused vertices dropped.
+    pub fn from_raw(
+        file: &str,
+        raw: RawMesh,
+        relative_tol: f64,
+    ) -> Result<(Self, usize), MeshError> {
+        let diagonal = Tolerance::diagonal(&raw.vertices);
+        let tol = Tolerance::new(relative_tol, diagonal);
+        let vertex_numbers = raw
+            .source_index
+            .iter()
+            .map(|&i| raw.first_index.map(|base| i + base))
+            .collect();
+        let mut mesh = TriMesh {
+            file: file.to_owned(),
+            vertices: raw.vertices,
+            triangles: Vec::new(),
+            origins: Vec::new(),
+            tol,
+            vertex_lines: raw.vertex_lines,
+            vertex_numbers,
+        };
+        if raw.polygons.is_empty() {
+            return Err(mesh.error(MeshErrorKind::Empty, None, "the mesh has no faces"));
+        }
+        for (polygon, origin) in raw.polygons.iter().zip(&raw.origins) {
+            if let Some(v) = repeated(polygon) {
+                return Err(mesh.error(
+                    MeshErrorKind::DegenerateFace,
+                    origin.line,
+                    format!(
+                        "face {} has a repeated vertex ({})",
+                        origin.face,
+                        mesh.vertex_name(v)
+                    ),
+                ));
+            }
+            for t in mesh.fan(polygon) {
+                let height = mesh.height(t);
+                if height <= tol.length {
+                    return Err(mesh.error(
+                        MeshErrorKind::DegenerateFace,
+                        origin.line,
+                        format!(
+                            "face {} has zero area (height {height:.3e} mm)",
+                            origin.face
+                        ),
+                    ));
+                }
+                mesh.triangles.push(t);
+                mesh.origins.push(*origin);
+            }
+        }
+        let dropped = mesh.drop_unused_vertices();
+        Ok((mesh, dropped))
+    }
+
+    /// The fan triangulation of `polygon` from the first apex that gives no zero-area
+    /// triangle (apex 0 if none does).
+    fn fan(&self, polygon: &[usize]) -> Vec<[usize; 3]> {
+        let n = polygon.len();
+        let fan_from = |apex: usize| -> Vec<[usize; 3]> {
+            (1..n - 1)
+                .map(|k| {
+                    [
+                        polygon[apex],
+                        polygon[(apex + k) % n],
+                        polygon[(apex + k + 1) % n],
+                    ]
+                })
+                .collect()
+        };
+        (0..n)
+            .map(fan_from)
+            .find(|fan| fan.iter().all(|&t| self.height(t) > self.tol.length))
+            .unwrap_or_else(|| fan_from(0))
+    }
+
+    /// The smallest height of triangle `t` (twice its area over its longest edge).
+    pub fn height(&self, t: [usize; 3]) -> f64 {
+        let [a, b, c] = t.map(|i| self.vertices[i]);
+        let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
+        if longest == 0.0 {
+            return 0.0;
+        }
+        area_vector(&self.vertices, t).norm() / longest
+    }
+
+    /// Removes vertices used by no triangle, renumbering the triangles.
+    fn drop_unused_vertices(&mut self) -> usize {
+        let mut new_index = vec![usize::MAX; self.vertices.len()];
+        for t in &self.triangles {
+            for &v in t {
+                new_index[v] = 0;
+            }
+        }
+        let mut next = 0;
+        for slot in new_index.iter_mut().filter(|s| **s == 0) {
+            *slot = next;
+            next += 1;
+        }
+        let dropped = self.vertices.len() - next;
+        if dropped > 0 {
+            self.vertices = filter_vec(&self.vertices, &new_index);
+            self.vertex_lines = filter_vec(&self.vertex_lines, &new_index);
+            self.vertex_numbers = filter_vec(&self.vertex_numbers, &new_index);
+            for t in &mut self.triangles {
+                *t = t.map(|v| new_index[v]);
+            }
+        }
+        dropped
+    }
+
+    /// An error about this mesh.
+    pub fn error(
+        &self,
+        kind: MeshErrorKind,
+        line: Option<usize>,
+        message: impl Into<String>,
+    ) -> MeshError {
+        MeshError::new(kind, &self.file, line, message)
+    }
+
+    /// The line of triangle `t`.
+    pub fn line(&self, t: usize) -> Option<usize> {
+        self.origins[t].line
+    }
+
+    /// "face N" (with "line L" if `with_line`) for triangle `t`, N the file's face number.
+    pub fn face_name(&self, t: usize, with_line: bool) -> String {
+        let origin = self.origins[t];
+        match origin.line {
+            Some(line) if with_line => format!("face {} (line {line})", origin.face),
+            _ => format!("face {}", origin.face),
+        }
+    }
+
+    /// A vertex as the file numbers it, with its position: "vertex 3 (1, 2, 3)".
+    pub fn vertex_name(&self, v: usize) -> String {
+        let p = self.vertices[v];
+        match self.vertex_numbers[v] {
+            Some(n) => format!("vertex {n} ({}, {}, {})", p.x, p.y, p.z),
+            None => format!("vertex ({}, {}, {})", p.x, p.y, p.z),
+        }
+    }
+
+    /// The line of vertex `v`, where there is one.
+    pub fn vertex_line(&self, v: usize) -> Option<usize> {
+        self.vertex_lines[v]
+    }
+}
+
+/// The elements of `v` whose `new_index` is not `usize::MAX`, in order.
+fn filter_vec<T: Clone>(v: &[T], new_index: &[usize]) -> Vec<T> {
+    v.iter()
+        .zip(new_index)
+        .filter(|(_, n)| **n != usize::MAX)
+        .map(|(x, _)| x.clone())
+        .collect()
+}
+
+/// A vertex that appears twice in `polygon`.
+fn repeated(polygon: &[usize]) -> Option<usize> {
+    polygon
+        .iter()
+        .enumerate()
+        .find(|(i, v)| polygon[..*i].contains(v))
+        .map(|(_, &v)| v)
+}
