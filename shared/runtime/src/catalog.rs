@@ -1,0 +1,243 @@
+//! The service catalogue: one function per pingrip service that opens it (or creates
+//! it, when run without a supervisor) with its canonical types and QoS. The supervisor
+//! calls them first and so owns the QoS; children call the same functions and only open.
+//! See [`pingrip_wire::services`] for the table of names and types.
+use std::time::Duration;
+
+use iceoryx2::prelude::*;
+use iceoryx2::service::port_factory::{event, publish_subscribe as ps, request_response as rr};
+use pingrip_wire::services as names;
+use pingrip_wire::{
+    ChildStatus, GraphNode, GraspRecord, GripperState, JobHeader, PlanRequest, PlanStep,
+    ReplyHeader, StatusQuery, WireHeader,
+};
+
+use crate::{Ipc, RuntimeError, iox_err, service_name};
+
+/// `pingrip/jobs`: part bytes with a [`JobHeader`].
+pub type JobsService = ps::PortFactory<Ipc, [u8], JobHeader>;
+/// `pingrip/grasp-batches`.
+pub type GraspBatchesService = ps::PortFactory<Ipc, [GraspRecord], WireHeader>;
+/// `pingrip/graph`: CSR offsets/targets.
+pub type GraphService = ps::PortFactory<Ipc, [u32], WireHeader>;
+/// `pingrip/graph-nodes`.
+pub type GraphNodesService = ps::PortFactory<Ipc, [GraphNode], WireHeader>;
+/// `pingrip/plan`.
+pub type PlanService = rr::PortFactory<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
+/// `pingrip/execute`.
+pub type ExecuteService =
+    rr::PortFactory<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>;
+/// `pingrip/gripper-state`.
+pub type GripperStateService = ps::PortFactory<Ipc, GripperState, WireHeader>;
+/// `pingrip/supervisor/status`.
+pub type StatusService =
+    rr::PortFactory<Ipc, StatusQuery, WireHeader, [ChildStatus], ReplyHeader>;
+/// Any event service (wake-ups, heartbeats, stop, graph-ready).
+pub type EventService = event::PortFactory<Ipc>;
+
+const MAX_NODES: usize = 32;
+
+fn ctx(name: &str) -> String {
+    format!("open or create service `{name}`")
+}
+
+/// Opens/creates `pingrip/jobs`.
+pub fn jobs(node: &Node<Ipc>) -> Result<JobsService, RuntimeError> {
+    node.service_builder(&service_name(names::JOBS)?)
+        .publish_subscribe::<[u8]>()
+        .user_header::<JobHeader>()
+        .max_publishers(4)
+        .max_subscribers(8)
+        .subscriber_max_buffer_size(4)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::JOBS)))
+}
+
+/// Opens/creates `pingrip/grasp-batches`.
+pub fn grasp_batches(node: &Node<Ipc>) -> Result<GraspBatchesService, RuntimeError> {
+    node.service_builder(&service_name(names::GRASP_BATCHES)?)
+        .publish_subscribe::<[GraspRecord]>()
+        .user_header::<WireHeader>()
+        .max_publishers(8)
+        .max_subscribers(4)
+        .subscriber_max_buffer_size(8)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::GRASP_BATCHES)))
+}
+
+/// Opens/creates `pingrip/graph`.
+pub fn graph(node: &Node<Ipc>) -> Result<GraphService, RuntimeError> {
+    node.service_builder(&service_name(names::GRAPH)?)
+        .publish_subscribe::<[u32]>()
+        .user_header::<WireHeader>()
+        .max_publishers(2)
+        .max_subscribers(8)
+        .subscriber_max_buffer_size(4)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::GRAPH)))
+}
+
+/// Opens/creates `pingrip/graph-nodes`.
+pub fn graph_nodes(node: &Node<Ipc>) -> Result<GraphNodesService, RuntimeError> {
+    node.service_builder(&service_name(names::GRAPH_NODES)?)
+        .publish_subscribe::<[GraphNode]>()
+        .user_header::<WireHeader>()
+        .max_publishers(2)
+        .max_subscribers(8)
+        .subscriber_max_buffer_size(4)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::GRAPH_NODES)))
+}
+
+/// Opens/creates `pingrip/plan`.
+pub fn plan(node: &Node<Ipc>) -> Result<PlanService, RuntimeError> {
+    node.service_builder(&service_name(names::PLAN)?)
+        .request_response::<PlanRequest, [PlanStep]>()
+        .request_user_header::<WireHeader>()
+        .response_user_header::<ReplyHeader>()
+        .max_servers(4)
+        .max_clients(16)
+        .max_active_requests_per_client(4)
+        .max_response_buffer_size(4)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::PLAN)))
+}
+
+/// Opens/creates `pingrip/execute`.
+pub fn execute(node: &Node<Ipc>) -> Result<ExecuteService, RuntimeError> {
+    node.service_builder(&service_name(names::EXECUTE)?)
+        .request_response::<[PlanStep], GripperState>()
+        .request_user_header::<WireHeader>()
+        .response_user_header::<ReplyHeader>()
+        .max_servers(2)
+        .max_clients(8)
+        .max_active_requests_per_client(2)
+        .max_response_buffer_size(16)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::EXECUTE)))
+}
+
+/// Opens/creates `pingrip/gripper-state` (history 1).
+pub fn gripper_state(node: &Node<Ipc>) -> Result<GripperStateService, RuntimeError> {
+    node.service_builder(&service_name(names::GRIPPER_STATE)?)
+        .publish_subscribe::<GripperState>()
+        .user_header::<WireHeader>()
+        .history_size(1)
+        .max_publishers(2)
+        .max_subscribers(8)
+        .subscriber_max_buffer_size(4)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::GRIPPER_STATE)))
+}
+
+/// Opens/creates `pingrip/supervisor/status`.
+pub fn status(node: &Node<Ipc>) -> Result<StatusService, RuntimeError> {
+    node.service_builder(&service_name(names::SUPERVISOR_STATUS)?)
+        .request_response::<StatusQuery, [ChildStatus]>()
+        .request_user_header::<WireHeader>()
+        .response_user_header::<ReplyHeader>()
+        .max_servers(2)
+        .max_clients(8)
+        .max_active_requests_per_client(2)
+        .max_response_buffer_size(2)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::SUPERVISOR_STATUS)))
+}
+
+/// Opens/creates the event service named `name` (the wake-up pair of a data service,
+/// or `pingrip/graph-ready`, `pingrip/stop`).
+pub fn event(node: &Node<Ipc>, name: &str) -> Result<EventService, RuntimeError> {
+    node.service_builder(&service_name(name)?)
+        .event()
+        .max_listeners(16)
+        .max_notifiers(16)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(name)))
+}
+
+/// Opens/creates the heartbeat event service of `service` instance `instance`.
+/// `deadline` is set only by the creator (the supervisor); children pass `None`.
+pub fn heartbeat(
+    node: &Node<Ipc>,
+    service: &str,
+    instance: u32,
+    deadline: Option<Duration>,
+) -> Result<EventService, RuntimeError> {
+    let name = names::heartbeat(service, instance);
+    let mut b = node
+        .service_builder(&service_name(&name)?)
+        .event()
+        .max_listeners(4)
+        .max_notifiers(4)
+        .max_nodes(MAX_NODES)
+        .notifier_dead_event(EventId::new(names::EVENT_NOTIFIER_DEAD));
+    if let Some(d) = deadline {
+        b = b.deadline(d);
+    }
+    b.open_or_create().map_err(iox_err(ctx(&name)))
+}
+
+/// Every catalogue service, held open. The supervisor creates this before spawning
+/// children, so it is the QoS owner and the services outlive child restarts.
+#[derive(Debug)]
+pub struct Catalog {
+    /// `pingrip/jobs`.
+    pub jobs: JobsService,
+    /// `pingrip/grasp-batches`.
+    pub grasp_batches: GraspBatchesService,
+    /// `pingrip/graph`.
+    pub graph: GraphService,
+    /// `pingrip/graph-nodes`.
+    pub graph_nodes: GraphNodesService,
+    /// `pingrip/plan`.
+    pub plan: PlanService,
+    /// `pingrip/execute`.
+    pub execute: ExecuteService,
+    /// `pingrip/gripper-state`.
+    pub gripper_state: GripperStateService,
+    /// `pingrip/supervisor/status`.
+    pub status: StatusService,
+    /// Paired wake-up event services and `graph-ready`, `stop`.
+    pub events: Vec<EventService>,
+}
+
+impl Catalog {
+    /// Opens or creates every fixed service and its wake-up event service.
+    pub fn open_or_create(node: &Node<Ipc>) -> Result<Self, RuntimeError> {
+        let mut events = Vec::new();
+        for name in [
+            names::JOBS,
+            names::GRASP_BATCHES,
+            names::GRAPH,
+            names::GRAPH_NODES,
+            names::GRAPH_READY,
+            names::PLAN,
+            names::EXECUTE,
+            names::GRIPPER_STATE,
+            names::SUPERVISOR_STATUS,
+            names::STOP,
+        ] {
+            events.push(event(node, name)?);
+        }
+        Ok(Self {
+            jobs: jobs(node)?,
+            grasp_batches: grasp_batches(node)?,
+            graph: graph(node)?,
+            graph_nodes: graph_nodes(node)?,
+            plan: plan(node)?,
+            execute: execute(node)?,
+            gripper_state: gripper_state(node)?,
+            status: status(node)?,
+            events,
+        })
+    }
+}

@@ -1,0 +1,52 @@
+//! The service skeleton every pingrip process uses.
+//!
+//! A service implements [`Handler`] (open its ports in [`Handler::setup`], do all
+//! available work in [`Handler::poll`]) and its `main.rs` is one line:
+//!
+//! ```no_run
+//! # use pingrip_runtime::{Context, Handler, HandlerResult, Setup, Work};
+//! # #[derive(Debug)] struct MyService;
+//! # impl Handler for MyService {
+//! #     fn setup(_: &mut Setup<'_>) -> HandlerResult<Self> { Ok(MyService) }
+//! #     fn poll(&mut self, _: &Context<'_>) -> HandlerResult<Work> { Ok(Work::Idle) }
+//! # }
+//! fn main() -> std::process::ExitCode {
+//!     pingrip_runtime::service_main::<MyService>()
+//! }
+//! ```
+//!
+//! [`service_main`] parses [`ServiceArgs`] (CLI flags or the `PINGRIP_*` environment the
+//! supervisor sets), sets up tracing ([`init_tracing`]), installs the SIGTERM/SIGINT
+//! handlers ([`Shutdown::with_signals`]) and calls [`run`], which tests call in-process.
+//!
+//! The loop ([`run`]): create the node with an explicit iceoryx2 `Config` (no global
+//! lookup), open the heartbeat notifier and the stop listener, then alternate a bounded
+//! spin phase (`spin_budget`, polling the handler) with a blocking WaitSet wait on the
+//! handler's wake-up listeners, the stop event and the heartbeat interval. It ends on
+//! SIGTERM/SIGINT, on the supervisor's stop event, or on [`Shutdown::request`].
+//!
+//! Log levels: `error` = a request or message failed (the service keeps serving),
+//! `warn` = degraded but working (missed heartbeat deadline, rejected message),
+//! `info` = lifecycle (start, stop; a few lines per run), `debug` = per message,
+//! `trace` = per poll. `RUST_LOG` selects; iceoryx2's own logs go to the same subscriber.
+#![warn(missing_docs)]
+
+pub mod catalog;
+mod config;
+mod error;
+mod iox;
+mod logging;
+mod service;
+mod shutdown;
+mod spin;
+
+pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
+pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
+pub use iox::{create_node, remove_domain_leftovers, service_name};
+pub use logging::init_tracing;
+pub use service::{Context, Handler, Setup, StopReason, Work, run, service_main};
+pub use shutdown::Shutdown;
+pub use spin::{drain, spin_then_wait};
+
+/// The iceoryx2 service type used by all pingrip processes.
+pub type Ipc = iceoryx2::service::ipc::Service;
