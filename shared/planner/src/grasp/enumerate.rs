@@ -1,0 +1,147 @@
+//! Every immobilizing grasp of a prepared part: all bottoms, all unordered face triples,
+//! in parallel over face quadruples, in a deterministic order.
+
+use super::feasibility::{self, PinsForCheck};
+use super::quadruple::{self, Discrete, Found};
+use super::{BottomSummary, EnumerateOptions, Grasp, GraspSet, Pin};
+use crate::gripper::Gripper;
+use crate::prepared::{Bottom, PreparedPart};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// One face quadruple: a bottom and three of its pin faces (indices into
+/// `Bottom::pin_faces`, increasing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Quadruple {
+    /// Bottom index.
+    pub bottom: u32,
+    /// Pin-face indices within the bottom.
+    pub faces: [u32; 3],
+}
+
+/// Every quadruple of the part in the canonical order (bottom, then lexicographic).
+pub fn quadruples(prep: &PreparedPart) -> Vec<Quadruple> {
+    let mut out = Vec::new();
+    for (b, bottom) in prep.bottoms.iter().enumerate() {
+        let n = bottom.pin_faces.len() as u32;
+        for i in 0..n {
+            for j in i + 1..n {
+                for k in j + 1..n {
+                    out.push(Quadruple { bottom: b as u32, faces: [i, j, k] });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Enumerates the grasps. `progress`, when given, counts finished quadruples.
+pub fn enumerate(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    opts: &EnumerateOptions,
+    paper: bool,
+    progress: Option<&AtomicU64>,
+) -> GraspSet {
+    let d = Discrete { k: gripper.grid, levels: gripper.height_levels, step: gripper.step() };
+    let quads = quadruples(prep);
+    let picked: Vec<(usize, Quadruple)> = quads
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| opts.shard.is_none_or(|(s, n)| n == 0 || *i as u32 % n == s))
+        .collect();
+    let results: Vec<_> = picked
+        .par_iter()
+        .map(|&(qi, q)| {
+            let bottom = &prep.bottoms[q.bottom as usize];
+            let faces = q.faces.map(|f| &bottom.pin_faces[f as usize]);
+            let r = quadruple::run(bottom, faces, d, opts.pruning);
+            let grasps: Vec<Grasp> = r
+                .found
+                .iter()
+                .map(|f| to_grasp(prep, bottom, gripper, q, qi as u32, r.mu.unwrap_or_default(), f, paper))
+                .collect();
+            if let Some(p) = progress {
+                p.fetch_add(1, Ordering::Relaxed);
+            }
+            (q, r.candidates, r.rejections, grasps)
+        })
+        .collect();
+    let mut per_bottom: Vec<BottomSummary> = prep
+        .bottoms
+        .iter()
+        .enumerate()
+        .map(|(i, b)| BottomSummary {
+            bottom: i as u32,
+            kind: b.kind,
+            normal: [b.normal.x, b.normal.y, b.normal.z],
+            grasps: 0,
+            feasible_grasps: 0,
+            prototypes: 0,
+            candidates: Default::default(),
+            rejections: Default::default(),
+        })
+        .collect();
+    let mut grasps = Vec::new();
+    for (q, cand, rej, gs) in results {
+        let s = &mut per_bottom[q.bottom as usize];
+        s.candidates.add(&cand);
+        s.rejections.add(&rej);
+        s.grasps += gs.len() as u64;
+        s.feasible_grasps += gs.iter().filter(|g| g.feasibility.feasible).count() as u64;
+        grasps.extend(gs);
+    }
+    for s in &mut per_bottom {
+        let mut protos: Vec<_> =
+            grasps.iter().filter(|g| g.bottom == s.bottom).map(|g| g.prototype()).collect();
+        protos.sort_unstable();
+        protos.dedup();
+        s.prototypes = protos.len() as u64;
+    }
+    GraspSet { grasps, per_bottom }
+}
+
+/// Normalises a found combination (min q = min r = 0, min h = 0) into a [`Grasp`].
+#[allow(clippy::too_many_arguments)] // every argument is a distinct input of the conversion
+pub(crate) fn to_grasp(
+    prep: &PreparedPart,
+    bottom: &Bottom,
+    gripper: &Gripper,
+    q: Quadruple,
+    qi: u32,
+    mu: [f64; 3],
+    f: &Found,
+    paper: bool,
+) -> Grasp {
+    let min_q = f.pos.iter().map(|p| p.0).min().unwrap_or(0);
+    let min_r = f.pos.iter().map(|p| p.1).min().unwrap_or(0);
+    let min_h = f.steps.iter().copied().min().unwrap_or(0);
+    let delta = f.sol.xyd[2] - min_h as f64 * gripper.step();
+    let pins: [Pin; 3] = std::array::from_fn(|i| {
+        let pf = &bottom.pin_faces[q.faces[i] as usize];
+        let c = f.sol.centres[i];
+        let contact = bottom.frame.to_mesh(&(Vector3::new(c[0], c[1], c[2]) + pf.n * prep.rho));
+        Pin {
+            q: (f.pos[i].0 - min_q) as i32,
+            r: (f.pos[i].1 - min_r) as i32,
+            h: (f.steps[i] - min_h) as i32,
+            face: pf.face as u32,
+            centre: c,
+            contact: [contact.x, contact.y, contact.z],
+        }
+    });
+    let check = PinsForCheck { centres: pins.map(|p| p.centre), steps: pins.map(|p| p.h), delta };
+    Grasp {
+        bottom: q.bottom,
+        quadruple: qi,
+        pins,
+        mu,
+        theta: f.theta,
+        x: f.sol.xyd[0] - min_q as f64,
+        y: f.sol.xyd[1] - min_r as f64,
+        delta,
+        cop: f.sol.cop,
+        feasibility: feasibility::assess(prep, bottom, gripper, &check, paper),
+    }
+}

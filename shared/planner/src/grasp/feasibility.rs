@@ -1,0 +1,80 @@
+//! Physical feasibility beyond the paper (NOTES.md, "What the paper ignores"): the top
+//! plate and the retracted pins clear the part, pin tips and shafts do not hit a
+//! non-convex part, and the jaw stays within the actuator's range. Absolute heights are
+//! the relative ones plus the largest offset that keeps max h <= H − 1 (most clearance).
+
+use crate::gripper::Gripper;
+use crate::prepared::{Bottom, PreparedPart};
+use nalgebra::Vector3;
+use pingrip_geometry::distance3::segment_triangle_distance;
+use serde::{Deserialize, Serialize};
+
+/// The verdict on one grasp and how it would be executed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Feasibility {
+    /// True when every physical check passed (or `--paper` skipped them).
+    pub feasible: bool,
+    /// The first failed check, in words, when not feasible.
+    pub reason: Option<String>,
+    /// Added to the normalised heights for execution.
+    pub height_offset: i32,
+    /// Jaw separation with the absolute heights (mm).
+    pub jaw_mm: f64,
+}
+
+/// The three pins as the checks see them: tip centres in the object frame and the
+/// normalised extensions.
+#[derive(Debug, Clone, Copy)]
+pub struct PinsForCheck {
+    /// Tip centres (object frame, grid units) with the normalised heights.
+    pub centres: [[f64; 3]; 3],
+    /// Normalised extensions in steps.
+    pub steps: [i32; 3],
+    /// Jaw separation for the normalised heights (grid units).
+    pub delta: f64,
+}
+
+/// Places the grasp at its most-clearance heights and runs every check, or only the
+/// placement when `paper` is set.
+pub fn assess(prep: &PreparedPart, bottom: &Bottom, g: &Gripper, pins: &PinsForCheck, paper: bool) -> Feasibility {
+    let top_level = g.height_levels as i32 - 1;
+    let offset = top_level - pins.steps.iter().copied().max().unwrap_or(0);
+    let delta_abs = pins.delta + offset as f64 * g.step();
+    let jaw_mm = delta_abs * g.pitch;
+    let verdict = |reason: Option<String>| Feasibility {
+        feasible: reason.is_none(),
+        reason,
+        height_offset: offset,
+        jaw_mm,
+    };
+    if paper {
+        return verdict(None);
+    }
+    if jaw_mm < g.jaw_min - 1e-9 || jaw_mm > g.jaw_max + 1e-9 {
+        return verdict(Some(format!(
+            "jaw separation {jaw_mm:.3} mm is outside the actuator range [{}, {}] mm",
+            g.jaw_min, g.jaw_max
+        )));
+    }
+    let rho = prep.rho;
+    if bottom.top >= delta_abs - rho {
+        return verdict(Some(format!(
+            "the part reaches {:.3} mm, not below the retracted pin tips at {:.3} mm",
+            bottom.top * g.pitch,
+            (delta_abs - rho) * g.pitch
+        )));
+    }
+    if !prep.convex {
+        let tol = rho * 1e-6 + 1e-9;
+        for (i, c) in pins.centres.iter().enumerate() {
+            let tip = Vector3::new(c[0], c[1], c[2]);
+            let plate = Vector3::new(c[0], c[1], delta_abs);
+            for t in &bottom.triangles {
+                if segment_triangle_distance(&tip, &plate, t) < rho - tol {
+                    return verdict(Some(format!("pin {} (tip or shaft) hits the part", i + 1)));
+                }
+            }
+        }
+    }
+    verdict(None)
+}

@@ -1,0 +1,195 @@
+//! Section 2: every immobilizing grasp of a part (Lemma 1), with the paper's pruning.
+//!
+//! - [`shell`]: scan-line enumeration of integer points in circular shells.
+//! - [`lemma1`]: the exact test of one pin-position and height combination.
+//! - [`quadruple`]: steps (1)–(4) of the algorithm for one bottom and face triple.
+//! - [`enumerate`]: every quadruple of a part, in parallel, deterministic.
+//! - [`brute`]: the brute-force reference (every position and height, Lemma 1 directly).
+//! - [`feasibility`]: what the paper ignores and a cell cannot (plate, shafts, limits).
+
+pub mod brute;
+pub mod enumerate;
+pub mod feasibility;
+pub mod lemma1;
+pub mod quadruple;
+pub mod shell;
+
+use serde::{Deserialize, Serialize};
+
+/// Which pruning the enumeration uses (the paper's Table 1 columns N, S, P+S).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Pruning {
+    /// Every pin-position triple in the window.
+    None,
+    /// Circular-shell pruning with the grown faces.
+    Shell,
+    /// Shells of the faces shrunk to the projection of the equilibrium polytope.
+    #[default]
+    ProjectionShell,
+}
+
+/// Options of one enumeration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct EnumerateOptions {
+    /// The pruning used for the candidates actually examined.
+    pub pruning: Pruning,
+    /// Only the face quadruples `k` with `k % count == index` (one shard of a job).
+    pub shard: Option<(u32, u32)>,
+}
+
+/// One pin of a grasp.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pin {
+    /// Grid column, prototype normalised (min q = 0).
+    pub q: i32,
+    /// Grid row, prototype normalised (min r = 0).
+    pub r: i32,
+    /// Extension in steps, normalised (min h = 0).
+    pub h: i32,
+    /// Index of the part face it touches.
+    pub face: u32,
+    /// Pin tip centre in the object frame of the bottom (grid units).
+    pub centre: [f64; 3],
+    /// Contact point on the real part, mesh frame (mm).
+    pub contact: [f64; 3],
+}
+
+/// An immobilizing grasp: bottom support + prototype + normalised heights, with the
+/// continuous parameters they determine.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Grasp {
+    /// Index of the bottom support (hull facet).
+    pub bottom: u32,
+    /// Index of the face quadruple in the part's quadruple order (for merging shards).
+    pub quadruple: u32,
+    /// The three pins, in increasing face index.
+    pub pins: [Pin; 3],
+    /// μ of the face triple (`n = −Σ μ_i n_i`).
+    pub mu: [f64; 3],
+    /// Object orientation θ0 = α + π (radians).
+    pub theta: f64,
+    /// Object position in the gripper frame (grid units), prototype normalised.
+    pub x: f64,
+    /// See `x`.
+    pub y: f64,
+    /// Jaw separation δ0 for the normalised heights (grid units).
+    pub delta: f64,
+    /// Centre of pressure on the support, object frame (grid units).
+    pub cop: [f64; 2],
+    /// The physical-feasibility verdict (see [`feasibility`]).
+    pub feasibility: feasibility::Feasibility,
+}
+
+impl Grasp {
+    /// The prototype: the normalised pin positions with their faces.
+    pub fn prototype(&self) -> [(i32, i32, u32); 3] {
+        self.pins.map(|p| (p.q, p.r, p.face))
+    }
+
+    /// Width and height of the prototype's bounding box in grid steps.
+    pub fn extent(&self) -> (i32, i32) {
+        let w = self.pins.iter().map(|p| p.q).max().unwrap_or(0);
+        let h = self.pins.iter().map(|p| p.r).max().unwrap_or(0);
+        (w, h)
+    }
+}
+
+/// Candidate counts (pin-position triples examined), as the paper's Table 1.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Candidates {
+    /// No pruning (N).
+    pub none: u64,
+    /// Shell pruning (S).
+    pub shell: u64,
+    /// Projection + shell pruning (P+S).
+    pub projection_shell: u64,
+}
+
+/// Why quadruples or candidates gave no grasp, counted (for "no grasp" diagnostics).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Rejections {
+    /// Face triples examined.
+    pub triples: u64,
+    /// Triples whose normals do not positively span R³ with the bottom's (μ test).
+    pub not_spanning: u64,
+    /// Triples with no equilibrium at all (the LP is infeasible).
+    pub no_equilibrium: u64,
+    /// Triples with equilibrium whose candidates all fall outside the K×K window.
+    pub grid_too_small: u64,
+    /// Candidates with A = 0 or a singular height system.
+    pub degenerate: u64,
+    /// Height combinations failing the strict in-face test.
+    pub face_test: u64,
+    /// Height combinations failing the centre-of-pressure test.
+    pub cop_test: u64,
+    /// Candidates whose height combinations all exceed H levels.
+    pub heights_out_of_range: u64,
+}
+
+impl Rejections {
+    /// Adds another tally.
+    pub fn add(&mut self, o: &Rejections) {
+        self.triples += o.triples;
+        self.not_spanning += o.not_spanning;
+        self.no_equilibrium += o.no_equilibrium;
+        self.grid_too_small += o.grid_too_small;
+        self.degenerate += o.degenerate;
+        self.face_test += o.face_test;
+        self.cop_test += o.cop_test;
+        self.heights_out_of_range += o.heights_out_of_range;
+    }
+}
+
+impl Candidates {
+    /// Adds another tally.
+    pub fn add(&mut self, o: &Candidates) {
+        self.none += o.none;
+        self.shell += o.shell;
+        self.projection_shell += o.projection_shell;
+    }
+}
+
+/// Counts for one bottom support.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BottomSummary {
+    /// Bottom (hull facet) index.
+    pub bottom: u32,
+    /// Its kind.
+    pub kind: pingrip_geometry::SupportKind,
+    /// Outward normal, mesh frame.
+    pub normal: [f64; 3],
+    /// Grasps on this bottom (Lemma 1).
+    pub grasps: u64,
+    /// Physically feasible grasps on this bottom.
+    pub feasible_grasps: u64,
+    /// Distinct prototypes with a grasp (column G).
+    pub prototypes: u64,
+    /// Candidates examined per pruning.
+    pub candidates: Candidates,
+    /// Why candidates failed.
+    pub rejections: Rejections,
+}
+
+/// Every grasp of a part on a gripper, with per-bottom counts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GraspSet {
+    /// All grasps, in quadruple order then candidate order (deterministic).
+    pub grasps: Vec<Grasp>,
+    /// Counts per bottom, in bottom order.
+    pub per_bottom: Vec<BottomSummary>,
+}
+
+impl GraspSet {
+    /// Distinct prototypes with a grasp over all bottoms.
+    pub fn prototypes(&self) -> usize {
+        let mut keys: Vec<_> = self.grasps.iter().map(|g| g.prototype()).collect();
+        keys.sort_unstable();
+        keys.dedup();
+        keys.len()
+    }
+
+    /// Number of physically feasible grasps.
+    pub fn feasible(&self) -> usize {
+        self.grasps.iter().filter(|g| g.feasibility.feasible).count()
+    }
+}

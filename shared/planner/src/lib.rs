@@ -1,0 +1,22 @@
+//! pingrip planner: every immobilizing grasp of a polyhedral part on a pin-array gripper
+//! (section 2 of Sudsang–Ponce), their inescapable configuration-space regions, the
+//! manipulation graph and shortest in-hand manipulation plans (section 3).
+//!
+//! Internally every length is in grid units (pin pitch = 1); the conventions are those
+//! of `NOTES.md`, summarised in the README.
+#![warn(missing_docs)]
+
+pub mod artifact;
+pub mod dominance;
+pub mod equilibrium;
+pub mod frame;
+pub mod graph;
+pub mod grasp;
+pub mod gripper;
+pub mod ics;
+pub mod prepared;
+pub mod search;
+
+pub use grasp::{EnumerateOptions, Grasp, GraspSet, Pruning};
+pub use gripper::Gripper;
+pub use prepared::PreparedPart;

@@ -1,0 +1,155 @@
+//! A part prepared for one gripper: every bottom support with its frame, support polygon
+//! and the grown pin faces, in grid units.
+
+use crate::frame::BottomFrame;
+use crate::gripper::Gripper;
+use nalgebra::Vector3;
+use pingrip_geometry::polygon::ConvexPolygon;
+use pingrip_geometry::{Part, SupportKind};
+
+/// Smallest w-component of an outward face normal for the face to take a pin.
+pub const PIN_FACE_MIN_NW: f64 = 1e-9;
+
+/// A face that can take a pin, in the object frame of one bottom, grown by the pin radius.
+#[derive(Debug, Clone)]
+pub struct PinFace {
+    /// Index into `Part::faces`.
+    pub face: usize,
+    /// Gradient of the grown plane `w = a·u + b·v + c`.
+    pub a: f64,
+    /// See `a`.
+    pub b: f64,
+    /// Height of the grown plane at the origin.
+    pub c: f64,
+    /// `sqrt(1 + a² + b²)`.
+    pub l: f64,
+    /// Inward unit normal `(a, b, −1)/l`.
+    pub n: Vector3<f64>,
+    /// The grown face projected on the (u, v) plane, counter-clockwise.
+    pub polygon: ConvexPolygon,
+}
+
+impl PinFace {
+    /// Height of the grown plane at `(u, v)`.
+    pub fn w_at(&self, u: f64, v: f64) -> f64 {
+        self.a * u + self.b * v + self.c
+    }
+}
+
+/// One bottom support (a convex-hull facet) with what the planner needs about it.
+#[derive(Debug, Clone)]
+pub struct Bottom {
+    /// Index into `Part::hull`.
+    pub hull_facet: usize,
+    /// Face, edge-and-vertex or three-vertex contact.
+    pub kind: SupportKind,
+    /// Outward unit normal in the mesh frame.
+    pub normal: Vector3<f64>,
+    /// Mesh ↔ object frame.
+    pub frame: BottomFrame,
+    /// The support polygon (the facet) in the (u, v) plane, counter-clockwise.
+    pub support: ConvexPolygon,
+    /// Faces that can take a pin, in increasing face index.
+    pub pin_faces: Vec<PinFace>,
+    /// Highest vertex above the support plane (grid units).
+    pub top: f64,
+    /// The part's triangles in the object frame (for the physical checks).
+    pub triangles: Vec<[Vector3<f64>; 3]>,
+}
+
+/// A part prepared for a gripper (its radius and pitch): independent of K and H.
+#[derive(Debug, Clone)]
+pub struct PreparedPart {
+    /// Every bottom support, in hull-facet order.
+    pub bottoms: Vec<Bottom>,
+    /// Pin radius in grid units.
+    pub rho: f64,
+    /// True when every face lies on the convex hull (pin shafts then never hit the part).
+    pub convex: bool,
+}
+
+impl PreparedPart {
+    /// Prepares `part` for pins of `gripper` (pitch and pin radius are used).
+    pub fn new(part: &Part, gripper: &Gripper) -> Self {
+        let rho = gripper.rho();
+        let bottoms = part
+            .hull
+            .iter()
+            .enumerate()
+            .map(|(i, facet)| prepare_bottom(part, i, rho, gripper.pitch, facet))
+            .collect();
+        PreparedPart { bottoms, rho, convex: part_is_convex(part) }
+    }
+}
+
+fn part_is_convex(part: &Part) -> bool {
+    part.faces.iter().all(|f| {
+        let p0 = part.vertices[f.vertices[0]];
+        part.vertices.iter().all(|v| (v - p0).dot(&f.normal) <= 1e-9 * (1.0 + (v - p0).norm()))
+    })
+}
+
+fn prepare_bottom(
+    part: &Part,
+    index: usize,
+    rho: f64,
+    pitch: f64,
+    facet: &pingrip_geometry::HullFacet,
+) -> Bottom {
+    let frame = BottomFrame::new(facet.normal, part.vertices[facet.vertices[0]], pitch);
+    let uv: Vec<[f64; 2]> = facet
+        .vertices
+        .iter()
+        .map(|&v| {
+            let p = frame.to_object(&part.vertices[v]);
+            [p.x, p.y]
+        })
+        .collect();
+    let support = ConvexPolygon::hull_of(&uv);
+    let mut pin_faces = Vec::new();
+    for (fi, face) in part.faces.iter().enumerate() {
+        let nout = frame.dir_to_object(&face.normal);
+        if nout.z <= PIN_FACE_MIN_NW {
+            continue;
+        }
+        let a = -nout.x / nout.z;
+        let b = -nout.y / nout.z;
+        let l = (1.0 + a * a + b * b).sqrt();
+        let p0 = frame.to_object(&part.vertices[face.vertices[0]]);
+        let c = p0.z - a * p0.x - b * p0.y + rho * l;
+        let shift = [rho * nout.x, rho * nout.y];
+        let pts: Vec<[f64; 2]> = face
+            .vertices
+            .iter()
+            .map(|&v| {
+                let p = frame.to_object(&part.vertices[v]);
+                [p.x + shift[0], p.y + shift[1]]
+            })
+            .collect();
+        pin_faces.push(PinFace {
+            face: fi,
+            a,
+            b,
+            c,
+            l,
+            n: Vector3::new(a, b, -1.0) / l,
+            polygon: ConvexPolygon::hull_of(&pts),
+        });
+    }
+    let top = part.vertices.iter().map(|v| frame.to_object(v).z).fold(0.0, f64::max);
+    let triangles = part
+        .triangles
+        .iter()
+        .map(|t| t.map(|v| frame.to_object(&part.vertices[v])))
+        .collect();
+    Bottom {
+        hull_facet: index,
+        kind: facet.kind,
+        normal: facet.normal,
+        frame,
+        support,
+        pin_faces,
+        top,
+        triangles,
+    }
+}
