@@ -1,0 +1,1 @@
+//! actuator service: executes plans on the (simulated) gripper

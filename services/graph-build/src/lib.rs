@@ -1,0 +1,1 @@
+//! graph-build service: ICS, dominance graph, artifact

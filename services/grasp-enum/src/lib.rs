@@ -1,0 +1,1 @@
+//! grasp-enum service: shards of the grasp enumeration

@@ -1,0 +1,1 @@
+//! path-search service: plan queries
