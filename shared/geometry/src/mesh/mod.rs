@@ -37,6 +37,7 @@ mod self_touch;
 mod text;
 mod topology;
 mod tri_mesh;
+mod triangulate;
 
 use std::path::Path;
 

@@ -18,8 +18,10 @@ pub(crate) fn parse_stl(file: &str, bytes: &[u8]) -> Result<RawMesh, MeshError> 
     if starts_solid {
         let ascii = parse_stl_ascii(file, &String::from_utf8_lossy(bytes));
         match ascii {
-            Err(_) if is_binary_size => parse_stl_binary(file, bytes),
-            other => other,
+            Ok(mesh) if !mesh.polygons.is_empty() || !is_binary_size => Ok(mesh),
+            Err(e) if !is_binary_size => Err(e),
+            // A binary header may start with "solid" too.
+            _ => parse_stl_binary(file, bytes),
         }
     } else if is_binary_size {
         parse_stl_binary(file, bytes)

@@ -4,8 +4,9 @@
 use nalgebra::Point3;
 
 use super::error::{MeshError, MeshErrorKind};
-use super::plane::{Tolerance, area_vector};
+use super::plane::Tolerance;
 use super::raw::{Origin, RawMesh};
+use super::triangulate::{triangle_height, triangulate};
 
 /// A triangle mesh in mm with the provenance of every triangle and vertex.
 #[derive(Debug, Clone)]
@@ -66,7 +67,7 @@ impl TriMesh {
                     ),
                 ));
             }
-            for t in mesh.fan(polygon) {
+            for t in triangulate(&mesh.vertices, polygon, tol.length) {
                 let height = mesh.height(t);
                 if height <= tol.length {
                     return Err(mesh.error(
@@ -86,35 +87,9 @@ impl TriMesh {
         Ok((mesh, dropped))
     }
 
-    /// The fan triangulation of `polygon` from the first apex that gives no zero-area
-    /// triangle (apex 0 if none does).
-    fn fan(&self, polygon: &[usize]) -> Vec<[usize; 3]> {
-        let n = polygon.len();
-        let fan_from = |apex: usize| -> Vec<[usize; 3]> {
-            (1..n - 1)
-                .map(|k| {
-                    [
-                        polygon[apex],
-                        polygon[(apex + k) % n],
-                        polygon[(apex + k + 1) % n],
-                    ]
-                })
-                .collect()
-        };
-        (0..n)
-            .map(fan_from)
-            .find(|fan| fan.iter().all(|&t| self.height(t) > self.tol.length))
-            .unwrap_or_else(|| fan_from(0))
-    }
-
-    /// The smallest height of triangle `t` (twice its area over its longest edge).
+    /// The smallest height of triangle `t`.
     pub fn height(&self, t: [usize; 3]) -> f64 {
-        let [a, b, c] = t.map(|i| self.vertices[i]);
-        let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
-        if longest == 0.0 {
-            return 0.0;
-        }
-        area_vector(&self.vertices, t).norm() / longest
+        triangle_height(&self.vertices, t)
     }
 
     /// Removes vertices used by no triangle, renumbering the triangles.
