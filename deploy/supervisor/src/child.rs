@@ -1,0 +1,260 @@
+//! One supervised child instance: spawn in its own process group, signal the group,
+//! reap, and the bookkeeping behind its [`ChildStatus`].
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::process::{Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+use pingrip_runtime::{IceoryxSettings, ServiceConfig};
+use pingrip_wire::{ChildState, ChildStatus, ExitKind};
+use tracing::{info, warn};
+
+use crate::config::ResolvedService;
+use crate::policy::RestartTracker;
+
+/// Sends `sig` to the whole process group `pgid` (the child is its group's leader).
+/// Errors (the group is gone) are ignored.
+pub fn signal_group(pgid: u32, sig: i32) {
+    let Ok(pgid) = i32::try_from(pgid) else { return };
+    if pgid <= 1 {
+        return;
+    }
+    // SAFETY: kill(2) with a negative pid signals a process group; no memory involved.
+    #[allow(unsafe_code, reason = "kill(2) on a process group needs libc")]
+    unsafe {
+        libc::kill(-pgid, sig);
+    }
+}
+
+/// A supervised child instance.
+#[derive(Debug)]
+pub struct Child {
+    /// Index of its service in the resolved service list.
+    pub service: usize,
+    /// The child's service configuration (passed as environment).
+    pub config: ServiceConfig,
+    /// Status as reported.
+    pub status: ChildStatus,
+    process: Option<std::process::Child>,
+    spawned_at: Option<Instant>,
+    /// Last heartbeat of the current run.
+    pub last_heartbeat: Option<Instant>,
+    /// When a restart is due (state `Backoff`).
+    pub restart_at: Option<Instant>,
+    /// Crash-loop bookkeeping.
+    pub tracker: RestartTracker,
+    killed_as_hung: bool,
+    /// Ladder: when the stop began, and which rungs were sent.
+    stop_began: Option<Instant>,
+    termed: bool,
+    killed: bool,
+}
+
+/// How a run ended, as seen by the supervisor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Exit {
+    /// Classification.
+    pub kind: ExitKind,
+    /// Code or signal.
+    pub value: i32,
+    /// Counts as a failure for `on-failure`.
+    pub failed: bool,
+    /// Duration of the run.
+    pub ran_for: Duration,
+}
+
+impl Child {
+    /// A pending child for instance `instance` of `svc`.
+    pub fn new(service: usize, svc: &ResolvedService, instance: u32, iox: &IceoryxSettings) -> Self {
+        let mut config = ServiceConfig::new(svc.name.clone());
+        config.instance = instance;
+        config.instance_count = svc.instances;
+        config.iceoryx = iox.clone();
+        config.heartbeat_period = svc.policy.heartbeat_period();
+        config.spin_budget = Duration::from_micros(svc.policy.spin_budget_us);
+        Self {
+            service,
+            status: ChildStatus::new(&svc.name, instance, svc.instances),
+            config,
+            process: None,
+            spawned_at: None,
+            last_heartbeat: None,
+            restart_at: None,
+            tracker: RestartTracker::new(),
+            killed_as_hung: false,
+            stop_began: None,
+            termed: false,
+            killed: false,
+        }
+    }
+
+    /// `name/instance`, for logs.
+    pub fn label(&self) -> String {
+        format!("{}/{}", self.config.name, self.config.instance)
+    }
+
+    /// Whether a process is running (not yet reaped).
+    pub fn is_running(&self) -> bool {
+        self.process.is_some()
+    }
+
+    /// Spawns the binary in a new process group. On error the state is left to the
+    /// caller (it is reported as a `SpawnFailed` exit).
+    pub fn spawn(&mut self, svc: &ResolvedService) -> std::io::Result<()> {
+        let mut cmd = Command::new(&svc.binary);
+        cmd.args(&svc.args)
+            .envs(self.config.to_env())
+            .stdin(Stdio::null())
+            .process_group(0);
+        let child = cmd.spawn()?;
+        let pid = child.id();
+        info!(child = %self.label(), pid, binary = %svc.binary.display(), "spawned");
+        self.process = Some(child);
+        self.spawned_at = Some(Instant::now());
+        self.last_heartbeat = None;
+        self.killed_as_hung = false;
+        self.restart_at = None;
+        self.status.state = ChildState::Starting;
+        self.status.pid = pid;
+        Ok(())
+    }
+
+    /// Records a heartbeat (Starting → Running).
+    pub fn heartbeat(&mut self, now: Instant) {
+        if self.process.is_none() {
+            return;
+        }
+        self.last_heartbeat = Some(now);
+        if self.status.state == ChildState::Starting {
+            info!(child = %self.label(), "running");
+            self.status.state = ChildState::Running;
+        }
+    }
+
+    /// SIGKILLs the group if the child was silent for longer than allowed
+    /// (`startup` before the first heartbeat, `deadline` after). Returns whether it did.
+    pub fn kill_if_hung(&mut self, now: Instant, deadline: Duration, startup: Duration) -> bool {
+        if self.process.is_none() || self.stop_began.is_some() || self.killed_as_hung {
+            return false;
+        }
+        let (since, limit) = match (self.last_heartbeat, self.spawned_at) {
+            (Some(hb), _) => (hb, deadline),
+            (None, Some(sp)) => (sp, startup),
+            (None, None) => return false,
+        };
+        let silent = now.saturating_duration_since(since);
+        if silent <= limit {
+            return false;
+        }
+        warn!(child = %self.label(), pid = self.status.pid, silent_ms = silent.as_millis() as u64,
+              "missed heartbeat deadline; killing the process group");
+        signal_group(self.status.pid, libc::SIGKILL);
+        self.killed_as_hung = true;
+        true
+    }
+
+    /// Reaps the process if it exited.
+    pub fn try_reap(&mut self, now: Instant) -> Option<Exit> {
+        let proc = self.process.as_mut()?;
+        let status = match proc.try_wait() {
+            Ok(Some(s)) => s,
+            Ok(None) => return None,
+            Err(e) => {
+                warn!(child = %self.label(), error = %e, "try_wait failed");
+                return None;
+            }
+        };
+        let pgid = self.status.pid;
+        self.process = None;
+        // Leftover grandchildren in the child's group go with it.
+        signal_group(pgid, libc::SIGKILL);
+        let ran_for = self
+            .spawned_at
+            .map(|s| now.saturating_duration_since(s))
+            .unwrap_or_default();
+        let exit = self.classify(status, ran_for);
+        self.status.pid = 0;
+        self.status.last_exit = exit.kind;
+        self.status.last_exit_value = exit.value;
+        self.spawned_at = None;
+        info!(child = %self.label(), kind = ?exit.kind, value = exit.value,
+              ran_ms = ran_for.as_millis() as u64, "exited");
+        Some(exit)
+    }
+
+    fn classify(&self, status: ExitStatus, ran_for: Duration) -> Exit {
+        let stopping = self.stop_began.is_some();
+        let (kind, value) = if self.killed_as_hung {
+            (ExitKind::Hung, libc::SIGKILL)
+        } else if let Some(code) = status.code() {
+            (ExitKind::Code, code)
+        } else {
+            (ExitKind::Signal, status.signal().unwrap_or(0))
+        };
+        let failed = !stopping && !(kind == ExitKind::Code && value == 0);
+        Exit {
+            kind,
+            value,
+            failed,
+            ran_for,
+        }
+    }
+
+    /// Records a failed spawn as an exit.
+    pub fn spawn_failed(&mut self) -> Exit {
+        self.status.last_exit = ExitKind::SpawnFailed;
+        self.status.last_exit_value = 0;
+        self.status.pid = 0;
+        Exit {
+            kind: ExitKind::SpawnFailed,
+            value: 0,
+            failed: true,
+            ran_for: Duration::ZERO,
+        }
+    }
+
+    /// Starts the stop ladder for this child (the stop event is broadcast by the caller).
+    pub fn begin_stop(&mut self, now: Instant) {
+        self.restart_at = None;
+        if self.process.is_some() {
+            self.stop_began = Some(now);
+            self.status.state = ChildState::Stopping;
+        } else if self.status.state != ChildState::GaveUp {
+            self.status.state = ChildState::Stopped;
+        }
+    }
+
+    /// Advances the ladder: SIGTERM at `term_after`, SIGKILL at `stop_timeout`.
+    pub fn advance_stop(&mut self, now: Instant, term_after: Duration, stop_timeout: Duration) {
+        let (Some(began), true) = (self.stop_began, self.process.is_some()) else {
+            return;
+        };
+        let elapsed = now.saturating_duration_since(began);
+        if !self.termed && elapsed >= term_after {
+            info!(child = %self.label(), pid = self.status.pid, "stop ladder: SIGTERM");
+            signal_group(self.status.pid, libc::SIGTERM);
+            self.termed = true;
+        }
+        if !self.killed && elapsed >= stop_timeout {
+            warn!(child = %self.label(), pid = self.status.pid, "stop ladder: SIGKILL after the stop timeout");
+            signal_group(self.status.pid, libc::SIGKILL);
+            self.killed = true;
+        }
+    }
+
+    /// Kills the group now (supervisor error path).
+    pub fn kill_now(&mut self) {
+        if self.process.is_some() {
+            signal_group(self.status.pid, libc::SIGKILL);
+        }
+    }
+
+    /// Status with the current uptime filled in.
+    pub fn snapshot(&self, now: Instant) -> ChildStatus {
+        let mut s = self.status;
+        s.uptime_ms = self
+            .spawned_at
+            .map(|t| now.saturating_duration_since(t).as_millis() as u64)
+            .unwrap_or(0);
+        s
+    }
+}

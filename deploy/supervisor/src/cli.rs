@@ -1,0 +1,85 @@
+//! The `pingrip-supervisor` command line.
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use clap::{Parser, Subcommand};
+use pingrip_runtime::Shutdown;
+
+use crate::config::CellConfig;
+
+#[derive(Debug, Parser)]
+#[command(name = "pingrip-supervisor", about = "Starts, watches and restarts the pingrip cell")]
+struct Cli {
+    /// Cell configuration file.
+    #[arg(long, short, env = "PINGRIP_CONFIG", default_value = "/etc/pingrip/pingrip.toml")]
+    config: PathBuf,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Supervise the cell (the default).
+    Run,
+    /// Validate the configuration and exit.
+    Check,
+    /// Print the status table of the running supervisor.
+    Status {
+        /// Reply timeout in milliseconds.
+        #[arg(long, default_value_t = 2000)]
+        timeout_ms: u64,
+    },
+}
+
+/// The whole `pingrip-supervisor` binary (also linked by the test fixture binary).
+pub fn cli_main() -> ExitCode {
+    let cli = Cli::parse();
+    pingrip_runtime::init_tracing();
+    let fail = |e: &dyn std::fmt::Display| {
+        eprintln!("pingrip-supervisor: {e}");
+        ExitCode::FAILURE
+    };
+    let cell = match CellConfig::load(&cli.config) {
+        Ok(c) => c,
+        Err(e) => return fail(&e),
+    };
+    match cli.command.unwrap_or(Command::Run) {
+        Command::Check => {
+            println!("{}: ok ({} services)", cli.config.display(), cell.services.len());
+            ExitCode::SUCCESS
+        }
+        Command::Status { timeout_ms } => {
+            let cfg = match cell.iceoryx_settings().to_config() {
+                Ok(c) => c,
+                Err(e) => return fail(&e),
+            };
+            match crate::query_status(&cfg, Duration::from_millis(timeout_ms)) {
+                Ok(rows) => {
+                    println!("{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT", "CHILD", "INST", "STATE", "PID", "RESTARTS");
+                    for r in rows {
+                        println!(
+                            "{:<20} {:>4} {:<9} {:>8} {:>8} {:?} {}",
+                            r.name.to_string(),
+                            r.instance,
+                            format!("{:?}", r.state),
+                            r.pid,
+                            r.restarts,
+                            r.last_exit,
+                            r.last_exit_value
+                        );
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(&e),
+            }
+        }
+        Command::Run => {
+            let shutdown = Shutdown::with_signals();
+            match crate::run(&cell, &shutdown) {
+                Ok(_) => ExitCode::SUCCESS,
+                Err(e) => fail(&e),
+            }
+        }
+    }
+}
