@@ -1,0 +1,332 @@
+//! Round trips, damage detection (every single-byte flip, every truncation), stale keys.
+
+use super::*;
+use proptest::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU32, Ordering};
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(tag: &str) -> Self {
+        static NEXT: AtomicU32 = AtomicU32::new(0);
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("pingrip-artifact-{tag}-{}-{n}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+
+    fn file(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+
+    fn entries(&self) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+const KEY: ArtifactKey = ArtifactKey {
+    part_hash: 0x1122_3344_5566_7788,
+    gripper_hash: 0x99aa_bbcc_ddee_ff00,
+    algorithm_version: 3,
+};
+
+fn small_artifact(path: &Path) {
+    write_artifact(
+        path,
+        &KEY,
+        &[
+            ("grasps", &[1, 2, 3, 4, 5]),
+            ("empty", &[]),
+            ("graph", b"xyz"),
+        ],
+    )
+    .unwrap();
+}
+
+fn owned(sections: &[(&str, &[u8])]) -> Vec<(String, Vec<u8>)> {
+    sections
+        .iter()
+        .map(|(n, b)| (n.to_string(), b.to_vec()))
+        .collect()
+}
+
+#[test]
+fn round_trip_keeps_names_order_and_bytes() {
+    let dir = TempDir::new("round-trip");
+    let path = dir.file("a.pingrip-artifact");
+    let big: Vec<u8> = (0..100_000u32).map(|i| (i * 7) as u8).collect();
+    let sections: [(&str, &[u8]); 4] = [
+        ("z", b"last?"),
+        ("sixteen-bytes-ok", &big),
+        ("e", &[]),
+        ("a", b"1"),
+    ];
+    write_artifact(&path, &KEY, &sections).unwrap();
+    assert_eq!(read_artifact(&path, &KEY).unwrap(), owned(&sections));
+    write_artifact(&path, &KEY, &[]).unwrap();
+    assert!(read_artifact(&path, &KEY).unwrap().is_empty());
+    assert_eq!(
+        dir.entries(),
+        vec!["a.pingrip-artifact"],
+        "no temporary file left behind"
+    );
+}
+
+#[test]
+fn the_format_is_pinned() {
+    let dir = TempDir::new("pinned");
+    let path = dir.file("p");
+    let key = ArtifactKey {
+        part_hash: 1,
+        gripper_hash: 2,
+        algorithm_version: 3,
+    };
+    write_artifact(&path, &key, &[("ab", b"xyz")]).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let mut expected = b"PINGRIP\0".to_vec();
+    expected.extend([1, 0, 0, 0]); // format version 1
+    expected.extend([1, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 3, 0, 0, 0]);
+    expected.extend([1, 0, 0, 0]); // one section
+    expected.extend(b"ab\0\0\0\0\0\0\0\0\0\0\0\0\0\0");
+    expected.extend(84u64.to_le_bytes()); // offset = 36 + 40 + 8
+    expected.extend(3u64.to_le_bytes());
+    expected.extend(hash_bytes(b"xyz").to_le_bytes());
+    let header_checksum = hash_bytes(&expected);
+    expected.extend(header_checksum.to_le_bytes());
+    expected.extend(b"xyz");
+    assert_eq!(bytes, expected);
+    assert_eq!(FORMAT_VERSION, 1);
+    assert_eq!(MAGIC, *b"PINGRIP\0");
+}
+
+#[test]
+fn every_single_byte_flip_is_detected() {
+    let dir = TempDir::new("flip");
+    let path = dir.file("good");
+    small_artifact(&path);
+    let good = std::fs::read(&path).unwrap();
+    let damaged = dir.file("damaged");
+    for offset in 0..good.len() {
+        for mask in [0x01u8, 0x80, 0xff] {
+            let mut bytes = good.clone();
+            bytes[offset] ^= mask;
+            std::fs::write(&damaged, &bytes).unwrap();
+            match read_artifact(&damaged, &KEY) {
+                Err(
+                    ArtifactError::Corrupt { .. }
+                    | ArtifactError::BadMagic { .. }
+                    | ArtifactError::StaleKey { .. }
+                    | ArtifactError::UnsupportedFormatVersion { .. },
+                ) => {}
+                other => panic!("flip {mask:#04x} at byte {offset} gave {other:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn every_truncation_and_any_extension_is_detected() {
+    let dir = TempDir::new("truncate");
+    let path = dir.file("good");
+    small_artifact(&path);
+    let good = std::fs::read(&path).unwrap();
+    let short = dir.file("short");
+    for len in 0..good.len() {
+        std::fs::write(&short, &good[..len]).unwrap();
+        match read_artifact(&short, &KEY) {
+            Err(ArtifactError::Corrupt { .. }) => {}
+            other => panic!("truncation to {len} bytes gave {other:?}"),
+        }
+    }
+    let mut long = good.clone();
+    long.push(0);
+    std::fs::write(&short, &long).unwrap();
+    assert!(
+        matches!(read_artifact(&short, &KEY), Err(ArtifactError::Corrupt { section, .. }) if section == "trailing bytes")
+    );
+}
+
+#[test]
+fn a_damaged_section_is_named() {
+    let dir = TempDir::new("named");
+    let path = dir.file("a");
+    small_artifact(&path);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 1;
+    std::fs::write(&path, &bytes).unwrap();
+    let err = read_artifact(&path, &KEY).unwrap_err();
+    assert!(
+        matches!(&err, ArtifactError::Corrupt { section, .. } if section == "graph"),
+        "{err}"
+    );
+    assert!(err.to_string().contains(&path.display().to_string()));
+}
+
+#[test]
+fn a_different_key_is_stale() {
+    let dir = TempDir::new("stale");
+    let path = dir.file("a");
+    small_artifact(&path);
+    let others = [
+        ArtifactKey {
+            part_hash: KEY.part_hash ^ 1,
+            ..KEY
+        },
+        ArtifactKey {
+            gripper_hash: 0,
+            ..KEY
+        },
+        ArtifactKey {
+            algorithm_version: KEY.algorithm_version + 1,
+            ..KEY
+        },
+    ];
+    for other in others {
+        match read_artifact(&path, &other) {
+            Err(ArtifactError::StaleKey {
+                expected, found, ..
+            }) => {
+                assert_eq!((expected, found), (other, KEY));
+            }
+            result => panic!("{other} gave {result:?}"),
+        }
+    }
+}
+
+#[test]
+fn foreign_and_future_files_are_recognised() {
+    let dir = TempDir::new("foreign");
+    let path = dir.file("a");
+    std::fs::write(&path, b"\x7fELF and the rest of a binary").unwrap();
+    assert!(matches!(
+        read_artifact(&path, &KEY),
+        Err(ArtifactError::BadMagic { .. })
+    ));
+    let mut future = b"PINGRIP\0".to_vec();
+    future.extend(2u32.to_le_bytes());
+    future.extend([0; 64]);
+    std::fs::write(&path, &future).unwrap();
+    assert!(matches!(
+        read_artifact(&path, &KEY),
+        Err(ArtifactError::UnsupportedFormatVersion {
+            found: 2,
+            supported: 1,
+            ..
+        })
+    ));
+    let missing = dir.file("missing");
+    assert!(
+        matches!(read_artifact(&missing, &KEY), Err(ArtifactError::Io { path, .. }) if path == missing)
+    );
+}
+
+#[test]
+fn invalid_names_write_nothing() {
+    let dir = TempDir::new("names");
+    let path = dir.file("a");
+    for names in [
+        vec![""],
+        vec!["seventeen-bytes!!"],
+        vec!["nul\0"],
+        vec!["x", "x"],
+    ] {
+        let sections: Vec<(&str, &[u8])> = names.iter().map(|&n| (n, &b"1"[..])).collect();
+        assert!(matches!(
+            write_artifact(&path, &KEY, &sections),
+            Err(ArtifactError::InvalidSectionName { .. })
+        ));
+    }
+    assert!(dir.entries().is_empty());
+    let unwritable = dir.file("no-such-dir").join("a");
+    assert!(matches!(
+        write_artifact(&unwritable, &KEY, &[]),
+        Err(ArtifactError::Io { .. })
+    ));
+}
+
+#[test]
+fn overwriting_replaces_the_file() {
+    let dir = TempDir::new("overwrite");
+    let path = dir.file("a");
+    small_artifact(&path);
+    let newer = ArtifactKey {
+        algorithm_version: 4,
+        ..KEY
+    };
+    write_artifact(&path, &newer, &[("v", b"4")]).unwrap();
+    assert_eq!(read_artifact(&path, &newer).unwrap(), owned(&[("v", b"4")]));
+    assert!(matches!(
+        read_artifact(&path, &KEY),
+        Err(ArtifactError::StaleKey { .. })
+    ));
+    assert_eq!(dir.entries(), vec!["a"]);
+}
+
+#[test]
+fn section_lookup_and_element_sizes() {
+    let sections = owned(&[("a", b"12345678"), ("b", b"123")]);
+    assert_eq!(section(&sections, "b"), Some(&b"123"[..]));
+    assert_eq!(section(&sections, "c"), None);
+    assert!(matches!(
+        bytes_to_u32s("b", b"123"),
+        Err(ArtifactError::BadElementSize {
+            len: 3,
+            element: 4,
+            ..
+        })
+    ));
+    assert!(bytes_to_f64s("a", b"1234").is_err());
+    assert_eq!(bytes_to_f64s("a", &[]).unwrap(), Vec::<f64>::new());
+}
+
+proptest! {
+    #[test]
+    fn u32_sections_round_trip(values in prop::collection::vec(any::<u32>(), 0..300)) {
+        let bytes = u32s_to_bytes(&values);
+        prop_assert_eq!(bytes.len(), values.len() * 4);
+        prop_assert_eq!(bytes_to_u32s("s", &bytes).unwrap(), values);
+    }
+
+    #[test]
+    fn f64_sections_round_trip_bit_exactly(bits in prop::collection::vec(any::<u64>(), 0..300)) {
+        let values: Vec<f64> = bits.iter().map(|&b| f64::from_bits(b)).collect();
+        let back = bytes_to_f64s("s", &f64s_to_bytes(&values)).unwrap();
+        prop_assert_eq!(back.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), bits);
+    }
+}
+
+/// Not a timing assertion: prints how long a 10 M element `u32` section takes to load.
+/// Run with `cargo test -p pingrip-planner --release --lib load_speed -- --ignored --nocapture`.
+#[test]
+#[ignore = "measurement, run by hand"]
+fn load_speed_of_a_10m_u32_section() {
+    let dir = TempDir::new("speed");
+    let path = dir.file("big");
+    let values: Vec<u32> = (0..10_000_000u32)
+        .map(|i| i.wrapping_mul(2_654_435_761))
+        .collect();
+    let bytes = u32s_to_bytes(&values);
+    write_artifact(&path, &KEY, &[("targets", &bytes)]).unwrap();
+    let start = std::time::Instant::now();
+    let sections = read_artifact(&path, &KEY).unwrap();
+    let read = start.elapsed();
+    let loaded = bytes_to_u32s("targets", &sections[0].1).unwrap();
+    let total = start.elapsed();
+    assert_eq!(loaded, values);
+    println!("10 M u32: read + verify {read:?}, decoded {total:?}");
+}
