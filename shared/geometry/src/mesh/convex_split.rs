@@ -39,10 +39,10 @@ pub(crate) fn convex_pieces(
         .iter()
         .map(|&t| mesh.triangles[t].to_vec())
         .collect();
-    if let Some(whole) = union_loop(&triangle_loops) {
-        if convex(&whole) {
-            return vec![finish(whole)];
-        }
+    if let Some(whole) = union_loop(&triangle_loops)
+        && convex(&whole)
+    {
+        return vec![finish(whole)];
     }
 
     // Greedy merging; piece k starts as the region's k-th triangle and a merge keeps the

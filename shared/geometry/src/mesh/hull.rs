@@ -12,6 +12,11 @@ use super::plane::Plane;
 /// with points closer than `eps` to the hull treated as on it (and not used). Returns no
 /// triangle when the points are all within `eps` of one plane.
 ///
+/// Keep `eps` at rounding level (say 1e-12 of the points' extent): a point that is
+/// left out although it lies outside by up to `eps` can make a later, thin hull triangle
+/// fold inward by more than `eps`. Coplanar triangles of the result are merged by the
+/// caller at its own tolerance.
+///
 /// ```
 /// use nalgebra::Point3;
 /// use pingrip_geometry::mesh::convex_hull;

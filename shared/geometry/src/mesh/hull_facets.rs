@@ -12,6 +12,10 @@ use super::topology::{Adjacency, edge};
 use super::tri_mesh::TriMesh;
 use crate::part::{Face, HullFacet, SupportKind};
 
+/// The visibility threshold of the hull construction, as a fraction of the load's length
+/// tolerance (1e-12 of the diagonal by default: rounding level).
+const HULL_EPS_FRACTION: f64 = 1e-6;
+
 /// The facets of the convex hull of the mesh vertices, sorted by smallest vertex index,
 /// then normal.
 pub(crate) fn hull_facets(
@@ -21,7 +25,9 @@ pub(crate) fn hull_facets(
     faces: &[Face],
 ) -> Vec<HullFacet> {
     let tol = &mesh.tol;
-    let hull = convex_hull(&mesh.vertices, tol.length);
+    // The hull itself is built at rounding level, so that it stays convex; triangles
+    // within the load's tolerance of one plane are merged below.
+    let hull = convex_hull(&mesh.vertices, tol.length * HULL_EPS_FRACTION);
     let by_edge: HashMap<(usize, usize), usize> = hull
         .iter()
         .enumerate()

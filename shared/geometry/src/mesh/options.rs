@@ -115,10 +115,11 @@ impl MeshFormat {
 pub struct LoadOptions {
     /// Unit of the file's coordinates; everything is converted to mm.
     pub unit: Unit,
-    /// Coplanarity tolerance, relative to the bounding-box diagonal: triangles merge into
-    /// one planar face when their normals differ by at most this angle (radians) and their
-    /// vertices lie within this fraction of the diagonal of the face plane. The same length
-    /// is the threshold for zero-area faces, touching triangles and collinear vertices.
+    /// Coplanarity tolerance, relative to the bounding-box diagonal: adjacent triangles
+    /// merge into one planar face when they face the same way and every vertex lies within
+    /// `coplanar_tolerance × diagonal` of the face's plane (which bounds the angle between
+    /// their normals). The same length is the threshold for zero-area faces, touching
+    /// triangles, collinear boundary vertices and points on a hull facet.
     pub coplanar_tolerance: f64,
 }
 

@@ -7,8 +7,6 @@ use nalgebra::{Point2, Point3, Vector2, Vector3};
 /// bounding-box diagonal.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Tolerance {
-    /// Largest angle (radians) between the normals of coplanar triangles.
-    pub angle: f64,
     /// Largest distance (mm) counted as zero: off-plane, collinear, touching, zero height.
     pub length: f64,
 }
@@ -17,7 +15,6 @@ impl Tolerance {
     /// The tolerances for `relative` on a part whose bounding-box diagonal is `diagonal`.
     pub fn new(relative: f64, diagonal: f64) -> Self {
         Tolerance {
-            angle: relative,
             length: relative * diagonal,
         }
     }
@@ -58,10 +55,13 @@ impl Plane {
     }
 
     /// Whether a triangle with unit normal `normal` and corners `corners` lies in this
-    /// plane within `tol` (normal angle and corner distances).
+    /// plane within `tol`: it faces the same way and every corner is within
+    /// `tol.length` of the plane. This bounds the angle between the normals by about
+    /// `2 tol.length / (the triangle's height)`; there is no separate angle threshold, so
+    /// that planar faces and hull facets (which take every vertex within `tol.length` of
+    /// their plane) always agree on what is coplanar.
     pub fn holds(&self, tol: &Tolerance, normal: &Vector3<f64>, corners: &[Point3<f64>]) -> bool {
         self.normal.dot(normal) > 0.0
-            && self.normal.cross(normal).norm() <= tol.angle.sin()
             && corners.iter().all(|p| self.distance(p).abs() <= tol.length)
     }
 }

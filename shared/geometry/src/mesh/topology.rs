@@ -30,7 +30,7 @@ pub(crate) fn check_topology(mesh: &TriMesh) -> Result<Adjacency, MeshError> {
     }
     let mut across = vec![[usize::MAX; 3]; mesh.triangles.len()];
     for (t, &tri) in mesh.triangles.iter().enumerate() {
-        for k in 0..3 {
+        for (k, slot) in across[t].iter_mut().enumerate() {
             let (a, b) = edge(tri, k);
             let users = &uses[&(a.min(b), a.max(b))];
             let edge_name = || {
@@ -71,7 +71,7 @@ pub(crate) fn check_topology(mesh: &TriMesh) -> Result<Adjacency, MeshError> {
                             ),
                         ));
                     }
-                    across[t][k] = other;
+                    *slot = other;
                 }
                 many => {
                     let faces: Vec<String> =

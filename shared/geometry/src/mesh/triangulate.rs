@@ -41,10 +41,8 @@ pub(crate) fn triangulate(
             .map(|&v| frame.project(&vertices[v]))
             .collect();
         let reflex = (0..n).any(|k| turn(&pts[(k + n - 1) % n], &pts[k], &pts[(k + 1) % n]) < -eps);
-        if reflex {
-            if let Some(triangles) = ear_clip(polygon, &pts, eps) {
-                return triangles;
-            }
+        if reflex && let Some(triangles) = ear_clip(polygon, &pts, eps) {
+            return triangles;
         }
     }
     fan(vertices, polygon, eps)

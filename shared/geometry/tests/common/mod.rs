@@ -105,16 +105,19 @@ pub fn polygon_area(corners: &[Point3<f64>]) -> f64 {
 /// Checks what every loaded part must satisfy: hull facets support all vertices, faces
 /// are convex and counter-clockwise around their outward normal.
 pub fn check_invariants(part: &Part) {
-    let scale = part
+    // Facet planes are fitted to vertices that lie within the default tolerance of them.
+    let (lo, hi) = part
         .vertices
         .iter()
-        .map(|p| p.coords.norm())
-        .fold(0.0, f64::max);
+        .fold((part.vertices[0], part.vertices[0]), |(lo, hi), p| {
+            (lo.inf(p), hi.sup(p))
+        });
+    let slack = 2.0 * LoadOptions::default().coplanar_tolerance * (hi - lo).norm();
     for h in &part.hull {
         let on = part.vertices[h.vertices[0]];
         for p in &part.vertices {
             assert!(
-                h.normal.dot(&(p - on)) <= 1e-6 * scale,
+                h.normal.dot(&(p - on)) <= slack,
                 "{}: a vertex lies outside hull facet {:?}",
                 part.name,
                 h.vertices
