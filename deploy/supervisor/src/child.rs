@@ -14,7 +14,9 @@ use crate::policy::RestartTracker;
 /// Sends `sig` to the whole process group `pgid` (the child is its group's leader).
 /// Errors (the group is gone) are ignored.
 pub fn signal_group(pgid: u32, sig: i32) {
-    let Ok(pgid) = i32::try_from(pgid) else { return };
+    let Ok(pgid) = i32::try_from(pgid) else {
+        return;
+    };
     if pgid <= 1 {
         return;
     }
@@ -64,7 +66,12 @@ pub struct Exit {
 
 impl Child {
     /// A pending child for instance `instance` of `svc`.
-    pub fn new(service: usize, svc: &ResolvedService, instance: u32, iox: &IceoryxSettings) -> Self {
+    pub fn new(
+        service: usize,
+        svc: &ResolvedService,
+        instance: u32,
+        iox: &IceoryxSettings,
+    ) -> Self {
         let mut config = ServiceConfig::new(svc.name.clone());
         config.instance = instance;
         config.instance_count = svc.instances;

@@ -9,10 +9,18 @@ use pingrip_runtime::Shutdown;
 use crate::config::CellConfig;
 
 #[derive(Debug, Parser)]
-#[command(name = "pingrip-supervisor", about = "Starts, watches and restarts the pingrip cell")]
+#[command(
+    name = "pingrip-supervisor",
+    about = "Starts, watches and restarts the pingrip cell"
+)]
 struct Cli {
     /// Cell configuration file.
-    #[arg(long, short, env = "PINGRIP_CONFIG", default_value = "/etc/pingrip/pingrip.toml")]
+    #[arg(
+        long,
+        short,
+        env = "PINGRIP_CONFIG",
+        default_value = "/etc/pingrip/pingrip.toml"
+    )]
     config: PathBuf,
     #[command(subcommand)]
     command: Option<Command>,
@@ -46,7 +54,11 @@ pub fn cli_main() -> ExitCode {
     };
     match cli.command.unwrap_or(Command::Run) {
         Command::Check => {
-            println!("{}: ok ({} services)", cli.config.display(), cell.services.len());
+            println!(
+                "{}: ok ({} services)",
+                cli.config.display(),
+                cell.services.len()
+            );
             ExitCode::SUCCESS
         }
         Command::Status { timeout_ms } => {
@@ -56,7 +68,10 @@ pub fn cli_main() -> ExitCode {
             };
             match crate::query_status(&cfg, Duration::from_millis(timeout_ms)) {
                 Ok(rows) => {
-                    println!("{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT", "CHILD", "INST", "STATE", "PID", "RESTARTS");
+                    println!(
+                        "{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT",
+                        "CHILD", "INST", "STATE", "PID", "RESTARTS"
+                    );
                     for r in rows {
                         println!(
                             "{:<20} {:>4} {:<9} {:>8} {:>8} {:?} {}",

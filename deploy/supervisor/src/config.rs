@@ -258,9 +258,14 @@ impl CellConfig {
 
     fn validate(&self) -> Result<(), String> {
         let pre = &self.iceoryx2.prefix;
-        if pre.is_empty() || !pre.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
+        if pre.is_empty()
+            || !pre
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
         {
-            return Err(format!("iceoryx2.prefix `{pre}` must be non-empty [A-Za-z0-9_-]"));
+            return Err(format!(
+                "iceoryx2.prefix `{pre}` must be non-empty [A-Za-z0-9_-]"
+            ));
         }
         let len = pre.len() + self.iceoryx2.root_path.as_os_str().len();
         if len > 60 {
@@ -277,7 +282,9 @@ impl CellConfig {
             let n = &s.name;
             if n.is_empty()
                 || n.len() > 32
-                || !n.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
+                || !n
+                    .bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
             {
                 return Err(format!("service `{n}`: name must be 1..=32 of [a-z0-9-]"));
             }
@@ -297,12 +304,17 @@ impl CellConfig {
 
     /// The services with defaults applied and binaries resolved.
     pub fn resolved_services(&self) -> Vec<ResolvedService> {
-        let bin_dir = self.supervisor.bin_dir.clone().map(|d| self.base_dir.join(d)).unwrap_or_else(|| {
-            std::env::current_exe()
-                .ok()
-                .and_then(|p| p.parent().map(Path::to_path_buf))
-                .unwrap_or_else(|| PathBuf::from("."))
-        });
+        let bin_dir = self
+            .supervisor
+            .bin_dir
+            .clone()
+            .map(|d| self.base_dir.join(d))
+            .unwrap_or_else(|| {
+                std::env::current_exe()
+                    .ok()
+                    .and_then(|p| p.parent().map(Path::to_path_buf))
+                    .unwrap_or_else(|| PathBuf::from("."))
+            });
         self.services
             .iter()
             .map(|s| {
@@ -324,12 +336,18 @@ impl CellConfig {
             .collect()
     }
 
-    /// The iceoryx2 settings every child and the supervisor use.
+    /// The iceoryx2 settings every child, client and the supervisor use (`supervised`:
+    /// only the supervisor cleans dead nodes, explicitly).
     pub fn iceoryx_settings(&self) -> IceoryxSettings {
         IceoryxSettings {
-            config_file: self.iceoryx2.config_file.as_ref().map(|f| self.base_dir.join(f)),
+            config_file: self
+                .iceoryx2
+                .config_file
+                .as_ref()
+                .map(|f| self.base_dir.join(f)),
             prefix: Some(self.iceoryx2.prefix.clone()),
             root_path: Some(self.iceoryx2.root_path.clone()),
+            supervised: true,
         }
     }
 }
@@ -344,7 +362,9 @@ impl ServiceSpec {
             term_after_ms: self.term_after_ms.unwrap_or(d.term_after_ms),
             stop_timeout_ms: self.stop_timeout_ms.unwrap_or(d.stop_timeout_ms),
             heartbeat_period_ms: self.heartbeat_period_ms.unwrap_or(d.heartbeat_period_ms),
-            heartbeat_deadline_ms: self.heartbeat_deadline_ms.unwrap_or(d.heartbeat_deadline_ms),
+            heartbeat_deadline_ms: self
+                .heartbeat_deadline_ms
+                .unwrap_or(d.heartbeat_deadline_ms),
             startup_timeout_ms: self.startup_timeout_ms.unwrap_or(d.startup_timeout_ms),
             spin_budget_us: self.spin_budget_us.unwrap_or(d.spin_budget_us),
         }
@@ -370,7 +390,9 @@ fn check_policy(what: &str, p: &Policy) -> Result<(), String> {
     if p.restart_window_ms == 0 {
         return Err(format!("{what}: restart-window-ms must be > 0"));
     }
-    p.backoff.validate().map_err(|e| format!("{what}: backoff.{e}"))
+    p.backoff
+        .validate()
+        .map_err(|e| format!("{what}: backoff.{e}"))
 }
 
 #[cfg(test)]
@@ -381,8 +403,11 @@ mod tests {
     fn the_production_cell_config_parses() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../pingrip.toml");
         let cfg = CellConfig::load(&path).unwrap();
-        let names: Vec<(String, u32)> =
-            cfg.services.iter().map(|s| (s.name.clone(), s.instances)).collect();
+        let names: Vec<(String, u32)> = cfg
+            .services
+            .iter()
+            .map(|s| (s.name.clone(), s.instances))
+            .collect();
         assert_eq!(
             names,
             [
@@ -392,10 +417,19 @@ mod tests {
                 ("actuator".to_string(), 1)
             ]
         );
-        let exe_dir = std::env::current_exe().unwrap().parent().unwrap().to_path_buf();
+        let exe_dir = std::env::current_exe()
+            .unwrap()
+            .parent()
+            .unwrap()
+            .to_path_buf();
         let r = cfg.resolved_services();
         assert_eq!(r[0].binary, exe_dir.join("pingrip-grasp-enum"));
-        assert!(cfg.iceoryx_settings().config_file.unwrap().ends_with("iceoryx2.toml"));
+        assert!(
+            cfg.iceoryx_settings()
+                .config_file
+                .unwrap()
+                .ends_with("iceoryx2.toml")
+        );
     }
 
     #[test]
@@ -425,8 +459,12 @@ mod tests {
             "[[service]]\nname = \"x\"\nbinary = \"b\"\nheartbeat-deadline-ms = 100\nheartbeat-period-ms = 200\n",
         )
         .unwrap_err();
-        assert!(e.to_string().contains("service `x`: heartbeat-deadline-ms"), "{e}");
-        let e = CellConfig::parse("[[service]]\nname = \"x\"\nbinary = \"b\"\ninstances = 0\n").unwrap_err();
+        assert!(
+            e.to_string().contains("service `x`: heartbeat-deadline-ms"),
+            "{e}"
+        );
+        let e = CellConfig::parse("[[service]]\nname = \"x\"\nbinary = \"b\"\ninstances = 0\n")
+            .unwrap_err();
         assert!(e.to_string().contains("instances must be >= 1"), "{e}");
         let e = CellConfig::parse("[defaults]\nrestart = \"sometimes\"\n").unwrap_err();
         assert!(e.to_string().contains("sometimes"), "{e}");

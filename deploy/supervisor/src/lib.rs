@@ -29,7 +29,8 @@ mod supervisor;
 pub use child::signal_group;
 pub use cli::cli_main;
 pub use config::{
-    CellConfig, ConfigError, IceoryxSection, Policy, ResolvedService, ServiceSpec, SupervisorSection,
+    CellConfig, ConfigError, IceoryxSection, Policy, ResolvedService, ServiceSpec,
+    SupervisorSection,
 };
 pub use policy::{Backoff, Decision, RestartPolicy, RestartTracker};
 pub use status::{StatusError, StatusServer, is_remote_error, query_status};

@@ -188,7 +188,12 @@ mod tests {
         let w = Duration::from_secs(1);
         for i in 0..10 {
             let now = t0 + Duration::from_secs(2 * i);
-            let d = t.on_exit(now, true, Duration::from_secs(2), &p(RestartPolicy::Always, 1, w));
+            let d = t.on_exit(
+                now,
+                true,
+                Duration::from_secs(2),
+                &p(RestartPolicy::Always, 1, w),
+            );
             assert_eq!(d, Decision::Restart(Duration::from_millis(100)));
         }
     }
@@ -199,8 +204,14 @@ mod tests {
         let now = Instant::now();
         let w = Duration::from_secs(1);
         let z = Duration::ZERO;
-        assert_eq!(t.on_exit(now, true, z, &p(RestartPolicy::Never, 3, w)), Decision::Stay);
-        assert_eq!(t.on_exit(now, false, z, &p(RestartPolicy::OnFailure, 3, w)), Decision::Stay);
+        assert_eq!(
+            t.on_exit(now, true, z, &p(RestartPolicy::Never, 3, w)),
+            Decision::Stay
+        );
+        assert_eq!(
+            t.on_exit(now, false, z, &p(RestartPolicy::OnFailure, 3, w)),
+            Decision::Stay
+        );
         assert!(matches!(
             t.on_exit(now, false, z, &p(RestartPolicy::Always, 3, w)),
             Decision::Restart(_)

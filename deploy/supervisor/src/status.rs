@@ -7,7 +7,9 @@ use iceoryx2::port::listener::Listener;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
 use iceoryx2::prelude::*;
-use pingrip_runtime::{Ipc, RuntimeError, catalog, create_node, iox_err, service_name, spin_then_wait};
+use pingrip_runtime::{
+    Ipc, RuntimeError, catalog, create_node, iox_err, service_name, spin_then_wait,
+};
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ChildStatus, ErrorCode, ErrorResponse, MessageKind, ReplyHeader, StatusQuery, WireError,
@@ -19,7 +21,9 @@ use tracing::{debug, warn};
 #[derive(Debug, thiserror::Error)]
 pub enum StatusError {
     /// No supervisor serves the status service in this iceoryx2 domain.
-    #[error("no supervisor is running in this iceoryx2 domain (cannot open `pingrip/supervisor/status`): {0}")]
+    #[error(
+        "no supervisor is running in this iceoryx2 domain (cannot open `pingrip/supervisor/status`): {0}"
+    )]
     NotRunning(String),
     /// iceoryx2 / runtime failure.
     #[error(transparent)]
@@ -56,7 +60,10 @@ impl StatusServer {
         let ev = catalog::event(node, names::SUPERVISOR_STATUS)?;
         Ok(Self {
             server,
-            wake: ev.listener_builder().create().map_err(iox_err("create status listener"))?,
+            wake: ev
+                .listener_builder()
+                .create()
+                .map_err(iox_err("create status listener"))?,
             notifier: ev
                 .notifier_builder()
                 .default_event_id(EventId::new(names::EVENT_DATA))
@@ -91,7 +98,10 @@ impl StatusServer {
                     }
                     Err(e) => {
                         warn!(error = %e, "rejected a status query");
-                        (ReplyHeader::err(MessageKind::StatusReply, 0, ErrorResponse::from(&e)), Vec::new())
+                        (
+                            ReplyHeader::err(MessageKind::StatusReply, 0, ErrorResponse::from(&e)),
+                            Vec::new(),
+                        )
                     }
                 };
             let sent = active.loan_slice_uninit(rows.len()).map(|mut r| {
@@ -130,13 +140,19 @@ pub fn query_status(cfg: &Config, timeout: Duration) -> Result<Vec<ChildStatus>,
         .event()
         .open()
         .map_err(|e| StatusError::NotRunning(format!("{e:?}")))?;
-    let wake = ev.listener_builder().create().map_err(iox_err("create status listener"))?;
+    let wake = ev
+        .listener_builder()
+        .create()
+        .map_err(iox_err("create status listener"))?;
     let notifier = ev
         .notifier_builder()
         .default_event_id(EventId::new(names::EVENT_DATA))
         .create()
         .map_err(iox_err("create status notifier"))?;
-    let client = service.client_builder().create().map_err(iox_err("create status client"))?;
+    let client = service
+        .client_builder()
+        .create()
+        .map_err(iox_err("create status client"))?;
 
     let mut req = client.loan_uninit().map_err(iox_err("loan status query"))?;
     *req.user_header_mut() = WireHeader::new(MessageKind::StatusQuery, 0);
@@ -146,15 +162,18 @@ pub fn query_status(cfg: &Config, timeout: Duration) -> Result<Vec<ChildStatus>,
         .map_err(iox_err("send status query"))?;
     notifier.notify().map_err(iox_err("notify status query"))?;
 
-    let reply = spin_then_wait(Duration::from_micros(100), timeout, Some(&wake), || {
-        match pending.receive().map_err(iox_err("receive status reply"))? {
+    let reply = spin_then_wait(
+        Duration::from_micros(100),
+        timeout,
+        Some(&wake),
+        || match pending.receive().map_err(iox_err("receive status reply"))? {
             Some(resp) => {
                 resp.user_header().check(MessageKind::StatusReply)?;
                 Ok::<_, StatusError>(Some(resp.payload().to_vec()))
             }
             None => Ok(None),
-        }
-    })?;
+        },
+    )?;
     reply.ok_or(StatusError::Timeout(timeout))
 }
 

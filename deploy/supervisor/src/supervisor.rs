@@ -43,7 +43,11 @@ pub fn run(cell: &CellConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>, S
         if !s.binary.is_file() {
             return Err(ConfigError {
                 path: cell.path.clone(),
-                message: format!("service `{}`: binary {} does not exist", s.name, s.binary.display()),
+                message: format!(
+                    "service `{}`: binary {} does not exist",
+                    s.name,
+                    s.binary.display()
+                ),
             }
             .into());
         }
@@ -71,7 +75,10 @@ fn cleanup_dead_nodes(node: &Node<Ipc>) {
         debug!(cleanups = c.cleanups, "cleaned up dead nodes");
     }
     if c.failed_cleanups > 0 {
-        warn!(failed = c.failed_cleanups, "some dead nodes could not be cleaned up");
+        warn!(
+            failed = c.failed_cleanups,
+            "some dead nodes could not be cleaned up"
+        );
     }
 }
 
@@ -131,7 +138,9 @@ fn supervise(
         .attach_notification(&status.wake)
         .map_err(iox_err("attach status listener"))?;
     let tick = Duration::from_millis(cell.supervisor.tick_ms);
-    let _tick_guard = waitset.attach_interval(tick).map_err(iox_err("attach tick"))?;
+    let _tick_guard = waitset
+        .attach_interval(tick)
+        .map_err(iox_err("attach tick"))?;
 
     info!(children = children.len(), "starting the cell");
     let start = Instant::now();

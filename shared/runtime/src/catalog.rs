@@ -25,13 +25,11 @@ pub type GraphNodesService = ps::PortFactory<Ipc, [GraphNode], WireHeader>;
 /// `pingrip/plan`.
 pub type PlanService = rr::PortFactory<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
 /// `pingrip/execute`.
-pub type ExecuteService =
-    rr::PortFactory<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>;
+pub type ExecuteService = rr::PortFactory<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>;
 /// `pingrip/gripper-state`.
 pub type GripperStateService = ps::PortFactory<Ipc, GripperState, WireHeader>;
 /// `pingrip/supervisor/status`.
-pub type StatusService =
-    rr::PortFactory<Ipc, StatusQuery, WireHeader, [ChildStatus], ReplyHeader>;
+pub type StatusService = rr::PortFactory<Ipc, StatusQuery, WireHeader, [ChildStatus], ReplyHeader>;
 /// Any event service (wake-ups, heartbeats, stop, graph-ready).
 pub type EventService = event::PortFactory<Ipc>;
 
@@ -166,6 +164,8 @@ pub fn event(node: &Node<Ipc>, name: &str) -> Result<EventService, RuntimeError>
 
 /// Opens/creates the heartbeat event service of `service` instance `instance`.
 /// `deadline` is set only by the creator (the supervisor); children pass `None`.
+/// No notifier-dead event: the supervisor sees exits through `try_wait`, and iceoryx2
+/// would warn when it cannot deliver that event to a listener whose deadline was missed.
 pub fn heartbeat(
     node: &Node<Ipc>,
     service: &str,
@@ -178,8 +178,7 @@ pub fn heartbeat(
         .event()
         .max_listeners(4)
         .max_notifiers(4)
-        .max_nodes(MAX_NODES)
-        .notifier_dead_event(EventId::new(names::EVENT_NOTIFIER_DEAD));
+        .max_nodes(MAX_NODES);
     if let Some(d) = deadline {
         b = b.deadline(d);
     }

@@ -20,6 +20,8 @@ pub mod env {
     pub const HEARTBEAT_MS: &str = "PINGRIP_HEARTBEAT_MS";
     /// Spin budget in microseconds before blocking.
     pub const SPIN_US: &str = "PINGRIP_SPIN_US";
+    /// `true`: the supervisor owns dead-node cleanup (see `IceoryxSettings::supervised`).
+    pub const IOX2_SUPERVISED: &str = "PINGRIP_IOX2_SUPERVISED";
 }
 
 /// Where the iceoryx2 configuration comes from. Without a file the iceoryx2 defaults are
@@ -32,6 +34,11 @@ pub struct IceoryxSettings {
     pub prefix: Option<String>,
     /// Root path for nodes/, services/ and event sockets.
     pub root_path: Option<PathBuf>,
+    /// The domain has a supervisor that cleans dead nodes: this process turns off
+    /// iceoryx2's automatic cleanup on node creation/destruction and service open, so
+    /// two processes never clean the same dead node at once (the loser of that race
+    /// falls back to iceoryx2's global config and fails).
+    pub supervised: bool,
 }
 
 /// Configuration of one service instance.
@@ -107,6 +114,7 @@ impl ServiceConfig {
         if let Some(r) = &self.iceoryx.root_path {
             v.push((env::IOX2_ROOT, r.display().to_string()));
         }
+        v.push((env::IOX2_SUPERVISED, self.iceoryx.supervised.to_string()));
         v
     }
 }
@@ -133,6 +141,9 @@ pub struct ServiceArgs {
     /// iceoryx2 root path.
     #[arg(long = "iox2-root", env = env::IOX2_ROOT)]
     pub iox2_root: Option<PathBuf>,
+    /// The supervisor owns dead-node cleanup.
+    #[arg(long = "iox2-supervised", env = env::IOX2_SUPERVISED, default_value_t = false, action = clap::ArgAction::Set)]
+    pub iox2_supervised: bool,
     /// Heartbeat period in ms.
     #[arg(long = "heartbeat-ms", env = env::HEARTBEAT_MS, default_value_t = 200)]
     pub heartbeat_ms: u64,
@@ -151,6 +162,7 @@ impl From<ServiceArgs> for ServiceConfig {
                 config_file: a.iox2_config,
                 prefix: a.iox2_prefix,
                 root_path: a.iox2_root,
+                supervised: a.iox2_supervised,
             },
             heartbeat_period: Duration::from_millis(a.heartbeat_ms),
             spin_budget: Duration::from_micros(a.spin_us),
@@ -177,6 +189,7 @@ mod tests {
         cfg.spin_budget = Duration::from_micros(150);
         cfg.iceoryx.prefix = Some("cell_".into());
         cfg.iceoryx.root_path = Some("/tmp/cell/".into());
+        cfg.iceoryx.supervised = true;
         let mut argv = vec!["svc".to_string()];
         for (k, v) in cfg.to_env() {
             let flag = match k {
@@ -187,6 +200,7 @@ mod tests {
                 env::SPIN_US => "--spin-us",
                 env::IOX2_PREFIX => "--iox2-prefix",
                 env::IOX2_ROOT => "--iox2-root",
+                env::IOX2_SUPERVISED => "--iox2-supervised",
                 _ => "--iox2-config",
             };
             argv.push(flag.into());
@@ -201,6 +215,11 @@ mod tests {
     fn invalid_instance_is_rejected() {
         let mut cfg = ServiceConfig::new("x");
         cfg.instance = 3;
-        assert!(cfg.validate().unwrap_err().to_string().contains("instance 3 of 1"));
+        assert!(
+            cfg.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("instance 3 of 1")
+        );
     }
 }

@@ -38,6 +38,11 @@ impl IceoryxSettings {
             })?;
             cfg.global.set_root_path(&p);
         }
+        if self.supervised {
+            cfg.global.node.cleanup_dead_nodes_on_creation = false;
+            cfg.global.node.cleanup_dead_nodes_on_destruction = false;
+            cfg.global.service.cleanup_dead_nodes_on_open = false;
+        }
         Ok(cfg)
     }
 }

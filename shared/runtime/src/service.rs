@@ -143,7 +143,10 @@ impl Heartbeat {
 ///
 /// Tests call this in a thread with [`Shutdown::new`]; `main` goes through
 /// [`service_main`].
-pub fn run<H: Handler>(config: &ServiceConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
+pub fn run<H: Handler>(
+    config: &ServiceConfig,
+    shutdown: &Shutdown,
+) -> Result<StopReason, RuntimeError> {
     config.validate()?;
     let span = info_span!("service", name = %config.name, instance = config.instance);
     let _entered = span.enter();
@@ -200,7 +203,11 @@ pub fn run<H: Handler>(config: &ServiceConfig, shutdown: &Shutdown) -> Result<St
         .attach_interval(config.heartbeat_period)
         .map_err(iox_err("attach heartbeat interval"))?;
 
-    info!(pid = std::process::id(), spin_us = config.spin_budget.as_micros() as u64, "serving");
+    info!(
+        pid = std::process::id(),
+        spin_us = config.spin_budget.as_micros() as u64,
+        "serving"
+    );
     heartbeat.beat();
 
     let mut stop_event = false;
@@ -230,8 +237,10 @@ pub fn run<H: Handler>(config: &ServiceConfig, shutdown: &Shutdown) -> Result<St
         }
 
         // Block phase: wake-ups, stop event, heartbeat tick, or a signal (EINTR).
-        let result =
-            waitset.wait_and_process_once_with_timeout(|_| CallbackProgression::Continue, heartbeat.time_to_next());
+        let result = waitset.wait_and_process_once_with_timeout(
+            |_| CallbackProgression::Continue,
+            heartbeat.time_to_next(),
+        );
         match result {
             Ok(WaitSetRunResult::AllEventsHandled | WaitSetRunResult::StopRequest) => {}
             Ok(WaitSetRunResult::Interrupt | WaitSetRunResult::TerminationRequest) => {

@@ -22,9 +22,9 @@
 #![warn(missing_docs)]
 
 mod error;
-mod gripper;
-mod grasp;
 mod graph;
+mod grasp;
+mod gripper;
 mod header;
 mod job;
 mod plan;
@@ -33,8 +33,8 @@ mod supervisor;
 mod text;
 
 pub use error::{ErrorCode, ErrorResponse, WireError};
-pub use grasp::{GraspRecord, PinContact, Pose2, ReasonCode};
 pub use graph::GraphNode;
+pub use grasp::{GraspRecord, PinContact, Pose2, ReasonCode};
 pub use gripper::{GripperParams, GripperState};
 pub use header::{MessageKind, ReplyHeader, SCHEMA_VERSION, WireHeader, flags};
 pub use job::{JobHeader, PartFormat};

@@ -47,8 +47,6 @@ pub const EVENT_DATA: usize = 1;
 pub const EVENT_HEARTBEAT: usize = 1;
 /// Event id of a stop request on [`STOP`].
 pub const EVENT_STOP: usize = 1;
-/// Event id emitted when a dead notifier's node is cleaned up.
-pub const EVENT_NOTIFIER_DEAD: usize = 7;
 
 /// Name of the heartbeat event service of `service` instance `instance`:
 /// `pingrip/heartbeat/<service>/<instance>`.

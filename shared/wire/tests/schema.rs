@@ -9,18 +9,54 @@ fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
     assert_eq!(SCHEMA_VERSION, 1);
     let layout: &[(&str, usize, usize)] = &[
-        ("WireHeader", size_of::<WireHeader>(), align_of::<WireHeader>()),
-        ("ReplyHeader", size_of::<ReplyHeader>(), align_of::<ReplyHeader>()),
-        ("ErrorResponse", size_of::<ErrorResponse>(), align_of::<ErrorResponse>()),
+        (
+            "WireHeader",
+            size_of::<WireHeader>(),
+            align_of::<WireHeader>(),
+        ),
+        (
+            "ReplyHeader",
+            size_of::<ReplyHeader>(),
+            align_of::<ReplyHeader>(),
+        ),
+        (
+            "ErrorResponse",
+            size_of::<ErrorResponse>(),
+            align_of::<ErrorResponse>(),
+        ),
         ("JobHeader", size_of::<JobHeader>(), align_of::<JobHeader>()),
-        ("GripperParams", size_of::<GripperParams>(), align_of::<GripperParams>()),
-        ("GraspRecord", size_of::<GraspRecord>(), align_of::<GraspRecord>()),
+        (
+            "GripperParams",
+            size_of::<GripperParams>(),
+            align_of::<GripperParams>(),
+        ),
+        (
+            "GraspRecord",
+            size_of::<GraspRecord>(),
+            align_of::<GraspRecord>(),
+        ),
         ("GraphNode", size_of::<GraphNode>(), align_of::<GraphNode>()),
-        ("PlanRequest", size_of::<PlanRequest>(), align_of::<PlanRequest>()),
+        (
+            "PlanRequest",
+            size_of::<PlanRequest>(),
+            align_of::<PlanRequest>(),
+        ),
         ("PlanStep", size_of::<PlanStep>(), align_of::<PlanStep>()),
-        ("GripperState", size_of::<GripperState>(), align_of::<GripperState>()),
-        ("ChildStatus", size_of::<ChildStatus>(), align_of::<ChildStatus>()),
-        ("StatusQuery", size_of::<StatusQuery>(), align_of::<StatusQuery>()),
+        (
+            "GripperState",
+            size_of::<GripperState>(),
+            align_of::<GripperState>(),
+        ),
+        (
+            "ChildStatus",
+            size_of::<ChildStatus>(),
+            align_of::<ChildStatus>(),
+        ),
+        (
+            "StatusQuery",
+            size_of::<StatusQuery>(),
+            align_of::<StatusQuery>(),
+        ),
         ("Heartbeat", size_of::<Heartbeat>(), align_of::<Heartbeat>()),
     ];
     let expected: &[(&str, usize, usize)] = &[
@@ -44,7 +80,10 @@ fn schema_is_pinned() {
 #[test]
 fn type_names_are_stable() {
     // SAFETY: `type_name` is only unsafe for hand-written impls; these are derived.
-    #[allow(unsafe_code, reason = "type_name() is an unsafe trait fn; derived impls")]
+    #[allow(
+        unsafe_code,
+        reason = "type_name() is an unsafe trait fn; derived impls"
+    )]
     let names = unsafe {
         [
             WireHeader::type_name(),
@@ -76,13 +115,19 @@ fn unknown_schema_version_is_rejected_with_a_clear_error() {
             expected: SCHEMA_VERSION
         }
     );
-    assert!(err.to_string().contains("schema version 2 is not supported"));
+    assert!(
+        err.to_string()
+            .contains("schema version 2 is not supported")
+    );
 }
 
 #[test]
 fn wrong_kind_and_bad_shard_are_rejected() {
     let hdr = WireHeader::new(MessageKind::Job, 1).with_shard(2, 2);
-    assert!(matches!(hdr.check(MessageKind::Job), Err(WireError::BadShard { .. })));
+    assert!(matches!(
+        hdr.check(MessageKind::Job),
+        Err(WireError::BadShard { .. })
+    ));
     let hdr = WireHeader::new(MessageKind::Job, 1);
     assert!(matches!(
         hdr.check(MessageKind::GraspBatch),
@@ -98,16 +143,34 @@ fn reply_header_carries_remote_errors() {
         ErrorResponse::new(ErrorCode::NotFound, "graph 3 is not built"),
     );
     let err = hdr.check(MessageKind::PlanReply).unwrap_err();
-    assert_eq!(err.to_string(), "remote error NotFound: graph 3 is not built");
-    assert!(ReplyHeader::ok(MessageKind::PlanReply, 3).check(MessageKind::PlanReply).is_ok());
+    assert_eq!(
+        err.to_string(),
+        "remote error NotFound: graph 3 is not built"
+    );
+    assert!(
+        ReplyHeader::ok(MessageKind::PlanReply, 3)
+            .check(MessageKind::PlanReply)
+            .is_ok()
+    );
 }
 
 #[test]
 fn seq_marks_last_and_messages_truncate() {
-    assert!(WireHeader::new(MessageKind::GraspBatch, 1).with_seq(2, 3).is_last());
-    assert!(!WireHeader::new(MessageKind::GraspBatch, 1).with_seq(1, 3).is_last());
+    assert!(
+        WireHeader::new(MessageKind::GraspBatch, 1)
+            .with_seq(2, 3)
+            .is_last()
+    );
+    assert!(
+        !WireHeader::new(MessageKind::GraspBatch, 1)
+            .with_seq(1, 3)
+            .is_last()
+    );
     let long = "é".repeat(300);
     assert_eq!(message(&long).len(), 120);
-    assert_eq!(MessageKind::from_raw(MessageKind::Ping as u32), Some(MessageKind::Ping));
+    assert_eq!(
+        MessageKind::from_raw(MessageKind::Ping as u32),
+        Some(MessageKind::Ping)
+    );
     assert_eq!(ErrorCode::from_raw(99), ErrorCode::Unknown);
 }

@@ -1,0 +1,91 @@
+//! The runtime driven in-process (`run(config, shutdown)` in a thread): it serves, it
+//! heartbeats, and it stops on `Shutdown::request` and on the stop event.
+use std::time::Duration;
+
+use iceoryx2::prelude::*;
+use pingrip_runtime::{ServiceConfig, Shutdown, StopReason, catalog, create_node, run};
+use pingrip_tests::echo_service;
+use pingrip_tests::fixtures::Echo;
+use pingrip_tests::harness::{DEADLINE, TestDomain, ping, poll_until};
+use pingrip_wire::services as names;
+
+fn config(d: &TestDomain, name: &str) -> ServiceConfig {
+    let mut cfg = ServiceConfig::new(name);
+    cfg.iceoryx = d.settings();
+    cfg.heartbeat_period = Duration::from_millis(20);
+    cfg.spin_budget = Duration::from_micros(100);
+    cfg
+}
+
+#[test]
+fn serves_heartbeats_and_stops_on_request() {
+    let d = TestDomain::new("rt-request");
+    let cfg = config(&d, "echo");
+    // The test plays the supervisor: it owns the heartbeat service and listens.
+    let node = create_node("test-observer", &d.config).unwrap();
+    let hb = catalog::heartbeat(&node, "echo", 0, Some(Duration::from_secs(5))).unwrap();
+    let hb_listener = hb.listener_builder().create().unwrap();
+
+    let shutdown = Shutdown::new();
+    let worker = {
+        let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
+        std::thread::spawn(move || run::<Echo<false>>(&cfg, &shutdown))
+    };
+    poll_until(DEADLINE, "an echo", || {
+        ping(
+            &d.config,
+            &echo_service("echo"),
+            7,
+            Duration::from_millis(500),
+        )
+        .ok()
+    });
+    let mut beats = 0u64;
+    poll_until(DEADLINE, "three heartbeats", || {
+        beats += hb_listener.try_wait(|_| {}).unwrap();
+        (beats >= 3).then_some(())
+    });
+    shutdown.request();
+    assert_eq!(worker.join().unwrap().unwrap(), StopReason::Requested);
+}
+
+#[test]
+fn stops_on_the_supervisor_stop_event() {
+    let d = TestDomain::new("rt-stop");
+    let cfg = config(&d, "echo");
+    let node = create_node("test-stopper", &d.config).unwrap();
+    let stop = catalog::event(&node, names::STOP)
+        .unwrap()
+        .notifier_builder()
+        .default_event_id(EventId::new(names::EVENT_STOP))
+        .create()
+        .unwrap();
+    let shutdown = Shutdown::new();
+    let worker = {
+        let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
+        std::thread::spawn(move || run::<Echo<false>>(&cfg, &shutdown))
+    };
+    poll_until(DEADLINE, "an echo", || {
+        ping(
+            &d.config,
+            &echo_service("echo"),
+            1,
+            Duration::from_millis(500),
+        )
+        .ok()
+    });
+    stop.notify().unwrap();
+    let reason = worker.join().unwrap().unwrap();
+    assert_eq!(reason, StopReason::StopEvent);
+}
+
+#[test]
+fn invalid_config_is_a_clear_error() {
+    let mut cfg = ServiceConfig::new("echo");
+    cfg.instance = 2;
+    let err = run::<Echo<false>>(&cfg, &Shutdown::new()).unwrap_err();
+    assert!(
+        err.to_string().contains("instance 2 of 1 is out of range"),
+        "{err}"
+    );
+}
