@@ -197,7 +197,8 @@ impl Child {
         } else {
             (ExitKind::Signal, status.signal().unwrap_or(0))
         };
-        let failed = !stopping && !(kind == ExitKind::Code && value == 0);
+        let clean = kind == ExitKind::Code && value == 0;
+        let failed = !stopping && !clean;
         Exit {
             kind,
             value,
