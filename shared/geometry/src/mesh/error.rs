@@ -50,6 +50,15 @@ pub struct MeshError {
     source: Option<std::io::Error>,
 }
 
+/// A length in mm for messages: `0` or three significant decimals in scientific form.
+pub(crate) fn mm(length: f64) -> String {
+    if length == 0.0 {
+        "0 mm".to_owned()
+    } else {
+        format!("{length:.3e} mm")
+    }
+}
+
 fn location(file: &str, line: &Option<usize>) -> String {
     match line {
         Some(line) => format!("{file}:{line}"),

@@ -2,7 +2,7 @@
 //! the exact triangle–triangle distance, with the load's length tolerance.
 
 use super::distance_triangle_triangle::triangle_triangle;
-use super::error::{MeshError, MeshErrorKind};
+use super::error::{MeshError, MeshErrorKind, mm};
 use super::tri_mesh::TriMesh;
 
 /// Checks that no two triangles without a common vertex intersect or touch.
@@ -46,10 +46,10 @@ pub(crate) fn check_self_touch(mesh: &TriMesh) -> Result<(), MeshError> {
             MeshErrorKind::SelfTouching,
             mesh.line(i),
             format!(
-                "{} and {} intersect or touch (distance {distance:.3e} mm) though they share \
-                 no vertex",
+                "{} and {} intersect or touch (distance {}) though they share no vertex",
                 mesh.face_name(i, false),
-                mesh.face_name(j, true)
+                mesh.face_name(j, true),
+                mm(distance)
             ),
         )),
     }

@@ -3,7 +3,7 @@
 
 use nalgebra::Point3;
 
-use super::error::{MeshError, MeshErrorKind};
+use super::error::{MeshError, MeshErrorKind, mm};
 use super::plane::Tolerance;
 use super::raw::{Origin, RawMesh};
 use super::triangulate::{triangle_height, triangulate};
@@ -73,10 +73,7 @@ impl TriMesh {
                     return Err(mesh.error(
                         MeshErrorKind::DegenerateFace,
                         origin.line,
-                        format!(
-                            "face {} has zero area (height {height:.3e} mm)",
-                            origin.face
-                        ),
+                        format!("face {} has zero area (height {})", origin.face, mm(height)),
                     ));
                 }
                 mesh.triangles.push(t);
