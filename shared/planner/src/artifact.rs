@@ -2,7 +2,9 @@
 //! (part, gripper, algorithm version), with checksums.
 //!
 //! An artifact is a list of named byte sections; the planner decides what goes in them
-//! (see [`u32s_to_bytes`] / [`bytes_to_u32s`] and the `f64` twins for flat arrays). Every
+//! (see [`u32s_to_bytes`] / [`bytes_to_u32s`] and the `f64` twins for flat arrays).
+//! [`read_artifact`] loads everything; [`ArtifactFile`] verifies the header and then
+//! loads single sections, decoding `u32`/`f64` arrays while checksumming them. Every
 //! byte of the file is covered by a checksum, so a damaged file is reported, never
 //! returned as data, and an artifact built for another part, gripper or algorithm version
 //! is reported as [`ArtifactError::StaleKey`] so the caller rebuilds.
@@ -46,6 +48,7 @@ mod error;
 mod key;
 mod layout;
 mod read;
+mod reader;
 mod slices;
 #[cfg(test)]
 mod tests;
@@ -55,5 +58,6 @@ pub use error::ArtifactError;
 pub use key::{ArtifactKey, hash_bytes};
 pub use layout::{FORMAT_VERSION, MAGIC, MAX_SECTION_NAME};
 pub use read::read_artifact;
+pub use reader::ArtifactFile;
 pub use slices::{bytes_to_f64s, bytes_to_u32s, f64s_to_bytes, section, u32s_to_bytes};
 pub use write::write_artifact;

@@ -48,6 +48,14 @@ pub enum ArtifactError {
         /// `header`, `trailing bytes`, or the name of the damaged section.
         section: String,
     },
+    /// The artifact has no section of this name.
+    #[error("{}: no section {section:?}", path.display())]
+    MissingSection {
+        /// The file read.
+        path: PathBuf,
+        /// The name asked for.
+        section: String,
+    },
     /// A section name given to [`super::write_artifact`] cannot be stored.
     #[error("section name {name:?}: {reason}")]
     InvalidSectionName {

@@ -294,6 +294,55 @@ fn section_lookup_and_element_sizes() {
     assert_eq!(bytes_to_f64s("a", &[]).unwrap(), Vec::<f64>::new());
 }
 
+#[test]
+fn artifact_file_decodes_sections_in_one_pass() {
+    let dir = TempDir::new("file");
+    let path = dir.file("a");
+    // Longer than one 64 KiB read chunk, and not a multiple of it.
+    let ids: Vec<u32> = (0..40_001u32)
+        .map(|i| i.wrapping_mul(0x9e37_79b9))
+        .collect();
+    let xs: Vec<f64> = (0..20_003).map(|i| f64::from(i) * -0.25).collect();
+    write_artifact(
+        &path,
+        &KEY,
+        &[
+            ("ids", &u32s_to_bytes(&ids)),
+            ("xs", &f64s_to_bytes(&xs)),
+            ("odd", b"12345"),
+        ],
+    )
+    .unwrap();
+    let mut file = ArtifactFile::open(&path, &KEY).unwrap();
+    assert_eq!(file.key(), KEY);
+    assert_eq!(file.section_len("xs"), Some(20_003 * 8));
+    assert_eq!(file.read_f64s("xs").unwrap(), xs);
+    assert_eq!(file.read_u32s("ids").unwrap(), ids);
+    assert_eq!(file.read_bytes("odd").unwrap(), b"12345");
+    assert!(matches!(
+        file.read_u32s("odd"),
+        Err(ArtifactError::BadElementSize { .. })
+    ));
+    assert!(matches!(
+        file.read_u32s("nope"),
+        Err(ArtifactError::MissingSection { .. })
+    ));
+
+    let mut bytes = std::fs::read(&path).unwrap();
+    let inside_ids = bytes.len() - 5 - 20_003 * 8 - 100;
+    bytes[inside_ids] ^= 4;
+    std::fs::write(&path, &bytes).unwrap();
+    let mut file = ArtifactFile::open(&path, &KEY).unwrap();
+    assert_eq!(
+        file.read_f64s("xs").unwrap(),
+        xs,
+        "an intact section still loads"
+    );
+    assert!(
+        matches!(file.read_u32s("ids"), Err(ArtifactError::Corrupt { section, .. }) if section == "ids")
+    );
+}
+
 proptest! {
     #[test]
     fn u32_sections_round_trip(values in prop::collection::vec(any::<u32>(), 0..300)) {
@@ -322,11 +371,22 @@ fn load_speed_of_a_10m_u32_section() {
         .collect();
     let bytes = u32s_to_bytes(&values);
     write_artifact(&path, &KEY, &[("targets", &bytes)]).unwrap();
-    let start = std::time::Instant::now();
-    let sections = read_artifact(&path, &KEY).unwrap();
-    let read = start.elapsed();
-    let loaded = bytes_to_u32s("targets", &sections[0].1).unwrap();
-    let total = start.elapsed();
-    assert_eq!(loaded, values);
-    println!("10 M u32: read + verify {read:?}, decoded {total:?}");
+    for _ in 0..3 {
+        let start = std::time::Instant::now();
+        let loaded = ArtifactFile::open(&path, &KEY)
+            .unwrap()
+            .read_u32s("targets")
+            .unwrap();
+        let streamed = start.elapsed();
+        let start = std::time::Instant::now();
+        let sections = read_artifact(&path, &KEY).unwrap();
+        let read = start.elapsed();
+        let decoded = bytes_to_u32s("targets", &sections[0].1).unwrap();
+        let total = start.elapsed();
+        assert_eq!(loaded, values);
+        assert_eq!(decoded, values);
+        println!(
+            "10 M u32: ArtifactFile::read_u32s {streamed:?}; read_artifact {read:?} + bytes_to_u32s = {total:?}"
+        );
+    }
 }
