@@ -181,13 +181,7 @@ impl ArtifactFile {
             })?;
         // Lengths are bounded by the file length, checked at open.
         let len = entry.len as usize;
-        if len % element != 0 {
-            return Err(ArtifactError::BadElementSize {
-                section: name.to_owned(),
-                len,
-                element,
-            });
-        }
+        super::slices::check_len(name, len, element)?;
         Ok((entry.offset, len, entry.checksum))
     }
 

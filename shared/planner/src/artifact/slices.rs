@@ -41,7 +41,7 @@ pub fn f64s_to_bytes(values: &[f64]) -> Vec<u8> {
 /// # Ok::<(), pingrip_planner::artifact::ArtifactError>(())
 /// ```
 pub fn bytes_to_u32s(section: &str, bytes: &[u8]) -> Result<Vec<u32>, ArtifactError> {
-    check_len(section, bytes, 4)?;
+    check_len(section, bytes.len(), 4)?;
     Ok(bytes
         .chunks_exact(4)
         .map(|c| u32::from_le_bytes([c[0], c[1], c[2], c[3]]))
@@ -54,7 +54,7 @@ pub fn bytes_to_u32s(section: &str, bytes: &[u8]) -> Result<Vec<u32>, ArtifactEr
 ///
 /// [`ArtifactError::BadElementSize`] if `bytes.len()` is not a multiple of 8.
 pub fn bytes_to_f64s(section: &str, bytes: &[u8]) -> Result<Vec<f64>, ArtifactError> {
-    check_len(section, bytes, 8)?;
+    check_len(section, bytes.len(), 8)?;
     Ok(bytes
         .chunks_exact(8)
         .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
@@ -69,13 +69,14 @@ pub fn section<'a>(sections: &'a [(String, Vec<u8>)], name: &str) -> Option<&'a 
         .map(|(_, bytes)| bytes.as_slice())
 }
 
-fn check_len(section: &str, bytes: &[u8], element: usize) -> Result<(), ArtifactError> {
-    if bytes.len() % element == 0 {
+/// `Ok` if `len` bytes are whole `element`-byte elements.
+pub(super) fn check_len(section: &str, len: usize, element: usize) -> Result<(), ArtifactError> {
+    if len.is_multiple_of(element) {
         Ok(())
     } else {
         Err(ArtifactError::BadElementSize {
             section: section.to_owned(),
-            len: bytes.len(),
+            len,
             element,
         })
     }

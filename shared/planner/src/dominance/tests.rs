@@ -3,8 +3,11 @@
 use super::{dominance_pairs, dominance_pairs_brute};
 use proptest::prelude::*;
 
+/// Reported `(point, threshold)` pairs.
+type Pairs = Vec<(u32, u32)>;
+
 /// Both algorithms' outputs, sorted, after checking the fast one has no duplicates.
-fn both(points: &[[f64; 3]], thresholds: &[[f64; 3]]) -> (Vec<(u32, u32)>, Vec<(u32, u32)>) {
+fn both(points: &[[f64; 3]], thresholds: &[[f64; 3]]) -> (Pairs, Pairs) {
     let mut fast = Vec::new();
     dominance_pairs(points, thresholds, &mut fast);
     let mut slow = Vec::new();
