@@ -23,13 +23,17 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
         .map(|(qi, q)| {
             let bottom = &prep.bottoms[q.bottom as usize];
             let faces = q.faces.map(|f| &bottom.pin_faces[f as usize]);
-            let Some(mu) = positive_mu(faces) else { return Vec::new() };
+            let Some(mu) = positive_mu(faces) else {
+                return Vec::new();
+            };
             let map = EquilibriumMap::new(faces, mu);
             let mut out = Vec::new();
             for_each_window_candidate(k, |d2, d3| {
                 let pos = [(0, 0), d2, d3];
                 let qf = pos.map(|(a, b)| [a as f64, b as f64]);
-                let Some(o) = lemma1::orientation(faces, mu, qf) else { return };
+                let Some(o) = lemma1::orientation(faces, mu, qf) else {
+                    return;
+                };
                 for h2 in -top..=top {
                     for h3 in -top..=top {
                         if 0.max(h2).max(h3) - 0.min(h2).min(h3) > top {
@@ -37,8 +41,15 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
                         }
                         let h = [0.0, h2 as f64 * step, h3 as f64 * step];
                         if let Ok(sol) = lemma1::check(faces, &bottom.support, &map, &o, h) {
-                            let f = Found { pos, steps: [0, h2, h3], theta: o.theta, sol };
-                            out.push(to_grasp(prep, bottom, gripper, *q, qi as u32, mu, &f, paper));
+                            let f = Found {
+                                pos,
+                                steps: [0, h2, h3],
+                                theta: o.theta,
+                                sol,
+                            };
+                            out.push(to_grasp(
+                                prep, bottom, gripper, *q, qi as u32, mu, &f, paper,
+                            ));
                         }
                     }
                 }
@@ -46,6 +57,9 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
             out
         })
         .collect();
-    let set = GraspSet { grasps: per_quad.into_iter().flatten().collect(), per_bottom: Vec::new() };
+    let set = GraspSet {
+        grasps: per_quad.into_iter().flatten().collect(),
+        per_bottom: Vec::new(),
+    };
     set
 }

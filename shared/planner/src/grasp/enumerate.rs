@@ -28,7 +28,10 @@ pub fn quadruples(prep: &PreparedPart) -> Vec<Quadruple> {
         for i in 0..n {
             for j in i + 1..n {
                 for k in j + 1..n {
-                    out.push(Quadruple { bottom: b as u32, faces: [i, j, k] });
+                    out.push(Quadruple {
+                        bottom: b as u32,
+                        faces: [i, j, k],
+                    });
                 }
             }
         }
@@ -44,7 +47,11 @@ pub fn enumerate(
     paper: bool,
     progress: Option<&AtomicU64>,
 ) -> GraspSet {
-    let d = Discrete { k: gripper.grid, levels: gripper.height_levels, step: gripper.step() };
+    let d = Discrete {
+        k: gripper.grid,
+        levels: gripper.height_levels,
+        step: gripper.step(),
+    };
     let quads = quadruples(prep);
     let picked: Vec<(usize, Quadruple)> = quads
         .into_iter()
@@ -60,7 +67,18 @@ pub fn enumerate(
             let grasps: Vec<Grasp> = r
                 .found
                 .iter()
-                .map(|f| to_grasp(prep, bottom, gripper, q, qi as u32, r.mu.unwrap_or_default(), f, paper))
+                .map(|f| {
+                    to_grasp(
+                        prep,
+                        bottom,
+                        gripper,
+                        q,
+                        qi as u32,
+                        r.mu.unwrap_or_default(),
+                        f,
+                        paper,
+                    )
+                })
                 .collect();
             if let Some(p) = progress {
                 p.fetch_add(1, Ordering::Relaxed);
@@ -93,8 +111,11 @@ pub fn enumerate(
         grasps.extend(gs);
     }
     for s in &mut per_bottom {
-        let mut protos: Vec<_> =
-            grasps.iter().filter(|g| g.bottom == s.bottom).map(|g| g.prototype()).collect();
+        let mut protos: Vec<_> = grasps
+            .iter()
+            .filter(|g| g.bottom == s.bottom)
+            .map(|g| g.prototype())
+            .collect();
         protos.sort_unstable();
         protos.dedup();
         s.prototypes = protos.len() as u64;
@@ -121,7 +142,9 @@ pub(crate) fn to_grasp(
     let pins: [Pin; 3] = std::array::from_fn(|i| {
         let pf = &bottom.pin_faces[q.faces[i] as usize];
         let c = f.sol.centres[i];
-        let contact = bottom.frame.to_mesh(&(Vector3::new(c[0], c[1], c[2]) + pf.n * prep.rho));
+        let contact = bottom
+            .frame
+            .to_mesh(&(Vector3::new(c[0], c[1], c[2]) + pf.n * prep.rho));
         Pin {
             q: (f.pos[i].0 - min_q) as i32,
             r: (f.pos[i].1 - min_r) as i32,
@@ -131,7 +154,11 @@ pub(crate) fn to_grasp(
             contact: [contact.x, contact.y, contact.z],
         }
     });
-    let check = PinsForCheck { centres: pins.map(|p| p.centre), steps: pins.map(|p| p.h), delta };
+    let check = PinsForCheck {
+        centres: pins.map(|p| p.centre),
+        steps: pins.map(|p| p.h),
+        delta,
+    };
     Grasp {
         bottom: q.bottom,
         quadruple: qi,

@@ -36,7 +36,13 @@ pub struct PinsForCheck {
 
 /// Places the grasp at its most-clearance heights and runs every check, or only the
 /// placement when `paper` is set.
-pub fn assess(prep: &PreparedPart, bottom: &Bottom, g: &Gripper, pins: &PinsForCheck, paper: bool) -> Feasibility {
+pub fn assess(
+    prep: &PreparedPart,
+    bottom: &Bottom,
+    g: &Gripper,
+    pins: &PinsForCheck,
+    paper: bool,
+) -> Feasibility {
     let top_level = g.height_levels as i32 - 1;
     let offset = top_level - pins.steps.iter().copied().max().unwrap_or(0);
     let delta_abs = pins.delta + offset as f64 * g.step();

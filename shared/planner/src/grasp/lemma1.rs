@@ -45,7 +45,13 @@ pub fn orientation(faces: [&PinFace; 3], mu: [f64; 3], q: [[f64; 2]; 3]) -> Opti
         return None;
     }
     let rhs0 = Vector3::from_fn(|i, _| faces[i].c + grad[i][0] * q[i][0] + grad[i][1] * q[i][1]);
-    Some(Orientation { theta, q, grad, inv, rhs0 })
+    Some(Orientation {
+        theta,
+        q,
+        grad,
+        inv,
+        rhs0,
+    })
 }
 
 /// A combination that passed Lemma 1.
@@ -101,5 +107,9 @@ pub fn check(
     if support.inside_distance(cop) <= MARGIN {
         return Err(Failure::Cop);
     }
-    Ok(Solution { xyd: [xyd.x, xyd.y, xyd.z], centres, cop })
+    Ok(Solution {
+        xyd: [xyd.x, xyd.y, xyd.z],
+        centres,
+        cop,
+    })
 }

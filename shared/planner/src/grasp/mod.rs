@@ -86,12 +86,34 @@ impl Grasp {
         self.pins.map(|p| (p.q, p.r, p.face))
     }
 
+    /// The canonical identity of NOTES.md, independent of any indexing: the bottom's
+    /// outward normal and the sorted (q, r, h, contact point) of the pins, with lengths
+    /// quantised to 1e-6 (normal) and 1e-6 mm (contacts) so equal grasps compare equal.
+    pub fn canonical_key(&self, bottom_normal: [f64; 3]) -> CanonicalKey {
+        let qz = |x: f64| (x * 1e6).round() as i64;
+        let mut pins = self.pins.map(|p| (p.q, p.r, p.h, p.contact.map(qz)));
+        pins.sort_unstable();
+        CanonicalKey {
+            normal: bottom_normal.map(qz),
+            pins,
+        }
+    }
+
     /// Width and height of the prototype's bounding box in grid steps.
     pub fn extent(&self) -> (i32, i32) {
         let w = self.pins.iter().map(|p| p.q).max().unwrap_or(0);
         let h = self.pins.iter().map(|p| p.r).max().unwrap_or(0);
         (w, h)
     }
+}
+
+/// See [`Grasp::canonical_key`].
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct CanonicalKey {
+    /// Quantised outward normal of the bottom.
+    pub normal: [i64; 3],
+    /// Sorted pins: (q, r, h, quantised contact).
+    pub pins: [(i32, i32, i32, [i64; 3]); 3],
 }
 
 /// Candidate counts (pin-position triples examined), as the paper's Table 1.
@@ -188,8 +210,25 @@ impl GraspSet {
         keys.len()
     }
 
+    /// Canonical keys of every grasp, sorted (for comparing grasp sets).
+    pub fn canonical_keys(&self, prep: &crate::PreparedPart) -> Vec<CanonicalKey> {
+        let mut keys: Vec<CanonicalKey> = self
+            .grasps
+            .iter()
+            .map(|g| {
+                let n = prep.bottoms[g.bottom as usize].normal;
+                g.canonical_key([n.x, n.y, n.z])
+            })
+            .collect();
+        keys.sort_unstable();
+        keys
+    }
+
     /// Number of physically feasible grasps.
     pub fn feasible(&self) -> usize {
-        self.grasps.iter().filter(|g| g.feasibility.feasible).count()
+        self.grasps
+            .iter()
+            .filter(|g| g.feasibility.feasible)
+            .count()
     }
 }

@@ -70,7 +70,11 @@ fn shell_between(a: &ConvexPolygon, b: &ConvexPolygon, centre: (i64, i64)) -> Sh
 }
 
 /// Visits the pin-position triples that survive shell pruning for face regions `g`.
-fn for_each_shell_candidate(g: [&ConvexPolygon; 3], k: u32, mut f: impl FnMut((i64, i64), (i64, i64))) {
+fn for_each_shell_candidate(
+    g: [&ConvexPolygon; 3],
+    k: u32,
+    mut f: impl FnMut((i64, i64), (i64, i64)),
+) {
     let s12 = shell_between(g[0], g[1], (0, 0));
     let s13 = shell_between(g[0], g[2], (0, 0));
     let w2 = Window::second_pin(k);
@@ -107,7 +111,12 @@ pub(crate) fn for_each_window_candidate(k: u32, mut f: impl FnMut((i64, i64), (i
 }
 
 /// Runs the planner on one quadruple (bottom + three pin faces).
-pub fn run(bottom: &Bottom, faces: [&PinFace; 3], d: Discrete, pruning: Pruning) -> QuadrupleResult {
+pub fn run(
+    bottom: &Bottom,
+    faces: [&PinFace; 3],
+    d: Discrete,
+    pruning: Pruning,
+) -> QuadrupleResult {
     let mut res = QuadrupleResult::default();
     res.rejections.triples = 1;
     let Some(mu) = positive_mu(faces) else {
@@ -120,11 +129,13 @@ pub fn run(bottom: &Bottom, faces: [&PinFace; 3], d: Discrete, pruning: Pruning)
     for_each_shell_candidate(grown, d.k, |_, _| res.candidates.shell += 1);
     let map = EquilibriumMap::new(faces, mu);
     let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
-    let shrunk: Option<[ConvexPolygon; 3]> = lp.feasible().map(|_| {
-        [0, 1, 2].map(|i| lp.project(i).intersect(&grown[i].offset(SLACK)))
-    });
+    let shrunk: Option<[ConvexPolygon; 3]> = lp
+        .feasible()
+        .map(|_| [0, 1, 2].map(|i| lp.project(i).intersect(&grown[i].offset(SLACK))));
     if let Some(s) = &shrunk {
-        for_each_shell_candidate([&s[0], &s[1], &s[2]], d.k, |_, _| res.candidates.projection_shell += 1);
+        for_each_shell_candidate([&s[0], &s[1], &s[2]], d.k, |_, _| {
+            res.candidates.projection_shell += 1
+        });
     } else {
         res.rejections.no_equilibrium = 1;
     }
@@ -183,7 +194,12 @@ fn evaluate(
         in_range += 1;
         let h = [0.0, h2 as f64 * d.step, h3 as f64 * d.step];
         match lemma1::check(faces, &bottom.support, map, &o, h) {
-            Ok(sol) => res.found.push(Found { pos, steps: [0, h2, h3], theta: o.theta, sol }),
+            Ok(sol) => res.found.push(Found {
+                pos,
+                steps: [0, h2, h3],
+                theta: o.theta,
+                sol,
+            }),
             Err(Failure::Face) => res.rejections.face_test += 1,
             Err(Failure::Cop) => res.rejections.cop_test += 1,
         }

@@ -29,7 +29,12 @@ impl Window {
     /// Offsets of the second pin from the first: `|dq|, |dr| <= K − 1`.
     pub fn second_pin(k: u32) -> Self {
         let m = k as i64 - 1;
-        Window { q0: -m, q1: m, r0: -m, r1: m }
+        Window {
+            q0: -m,
+            q1: m,
+            r0: -m,
+            r1: m,
+        }
     }
 
     /// Offsets of the third pin so that the three pins fit a K×K plate.
@@ -99,7 +104,8 @@ fn intersect_spans(a: &[(i64, i64)], b: &[(i64, i64)], mut f: impl FnMut(i64, i6
 /// Visits every integer point of `shell ∩ window`, row by row.
 pub fn shell_points(shell: &Shell, w: &Window, mut visit: impl FnMut(i64, i64)) {
     let r0 = w.r0.max((shell.centre.1 as f64 - shell.rmax).ceil() as i64);
-    let r1 = w.r1.min((shell.centre.1 as f64 + shell.rmax).floor() as i64);
+    let r1 =
+        w.r1.min((shell.centre.1 as f64 + shell.rmax).floor() as i64);
     let mut sp = [(0, 0); 2];
     for r in r0..=r1 {
         let n = row_spans(shell, r, &mut sp);
@@ -113,14 +119,12 @@ pub fn shell_points(shell: &Shell, w: &Window, mut visit: impl FnMut(i64, i64)) 
 
 /// Visits every integer point of `a ∩ b ∩ window`, row by row.
 pub fn two_shell_points(a: &Shell, b: &Shell, w: &Window, mut visit: impl FnMut(i64, i64)) {
-    let r0 = w
-        .r0
-        .max((a.centre.1 as f64 - a.rmax).ceil() as i64)
-        .max((b.centre.1 as f64 - b.rmax).ceil() as i64);
-    let r1 = w
-        .r1
-        .min((a.centre.1 as f64 + a.rmax).floor() as i64)
-        .min((b.centre.1 as f64 + b.rmax).floor() as i64);
+    let r0 =
+        w.r0.max((a.centre.1 as f64 - a.rmax).ceil() as i64)
+            .max((b.centre.1 as f64 - b.rmax).ceil() as i64);
+    let r1 =
+        w.r1.min((a.centre.1 as f64 + a.rmax).floor() as i64)
+            .min((b.centre.1 as f64 + b.rmax).floor() as i64);
     let (mut sa, mut sb) = ([(0, 0); 2], [(0, 0); 2]);
     let mut ab: Vec<(i64, i64)> = Vec::with_capacity(4);
     for r in r0..=r1 {

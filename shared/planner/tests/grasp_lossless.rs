@@ -1,0 +1,117 @@
+//! Pruning is lossless: the pruned planner (every pruning mode) finds exactly the grasp
+//! set of the brute-force enumerator (every pin position and height in the window,
+//! Lemma 1 directly), for every small test part and K = 3..5.
+
+mod common;
+
+use pingrip_planner::grasp::brute::enumerate_brute;
+use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
+
+fn first_difference<T: PartialEq + std::fmt::Debug>(a: &[T], b: &[T]) -> Option<String> {
+    if a == b {
+        return None;
+    }
+    let i = a
+        .iter()
+        .zip(b)
+        .position(|(x, y)| x != y)
+        .unwrap_or(a.len().min(b.len()));
+    Some(format!(
+        "sizes {} vs {}, first difference at {i}: {:?} vs {:?}",
+        a.len(),
+        b.len(),
+        a.get(i),
+        b.get(i)
+    ))
+}
+
+#[test]
+fn pruned_planner_equals_brute_force() {
+    for name in common::SMALL_PARTS {
+        let part = common::load(name);
+        for k in 3..=5 {
+            let levels = if name == "tetrahedron.obj" { 10 } else { 6 };
+            let g = Gripper {
+                grid: k,
+                height_levels: levels,
+                ..Gripper::default()
+            };
+            let prep = PreparedPart::new(&part, &g);
+            let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
+            assert!(
+                !brute.is_empty() || k == 3,
+                "{name} K={k}: brute force found nothing"
+            );
+            for pruning in [Pruning::ProjectionShell, Pruning::Shell, Pruning::None] {
+                if pruning == Pruning::None && k > 4 {
+                    continue; // N examines every window triple: K <= 4 keeps the suite fast
+                }
+                let opts = EnumerateOptions {
+                    pruning,
+                    shard: None,
+                };
+                let keys = enumerate(&prep, &g, &opts, true, None).canonical_keys(&prep);
+                if let Some(d) = first_difference(&keys, &brute) {
+                    panic!("{name} K={k} {pruning:?}: pruned set differs from brute force: {d}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn one_lost_grasp_is_caught() {
+    let part = common::load("tetrahedron.obj");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
+    let mut set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+    set.grasps.remove(set.grasps.len() / 2);
+    assert!(first_difference(&set.canonical_keys(&prep), &brute).is_some());
+}
+
+#[test]
+fn canonical_keys_are_unique() {
+    for name in common::SMALL_PARTS {
+        let part = common::load(name);
+        let g = Gripper {
+            grid: 5,
+            ..Gripper::default()
+        };
+        let prep = PreparedPart::new(&part, &g);
+        let keys =
+            enumerate(&prep, &g, &EnumerateOptions::default(), true, None).canonical_keys(&prep);
+        let mut d = keys.clone();
+        d.dedup();
+        assert_eq!(
+            d.len(),
+            keys.len(),
+            "{name}: two grasps share a canonical identity"
+        );
+    }
+}
+
+#[test]
+fn shards_reassemble_the_full_set() {
+    let part = common::load("poly10.obj");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let full = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let mut merged = Vec::new();
+    for s in 0..3 {
+        let opts = EnumerateOptions {
+            shard: Some((s, 3)),
+            ..Default::default()
+        };
+        merged.extend(enumerate(&prep, &g, &opts, false, None).grasps);
+    }
+    merged.sort_by_key(|g| g.quadruple);
+    assert_eq!(merged, full.grasps);
+}
