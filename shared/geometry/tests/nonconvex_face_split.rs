@@ -1,5 +1,9 @@
 //! A non-convex planar face (the L-shaped caps of an L prism) is split into convex
 //! pieces whose areas add up to the face's.
+//!
+//! The bottom cap is one hexagon starting at a corner that does not see the whole L: a
+//! plain fan from it once made triangles outside the L (reported as self-touching); such
+//! polygons are now ear-clipped.
 
 mod common;
 

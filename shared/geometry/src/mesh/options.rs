@@ -119,7 +119,8 @@ pub struct LoadOptions {
     /// merge into one planar face when they face the same way and every vertex lies within
     /// `coplanar_tolerance × diagonal` of the face's plane (which bounds the angle between
     /// their normals). The same length is the threshold for zero-area faces, touching
-    /// triangles, collinear boundary vertices and points on a hull facet.
+    /// triangles, collinear boundary vertices and points on a hull facet. A negative or
+    /// non-finite value is taken as 0.
     pub coplanar_tolerance: f64,
 }
 

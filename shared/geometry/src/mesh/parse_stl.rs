@@ -70,7 +70,8 @@ fn parse_stl_binary(file: &str, bytes: &[u8]) -> Result<RawMesh, MeshError> {
 }
 
 /// ASCII STL: `solid`, facets of `facet normal`, `outer loop`, `vertex` lines, `endloop`,
-/// `endfacet`, then `endsolid`. Several solids in one file are read as one mesh.
+/// `endfacet`, then `endsolid` (keywords in any case). Several solids in one file are read
+/// as one mesh.
 fn parse_stl_ascii(file: &str, text: &str) -> Result<RawMesh, MeshError> {
     let mut mesh = RawMesh::new(None);
     // The facet being read: its line and the indices of its vertices so far.
@@ -83,7 +84,7 @@ fn parse_stl_ascii(file: &str, text: &str) -> Result<RawMesh, MeshError> {
             continue;
         };
         last_line = line;
-        match (keyword, facet.as_mut()) {
+        match (keyword.to_ascii_lowercase().as_str(), facet.as_mut()) {
             ("solid" | "endsolid", None) => {}
             ("facet", None) => facet = Some((line, Vec::new())),
             ("outer" | "endloop", Some(_)) => {}
@@ -111,8 +112,8 @@ fn parse_stl_ascii(file: &str, text: &str) -> Result<RawMesh, MeshError> {
                     face,
                 });
             }
-            (k, _) => {
-                return Err(parse_error(file, line, format!("unexpected {k:?}")));
+            (_, _) => {
+                return Err(parse_error(file, line, format!("unexpected {keyword:?}")));
             }
         }
     }

@@ -37,7 +37,13 @@ impl TriMesh {
         relative_tol: f64,
     ) -> Result<(Self, usize), MeshError> {
         let diagonal = Tolerance::diagonal(&raw.vertices);
-        let tol = Tolerance::new(relative_tol, diagonal);
+        // A negative or non-finite tolerance means none.
+        let relative = if relative_tol.is_finite() {
+            relative_tol.max(0.0)
+        } else {
+            0.0
+        };
+        let tol = Tolerance::new(relative, diagonal);
         let vertex_numbers = raw
             .source_index
             .iter()
