@@ -93,8 +93,12 @@ pub(crate) fn hull_facets(
             .map(|v| normal.dot(&mesh.vertices[v].coords))
             .fold(f64::NEG_INFINITY, f64::max);
         let plane = Plane { normal, offset };
+        // The corners of the merged hull triangles, and every other vertex near the plane.
+        let corners: HashSet<usize> = members.iter().flat_map(|&i| hull[i]).collect();
         let on_plane: Vec<usize> = (0..mesh.vertices.len())
-            .filter(|&v| plane.distance(&mesh.vertices[v]).abs() <= tol.length)
+            .filter(|&v| {
+                corners.contains(&v) || plane.distance(&mesh.vertices[v]).abs() <= tol.length
+            })
             .collect();
         let vertices = rotate_to_min(planar_hull(mesh, &normal, &on_plane));
         let kind = if single_faces

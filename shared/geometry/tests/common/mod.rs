@@ -144,6 +144,23 @@ pub fn check_invariants(part: &Part) {
         assert!((n.norm() - 1.0).abs() < 1e-12);
     }
     assert_eq!(part.report.convex_faces, part.faces.len());
+    // The convex faces tile the surface: their areas add up to the triangles'.
+    let corners = |lp: &[usize]| lp.iter().map(|&v| part.vertices[v]).collect::<Vec<_>>();
+    let faces: f64 = part
+        .faces
+        .iter()
+        .map(|f| polygon_area(&corners(&f.vertices)))
+        .sum();
+    let triangles: f64 = part
+        .triangles
+        .iter()
+        .map(|t| polygon_area(&corners(t)))
+        .sum();
+    assert!(
+        (faces - triangles).abs() <= 1e-9 * triangles,
+        "{}: faces cover {faces}, triangles {triangles}",
+        part.name
+    );
 }
 
 /// How many hull facets are of each kind: (face, edge-vertex, three-vertex).
