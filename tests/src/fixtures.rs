@@ -1,9 +1,7 @@
 //! Handlers the fixture binaries are built from.
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
-use iceoryx2::prelude::*;
-use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, service_name};
-use pingrip_wire::services as names;
+use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, service_name};
 use tracing::warn;
 
 use crate::{HANG_REQUEST, echo_service};
@@ -32,11 +30,7 @@ impl<const HANGS: bool> Handler for Echo<HANGS> {
             .server_builder()
             .create()
             .map_err(|e| format!("create echo server: {e:?}"))?;
-        let notifier = catalog::event(node, &name)?
-            .notifier_builder()
-            .default_event_id(EventId::new(names::EVENT_DATA))
-            .create()
-            .map_err(|e| format!("create echo notifier: {e:?}"))?;
+        let notifier = setup.notifier(&name)?;
         setup.wake_on(&name)?;
         Ok(Self { server, notifier })
     }

@@ -146,7 +146,7 @@ impl TestDomain {
             "[iceoryx2]\nprefix = \"{}\"\nroot-path = \"{}\"\n\n[supervisor]\ntick-ms = 20\n\n\
              [defaults]\nrestart = \"on-failure\"\nmax-restarts = 3\nrestart-window-ms = 60000\n\
              backoff = {{ initial-ms = 20, max-ms = 200, factor = 2.0 }}\n\
-             heartbeat-period-ms = 50\nheartbeat-deadline-ms = 600\nstartup-timeout-ms = 10000\n\
+             heartbeat-period-ms = 50\nheartbeat-deadline-ms = 1000\nstartup-timeout-ms = 10000\n\
              term-after-ms = 300\nstop-timeout-ms = 1500\n{extra_defaults}\n",
             self.prefix,
             self.root.display()

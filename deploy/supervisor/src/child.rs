@@ -112,6 +112,25 @@ impl Child {
             .envs(self.config.to_env())
             .stdin(Stdio::null())
             .process_group(0);
+        // If the supervisor dies (crash, SIGKILL), its children die with it, so a
+        // restarted supervisor never finds orphans holding the services.
+        // SAFETY (pre_exec): only async-signal-safe calls (prctl, getppid, _exit)
+        // between fork and exec.
+        // SAFETY: `getpid` has no preconditions.
+        #[allow(unsafe_code, reason = "getpid(2)")]
+        let parent = unsafe { libc::getpid() };
+        #[allow(unsafe_code, reason = "PR_SET_PDEATHSIG needs a pre_exec hook")]
+        unsafe {
+            cmd.pre_exec(move || {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL as libc::c_ulong) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                if libc::getppid() != parent {
+                    libc::_exit(1);
+                }
+                Ok(())
+            });
+        }
         let child = cmd.spawn()?;
         let pid = child.id();
         info!(child = %self.label(), pid, binary = %svc.binary.display(), "spawned");

@@ -63,6 +63,17 @@ impl<'a> Setup<'a> {
         self.wake.push((name.to_string(), listener));
         Ok(())
     }
+
+    /// A notifier on the event service `name` that sends
+    /// [`EVENT_DATA`](names::EVENT_DATA): call `notify()` after each send on the data
+    /// service of the same name so its receivers wake up.
+    pub fn notifier(&self, name: &str) -> Result<Notifier<Ipc>, RuntimeError> {
+        catalog::event(self.node, name)?
+            .notifier_builder()
+            .default_event_id(EventId::new(names::EVENT_DATA))
+            .create()
+            .map_err(iox_err(format!("create notifier on `{name}`")))
+    }
 }
 
 /// What a handler gets on every [`Handler::poll`].
@@ -108,14 +119,18 @@ struct Heartbeat {
     notifier: Notifier<Ipc>,
     period: Duration,
     last: Instant,
+    beats: u64,
     missed: u64,
 }
 
 impl Heartbeat {
     fn beat(&mut self) {
         self.last = Instant::now();
+        self.beats += 1;
         match self.notifier.notify() {
             Ok(_) => {}
+            // The first beat after a restart is "late" relative to the dead predecessor.
+            Err(e) if self.beats == 1 => debug!(error = ?e, "first heartbeat reported an error"),
             // A late heartbeat is still delivered; say so once in a while.
             Err(e) => {
                 self.missed += 1;
@@ -126,10 +141,13 @@ impl Heartbeat {
         }
     }
 
-    fn beat_if_due(&mut self) {
-        if self.last.elapsed() >= self.period {
+    /// Beats if the period elapsed; returns whether it did.
+    fn beat_if_due(&mut self) -> bool {
+        let due = self.last.elapsed() >= self.period;
+        if due {
             self.beat();
         }
+        due
     }
 
     fn time_to_next(&self) -> Duration {
@@ -164,6 +182,7 @@ pub fn run<H: Handler>(
             .map_err(iox_err("create heartbeat notifier"))?,
         period: config.heartbeat_period,
         last: Instant::now(),
+        beats: 0,
         missed: 0,
     };
     let stop_listener = catalog::event(&node, names::STOP)?
@@ -223,7 +242,10 @@ pub fn run<H: Handler>(
                     false
                 }
             };
-            heartbeat.beat_if_due();
+            // A handler that is busy for long still sees the stop event once per period.
+            if heartbeat.beat_if_due() {
+                stop_event |= drain_stop(&stop_listener);
+            }
             if let Some(r) = stop_reason(shutdown, stop_event) {
                 break 'outer r;
             }
@@ -251,13 +273,7 @@ pub fn run<H: Handler>(
                 std::thread::sleep(Duration::from_millis(10));
             }
         }
-        if let Err(e) = stop_listener.try_wait(|ev| {
-            if ev.id.as_value() == names::EVENT_STOP {
-                stop_event = true;
-            }
-        }) {
-            warn!(error = ?e, "draining the stop listener failed");
-        }
+        stop_event |= drain_stop(&stop_listener);
         for (name, l) in &wake {
             if let Err(e) = l.try_wait(|_| {}) {
                 warn!(error = ?e, wake = %name, "draining a wake-up listener failed");
@@ -272,6 +288,15 @@ pub fn run<H: Handler>(
     info!(?reason, "stopping");
     handler.on_stop(&ctx);
     Ok(reason)
+}
+
+/// Drains the stop listener; returns whether a stop event was among the notifications.
+fn drain_stop(listener: &Listener<Ipc>) -> bool {
+    let mut stop = false;
+    if let Err(e) = listener.try_wait(|ev| stop |= ev.id.as_value() == names::EVENT_STOP) {
+        warn!(error = ?e, "draining the stop listener failed");
+    }
+    stop
 }
 
 fn stop_reason(shutdown: &Shutdown, stop_event: bool) -> Option<StopReason> {
