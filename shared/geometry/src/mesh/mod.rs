@@ -1,10 +1,11 @@
 //! Mesh input: OBJ, OFF, STL (ASCII and binary) into a validated [`crate::Part`].
 //!
 //! Loading reads the file ([`MeshFormat`] from its extension), converts to mm
-//! ([`Unit`]), merges vertices with equal positions, fan-triangulates polygons and then
-//! checks, in this order, each failure a [`MeshErrorKind`]: parse errors and non-finite
-//! coordinates, an empty mesh, degenerate faces, an open surface, a non-manifold edge,
-//! inconsistent orientation, a non-manifold vertex, self-touching faces. A mesh whose
+//! ([`Unit`]), merges vertices with equal positions, triangulates polygons (a fan, or ear
+//! clipping for a non-convex polygon) and then checks, each failure a [`MeshErrorKind`]:
+//! parse errors and non-finite coordinates, an empty mesh, degenerate faces, then edge by
+//! edge in file order an open surface, a non-manifold edge or inconsistent orientation,
+//! then non-manifold vertices, then self-touching faces. A mesh whose
 //! faces all point inward is flipped (and says so in [`crate::LoadReport`]). Coplanar
 //! adjacent triangles are merged into planar faces, non-convex ones split into convex
 //! pieces ([`crate::Face`]), and the facets of the convex hull are classified as bottom
@@ -34,6 +35,7 @@ mod planar_regions;
 mod plane;
 mod raw;
 mod self_touch;
+mod support_kind;
 mod text;
 mod topology;
 mod tri_mesh;
