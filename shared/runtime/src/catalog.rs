@@ -2,6 +2,15 @@
 //! it, when run without a supervisor) with its canonical types and QoS. The supervisor
 //! calls them first and so owns the QoS; children call the same functions and only open.
 //! See [`pingrip_wire::services`] for the table of names and types.
+//!
+//! **Shared memory.** Each publisher preallocates about
+//! `max_subscribers × (buffer + borrowed) + loans + history` samples of its
+//! `initial_max_slice_len`, so the slice services keep those small (jobs: 4 × (2 + 1) + 2
+//! ≈ 14 part files per publisher). Publishers of slices pick `initial_max_slice_len`
+//! and `AllocationStrategy::PowerOfTwo` (grow on demand) themselves.
+//!
+//! **Restarts.** The slice services have no history: a consumer that restarts misses
+//! what was sent before (e.g. the graph); it must reload it (artifact) or ask again.
 use std::time::Duration;
 
 use iceoryx2::prelude::*;
@@ -45,8 +54,9 @@ pub fn jobs(node: &Node<Ipc>) -> Result<JobsService, RuntimeError> {
         .publish_subscribe::<[u8]>()
         .user_header::<JobHeader>()
         .max_publishers(4)
-        .max_subscribers(8)
-        .subscriber_max_buffer_size(4)
+        .max_subscribers(4)
+        .subscriber_max_buffer_size(2)
+        .subscriber_max_borrowed_samples(1)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::JOBS)))
@@ -58,8 +68,9 @@ pub fn grasp_batches(node: &Node<Ipc>) -> Result<GraspBatchesService, RuntimeErr
         .publish_subscribe::<[GraspRecord]>()
         .user_header::<WireHeader>()
         .max_publishers(8)
-        .max_subscribers(4)
-        .subscriber_max_buffer_size(8)
+        .max_subscribers(2)
+        .subscriber_max_buffer_size(4)
+        .subscriber_max_borrowed_samples(2)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::GRASP_BATCHES)))
@@ -71,8 +82,9 @@ pub fn graph(node: &Node<Ipc>) -> Result<GraphService, RuntimeError> {
         .publish_subscribe::<[u32]>()
         .user_header::<WireHeader>()
         .max_publishers(2)
-        .max_subscribers(8)
-        .subscriber_max_buffer_size(4)
+        .max_subscribers(4)
+        .subscriber_max_buffer_size(2)
+        .subscriber_max_borrowed_samples(2)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::GRAPH)))
@@ -84,8 +96,9 @@ pub fn graph_nodes(node: &Node<Ipc>) -> Result<GraphNodesService, RuntimeError> 
         .publish_subscribe::<[GraphNode]>()
         .user_header::<WireHeader>()
         .max_publishers(2)
-        .max_subscribers(8)
-        .subscriber_max_buffer_size(4)
+        .max_subscribers(4)
+        .subscriber_max_buffer_size(2)
+        .subscriber_max_borrowed_samples(2)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::GRAPH_NODES)))
