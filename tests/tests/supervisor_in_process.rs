@@ -10,7 +10,10 @@ use pingrip_wire::ChildState;
 #[test]
 fn runs_in_a_thread_and_stops_on_request() {
     let d = TestDomain::new("inproc");
-    let cell = d.write_cell("", &[TestDomain::service("echo", fixture!("fixture-echo"), "")]);
+    let cell = d.write_cell(
+        "",
+        &[TestDomain::service("echo", fixture!("fixture-echo"), "")],
+    );
     let cell = CellConfig::load(&cell).unwrap();
     let shutdown = Shutdown::new();
     let sup = {
@@ -18,15 +21,26 @@ fn runs_in_a_thread_and_stops_on_request() {
         std::thread::spawn(move || run(&cell, &shutdown))
     };
     poll_until(DEADLINE, "an echo", || {
-        ping(&d.config, &echo_service("echo"), 5, std::time::Duration::from_millis(500)).ok()
+        ping(
+            &d.config,
+            &echo_service("echo"),
+            5,
+            std::time::Duration::from_millis(500),
+        )
+        .ok()
     });
     poll_until(DEADLINE, "echo running", || {
-        status(&d.config).and_then(|t| row(&t, "echo").map(|r| r.state == ChildState::Running)).filter(|r| *r)
+        status(&d.config)
+            .and_then(|t| row(&t, "echo").map(|r| r.state == ChildState::Running))
+            .filter(|r| *r)
     });
     shutdown.request();
     let table = sup.join().unwrap().unwrap();
     let echo = row(&table, "echo").unwrap();
-    assert_eq!((echo.state, echo.pid, echo.restarts), (ChildState::Stopped, 0, 0));
+    assert_eq!(
+        (echo.state, echo.pid, echo.restarts),
+        (ChildState::Stopped, 0, 0)
+    );
     assert!(d.shm_leftovers().is_empty(), "{:?}", d.shm_leftovers());
     assert!(d.root_files().is_empty(), "{:?}", d.root_files());
 }
@@ -34,9 +48,19 @@ fn runs_in_a_thread_and_stops_on_request() {
 #[test]
 fn a_missing_binary_is_a_clear_error_at_start() {
     let d = TestDomain::new("nobin");
-    let path = d.write_cell("", &[TestDomain::service("ghost", "/nonexistent/pingrip-ghost", "")]);
+    let path = d.write_cell(
+        "",
+        &[TestDomain::service(
+            "ghost",
+            "/nonexistent/pingrip-ghost",
+            "",
+        )],
+    );
     let cell = CellConfig::load(&path).unwrap();
     let err = run(&cell, &Shutdown::new()).unwrap_err().to_string();
     assert!(err.starts_with(&path.display().to_string()), "{err}");
-    assert!(err.contains("service `ghost`: binary /nonexistent/pingrip-ghost does not exist"), "{err}");
+    assert!(
+        err.contains("service `ghost`: binary /nonexistent/pingrip-ghost does not exist"),
+        "{err}"
+    );
 }
