@@ -1,0 +1,128 @@
+//! Edges of the manipulation graph by 3-D dominance (section 3.2.3, Figure 14).
+//!
+//! Edge s → s′ (same bottom, s ≠ s′) when the pose of s lies in the closed maximal ICS
+//! of s′: θ_s in the range of orientations of s′ at δ*′ and C′_i(x_s, y_s, θ_s, δ*′) ≥ 0.
+//! For a pair of layers (A holds the points, B the triangles) θ = θ_A is fixed, the
+//! edge normals N_i(θ_A) of B are common to all its grasps, so each pose maps to
+//! (x, y)·N_i and each triangle to its thresholds y_i: inside ⇔ dominance.
+
+use super::csr::{Csr, CsrError};
+use super::nodes::{Layer, NodeSet, node_pose};
+use crate::dominance::dominance_pairs;
+use crate::grasp::Grasp;
+use crate::ics::{Ics, POSE_EPS};
+use rayon::prelude::*;
+
+/// Edges from the points of layer `a` to the triangles of the layers `family` (layers
+/// of one bottom and one face triple: their edge normals are the same), appended to
+/// `out`: one dominance problem for the whole family.
+pub fn layer_family_edges(
+    grasps: &[Grasp],
+    regions: &[Ics],
+    nodes: &NodeSet,
+    a: &Layer,
+    family: &[&Layer],
+    out: &mut Vec<(u32, u32)>,
+) {
+    let theta = grasps[a.grasps[0] as usize].theta;
+    let normals = regions[family[0].grasps[0] as usize].edge_normals(theta);
+    let mut tri_nodes: Vec<u32> = Vec::new();
+    let mut thresholds: Vec<[f64; 3]> = Vec::new();
+    for &g in family.iter().flat_map(|b| b.grasps.iter()) {
+        let r = &regions[g as usize];
+        if !r.range_contains(theta, r.delta_star) {
+            continue;
+        }
+        let base = r.thresholds(theta, r.delta_star);
+        for n in nodes.of_grasp(g) {
+            let node = nodes.nodes[n as usize];
+            let (sq, sr) = (node.sq as f64, node.sr as f64);
+            tri_nodes.push(n);
+            thresholds.push(std::array::from_fn(|i| {
+                base[i] + sq * normals[i][0] + sr * normals[i][1] - POSE_EPS
+            }));
+        }
+    }
+    if thresholds.is_empty() {
+        return;
+    }
+    let mut pt_nodes: Vec<u32> = Vec::new();
+    let mut points: Vec<[f64; 3]> = Vec::new();
+    for &g in &a.grasps {
+        for n in nodes.of_grasp(g) {
+            let [x, y, _] = node_pose(grasps, &nodes.nodes[n as usize]);
+            pt_nodes.push(n);
+            points.push(normals.map(|nr| x * nr[0] + y * nr[1]));
+        }
+    }
+    let mut pairs = Vec::new();
+    dominance_pairs(&points, &thresholds, &mut pairs);
+    out.extend(
+        pairs
+            .into_iter()
+            .map(|(p, t)| (pt_nodes[p as usize], tri_nodes[t as usize]))
+            .filter(|(s, t)| s != t),
+    );
+}
+
+/// Layers grouped by bottom and face triple (each group shares its edge normals).
+fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer>)> {
+    let mut keyed: Vec<((u32, [u32; 3]), &Layer)> = nodes
+        .layers
+        .iter()
+        .map(|l| ((l.bottom, grasps[l.grasps[0] as usize].pins.map(|p| p.face)), l))
+        .collect();
+    keyed.sort_by_key(|(k, l)| (*k, l.grasps[0]));
+    let mut out: Vec<((u32, [u32; 3]), Vec<&Layer>)> = Vec::new();
+    for (k, l) in keyed {
+        match out.last_mut() {
+            Some((lk, v)) if *lk == k => v.push(l),
+            _ => out.push((k, vec![l])),
+        }
+    }
+    out.into_iter().map(|((b, _), v)| (b, v)).collect()
+}
+
+/// Every edge of the graph, in parallel over point layers; deterministic CSR.
+pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
+    let fams = families(grasps, nodes);
+    let chunks: Vec<Vec<(u32, u32)>> = nodes
+        .layers
+        .par_iter()
+        .map(|a| {
+            let mut out = Vec::new();
+            for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
+                layer_family_edges(grasps, regions, nodes, a, fam, &mut out);
+            }
+            out
+        })
+        .collect();
+    Csr::from_edge_chunks(nodes.nodes.len() as u32, &chunks)
+}
+
+/// The brute-force reference: every ordered node pair of a bottom, tested with
+/// [`Ics::contains_pose`] on the shifted region. O(V²); for tests at small K.
+pub fn build_edges_brute(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
+    let n = nodes.nodes.len() as u32;
+    let chunks: Vec<Vec<(u32, u32)>> = (0..n)
+        .into_par_iter()
+        .map(|t| {
+            let tn = nodes.nodes[t as usize];
+            let g = &grasps[tn.grasp as usize];
+            let r = regions[tn.grasp as usize].shifted(tn.sq as f64, tn.sr as f64);
+            let mut out = Vec::new();
+            for s in 0..n {
+                let sn = nodes.nodes[s as usize];
+                if s == t || grasps[sn.grasp as usize].bottom != g.bottom {
+                    continue;
+                }
+                let [x, y, th] = node_pose(grasps, &sn);
+                if r.contains_pose(x, y, th, r.delta_star) {
+                    out.push((s, t));
+                }
+            }
+            out
+        })
+        .collect();
+    Csr::from_edge_chunks(n, &chunks)
+}

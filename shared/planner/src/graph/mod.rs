@@ -1,0 +1,74 @@
+//! The manipulation graph (section 3.2): nodes are grasps shifted over the plate, an
+//! edge s → s′ means the pose of s lies in the maximal ICS of s′, so opening to δ*′,
+//! swapping the pins and closing to δ′0 moves the part from s to s′.
+//!
+//! - [`nodes`]: node layout and layers, ICS of every grasp.
+//! - [`build`]: edges by 3-D dominance, and the brute-force reference.
+//! - [`csr`]: compact adjacency.
+
+pub mod build;
+pub mod csr;
+pub mod nodes;
+
+use crate::grasp::Grasp;
+use crate::gripper::Gripper;
+use crate::ics::Ics;
+use crate::prepared::PreparedPart;
+use csr::{Csr, CsrError};
+use nodes::NodeSet;
+use rayon::prelude::*;
+use std::time::{Duration, Instant};
+
+/// How long each phase of a build took.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BuildTimes {
+    /// δ* of every grasp.
+    pub ics: Duration,
+    /// Node layout and layers.
+    pub nodes: Duration,
+    /// Dominance and CSR.
+    pub edges: Duration,
+}
+
+/// The manipulation graph of a grasp set on one gripper.
+#[derive(Debug, Clone)]
+pub struct ManipulationGraph {
+    /// The grasps the nodes refer to (the feasible ones unless built for `--paper`).
+    pub grasps: Vec<Grasp>,
+    /// The maximal ICS of each grasp.
+    pub regions: Vec<Ics>,
+    /// Nodes and layers.
+    pub nodes: NodeSet,
+    /// Edges s → s′.
+    pub edges: Csr,
+    /// Phase times of the build (zero when loaded).
+    pub times: BuildTimes,
+}
+
+impl ManipulationGraph {
+    /// Builds the graph: ICS of every grasp, every shift, every edge.
+    pub fn build(prep: &PreparedPart, grasps: Vec<Grasp>, gripper: &Gripper) -> Result<Self, CsrError> {
+        let t = Instant::now();
+        let step = gripper.step();
+        let regions: Vec<Ics> =
+            grasps.par_iter().map(|g| crate::ics::compute(&nodes::ics_input(prep, g, step))).collect();
+        let t_ics = t.elapsed();
+        let t = Instant::now();
+        let nodes = NodeSet::new(&grasps, gripper.grid);
+        let t_nodes = t.elapsed();
+        let t = Instant::now();
+        let edges = build::build_edges(&grasps, &regions, &nodes)?;
+        let times = BuildTimes { ics: t_ics, nodes: t_nodes, edges: t.elapsed() };
+        Ok(ManipulationGraph { grasps, regions, nodes, edges, times })
+    }
+
+    /// Number of nodes.
+    pub fn num_nodes(&self) -> u32 {
+        self.nodes.nodes.len() as u32
+    }
+
+    /// Distinct prototypes (layers).
+    pub fn num_layers(&self) -> usize {
+        self.nodes.layers.len()
+    }
+}
