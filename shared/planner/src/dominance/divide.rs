@@ -1,10 +1,15 @@
 //! Divide and conquer on the first coordinate.
 
-use super::presort::{Item, Presorted};
-use super::sweep::{NIL, SweepList};
+use super::dominance_pairs_brute;
+use super::presort::{Item, MAX_INPUTS, Presorted, RED};
+use super::sweep::SweepList;
 
 /// Ranges of at most this many items are solved by direct comparison.
 const LEAF: u32 = 24;
+
+/// Calls with at most this many candidate pairs `n * m` go to the brute force, which is
+/// faster there (no presort, no allocation; see `benches/dominance.rs`).
+const BRUTE_PAIRS: u64 = 8_192;
 
 /// Appends to `out` every pair `(i, j)` such that `points[i]` dominates `thresholds[j]`
 /// (`points[i][k] >= thresholds[j][k]` for `k = 0, 1, 2`), in no particular order.
@@ -12,11 +17,12 @@ const LEAF: u32 = 24;
 /// Output-sensitive divide and conquer (Preparata & Shamos pp. 357–363): `O(N log N + s)`
 /// time for `N = points.len() + thresholds.len()` and `s` pairs, `O(N)` extra space
 /// beside `out`. The result equals [`super::dominance_pairs_brute`] as a set, ties and
-/// duplicates included; inputs with a NaN coordinate take part in no pair.
+/// duplicates included; inputs with a NaN coordinate take part in no pair. Small calls
+/// (at most 8 192 candidate pairs) are answered by the brute force.
 ///
 /// # Panics
 ///
-/// If `points.len() + thresholds.len() >= u32::MAX`.
+/// If `points.len() + thresholds.len() > 2^31 - 1`.
 ///
 /// ```
 /// use pingrip_planner::dominance::dominance_pairs;
@@ -29,10 +35,22 @@ const LEAF: u32 = 24;
 pub fn dominance_pairs(points: &[[f64; 3]], thresholds: &[[f64; 3]], out: &mut Vec<(u32, u32)>) {
     let total = points.len().saturating_add(thresholds.len());
     assert!(
-        u32::try_from(total).is_ok_and(|t| t < NIL),
-        "dominance_pairs: {total} inputs, at most {} supported",
-        NIL - 1
+        total <= MAX_INPUTS,
+        "dominance_pairs: {total} inputs, at most {MAX_INPUTS} supported"
     );
+    if (points.len() as u64) * (thresholds.len() as u64) <= BRUTE_PAIRS {
+        dominance_pairs_brute(points, thresholds, out);
+    } else {
+        divide_and_conquer(points, thresholds, out);
+    }
+}
+
+/// The divide and conquer proper, for any input size (the tests call it directly).
+pub(super) fn divide_and_conquer(
+    points: &[[f64; 3]],
+    thresholds: &[[f64; 3]],
+    out: &mut Vec<(u32, u32)>,
+) {
     if points.is_empty() || thresholds.is_empty() {
         return;
     }
@@ -44,7 +62,7 @@ pub fn dominance_pairs(points: &[[f64; 3]], thresholds: &[[f64; 3]], out: &mut V
     let len = items.len();
     let mut state = Recursion {
         items: &items,
-        list: SweepList::new(len),
+        list: SweepList::new(&items),
         scratch: vec![0; len],
         out,
     };
@@ -60,14 +78,15 @@ struct Recursion<'a> {
 }
 
 impl Recursion<'_> {
-    /// Reports all pairs among ranks `lo..hi`; `by_y`, `by_z` hold exactly those ranks.
+    /// Reports all pairs among ranks `lo..hi`; `by_y`, `by_z` hold exactly those ranks
+    /// (tagged with [`RED`]).
     fn solve(&mut self, lo: u32, hi: u32, by_y: &mut [u32], by_z: &mut [u32]) {
         if hi - lo <= LEAF {
             self.leaf(lo, hi);
             return;
         }
         let mid = lo + (hi - lo) / 2;
-        self.list.cross(self.items, by_y, by_z, mid, self.out);
+        self.list.cross(by_y, by_z, mid, self.out);
         let split = (mid - lo) as usize;
         stable_partition(by_y, mid, &mut self.scratch);
         stable_partition(by_z, mid, &mut self.scratch);
@@ -94,13 +113,14 @@ impl Recursion<'_> {
     }
 }
 
-/// Moves the ranks `< mid` of `ranks` to its front, keeping the order within each part.
+/// Moves the tagged ranks `< mid` of `ranks` to its front, keeping the order within each
+/// part.
 fn stable_partition(ranks: &mut [u32], mid: u32, scratch: &mut [u32]) {
     let mut front = 0;
     let mut back = 0;
     for i in 0..ranks.len() {
         let r = ranks[i];
-        if r < mid {
+        if r & !RED < mid {
             ranks[front] = r;
             front += 1;
         } else {

@@ -9,82 +9,97 @@
 //! the list from the largest third coordinate down to its own, so it costs one step more
 //! than its output. With both orders presorted the step is linear plus output.
 
-use super::presort::Item;
+use super::presort::{Item, RED};
 
 /// Marks the end of the linked list.
-pub(super) const NIL: u32 = u32::MAX;
+const NIL: u32 = u32::MAX;
+
+/// One rank's list node, with the data a report needs, so that the sweep touches a
+/// single array.
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    /// Third coordinate of the item.
+    z: f64,
+    /// Input id of the item.
+    id: u32,
+    prev: u32,
+    next: u32,
+}
 
 /// Reusable linked-list storage, indexed by rank.
 #[derive(Debug)]
 pub(super) struct SweepList {
-    prev: Vec<u32>,
-    next: Vec<u32>,
+    links: Vec<Link>,
 }
 
 impl SweepList {
-    /// Storage for ranks `0..len`.
-    pub(super) fn new(len: usize) -> Self {
-        Self {
-            prev: vec![NIL; len],
-            next: vec![NIL; len],
-        }
+    /// Storage for the ranks of `items`.
+    pub(super) fn new(items: &[Item]) -> Self {
+        let links = items
+            .iter()
+            .map(|it| Link {
+                z: it.z,
+                id: it.id,
+                prev: NIL,
+                next: NIL,
+            })
+            .collect();
+        Self { links }
     }
 
     /// Reports every pair (right-half red, left-half blue) of `lo..hi` split at `mid` that
     /// dominates on the last two coordinates. `by_y` and `by_z` are the ranks `lo..hi` in
-    /// second- and third-coordinate order (blue before red on equal second coordinate).
+    /// second- and third-coordinate order (blue before red on equal second coordinate),
+    /// tagged with [`RED`] so that the colour needs no look-up.
     pub(super) fn cross(
         &mut self,
-        items: &[Item],
         by_y: &[u32],
         by_z: &[u32],
         mid: u32,
         out: &mut Vec<(u32, u32)>,
     ) {
+        let links = &mut self.links;
         let mut tail = NIL;
         let mut alive = 0usize;
-        for &r in by_z {
-            if r >= mid && items[r as usize].red {
-                self.prev[r as usize] = tail;
-                self.next[r as usize] = NIL;
+        for &tag in by_z {
+            let r = tag & !RED;
+            if tag & RED != 0 && r >= mid {
+                links[r as usize].prev = tail;
+                links[r as usize].next = NIL;
                 if tail != NIL {
-                    self.next[tail as usize] = r;
+                    links[tail as usize].next = r;
                 }
                 tail = r;
                 alive += 1;
             }
         }
-        for &r in by_y {
+        for &tag in by_y {
             if alive == 0 {
                 break;
             }
-            let item = &items[r as usize];
-            if r >= mid {
-                if item.red {
-                    tail = self.unlink(r, tail);
+            let r = tag & !RED;
+            if tag & RED != 0 {
+                if r >= mid {
+                    // Unlink r; the sweep has passed its second coordinate.
+                    let Link { prev, next, .. } = links[r as usize];
+                    if prev != NIL {
+                        links[prev as usize].next = next;
+                    }
+                    if next != NIL {
+                        links[next as usize].prev = prev;
+                    } else {
+                        tail = prev;
+                    }
                     alive -= 1;
                 }
-            } else if !item.red {
+            } else if r < mid {
+                let (z, blue) = (links[r as usize].z, links[r as usize].id);
                 let mut c = tail;
-                while c != NIL && items[c as usize].z >= item.z {
-                    out.push((items[c as usize].id, item.id));
-                    c = self.prev[c as usize];
+                while c != NIL && links[c as usize].z >= z {
+                    out.push((links[c as usize].id, blue));
+                    c = links[c as usize].prev;
                 }
             }
-        }
-    }
-
-    /// Removes `r` from the list and returns the new tail.
-    fn unlink(&mut self, r: u32, tail: u32) -> u32 {
-        let (p, n) = (self.prev[r as usize], self.next[r as usize]);
-        if p != NIL {
-            self.next[p as usize] = n;
-        }
-        if n != NIL {
-            self.prev[n as usize] = p;
-            tail
-        } else {
-            p
         }
     }
 }

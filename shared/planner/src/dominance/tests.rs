@@ -1,15 +1,20 @@
 //! The divide and conquer must agree with the brute force as a set of pairs.
 
+use super::divide::divide_and_conquer;
 use super::{dominance_pairs, dominance_pairs_brute};
 use proptest::prelude::*;
 
 /// Reported `(point, threshold)` pairs.
 type Pairs = Vec<(u32, u32)>;
 
-/// Both algorithms' outputs, sorted, after checking the fast one has no duplicates.
+/// The divide and conquer's and the brute force's outputs, sorted, after checking that
+/// the former has no duplicates and that the public entry point agrees.
 fn both(points: &[[f64; 3]], thresholds: &[[f64; 3]]) -> (Pairs, Pairs) {
     let mut fast = Vec::new();
-    dominance_pairs(points, thresholds, &mut fast);
+    divide_and_conquer(points, thresholds, &mut fast);
+    let mut public = Vec::new();
+    dominance_pairs(points, thresholds, &mut public);
+    public.sort_unstable();
     let mut slow = Vec::new();
     dominance_pairs_brute(points, thresholds, &mut slow);
     fast.sort_unstable();
@@ -17,6 +22,10 @@ fn both(points: &[[f64; 3]], thresholds: &[[f64; 3]]) -> (Pairs, Pairs) {
     let reported = fast.len();
     fast.dedup();
     assert_eq!(fast.len(), reported, "a pair was reported twice");
+    assert_eq!(
+        public, fast,
+        "dominance_pairs differs from the divide and conquer"
+    );
     (fast, slow)
 }
 
@@ -86,6 +95,7 @@ fn empty_inputs_report_nothing() {
     ] {
         let mut out = vec![(9, 9)];
         dominance_pairs(p, t, &mut out);
+        divide_and_conquer(p, t, &mut out);
         assert_eq!(out, vec![(9, 9)]);
     }
 }
