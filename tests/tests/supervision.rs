@@ -195,3 +195,43 @@ fn parallel_domains_with_the_same_service_names_do_not_interfere() {
     assert_ne!(ra.pid, rb.pid);
     wait_for_echo(&b, "echo");
 }
+
+fn service_stops_gracefully_on(sig: i32, tag: &str) {
+    use std::os::unix::process::{CommandExt, ExitStatusExt};
+    let d = TestDomain::new(tag);
+    let mut cfg = pingrip_runtime::ServiceConfig::new("echo");
+    cfg.iceoryx = d.settings();
+    let mut child = std::process::Command::new(ECHO)
+        .envs(cfg.to_env())
+        .env("RUST_LOG", "warn")
+        .process_group(0)
+        .spawn()
+        .unwrap();
+    wait_for_echo(&d, "echo");
+    // SAFETY: kill(2) on our own child.
+    #[allow(unsafe_code, reason = "kill(2) needs libc")]
+    unsafe {
+        libc::kill(child.id() as i32, sig);
+    }
+    let exit = poll_until(DEADLINE, "the service to exit", || {
+        child.try_wait().unwrap()
+    });
+    assert_eq!(
+        (exit.code(), exit.signal()),
+        (Some(0), None),
+        "a graceful stop exits 0"
+    );
+    // Its Drop removed its ports: nothing but the per-prefix global_mgmt is left.
+    let shm = d.shm_leftovers();
+    assert!(shm.iter().all(|n| n.ends_with(".global_mgmt")), "{shm:?}");
+}
+
+#[test]
+fn runtime_service_stops_gracefully_on_sigterm() {
+    service_stops_gracefully_on(libc::SIGTERM, "svc-sigterm");
+}
+
+#[test]
+fn runtime_service_stops_gracefully_on_sigint() {
+    service_stops_gracefully_on(libc::SIGINT, "svc-sigint");
+}
