@@ -383,6 +383,7 @@ mod tests {
             }
         }
         got.sort();
+        want.sort();
         assert_eq!(got, want);
     }
 

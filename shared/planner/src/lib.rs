@@ -14,6 +14,7 @@ pub mod graph;
 pub mod grasp;
 pub mod gripper;
 pub mod ics;
+pub mod plan;
 pub mod prepared;
 pub mod search;
 

@@ -1,0 +1,157 @@
+//! In-hand manipulation plans: the steps of a path in the manipulation graph, their
+//! actuation time, and the check against the cell's limits.
+//!
+//! Executing an edge s → s′: retract the pins of s, move the jaw to δ*′, set the pins
+//! of s′ (absolute heights, most clearance), close to δ′0. The part, in V(δ*′) of s′,
+//! is driven to the immobilizing pose of s′ as the jaw closes (Lemma 2).
+
+use crate::graph::ManipulationGraph;
+use crate::gripper::Gripper;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A pin command: absolute grid position and extension (steps).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PinCommand {
+    /// Column.
+    pub q: i32,
+    /// Row.
+    pub r: i32,
+    /// Extension in steps (0 = retracted).
+    pub h: i32,
+}
+
+/// One step of a plan (one regrasp).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanStep {
+    /// Node the part leaves.
+    pub from: u32,
+    /// Node the part reaches.
+    pub to: u32,
+    /// Pins to retract (absolute positions).
+    pub retract: Vec<[i32; 2]>,
+    /// Pins to set.
+    pub set: [PinCommand; 3],
+    /// Jaw separation to open to (δ*′, absolute, mm).
+    pub open_to: f64,
+    /// Jaw separation to close to (δ′0, absolute, mm).
+    pub close_to: f64,
+    /// Pose of the part after the step: x, y (mm) and θ (rad), gripper frame.
+    pub pose_after: [f64; 3],
+    /// Actuation time of the step (s).
+    pub seconds: f64,
+}
+
+/// A plan: the node path and its steps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// Nodes from start to goal.
+    pub nodes: Vec<u32>,
+    /// One step per edge.
+    pub steps: Vec<PlanStep>,
+    /// Sum of the steps' actuation times (s).
+    pub seconds: f64,
+}
+
+/// A plan step the cell cannot execute.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LimitError {
+    /// The jaw would leave the actuator's range.
+    #[error("step {step}: jaw separation {jaw:.3} mm is outside the actuator range [{min}, {max}] mm")]
+    Jaw {
+        /// Step index (0-based).
+        step: usize,
+        /// The offending separation (mm).
+        jaw: f64,
+        /// Range minimum (mm).
+        min: f64,
+        /// Range maximum (mm).
+        max: f64,
+    },
+    /// A pin command is off the plate or beyond the extension range.
+    #[error("step {step}: pin ({q}, {r}) at extension {h} is outside the {k}×{k} plate or 0..{levels}")]
+    Pin {
+        /// Step index.
+        step: usize,
+        /// Column.
+        q: i32,
+        /// Row.
+        r: i32,
+        /// Extension.
+        h: i32,
+        /// Grid size.
+        k: u32,
+        /// Height levels.
+        levels: u32,
+    },
+}
+
+/// Absolute pin commands, closed jaw δ0 and open jaw δ* (mm) of a node.
+pub fn node_placement(graph: &ManipulationGraph, gripper: &Gripper, n: u32) -> ([PinCommand; 3], f64, f64) {
+    let node = graph.nodes.nodes[n as usize];
+    let g = &graph.grasps[node.grasp as usize];
+    let offset = gripper.height_levels as i32 - 1 - g.pins.iter().map(|p| p.h).max().unwrap_or(0);
+    let pins = g.pins.map(|p| PinCommand { q: p.q + node.sq as i32, r: p.r + node.sr as i32, h: p.h + offset });
+    let lift = offset as f64 * gripper.height_step;
+    let close = g.delta * gripper.pitch + lift;
+    let open = graph.regions[node.grasp as usize].delta_star * gripper.pitch + lift;
+    (pins, close, open)
+}
+
+/// Actuation time (s) of the edge s → t: retract, jaw to δ*′, set, close.
+pub fn step_seconds(graph: &ManipulationGraph, gripper: &Gripper, s: u32, t: u32) -> f64 {
+    let (ps, close_s, _) = node_placement(graph, gripper, s);
+    let (pt, close_t, open_t) = node_placement(graph, gripper, t);
+    let travel = |h: i32| h as f64 * gripper.height_step / gripper.pin_speed;
+    let retract = ps.iter().map(|p| travel(p.h)).fold(0.0, f64::max);
+    let set = pt.iter().map(|p| travel(p.h)).fold(0.0, f64::max);
+    retract + set + ((open_t - close_s).abs() + (open_t - close_t).abs()) / gripper.jaw_speed
+}
+
+/// The steps of a node path.
+pub fn plan_from_path(graph: &ManipulationGraph, gripper: &Gripper, path: Vec<u32>) -> Plan {
+    let mut steps = Vec::with_capacity(path.len().saturating_sub(1));
+    for w in path.windows(2) {
+        let (s, t) = (w[0], w[1]);
+        let (ps, _, _) = node_placement(graph, gripper, s);
+        let (pt, close, open) = node_placement(graph, gripper, t);
+        let [x, y, th] = crate::graph::nodes::node_pose(&graph.grasps, &graph.nodes.nodes[t as usize]);
+        steps.push(PlanStep {
+            from: s,
+            to: t,
+            retract: ps.iter().map(|p| [p.q, p.r]).collect(),
+            set: pt,
+            open_to: open,
+            close_to: close,
+            pose_after: [x * gripper.pitch, y * gripper.pitch, th],
+            seconds: step_seconds(graph, gripper, s, t),
+        });
+    }
+    let seconds = steps.iter().map(|s| s.seconds).sum();
+    Plan { nodes: path, steps, seconds }
+}
+
+/// Checks every step against the cell: jaw range, plate and extension range.
+pub fn check_limits(plan: &Plan, gripper: &Gripper) -> Result<(), LimitError> {
+    for (i, s) in plan.steps.iter().enumerate() {
+        for jaw in [s.open_to, s.close_to] {
+            if jaw < gripper.jaw_min - 1e-9 || jaw > gripper.jaw_max + 1e-9 {
+                return Err(LimitError::Jaw { step: i, jaw, min: gripper.jaw_min, max: gripper.jaw_max });
+            }
+        }
+        for p in &s.set {
+            let k = gripper.grid as i32;
+            if p.q < 0 || p.r < 0 || p.q >= k || p.r >= k || p.h < 0 || p.h >= gripper.height_levels as i32 {
+                return Err(LimitError::Pin {
+                    step: i,
+                    q: p.q,
+                    r: p.r,
+                    h: p.h,
+                    k: gripper.grid,
+                    levels: gripper.height_levels,
+                });
+            }
+        }
+    }
+    Ok(())
+}
