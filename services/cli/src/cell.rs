@@ -1,0 +1,278 @@
+//! The cell file (`deploy/cell.toml`): the gripper and the planner's load options.
+//!
+//! Found through `--cell FILE`, else `$PINGRIP_CELL`, else the copy of
+//! `deploy/cell.toml` compiled into the binary, so `pingrip` runs from any directory.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use pingrip_planner::Gripper;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// The environment variable naming a cell file when `--cell` is not given.
+pub const CELL_ENV: &str = "PINGRIP_CELL";
+
+/// `deploy/cell.toml` as it was when the binary was built.
+pub const EMBEDDED_CELL: &str = include_str!("../../../deploy/cell.toml");
+
+/// The default coplanarity tolerance (relative to the bounding-box diagonal).
+pub const DEFAULT_COPLANAR_TOLERANCE: f64 = 1e-6;
+
+/// The whole cell file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct CellFile {
+    /// The gripper (every key required: a cell must say what hardware it is).
+    pub gripper: Gripper,
+    /// Planner options; the section and each key are optional.
+    #[serde(default)]
+    pub planner: PlannerSection,
+}
+
+/// The `[planner]` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct PlannerSection {
+    /// Coplanarity tolerance of mesh loading, relative to the bounding-box diagonal.
+    #[serde(default = "default_coplanar_tolerance")]
+    pub coplanar_tolerance: f64,
+}
+
+fn default_coplanar_tolerance() -> f64 {
+    DEFAULT_COPLANAR_TOLERANCE
+}
+
+impl Default for PlannerSection {
+    fn default() -> Self {
+        PlannerSection {
+            coplanar_tolerance: DEFAULT_COPLANAR_TOLERANCE,
+        }
+    }
+}
+
+/// Where the cell came from (for messages and the summary).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CellSource {
+    /// `--cell FILE`.
+    Flag(PathBuf),
+    /// `$PINGRIP_CELL`.
+    Env(PathBuf),
+    /// The copy compiled into the binary.
+    Embedded,
+}
+
+impl CellSource {
+    /// `file:line (from $PINGRIP_CELL)`: the source with a line, for messages.
+    pub fn at(&self, line: Option<usize>) -> String {
+        let line = line.map(|l| format!(":{l}")).unwrap_or_default();
+        match self {
+            CellSource::Flag(p) => format!("{}{line}", p.display()),
+            CellSource::Env(p) => format!("{}{line} (from ${CELL_ENV})", p.display()),
+            CellSource::Embedded => format!("built-in deploy/cell.toml{line}"),
+        }
+    }
+}
+
+impl fmt::Display for CellSource {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.at(None))
+    }
+}
+
+/// Why the cell could not be read.
+#[derive(Debug, Error)]
+pub enum CellError {
+    /// The file could not be read.
+    #[error("cell file {source_name}: cannot read it: {error}")]
+    Read {
+        /// Where it was looked for.
+        source_name: CellSource,
+        /// The I/O failure.
+        error: std::io::Error,
+    },
+    /// The TOML is malformed, a key is unknown or missing, or a value has the wrong type.
+    #[error("cell file {}: {message}", source_name.at(*line))]
+    Parse {
+        /// Which file.
+        source_name: CellSource,
+        /// 1-based line of the problem, when TOML gives a position.
+        line: Option<usize>,
+        /// What is wrong, with the key when it can be told.
+        message: String,
+    },
+    /// A value parses but makes no sense (a gripper parameter, a tolerance).
+    #[error("cell file {source_name}: {message}")]
+    Invalid {
+        /// Which file.
+        source_name: CellSource,
+        /// What is wrong, naming the key.
+        message: String,
+    },
+}
+
+/// A cell read from its source, before flag overrides.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedCell {
+    /// The parsed file.
+    pub file: CellFile,
+    /// Where it came from.
+    pub source: CellSource,
+}
+
+/// Finds the cell: `flag`, else `$PINGRIP_CELL` (when set and not empty), else the
+/// embedded copy.
+pub fn locate(flag: Option<&Path>) -> CellSource {
+    if let Some(p) = flag {
+        return CellSource::Flag(p.to_path_buf());
+    }
+    match std::env::var_os(CELL_ENV) {
+        Some(p) if !p.is_empty() => CellSource::Env(PathBuf::from(p)),
+        _ => CellSource::Embedded,
+    }
+}
+
+/// Reads and parses the cell from `source`. Values are not validated here: flags may
+/// still override them (see [`crate::gripper_args`]).
+pub fn load(source: CellSource) -> Result<LoadedCell, CellError> {
+    let text = match &source {
+        CellSource::Flag(p) | CellSource::Env(p) => match std::fs::read_to_string(p) {
+            Ok(t) => t,
+            Err(error) => {
+                return Err(CellError::Read {
+                    source_name: source,
+                    error,
+                });
+            }
+        },
+        CellSource::Embedded => EMBEDDED_CELL.to_owned(),
+    };
+    let file = parse(&text).map_err(|(line, message)| CellError::Parse {
+        source_name: source.clone(),
+        line,
+        message,
+    })?;
+    Ok(LoadedCell { file, source })
+}
+
+/// Parses cell TOML; an error is the 1-based line (when known) and the message, which
+/// names the key (`gripper.grid: ...`) when the position points at one.
+pub fn parse(text: &str) -> Result<CellFile, (Option<usize>, String)> {
+    toml::from_str(text).map_err(|e| {
+        let message = e.message().trim_end().to_owned();
+        match e.span() {
+            Some(span) => {
+                let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+                let message = match key_at(text, line) {
+                    Some(key) => format!("{key}: {message}"),
+                    None => message,
+                };
+                (Some(line), message)
+            }
+            None => (None, message),
+        }
+    })
+}
+
+/// The dotted key (`section.key`) assigned on 1-based `line`, if the line is `key = ..`;
+/// the section alone if the line is a `[section]` header.
+fn key_at(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?.trim();
+    let section = lines[..line - 1]
+        .iter()
+        .rev()
+        .map(|l| l.trim())
+        .find_map(header)
+        .unwrap_or_default();
+    if let Some(h) = header(here) {
+        return Some(format!("[{h}]"));
+    }
+    let (key, _) = here.split_once('=')?;
+    let key = key.trim().trim_matches('"');
+    if key.is_empty() || key.starts_with('#') {
+        return None;
+    }
+    Some(if section.is_empty() {
+        key.to_owned()
+    } else {
+        format!("{section}.{key}")
+    })
+}
+
+/// The name of a `[section]` header line.
+fn header(line: &str) -> Option<&str> {
+    let inner = line.strip_prefix('[')?.split(']').next()?;
+    (!inner.starts_with('[')).then(|| inner.trim())
+}
+
+impl CellFile {
+    /// Checks the values (the gripper's and the planner's); messages name the key.
+    pub fn validate(&self) -> Result<(), String> {
+        self.gripper
+            .validate()
+            .map_err(|e| format!("gripper.{} = {}: {}", e.field, e.value, e.why))?;
+        let t = self.planner.coplanar_tolerance;
+        if !(t.is_finite() && t > 0.0) {
+            return Err(format!(
+                "planner.coplanar-tolerance = {t}: must be a positive number"
+            ));
+        }
+        Ok(())
+    }
+
+    /// The cell as TOML (for `pingrip cell`).
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedded_cell_is_the_planner_default() {
+        let cell = parse(EMBEDDED_CELL).expect("embedded cell parses");
+        assert_eq!(cell.gripper, Gripper::default());
+        assert_eq!(cell.planner, PlannerSection::default());
+        assert_eq!(cell.validate(), Ok(()));
+    }
+
+    #[test]
+    fn unknown_key_names_line_and_key() {
+        let text = "[gripper]\ngrid = 8\npitchh = 10.0\n";
+        let (line, msg) = parse(text).unwrap_err();
+        assert_eq!(line, Some(3));
+        assert!(msg.starts_with("gripper.pitchh: "), "{msg}");
+        assert!(msg.contains("unknown field"), "{msg}");
+    }
+
+    #[test]
+    fn wrong_type_names_the_key() {
+        let text = EMBEDDED_CELL.replace("grid = 8", "grid = \"eight\"");
+        let (line, msg) = parse(&text).unwrap_err();
+        let expected = text.lines().position(|l| l.starts_with("grid")).unwrap() + 1;
+        assert_eq!(line, Some(expected));
+        assert!(msg.starts_with("gripper.grid: "), "{msg}");
+    }
+
+    #[test]
+    fn missing_key_is_named() {
+        let text = EMBEDDED_CELL.replace("jaw-max = 120.0", "");
+        let (_, msg) = parse(&text).unwrap_err();
+        assert!(msg.contains("jaw-max"), "{msg}");
+    }
+
+    #[test]
+    fn planner_section_is_optional() {
+        let text = EMBEDDED_CELL.split("[planner]").next().unwrap().to_owned();
+        assert_eq!(parse(&text).unwrap().planner, PlannerSection::default());
+    }
+
+    #[test]
+    fn toml_round_trips() {
+        let cell = parse(EMBEDDED_CELL).unwrap();
+        assert_eq!(parse(&cell.to_toml().unwrap()).unwrap(), cell);
+    }
+}

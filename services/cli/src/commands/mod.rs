@@ -1,0 +1,4 @@
+//! One file per subcommand, each a `run(args)`.
+
+pub mod cell;
+pub mod grasps;

@@ -1,0 +1,60 @@
+//! `pingrip`, the operator command line of the pin-array grasp planner.
+//!
+//! `main.rs` only parses, sets up logging and calls [`run`]; everything else lives here
+//! so tests can drive it in-process.
+//!
+//! - [`cli`]: the clap types (`pingrip <SUBCOMMAND>`).
+//! - [`cell`]: the cell file (`deploy/cell.toml`) and where it is found.
+//! - [`gripper_args`]: `--cell` and the gripper flags every subcommand shares.
+//! - [`part_args`]: `PART` and `--unit`.
+//! - [`commands`]: one file per subcommand.
+//! - [`report`]: the summary table and the JSON output.
+//! - [`progress`]: the terminal progress bar.
+#![warn(missing_docs)]
+
+pub mod cell;
+pub mod cli;
+pub mod commands;
+pub mod gripper_args;
+pub mod part_args;
+pub mod progress;
+pub mod report;
+
+use std::io::Write;
+
+use cli::{Cli, Command};
+
+/// Runs one parsed command line, writing results to `out` and the human summary to
+/// `err` where `out` must stay machine-readable (`--json -`).
+pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
+    match &cli.command {
+        Command::Grasps(args) => {
+            let _span = tracing::info_span!("grasps", part = %args.part.part.display()).entered();
+            commands::grasps::run(args, out, err)
+        }
+        Command::Cell(args) => commands::cell::run(args, out),
+    }
+}
+
+/// The error and its causes, one per line, each cause once (a cause whose text the
+/// message before it already contains is left out).
+pub fn error_report(e: &anyhow::Error) -> String {
+    let mut text = format!("pingrip: {e}");
+    let mut last = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !last.contains(&c) {
+            text.push_str(&format!("\n  caused by: {c}"));
+        }
+        last = c;
+    }
+    text
+}
+
+/// True when the error comes from writing to a closed pipe.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}

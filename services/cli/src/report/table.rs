@@ -1,0 +1,183 @@
+//! The human summary of `pingrip grasps`: part, cell, one Table-1 style row per bottom
+//! support, totals, why a bottom has no grasp, and the elapsed time.
+
+use std::io::{self, Write};
+use std::time::Duration;
+
+use pingrip_geometry::Part;
+use pingrip_planner::GraspSet;
+
+use super::why_none::why_no_grasp;
+use crate::gripper_args::Cell;
+
+/// What the summary shows.
+#[derive(Debug)]
+pub struct Summary<'a> {
+    /// The loaded part.
+    pub part: &'a Part,
+    /// The cell in force.
+    pub cell: &'a Cell,
+    /// The enumeration's result.
+    pub set: &'a GraspSet,
+    /// Physical checks skipped.
+    pub paper: bool,
+    /// Time to load and validate the part.
+    pub load_time: Duration,
+    /// Time of the enumeration.
+    pub enumerate_time: Duration,
+}
+
+const HEADER: [&str; 8] = ["bottom", "kind", "grasps", "feasible", "G", "N", "S", "P+S"];
+
+/// Writes the summary.
+pub fn write_summary(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
+    write_part(out, s)?;
+    write_cell(out, s)?;
+    writeln!(out)?;
+    write_table(out, s)?;
+    write_diagnostics(out, s)?;
+    writeln!(
+        out,
+        "elapsed: {:.3} s (load {:.3} s, enumerate {:.3} s)",
+        (s.load_time + s.enumerate_time).as_secs_f64(),
+        s.load_time.as_secs_f64(),
+        s.enumerate_time.as_secs_f64()
+    )
+}
+
+fn write_part(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
+    let r = &s.part.report;
+    writeln!(
+        out,
+        "part:    {}: {} triangles, {} planar faces after merging, {} convex faces, \
+         {} bottom supports",
+        s.part.name,
+        r.triangles_in,
+        r.planar_faces,
+        r.convex_faces,
+        s.part.hull.len()
+    )?;
+    for note in &r.notes {
+        writeln!(out, "note:    {note}")?;
+    }
+    Ok(())
+}
+
+fn write_cell(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
+    let g = &s.cell.gripper;
+    let overrides = if s.cell.overrides.is_empty() {
+        String::new()
+    } else {
+        format!(", overridden by {}", s.cell.overrides.join(" "))
+    };
+    writeln!(out, "cell:    {}{overrides}", s.cell.source)?;
+    writeln!(
+        out,
+        "gripper: {k}×{k} pins, pitch {} mm, pin radius {} mm, {} heights × {} mm, jaw {}–{} mm",
+        g.pitch,
+        g.pin_radius,
+        g.height_levels,
+        g.height_step,
+        g.jaw_min,
+        g.jaw_max,
+        k = g.grid
+    )?;
+    let mode = if s.paper {
+        "paper (Lemma 1 only, physical checks skipped)"
+    } else {
+        "Lemma 1 + physical checks (jaw range, plate and shaft clearance)"
+    };
+    writeln!(out, "mode:    {mode}")
+}
+
+fn write_table(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
+    let mut rows: Vec<[String; 8]> = s
+        .set
+        .per_bottom
+        .iter()
+        .map(|b| {
+            [
+                b.bottom.to_string(),
+                b.kind.as_str().to_owned(),
+                b.grasps.to_string(),
+                b.feasible_grasps.to_string(),
+                b.prototypes.to_string(),
+                b.candidates.none.to_string(),
+                b.candidates.shell.to_string(),
+                b.candidates.projection_shell.to_string(),
+            ]
+        })
+        .collect();
+    let sum = |f: &dyn Fn(&pingrip_planner::grasp::BottomSummary) -> u64| -> String {
+        s.set.per_bottom.iter().map(f).sum::<u64>().to_string()
+    };
+    let total = [
+        "total".to_owned(),
+        String::new(),
+        s.set.grasps.len().to_string(),
+        s.set.feasible().to_string(),
+        s.set.prototypes().to_string(),
+        sum(&|b| b.candidates.none),
+        sum(&|b| b.candidates.shell),
+        sum(&|b| b.candidates.projection_shell),
+    ];
+    let header = HEADER.map(str::to_owned);
+    let mut widths = header.clone().map(|h| h.chars().count());
+    for row in rows.iter().chain([&total]) {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let line = |out: &mut dyn Write, row: &[String; 8]| -> io::Result<()> {
+        let mut text = String::new();
+        for (i, (cell, w)) in row.iter().zip(widths).enumerate() {
+            if i > 0 {
+                text.push_str("  ");
+            }
+            // The kind is text: left-aligned; every other column is a number.
+            if i == 1 {
+                text.push_str(&format!("{cell:<w$}"));
+            } else {
+                text.push_str(&format!("{cell:>w$}"));
+            }
+        }
+        writeln!(out, "{}", text.trim_end())
+    };
+    line(out, &header)?;
+    let rule: usize = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
+    writeln!(out, "{}", "-".repeat(rule))?;
+    for row in &mut rows {
+        line(out, row)?;
+    }
+    writeln!(out, "{}", "-".repeat(rule))?;
+    line(out, &total)
+}
+
+fn write_diagnostics(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
+    let g = &s.cell.gripper;
+    if s.set.per_bottom.is_empty() {
+        return writeln!(out, "no grasp: the part has no bottom support");
+    }
+    if s.set.grasps.is_empty() {
+        writeln!(out, "no grasp on any bottom support:")?;
+    }
+    for b in &s.set.per_bottom {
+        if b.grasps == 0 {
+            writeln!(out, "bottom {}: no grasp: {}", b.bottom, why_no_grasp(b, g))?;
+        } else if b.feasible_grasps == 0 {
+            let first = s
+                .set
+                .grasps
+                .iter()
+                .find(|x| x.bottom == b.bottom)
+                .and_then(|x| x.feasibility.reason.as_deref())
+                .unwrap_or("unknown");
+            writeln!(
+                out,
+                "bottom {}: {} grasps, none physically feasible (first: {first})",
+                b.bottom, b.grasps
+            )?;
+        }
+    }
+    Ok(())
+}

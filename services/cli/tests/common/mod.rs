@@ -1,0 +1,62 @@
+//! Running the built `pingrip` binary in tests.
+
+#![allow(dead_code)] // each test file uses its own subset of the helpers
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The tetrahedron shipped in deploy/parts.
+pub fn tetrahedron() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts/tetrahedron.obj")
+}
+
+/// The default cell file.
+pub fn cell_toml() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml")
+}
+
+/// `pingrip` with `args`, $PINGRIP_CELL unset so the built-in cell is used.
+pub fn pingrip(args: &[&str]) -> Output {
+    pingrip_env(args, None)
+}
+
+/// `pingrip` with `args` and $PINGRIP_CELL set to `cell` (or unset).
+pub fn pingrip_env(args: &[&str], cell: Option<&Path>) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_pingrip"));
+    cmd.args(args)
+        .env_remove("PINGRIP_CELL")
+        .env_remove("RUST_LOG");
+    if let Some(c) = cell {
+        cmd.env("PINGRIP_CELL", c);
+    }
+    cmd.output().expect("the pingrip binary runs")
+}
+
+/// stdout as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// stderr as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh directory for one test under cargo's temporary target directory.
+pub fn temp_dir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("pingrip-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create the test directory");
+    dir
+}
+
+/// Runs `grasps` on the tetrahedron with `extra` flags and `--json -`; the parsed JSON.
+pub fn grasps_json(extra: &[&str]) -> serde_json::Value {
+    let part = tetrahedron();
+    let mut args = vec!["grasps", part.to_str().expect("utf-8 path"), "--json", "-"];
+    args.extend_from_slice(extra);
+    let out = pingrip(&args);
+    assert!(out.status.success(), "pingrip failed: {}", stderr(&out));
+    serde_json::from_slice(&out.stdout).expect("stdout is valid JSON")
+}
