@@ -89,3 +89,64 @@ fn invalid_config_is_a_clear_error() {
         "{err}"
     );
 }
+
+/// Echo that fails (before answering) on the value 13: the loop must log and go on.
+#[derive(Debug)]
+struct FailsOn13 {
+    server: iceoryx2::port::server::Server<pingrip_runtime::Ipc, u64, (), u64, ()>,
+    notifier: iceoryx2::port::notifier::Notifier<pingrip_runtime::Ipc>,
+}
+
+impl pingrip_runtime::Handler for FailsOn13 {
+    fn setup(setup: &mut pingrip_runtime::Setup<'_>) -> pingrip_runtime::HandlerResult<Self> {
+        let name = echo_service(&setup.config().name);
+        let svc = setup
+            .node()
+            .service_builder(&pingrip_runtime::service_name(&name)?)
+            .request_response::<u64, u64>()
+            .open_or_create()
+            .map_err(|e| format!("{e:?}"))?;
+        let server = svc
+            .server_builder()
+            .create()
+            .map_err(|e| format!("{e:?}"))?;
+        let notifier = setup.notifier(&name)?;
+        setup.wake_on(&name)?;
+        Ok(Self { server, notifier })
+    }
+
+    fn poll(
+        &mut self,
+        _: &pingrip_runtime::Context<'_>,
+    ) -> pingrip_runtime::HandlerResult<pingrip_runtime::Work> {
+        let Some(req) = self.server.receive().map_err(|e| format!("{e:?}"))? else {
+            return Ok(pingrip_runtime::Work::Idle);
+        };
+        if *req.payload() == 13 {
+            return Err("request 13 is unlucky".into());
+        }
+        req.send_copy(*req.payload())
+            .map_err(|e| format!("{e:?}"))?;
+        self.notifier.notify().map_err(|e| format!("{e:?}"))?;
+        Ok(pingrip_runtime::Work::Busy)
+    }
+}
+
+#[test]
+fn a_failing_request_is_logged_and_the_service_keeps_serving() {
+    let d = TestDomain::new("rt-errors");
+    let cfg = config(&d, "flaky");
+    let shutdown = Shutdown::new();
+    let worker = {
+        let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
+        std::thread::spawn(move || run::<FailsOn13>(&cfg, &shutdown))
+    };
+    let svc = echo_service("flaky");
+    poll_until(DEADLINE, "an echo", || {
+        ping(&d.config, &svc, 1, Duration::from_millis(500)).ok()
+    });
+    assert!(ping(&d.config, &svc, 13, Duration::from_millis(200)).is_err());
+    assert_eq!(ping(&d.config, &svc, 14, DEADLINE).unwrap(), 14);
+    shutdown.request();
+    assert_eq!(worker.join().unwrap().unwrap(), StopReason::Requested);
+}

@@ -62,11 +62,7 @@ pub fn cli_main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Status { timeout_ms } => {
-            let cfg = match cell.iceoryx_settings().to_config() {
-                Ok(c) => c,
-                Err(e) => return fail(&e),
-            };
-            match crate::query_status(&cfg, Duration::from_millis(timeout_ms)) {
+            match crate::query_cell_status(&cell, Duration::from_millis(timeout_ms)) {
                 Ok(rows) => {
                     println!(
                         "{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT",

@@ -4,7 +4,7 @@
 //! * [`run`] supervises until a stop request (SIGTERM/SIGINT through
 //!   [`Shutdown::with_signals`](pingrip_runtime::Shutdown::with_signals), or an
 //!   in-process [`Shutdown::request`](pingrip_runtime::Shutdown::request)).
-//! * [`query_status`] asks a running supervisor for its [`ChildStatus`](pingrip_wire::ChildStatus) table.
+//! * [`query_status`] / [`query_cell_status`] ask a running supervisor for its [`ChildStatus`](pingrip_wire::ChildStatus) table.
 //! * [`cli_main`] is the whole `pingrip-supervisor` binary.
 //!
 //! Per child: spawned in its own process group with `PINGRIP_*` environment
@@ -33,5 +33,5 @@ pub use config::{
     SupervisorSection,
 };
 pub use policy::{Backoff, Decision, RestartPolicy, RestartTracker};
-pub use status::{StatusError, StatusServer, is_remote_error, query_status};
+pub use status::{StatusError, StatusServer, is_remote_error, query_cell_status, query_status};
 pub use supervisor::{SupervisorError, run};

@@ -177,6 +177,15 @@ pub fn query_status(cfg: &Config, timeout: Duration) -> Result<Vec<ChildStatus>,
     reply.ok_or(StatusError::Timeout(timeout))
 }
 
+/// [`query_status`] for the cell described by `cell` (what the CLI calls).
+pub fn query_cell_status(
+    cell: &crate::CellConfig,
+    timeout: Duration,
+) -> Result<Vec<ChildStatus>, StatusError> {
+    let cfg = cell.iceoryx_settings().to_config()?;
+    query_status(&cfg, timeout)
+}
+
 /// Convenience for callers holding an error code (keeps `ErrorCode` in the public API).
 pub fn is_remote_error(e: &StatusError, code: ErrorCode) -> bool {
     matches!(e, StatusError::Wire(WireError::Remote { code: c, .. }) if *c == code)
