@@ -4,7 +4,9 @@
 //! An artifact is a list of named byte sections; the planner decides what goes in them
 //! (see [`u32s_to_bytes`] / [`bytes_to_u32s`] and the `f64` twins for flat arrays).
 //! [`read_artifact`] loads everything; [`ArtifactFile`] verifies the header and then
-//! loads single sections, decoding `u32`/`f64` arrays while checksumming them. Every
+//! loads single sections, decoding `u32`/`f64` arrays while checksumming them. A type
+//! implementing [`Payload`] (e.g. [`Csr`](crate::graph::csr::Csr)) names its own
+//! sections and is saved and loaded whole with [`save_payload`] / [`load_payload`]. Every
 //! byte of the file is covered by a checksum, so a damaged file is reported, never
 //! returned as data, and an artifact built for another part, gripper or algorithm version
 //! is reported as [`ArtifactError::StaleKey`] so the caller rebuilds.
@@ -47,6 +49,7 @@
 mod error;
 mod key;
 mod layout;
+mod payload;
 mod read;
 mod reader;
 mod slices;
@@ -57,6 +60,7 @@ mod write;
 pub use error::ArtifactError;
 pub use key::{ArtifactKey, hash_bytes};
 pub use layout::{FORMAT_VERSION, MAGIC, MAX_SECTION_NAME};
+pub use payload::{Payload, load_payload, save_payload};
 pub use read::read_artifact;
 pub use reader::ArtifactFile;
 pub use slices::{bytes_to_f64s, bytes_to_u32s, f64s_to_bytes, section, u32s_to_bytes};

@@ -48,6 +48,15 @@ pub enum ArtifactError {
         /// `header`, `trailing bytes`, or the name of the damaged section.
         section: String,
     },
+    /// Intact sections whose content breaks the payload's invariants (see
+    /// [`super::Payload`]).
+    #[error("{}: invalid payload: {reason}", path.display())]
+    Invalid {
+        /// The file read.
+        path: PathBuf,
+        /// What the payload found wrong.
+        reason: String,
+    },
     /// The artifact has no section of this name.
     #[error("{}: no section {section:?}", path.display())]
     MissingSection {

@@ -90,6 +90,11 @@ impl ArtifactFile {
         })
     }
 
+    /// The file this was opened from.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// The key stored in (and verified against) the file.
     pub fn key(&self) -> ArtifactKey {
         self.key

@@ -223,6 +223,34 @@ fn artifact_file_decodes_sections_in_one_pass() {
     );
 }
 
+#[test]
+fn a_graph_payload_round_trips_and_is_validated() {
+    let dir = TempDir::new("payload");
+    let path = dir.file("graph");
+    let graph =
+        crate::graph::csr::Csr::from_edges(4, &mut [(0, 1), (0, 3), (3, 2), (2, 2)]).unwrap();
+    save_payload(&path, &KEY, &graph).unwrap();
+    assert_eq!(
+        load_payload::<crate::graph::csr::Csr>(&path, &KEY).unwrap(),
+        graph
+    );
+    // Checksums intact but the arrays are not a graph: target 9 on 4 nodes.
+    let bad = [
+        ("csr.offsets", u32s_to_bytes(&[0, 1, 1, 1, 1])),
+        ("csr.targets", u32s_to_bytes(&[9])),
+    ];
+    let bad: Vec<(&str, &[u8])> = bad.iter().map(|(n, b)| (*n, b.as_slice())).collect();
+    write_artifact(&path, &KEY, &bad).unwrap();
+    let err = load_payload::<crate::graph::csr::Csr>(&path, &KEY).unwrap_err();
+    assert!(matches!(err, ArtifactError::Invalid { .. }), "{err}");
+    write_artifact(&path, &KEY, &bad[..1]).unwrap();
+    let err = load_payload::<crate::graph::csr::Csr>(&path, &KEY).unwrap_err();
+    assert!(
+        matches!(err, ArtifactError::MissingSection { ref section, .. } if section == "csr.targets"),
+        "{err}"
+    );
+}
+
 proptest! {
     #[test]
     fn u32_sections_round_trip(values in prop::collection::vec(any::<u32>(), 0..300)) {

@@ -9,7 +9,7 @@ const LEAF: u32 = 24;
 
 /// Calls with at most this many candidate pairs `n * m` go to the brute force, which is
 /// faster there (no presort, no allocation; see `benches/dominance.rs`).
-const BRUTE_PAIRS: u64 = 8_192;
+const BRUTE_PAIRS: u64 = 16_384;
 
 /// Appends to `out` every pair `(i, j)` such that `points[i]` dominates `thresholds[j]`
 /// (`points[i][k] >= thresholds[j][k]` for `k = 0, 1, 2`), in no particular order.
@@ -18,7 +18,7 @@ const BRUTE_PAIRS: u64 = 8_192;
 /// time for `N = points.len() + thresholds.len()` and `s` pairs, `O(N)` extra space
 /// beside `out`. The result equals [`super::dominance_pairs_brute`] as a set, ties and
 /// duplicates included; inputs with a NaN coordinate take part in no pair. Small calls
-/// (at most 8 192 candidate pairs) are answered by the brute force.
+/// (at most 16 384 candidate pairs) are answered by the brute force.
 ///
 /// # Panics
 ///
