@@ -82,6 +82,7 @@ impl ArtifactFile {
         if entries.last().map_or(full_header, |e| e.offset + e.len) != file_len {
             return Err(corrupt(path, "trailing bytes"));
         }
+        tracing::debug!(path = %path.display(), sections = entries.len(), bytes = file_len, "artifact opened");
         Ok(Self {
             path: path.to_path_buf(),
             file,

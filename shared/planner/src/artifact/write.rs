@@ -63,7 +63,14 @@ pub fn write_artifact(
         let _ = fs::remove_file(&temp);
     }
     written?;
-    sync_dir(&dir).map_err(io(&dir))
+    sync_dir(&dir).map_err(io(&dir))?;
+    tracing::debug!(
+        path = %path.display(),
+        sections = sections.len(),
+        bytes = header.len() + sections.iter().map(|(_, b)| b.len()).sum::<usize>(),
+        "artifact written"
+    );
+    Ok(())
 }
 
 /// Validated names with each section's length and checksum.

@@ -3,6 +3,7 @@
 
 use super::super::*;
 use super::{KEY, TempDir, small_artifact};
+use proptest::prelude::*;
 
 #[test]
 fn every_single_byte_flip_is_detected() {
@@ -124,4 +125,31 @@ fn foreign_and_future_files_are_recognised() {
     assert!(
         matches!(read_artifact(&missing, &KEY), Err(ArtifactError::Io { path, .. }) if path == missing)
     );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Random contents, one random byte damaged: reported, never returned.
+    #[test]
+    fn random_artifacts_reject_any_flip(
+        payloads in prop::collection::vec(prop::collection::vec(any::<u8>(), 0..40), 0..5),
+        at in any::<prop::sample::Index>(),
+        mask in 1u8..,
+    ) {
+        let dir = TempDir::new("random-flip");
+        let path = dir.file("a");
+        let names = ["a", "bb", "grasps", "csr.targets", "0123456789abcdef"];
+        let sections: Vec<(&str, &[u8])> =
+            names.iter().zip(&payloads).map(|(n, p)| (*n, p.as_slice())).collect();
+        write_artifact(&path, &KEY, &sections).unwrap();
+        let expected: Vec<(String, Vec<u8>)> =
+            sections.iter().map(|(n, b)| (n.to_string(), b.to_vec())).collect();
+        prop_assert_eq!(read_artifact(&path, &KEY).unwrap(), expected);
+        let mut bytes = std::fs::read(&path).unwrap();
+        let offset = at.index(bytes.len());
+        bytes[offset] ^= mask;
+        std::fs::write(&path, &bytes).unwrap();
+        prop_assert!(read_artifact(&path, &KEY).is_err(), "flip at {} accepted", offset);
+    }
 }
