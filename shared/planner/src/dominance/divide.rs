@@ -7,9 +7,20 @@ use super::sweep::SweepList;
 /// Ranges of at most this many items are solved by direct comparison.
 const LEAF: u32 = 24;
 
-/// Calls with at most this many candidate pairs `n * m` go to the brute force, which is
-/// faster there (no presort, no allocation; see `benches/dominance.rs`).
-const BRUTE_PAIRS: u64 = 16_384;
+/// The brute force costs about `n m` steps, the divide and conquer about
+/// `BRUTE_FACTOR (n + m) log2(n + m)` steps of the brute force's size (measured with
+/// `benches/dominance.rs`); calls below the crossing go to the brute force.
+const BRUTE_FACTOR: u64 = 8;
+
+/// Whether the brute force is the faster choice for `n` points and `m` thresholds: small
+/// calls (about 100 × 100 and below) and very lopsided ones (a few points, many
+/// thresholds).
+fn brute_is_faster(n: usize, m: usize) -> bool {
+    let (n, m) = (n as u64, m as u64);
+    let total = n + m;
+    let log = u64::from(u64::BITS - total.leading_zeros());
+    n.saturating_mul(m) <= BRUTE_FACTOR * total * log
+}
 
 /// Appends to `out` every pair `(i, j)` such that `points[i]` dominates `thresholds[j]`
 /// (`points[i][k] >= thresholds[j][k]` for `k = 0, 1, 2`), in no particular order.
@@ -17,8 +28,8 @@ const BRUTE_PAIRS: u64 = 16_384;
 /// Output-sensitive divide and conquer (Preparata & Shamos pp. 357–363): `O(N log N + s)`
 /// time for `N = points.len() + thresholds.len()` and `s` pairs, `O(N)` extra space
 /// beside `out`. The result equals [`super::dominance_pairs_brute`] as a set, ties and
-/// duplicates included; inputs with a NaN coordinate take part in no pair. Small calls
-/// (at most 16 384 candidate pairs) are answered by the brute force.
+/// duplicates included; inputs with a NaN coordinate take part in no pair. Small and very
+/// lopsided calls, where it is faster, are answered by the brute force.
 ///
 /// # Panics
 ///
@@ -38,7 +49,7 @@ pub fn dominance_pairs(points: &[[f64; 3]], thresholds: &[[f64; 3]], out: &mut V
         total <= MAX_INPUTS,
         "dominance_pairs: {total} inputs, at most {MAX_INPUTS} supported"
     );
-    if (points.len() as u64) * (thresholds.len() as u64) <= BRUTE_PAIRS {
+    if brute_is_faster(points.len(), thresholds.len()) {
         dominance_pairs_brute(points, thresholds, out);
     } else {
         divide_and_conquer(points, thresholds, out);

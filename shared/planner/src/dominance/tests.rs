@@ -130,3 +130,15 @@ fn large_tie_heavy_set_matches() {
     let (fast, slow) = both(&p, &t);
     assert_eq!(fast, slow);
 }
+
+#[test]
+fn lopsided_inputs_match() {
+    let p = vec![[1.0, 1.0, 1.0], [0.0, 0.0, 0.0]];
+    let t: Vec<[f64; 3]> = (0..3000)
+        .map(|i| [f64::from(i % 3), 0.5, f64::from(i % 2)])
+        .collect();
+    let (fast, slow) = both(&p, &t);
+    assert_eq!(fast, slow);
+    let (fast, slow) = both(&t, &p);
+    assert_eq!(fast, slow);
+}
