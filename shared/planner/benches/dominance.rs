@@ -6,7 +6,10 @@
 //!   the three inward normals of an equilateral triangle, a threshold is one small
 //!   triangle's three edge offsets; each pose lies in a handful of triangles.
 //!
-//! After the criterion groups, `main` prints the brute/divide time ratio per size.
+//! `divide` is the public `dominance_pairs`, which itself hands calls of about 100 × 100
+//! and below to the brute force (its cost model in `src/dominance/divide.rs` was fitted
+//! to these numbers). After the criterion groups, `main` prints the brute/divide time
+//! ratio per size.
 
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use pingrip_planner::dominance::{dominance_pairs, dominance_pairs_brute};
