@@ -98,14 +98,14 @@ impl GripperArgs {
             gripper: g,
             planner: loaded.file.planner.clone(),
         };
-        if let Err(e) = file.gripper.validate() {
-            if let Some(flag) = self.flag_for(e.field) {
-                return Err(GripperArgsError::Flag {
-                    flag,
-                    value: e.value,
-                    why: e.why.to_owned(),
-                });
-            }
+        if let Err(e) = file.gripper.validate()
+            && let Some(flag) = self.flag_for(e.field)
+        {
+            return Err(GripperArgsError::Flag {
+                flag,
+                value: e.value,
+                why: e.why.to_owned(),
+            });
         }
         file.validate().map_err(|message| CellError::Invalid {
             source_name: loaded.source.clone(),

@@ -9,6 +9,7 @@
 //! - [`part_args`]: `PART` and `--unit`.
 //! - [`commands`]: one file per subcommand.
 //! - [`report`]: the summary table and the JSON output.
+//! - [`output_file`]: output files that appear whole or not at all.
 //! - [`progress`]: the terminal progress bar.
 #![warn(missing_docs)]
 
@@ -16,6 +17,7 @@ pub mod cell;
 pub mod cli;
 pub mod commands;
 pub mod gripper_args;
+pub mod output_file;
 pub mod part_args;
 pub mod progress;
 pub mod report;

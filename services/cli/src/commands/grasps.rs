@@ -1,6 +1,5 @@
 //! `pingrip grasps PART`: every immobilizing grasp, a summary table and optional JSON.
 
-use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 use std::time::Instant;
@@ -10,6 +9,7 @@ use pingrip_planner::grasp::enumerate::{enumerate, quadruples};
 use pingrip_planner::{EnumerateOptions, PreparedPart};
 
 use crate::cli::GraspsArgs;
+use crate::output_file::OutputFile;
 use crate::progress::with_progress;
 use crate::report::grasps_json::GraspsDoc;
 use crate::report::table::{Summary, write_summary};
@@ -17,28 +17,29 @@ use crate::report::table::{Summary, write_summary};
 /// Where `--json` goes.
 enum JsonTarget {
     Stdout,
-    File(BufWriter<File>, String),
+    File(OutputFile, String),
 }
 
 /// Runs the enumeration and reports. The summary goes to `out`, or to `err` when the
 /// JSON goes to stdout (`--json -`), so that stdout stays valid JSON.
 pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
     let cell = args.gripper.resolve()?;
-    // Open the JSON file before the (possibly long) enumeration: a bad path fails fast.
-    let json = match args.json.as_deref() {
-        None => None,
-        Some(p) if p == Path::new("-") => Some(JsonTarget::Stdout),
-        Some(p) => {
-            let f = File::create(p)
-                .with_context(|| format!("--json {}: cannot create the file", p.display()))?;
-            Some(JsonTarget::File(BufWriter::new(f), p.display().to_string()))
-        }
-    };
-
     let t0 = Instant::now();
     let part = args.part.load(cell.coplanar_tolerance)?;
     let load_time = t0.elapsed();
     tracing::info!(part = %part.name, faces = part.faces.len(), bottoms = part.hull.len(), "part loaded");
+
+    // Create the JSON file before the (possibly long) enumeration: a bad path fails
+    // fast, and a failed run leaves no partial file (see `OutputFile`).
+    let json = match args.json.as_deref() {
+        None => None,
+        Some(p) if p == Path::new("-") => Some(JsonTarget::Stdout),
+        Some(p) => {
+            let f = OutputFile::create(p)
+                .with_context(|| format!("--json {}: cannot create the file", p.display()))?;
+            Some(JsonTarget::File(f, p.display().to_string()))
+        }
+    };
 
     let t1 = Instant::now();
     let prep = PreparedPart::new(&part, &cell.gripper);
@@ -72,8 +73,9 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
                 .context("writing the JSON to stdout")?;
             write_summary(err, &summary).context("writing the summary")?;
         }
-        Some(JsonTarget::File(w, name)) => {
-            doc.write(w)
+        Some(JsonTarget::File(mut file, name)) => {
+            doc.write(file.writer())
+                .and_then(|()| file.commit())
                 .with_context(|| format!("--json {name}: writing the file"))?;
             write_summary(out, &summary).context("writing the summary")?;
             writeln!(out, "json:    {name} ({} grasps)", set.grasps.len())
