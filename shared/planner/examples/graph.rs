@@ -7,14 +7,37 @@ use std::time::Instant;
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let path = args.next().unwrap_or_else(|| "deploy/parts/tetrahedron.obj".into());
+    let path = args
+        .next()
+        .unwrap_or_else(|| "deploy/parts/tetrahedron.obj".into());
     let k: u32 = args.next().map(|s| s.parse().expect("K")).unwrap_or(5);
     let part = load_part(path.as_ref(), &LoadOptions::default()).expect("part loads");
-    let g = Gripper { grid: k, ..Gripper::default() };
+    let g = Gripper {
+        grid: k,
+        ..Gripper::default()
+    };
     let t = Instant::now();
     let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
-    println!("grasps {} prototypes {} in {:?}", set.grasps.len(), set.prototypes(), t.elapsed());
+    let set = enumerate(
+        &prep,
+        &g,
+        &EnumerateOptions::default(),
+        std::env::var("PAPER").is_ok(),
+        None,
+    );
+    println!("feasible {}", set.feasible());
+    println!(
+        "grasps {} prototypes {} in {:?}",
+        set.grasps.len(),
+        set.prototypes(),
+        t.elapsed()
+    );
     let graph = ManipulationGraph::build(&prep, set.grasps, &g).expect("graph");
-    println!("nodes {} edges {} layers {} times {:?}", graph.num_nodes(), graph.edges.num_edges(), graph.num_layers(), graph.times);
+    println!(
+        "nodes {} edges {} layers {} times {:?}",
+        graph.num_nodes(),
+        graph.edges.num_edges(),
+        graph.num_layers(),
+        graph.times
+    );
 }

@@ -6,7 +6,9 @@ use pingrip_planner::{Gripper, PreparedPart};
 use std::time::Instant;
 
 fn main() {
-    let path = std::env::args().nth(1).unwrap_or_else(|| "deploy/parts/poly10.obj".into());
+    let path = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "deploy/parts/poly10.obj".into());
     let part = load_part(path.as_ref(), &LoadOptions::default()).expect("part loads");
     let g = Gripper::default();
     let t = Instant::now();
@@ -22,8 +24,16 @@ fn main() {
             n += 1;
             let map = EquilibriumMap::new(f, mu);
             let mut lp = EquilibriumLp::new(&b.support, f, &map);
-            if lp.feasible().is_some() { feas += 1; for i in 0..3 { lp.project(i); } }
+            if lp.feasible().is_some() {
+                feas += 1;
+                for i in 0..3 {
+                    lp.project(i);
+                }
+            }
         }
     }
-    println!("{n} spanning quadruples, {feas} feasible, LPs {:?}", t.elapsed());
+    println!(
+        "{n} spanning quadruples, {feas} feasible, LPs {:?}",
+        t.elapsed()
+    );
 }

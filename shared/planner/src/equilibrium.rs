@@ -10,8 +10,7 @@
 use crate::prepared::PinFace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
-    SupportedConeT,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 use nalgebra::{Matrix3, Vector3};
 use pingrip_geometry::polygon::ConvexPolygon;
@@ -129,7 +128,10 @@ impl EquilibriumLp {
         }
         let a = dense_to_csc(&rows);
         let p = CscMatrix::zeros((6, 6));
-        let cones = [SupportedConeT::ZeroConeT(1), SupportedConeT::NonnegativeConeT(rows.len() - 1)];
+        let cones = [
+            SupportedConeT::ZeroConeT(1),
+            SupportedConeT::NonnegativeConeT(rows.len() - 1),
+        ];
         let solver = DefaultSolver::new(&p, &[0.0; 6], &a, &rhs, &cones, settings())
             .expect("equilibrium LP dimensions are consistent");
         EquilibriumLp { solver }
@@ -175,10 +177,14 @@ impl EquilibriumLp {
         for _ in 0..64 {
             let mut added = false;
             for (n, c) in hull.halfplanes() {
-                if confirmed.iter().any(|(m, k)| (m[0] - n[0]).abs() + (m[1] - n[1]).abs() < 1e-9 && (k - c).abs() < 1e-9) {
+                if confirmed.iter().any(|(m, k)| {
+                    (m[0] - n[0]).abs() + (m[1] - n[1]).abs() < 1e-9 && (k - c).abs() < 1e-9
+                }) {
                     continue;
                 }
-                let Some(z) = self.maximise(dir(n)) else { continue };
+                let Some(z) = self.maximise(dir(n)) else {
+                    continue;
+                };
                 let p = [z[2 * i], z[2 * i + 1]];
                 if n[0] * p[0] + n[1] * p[1] > c + 1e-7 {
                     pts.push(p);
@@ -194,7 +200,9 @@ impl EquilibriumLp {
         }
         if hull.pts.len() < 3 {
             // A segment or a point: keep a thin box around it.
-            let Some((lo, hi)) = hull.bounds() else { return hull };
+            let Some((lo, hi)) = hull.bounds() else {
+                return hull;
+            };
             let s = PROJECTION_SLACK;
             return ConvexPolygon::new(vec![
                 [lo[0] - s, lo[1] - s],

@@ -23,12 +23,20 @@ impl BottomFrame {
     pub fn new(normal: Vector3<f64>, on_plane: Point3<f64>, pitch: f64) -> Self {
         let w = -normal.normalize();
         let x = Vector3::x();
-        let seed = if (x - w * w.dot(&x)).norm() > 0.3 { x } else { Vector3::y() };
+        let seed = if (x - w * w.dot(&x)).norm() > 0.3 {
+            x
+        } else {
+            Vector3::y()
+        };
         let u = (seed - w * w.dot(&seed)).normalize();
         let v = w.cross(&u);
         let axes = Matrix3::from_rows(&[u.transpose(), v.transpose(), w.transpose()]);
         let origin = Point3::origin() + w * w.dot(&on_plane.coords);
-        BottomFrame { axes, origin, pitch }
+        BottomFrame {
+            axes,
+            origin,
+            pitch,
+        }
     }
 
     /// Mesh point (mm) to object coordinates (grid units).

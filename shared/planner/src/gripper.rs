@@ -66,7 +66,11 @@ impl Gripper {
             return bad("grid", self.grid.to_string(), "must be between 2 and 1024");
         }
         if !(1..=1024).contains(&self.height_levels) {
-            return bad("height-levels", self.height_levels.to_string(), "must be between 1 and 1024");
+            return bad(
+                "height-levels",
+                self.height_levels.to_string(),
+                "must be between 1 and 1024",
+            );
         }
         for (field, v) in [
             ("pitch", self.pitch),
@@ -79,10 +83,18 @@ impl Gripper {
             }
         }
         if !(self.pin_radius.is_finite() && self.pin_radius >= 0.0) {
-            return bad("pin-radius", self.pin_radius.to_string(), "must be zero or positive");
+            return bad(
+                "pin-radius",
+                self.pin_radius.to_string(),
+                "must be zero or positive",
+            );
         }
         if !(self.jaw_min.is_finite() && self.jaw_max.is_finite() && self.jaw_min <= self.jaw_max) {
-            return bad("jaw-max", self.jaw_max.to_string(), "needs jaw-min <= jaw-max, both finite");
+            return bad(
+                "jaw-max",
+                self.jaw_max.to_string(),
+                "needs jaw-min <= jaw-max, both finite",
+            );
         }
         Ok(())
     }
@@ -100,10 +112,20 @@ impl Gripper {
     /// A stable hash of every parameter (for artifact keys).
     pub fn stable_hash(&self) -> u64 {
         let mut bytes = Vec::with_capacity(80);
-        for v in [self.grid as f64, self.pitch, self.pin_radius, self.height_levels as f64]
-            .into_iter()
-            .chain([self.height_step, self.jaw_min, self.jaw_max, self.jaw_speed, self.pin_speed])
-        {
+        for v in [
+            self.grid as f64,
+            self.pitch,
+            self.pin_radius,
+            self.height_levels as f64,
+        ]
+        .into_iter()
+        .chain([
+            self.height_step,
+            self.jaw_min,
+            self.jaw_max,
+            self.jaw_speed,
+            self.pin_speed,
+        ]) {
             bytes.extend_from_slice(&v.to_le_bytes());
         }
         xxhash_rust::xxh3::xxh3_64(&bytes)
@@ -121,9 +143,15 @@ mod tests {
 
     #[test]
     fn bad_values_name_the_field() {
-        let g = Gripper { pitch: -1.0, ..Gripper::default() };
+        let g = Gripper {
+            pitch: -1.0,
+            ..Gripper::default()
+        };
         assert_eq!(g.validate().unwrap_err().field, "pitch");
-        let g = Gripper { grid: 1, ..Gripper::default() };
+        let g = Gripper {
+            grid: 1,
+            ..Gripper::default()
+        };
         assert!(g.validate().unwrap_err().to_string().contains("grid"));
     }
 }

@@ -16,6 +16,7 @@ pub mod gripper;
 pub mod ics;
 pub mod plan;
 pub mod prepared;
+pub mod rank;
 pub mod search;
 
 pub use grasp::{EnumerateOptions, Grasp, GraspSet, Pruning};

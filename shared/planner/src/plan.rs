@@ -57,7 +57,9 @@ pub struct Plan {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum LimitError {
     /// The jaw would leave the actuator's range.
-    #[error("step {step}: jaw separation {jaw:.3} mm is outside the actuator range [{min}, {max}] mm")]
+    #[error(
+        "step {step}: jaw separation {jaw:.3} mm is outside the actuator range [{min}, {max}] mm"
+    )]
     Jaw {
         /// Step index (0-based).
         step: usize,
@@ -69,7 +71,9 @@ pub enum LimitError {
         max: f64,
     },
     /// A pin command is off the plate or beyond the extension range.
-    #[error("step {step}: pin ({q}, {r}) at extension {h} is outside the {k}×{k} plate or 0..{levels}")]
+    #[error(
+        "step {step}: pin ({q}, {r}) at extension {h} is outside the {k}×{k} plate or 0..{levels}"
+    )]
     Pin {
         /// Step index.
         step: usize,
@@ -87,11 +91,19 @@ pub enum LimitError {
 }
 
 /// Absolute pin commands, closed jaw δ0 and open jaw δ* (mm) of a node.
-pub fn node_placement(graph: &ManipulationGraph, gripper: &Gripper, n: u32) -> ([PinCommand; 3], f64, f64) {
+pub fn node_placement(
+    graph: &ManipulationGraph,
+    gripper: &Gripper,
+    n: u32,
+) -> ([PinCommand; 3], f64, f64) {
     let node = graph.nodes.nodes[n as usize];
     let g = &graph.grasps[node.grasp as usize];
     let offset = gripper.height_levels as i32 - 1 - g.pins.iter().map(|p| p.h).max().unwrap_or(0);
-    let pins = g.pins.map(|p| PinCommand { q: p.q + node.sq as i32, r: p.r + node.sr as i32, h: p.h + offset });
+    let pins = g.pins.map(|p| PinCommand {
+        q: p.q + node.sq as i32,
+        r: p.r + node.sr as i32,
+        h: p.h + offset,
+    });
     let lift = offset as f64 * gripper.height_step;
     let close = g.delta * gripper.pitch + lift;
     let open = graph.regions[node.grasp as usize].delta_star * gripper.pitch + lift;
@@ -115,7 +127,8 @@ pub fn plan_from_path(graph: &ManipulationGraph, gripper: &Gripper, path: Vec<u3
         let (s, t) = (w[0], w[1]);
         let (ps, _, _) = node_placement(graph, gripper, s);
         let (pt, close, open) = node_placement(graph, gripper, t);
-        let [x, y, th] = crate::graph::nodes::node_pose(&graph.grasps, &graph.nodes.nodes[t as usize]);
+        let [x, y, th] =
+            crate::graph::nodes::node_pose(&graph.grasps, &graph.nodes.nodes[t as usize]);
         steps.push(PlanStep {
             from: s,
             to: t,
@@ -128,7 +141,11 @@ pub fn plan_from_path(graph: &ManipulationGraph, gripper: &Gripper, path: Vec<u3
         });
     }
     let seconds = steps.iter().map(|s| s.seconds).sum();
-    Plan { nodes: path, steps, seconds }
+    Plan {
+        nodes: path,
+        steps,
+        seconds,
+    }
 }
 
 /// Checks every step against the cell: jaw range, plate and extension range.
@@ -136,12 +153,23 @@ pub fn check_limits(plan: &Plan, gripper: &Gripper) -> Result<(), LimitError> {
     for (i, s) in plan.steps.iter().enumerate() {
         for jaw in [s.open_to, s.close_to] {
             if jaw < gripper.jaw_min - 1e-9 || jaw > gripper.jaw_max + 1e-9 {
-                return Err(LimitError::Jaw { step: i, jaw, min: gripper.jaw_min, max: gripper.jaw_max });
+                return Err(LimitError::Jaw {
+                    step: i,
+                    jaw,
+                    min: gripper.jaw_min,
+                    max: gripper.jaw_max,
+                });
             }
         }
         for p in &s.set {
             let k = gripper.grid as i32;
-            if p.q < 0 || p.r < 0 || p.q >= k || p.r >= k || p.h < 0 || p.h >= gripper.height_levels as i32 {
+            if p.q < 0
+                || p.r < 0
+                || p.q >= k
+                || p.r >= k
+                || p.h < 0
+                || p.h >= gripper.height_levels as i32
+            {
                 return Err(LimitError::Pin {
                     step: i,
                     q: p.q,

@@ -78,14 +78,20 @@ impl PreparedPart {
             .enumerate()
             .map(|(i, facet)| prepare_bottom(part, i, rho, gripper.pitch, facet))
             .collect();
-        PreparedPart { bottoms, rho, convex: part_is_convex(part) }
+        PreparedPart {
+            bottoms,
+            rho,
+            convex: part_is_convex(part),
+        }
     }
 }
 
 fn part_is_convex(part: &Part) -> bool {
     part.faces.iter().all(|f| {
         let p0 = part.vertices[f.vertices[0]];
-        part.vertices.iter().all(|v| (v - p0).dot(&f.normal) <= 1e-9 * (1.0 + (v - p0).norm()))
+        part.vertices
+            .iter()
+            .all(|v| (v - p0).dot(&f.normal) <= 1e-9 * (1.0 + (v - p0).norm()))
     })
 }
 
@@ -136,7 +142,11 @@ fn prepare_bottom(
             polygon: ConvexPolygon::hull_of(&pts),
         });
     }
-    let top = part.vertices.iter().map(|v| frame.to_object(v).z).fold(0.0, f64::max);
+    let top = part
+        .vertices
+        .iter()
+        .map(|v| frame.to_object(v).z)
+        .fold(0.0, f64::max);
     let triangles = part
         .triangles
         .iter()

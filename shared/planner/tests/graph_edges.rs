@@ -14,18 +14,38 @@ fn dominance_equals_brute_force() {
     for name in common::SMALL_PARTS {
         let part = common::load(name);
         for k in [3, 4] {
-            let g = Gripper { grid: k, height_levels: 4, ..Gripper::default() };
+            let g = Gripper {
+                grid: k,
+                height_levels: 4,
+                ..Gripper::default()
+            };
             let prep = PreparedPart::new(&part, &g);
             let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
             let graph = ManipulationGraph::build(&prep, set.grasps, &g).expect("graph builds");
-            let brute = build_edges_brute(&graph.grasps, &graph.regions, &graph.nodes).expect("brute builds");
-            assert!(graph.edges.num_edges() > 0 || graph.num_nodes() < 2, "{name} K={k}: no edge at all");
+            let brute = build_edges_brute(&graph.grasps, &graph.regions, &graph.nodes)
+                .expect("brute builds");
+            assert!(
+                graph.edges.num_edges() > 0 || graph.num_nodes() < 2,
+                "{name} K={k}: no edge at all"
+            );
             if graph.edges != brute {
                 let a: Vec<_> = graph.edges.edges().collect();
                 let b: Vec<_> = brute.edges().collect();
-                let missing: Vec<_> = b.iter().filter(|e| !graph.edges.has_edge(e.0, e.1)).take(5).collect();
-                let extra: Vec<_> = a.iter().filter(|e| !brute.has_edge(e.0, e.1)).take(5).collect();
-                panic!("{name} K={k}: {} vs {} edges; missing {missing:?} extra {extra:?}", a.len(), b.len());
+                let missing: Vec<_> = b
+                    .iter()
+                    .filter(|e| !graph.edges.has_edge(e.0, e.1))
+                    .take(5)
+                    .collect();
+                let extra: Vec<_> = a
+                    .iter()
+                    .filter(|e| !brute.has_edge(e.0, e.1))
+                    .take(5)
+                    .collect();
+                panic!(
+                    "{name} K={k}: {} vs {} edges; missing {missing:?} extra {extra:?}",
+                    a.len(),
+                    b.len()
+                );
             }
         }
     }

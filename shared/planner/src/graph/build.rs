@@ -70,7 +70,12 @@ fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer
     let mut keyed: Vec<((u32, [u32; 3]), &Layer)> = nodes
         .layers
         .iter()
-        .map(|l| ((l.bottom, grasps[l.grasps[0] as usize].pins.map(|p| p.face)), l))
+        .map(|l| {
+            (
+                (l.bottom, grasps[l.grasps[0] as usize].pins.map(|p| p.face)),
+                l,
+            )
+        })
         .collect();
     keyed.sort_by_key(|(k, l)| (*k, l.grasps[0]));
     let mut out: Vec<((u32, [u32; 3]), Vec<&Layer>)> = Vec::new();
@@ -102,7 +107,11 @@ pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with
 /// [`Ics::contains_pose`] on the shifted region. O(V²); for tests at small K.
-pub fn build_edges_brute(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
+pub fn build_edges_brute(
+    grasps: &[Grasp],
+    regions: &[Ics],
+    nodes: &NodeSet,
+) -> Result<Csr, CsrError> {
     let n = nodes.nodes.len() as u32;
     let chunks: Vec<Vec<(u32, u32)>> = (0..n)
         .into_par_iter()

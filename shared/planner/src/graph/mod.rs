@@ -9,6 +9,7 @@
 pub mod build;
 pub mod csr;
 pub mod nodes;
+pub mod persist;
 
 use crate::grasp::Grasp;
 use crate::gripper::Gripper;
@@ -47,19 +48,35 @@ pub struct ManipulationGraph {
 
 impl ManipulationGraph {
     /// Builds the graph: ICS of every grasp, every shift, every edge.
-    pub fn build(prep: &PreparedPart, grasps: Vec<Grasp>, gripper: &Gripper) -> Result<Self, CsrError> {
+    pub fn build(
+        prep: &PreparedPart,
+        grasps: Vec<Grasp>,
+        gripper: &Gripper,
+    ) -> Result<Self, CsrError> {
         let t = Instant::now();
         let step = gripper.step();
-        let regions: Vec<Ics> =
-            grasps.par_iter().map(|g| crate::ics::compute(&nodes::ics_input(prep, g, step))).collect();
+        let regions: Vec<Ics> = grasps
+            .par_iter()
+            .map(|g| crate::ics::compute(&nodes::ics_input(prep, g, step)))
+            .collect();
         let t_ics = t.elapsed();
         let t = Instant::now();
         let nodes = NodeSet::new(&grasps, gripper.grid);
         let t_nodes = t.elapsed();
         let t = Instant::now();
         let edges = build::build_edges(&grasps, &regions, &nodes)?;
-        let times = BuildTimes { ics: t_ics, nodes: t_nodes, edges: t.elapsed() };
-        Ok(ManipulationGraph { grasps, regions, nodes, edges, times })
+        let times = BuildTimes {
+            ics: t_ics,
+            nodes: t_nodes,
+            edges: t.elapsed(),
+        };
+        Ok(ManipulationGraph {
+            grasps,
+            regions,
+            nodes,
+            edges,
+            times,
+        })
     }
 
     /// Number of nodes.

@@ -51,19 +51,29 @@ impl NodeSet {
             }
             for sr in 0..k - h {
                 for sq in 0..k - w {
-                    nodes.push(Node { grasp: gi as u32, sq: sq as u16, sr: sr as u16 });
+                    nodes.push(Node {
+                        grasp: gi as u32,
+                        sq: sq as u16,
+                        sr: sr as u16,
+                    });
                 }
             }
         }
         first.push(nodes.len() as u32);
-        let mut keyed: Vec<((u32, [(i32, i32, u32); 3]), u32)> =
-            grasps.iter().enumerate().map(|(i, g)| ((g.bottom, g.prototype()), i as u32)).collect();
+        let mut keyed: Vec<((u32, [(i32, i32, u32); 3]), u32)> = grasps
+            .iter()
+            .enumerate()
+            .map(|(i, g)| ((g.bottom, g.prototype()), i as u32))
+            .collect();
         keyed.sort();
         let mut layers: Vec<Layer> = Vec::new();
         let mut last = None;
         for (key, gi) in keyed {
             if last != Some(key) {
-                layers.push(Layer { bottom: key.0, grasps: Vec::new() });
+                layers.push(Layer {
+                    bottom: key.0,
+                    grasps: Vec::new(),
+                });
                 last = Some(key);
             }
             if let Some(l) = layers.last_mut() {
@@ -71,7 +81,11 @@ impl NodeSet {
             }
         }
         layers.sort_by_key(|l| l.grasps[0]);
-        NodeSet { nodes, first, layers }
+        NodeSet {
+            nodes,
+            first,
+            layers,
+        }
     }
 
     /// The nodes of grasp `g`.
@@ -103,7 +117,12 @@ pub fn ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64) -> IcsInput {
             .iter()
             .find(|f| f.face as u32 == p.face)
             .expect("a grasp's faces are pin faces of its bottom");
-        ics::PinFace { a: f.a, b: f.b, c: f.c, polygon: f.polygon.pts.clone() }
+        ics::PinFace {
+            a: f.a,
+            b: f.b,
+            c: f.c,
+            polygon: f.polygon.pts.clone(),
+        }
     });
     IcsInput {
         pins: grasp.pins.map(|p| [p.q as f64, p.r as f64]),

@@ -1,0 +1,119 @@
+//! The grasp set and graph as a versioned binary artifact (see [`crate::artifact`]),
+//! keyed by the part, the gripper and the algorithm version. A stale or corrupt file
+//! is reported as such and the caller rebuilds: it is never trusted.
+//!
+//! Sections: `grasps` (JSON of the graph's grasps), `offsets` and `targets` (the CSR).
+//! Nodes and layers are re-derived from the grasps, the regions recomputed (both
+//! deterministic), and the loaded CSR is checked against the node count.
+
+use super::ManipulationGraph;
+use super::csr::Csr;
+use super::nodes::{NodeSet, ics_input};
+use crate::artifact::{
+    ArtifactError, ArtifactFile, ArtifactKey, hash_bytes, u32s_to_bytes, write_artifact,
+};
+use crate::grasp::Grasp;
+use crate::gripper::Gripper;
+use crate::prepared::PreparedPart;
+use pingrip_geometry::Part;
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Bumped whenever the planner's output for the same inputs may change.
+pub const ALGORITHM_VERSION: u32 = 1;
+
+/// The key of a part + gripper (+ `--paper`) graph.
+pub fn artifact_key(part: &Part, gripper: &Gripper, paper: bool) -> ArtifactKey {
+    let mut bytes = Vec::with_capacity(part.vertices.len() * 24 + part.triangles.len() * 24);
+    for v in &part.vertices {
+        for c in v.coords.iter() {
+            bytes.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    for t in &part.triangles {
+        for i in t {
+            bytes.extend_from_slice(&(*i as u64).to_le_bytes());
+        }
+    }
+    ArtifactKey {
+        part_hash: hash_bytes(&bytes),
+        gripper_hash: gripper.stable_hash() ^ u64::from(paper),
+        algorithm_version: ALGORITHM_VERSION,
+    }
+}
+
+/// Writes the graph (atomically).
+pub fn save(
+    graph: &ManipulationGraph,
+    path: &Path,
+    key: &ArtifactKey,
+) -> Result<(), ArtifactError> {
+    let grasps = serde_json::to_vec(&graph.grasps).map_err(|e| ArtifactError::Corrupt {
+        path: path.to_path_buf(),
+        section: format!("grasps (encoding: {e})"),
+    })?;
+    let (offsets, targets) = graph.edges.as_parts();
+    write_artifact(
+        path,
+        key,
+        &[
+            ("grasps", &grasps),
+            ("offsets", &u32s_to_bytes(offsets)),
+            ("targets", &u32s_to_bytes(targets)),
+        ],
+    )
+}
+
+/// Reads a graph written by [`save`] for the same key.
+pub fn load(
+    path: &Path,
+    key: &ArtifactKey,
+    prep: &PreparedPart,
+    gripper: &Gripper,
+) -> Result<ManipulationGraph, ArtifactError> {
+    let mut file = ArtifactFile::open(path, key)?;
+    let grasps_bytes = file.read_bytes("grasps")?;
+    let grasps: Vec<Grasp> =
+        serde_json::from_slice(&grasps_bytes).map_err(|e| ArtifactError::Corrupt {
+            path: path.to_path_buf(),
+            section: format!("grasps ({e})"),
+        })?;
+    let offsets = file.read_u32s("offsets")?;
+    let targets = file.read_u32s("targets")?;
+    let edges = Csr::from_parts(offsets, targets).map_err(|e| ArtifactError::Corrupt {
+        path: path.to_path_buf(),
+        section: format!("offsets/targets ({e})"),
+    })?;
+    let nodes = NodeSet::new(&grasps, gripper.grid);
+    if edges.num_nodes() as usize != nodes.nodes.len()
+        || grasps
+            .iter()
+            .any(|g| prep.bottoms.get(g.bottom as usize).is_none())
+    {
+        return Err(ArtifactError::Corrupt {
+            path: path.to_path_buf(),
+            section: "grasps/offsets (do not match the part)".into(),
+        });
+    }
+    let step = gripper.step();
+    let regions = grasps
+        .par_iter()
+        .map(|g| crate::ics::compute(&ics_input(prep, g, step)))
+        .collect();
+    Ok(ManipulationGraph {
+        grasps,
+        regions,
+        nodes,
+        edges,
+        times: Default::default(),
+    })
+}
+
+/// Where a graph came from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Provenance {
+    /// Read from the artifact.
+    Loaded,
+    /// Built, because the artifact was missing, stale or corrupt (the reason).
+    Built(String),
+}
