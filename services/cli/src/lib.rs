@@ -11,6 +11,11 @@
 //! - [`report`]: the summary table and the JSON output.
 //! - [`output_file`]: output files that appear whole or not at all.
 //! - [`progress`]: the terminal progress bar.
+//!
+//! Results go to stdout, everything for the operator's eyes to stderr. Log levels (on
+//! stderr, `-v`/`-vv` or `RUST_LOG`): `warn` (default) something the operator should
+//! act on; `info` each step with its counts and time; `debug` error details and the
+//! planner's own messages.
 #![warn(missing_docs)]
 
 pub mod cell;

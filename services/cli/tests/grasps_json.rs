@@ -82,9 +82,23 @@ fn schema_and_field_names() {
                 "prototypes",
                 "candidates",
             ],
-            &["feasible_grasps"],
+            &["feasible_grasps", "rejections"],
         );
         assert_eq!(u(&b["bottom"]), i as u64);
+        assert_keys(
+            &b["rejections"],
+            &[
+                "triples",
+                "not_spanning",
+                "no_equilibrium",
+                "grid_too_small",
+                "degenerate",
+                "face_test",
+                "cop_test",
+                "heights_out_of_range",
+            ],
+            &[],
+        );
         assert_eq!(b["kind"], "face");
         let n: Vec<f64> = b["normal"]
             .as_array()

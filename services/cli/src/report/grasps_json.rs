@@ -6,7 +6,7 @@
 
 use std::io::{self, Write};
 
-use pingrip_planner::grasp::BottomSummary;
+use pingrip_planner::grasp::{BottomSummary, Rejections};
 use pingrip_planner::{Grasp, GraspSet, Gripper};
 use serde::Serialize;
 use serde::ser::Serializer;
@@ -83,6 +83,8 @@ pub struct BottomJson {
     pub feasible_grasps: u64,
     /// Candidates examined per pruning.
     pub candidates: CandidatesJson,
+    /// Why face triples and candidates gave no grasp, counted. Extra field.
+    pub rejections: Rejections,
 }
 
 /// The paper's N, S, P+S.
@@ -211,6 +213,7 @@ impl BottomJson {
                 shell: b.candidates.shell,
                 projection_shell: b.candidates.projection_shell,
             },
+            rejections: b.rejections,
         }
     }
 }
