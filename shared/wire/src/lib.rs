@@ -28,6 +28,7 @@ mod gripper;
 mod header;
 mod job;
 mod plan;
+pub mod pipeline;
 pub mod services;
 mod supervisor;
 mod text;

@@ -1,0 +1,198 @@
+//! Messages of the job pipeline that the catalogue's [`GraspRecord`](crate::GraspRecord)
+//! cannot carry: the full grasp (what graph-build needs to rebuild the in-process
+//! graph bit for bit) and the per-job progress and error events.
+//!
+//! | name | pattern | payload / header |
+//! |---|---|---|
+//! | [`GRASP_DETAILS`] | pub-sub | `[GraspDetail]` / [`WireHeader`](crate::WireHeader) (kind `GraspBatch`) |
+//! | [`JOB_EVENTS`] | pub-sub | [`JobEvent`] / none |
+//!
+//! Both have a paired event service of the same name (notify
+//! [`EVENT_DATA`](crate::services::EVENT_DATA) after each send).
+use iceoryx2::prelude::ZeroCopySend;
+
+use crate::error::{ErrorResponse, WireError};
+use crate::grasp::ReasonCode;
+use crate::header::{SCHEMA_VERSION, WireHeader};
+
+/// Batches of full grasps from the grasp-enum shards.
+pub const GRASP_DETAILS: &str = "pingrip/grasp-details";
+/// Progress and errors of jobs (accepted, shard done, building, ready, failed).
+pub const JOB_EVENTS: &str = "pingrip/job-events";
+
+/// Raw [`WireHeader::kind`] of a [`JobEvent`] (outside the catalogue's
+/// [`MessageKind`](crate::MessageKind) range).
+pub const JOB_EVENT_KIND: u32 = 100;
+
+/// One pin of a [`GraspDetail`] (same meaning as the planner's `grasp::Pin`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[repr(C)]
+#[type_name("pingrip::PinDetail")]
+pub struct PinDetail {
+    /// Grid column (prototype normalised).
+    pub q: i32,
+    /// Grid row (prototype normalised).
+    pub r: i32,
+    /// Extension in steps (normalised).
+    pub h: i32,
+    /// Index of the touched part face.
+    pub face: u32,
+    /// Tip centre, object frame of the bottom (grid units).
+    pub centre: [f64; 3],
+    /// Contact point, mesh frame (mm).
+    pub contact: [f64; 3],
+}
+
+/// A grasp with every field of the planner's `Grasp` (bit-exact floats), so the
+/// receiver rebuilds the identical graph. The infeasibility text is reduced to
+/// [`ReasonCode::Other`].
+#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[repr(C)]
+#[type_name("pingrip::GraspDetail")]
+pub struct GraspDetail {
+    /// Bottom support index.
+    pub bottom: u32,
+    /// Face quadruple index (the shard merge key).
+    pub quadruple: u32,
+    /// The three pins.
+    pub pins: [PinDetail; 3],
+    /// μ of the face triple.
+    pub mu: [f64; 3],
+    /// Orientation θ0 (rad).
+    pub theta: f64,
+    /// Position x (grid units).
+    pub x: f64,
+    /// Position y (grid units).
+    pub y: f64,
+    /// Jaw separation δ0 (grid units).
+    pub delta: f64,
+    /// Centre of pressure (grid units).
+    pub cop: [f64; 2],
+    /// Jaw separation with the absolute heights (mm).
+    pub jaw_mm: f64,
+    /// Height offset for execution.
+    pub height_offset: i32,
+    /// 1 when feasible.
+    pub feasible: u32,
+    /// Why not feasible.
+    pub reason: ReasonCode,
+    /// Zero.
+    pub reserved: u32,
+}
+
+/// Phase of a job (raw `u32` in [`JobEvent::phase`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u32)]
+pub enum JobPhase {
+    /// A grasp-enum shard accepted the job.
+    Accepted = 1,
+    /// A shard published its last batch (`count` grasps).
+    ShardDone = 2,
+    /// graph-build holds `count` of `total` shards.
+    Collecting = 3,
+    /// graph-build is building the graph.
+    Building = 4,
+    /// The graph is published (`count` nodes, `total` edges).
+    Ready = 5,
+    /// The job was rejected or failed; see [`JobEvent::error`].
+    Failed = 6,
+}
+
+impl JobPhase {
+    /// Decodes a raw phase.
+    pub fn from_raw(raw: u32) -> Option<Self> {
+        Some(match raw {
+            1 => Self::Accepted,
+            2 => Self::ShardDone,
+            3 => Self::Collecting,
+            4 => Self::Building,
+            5 => Self::Ready,
+            6 => Self::Failed,
+            _ => return None,
+        })
+    }
+}
+
+/// Progress or error of one job, on [`JOB_EVENTS`].
+#[derive(Debug, Clone, Copy, Default, ZeroCopySend)]
+#[repr(C)]
+#[type_name("pingrip::JobEvent")]
+pub struct JobEvent {
+    /// Header: kind [`JOB_EVENT_KIND`], the job, the reporting shard.
+    pub wire: WireHeader,
+    /// Raw [`JobPhase`].
+    pub phase: u32,
+    /// Phase-dependent count (grasps, shards, nodes).
+    pub count: u32,
+    /// Phase-dependent total (shards, edges).
+    pub total: u32,
+    /// Zero.
+    pub reserved: u32,
+    /// Microseconds the reporting service spent on this job so far.
+    pub elapsed_us: u64,
+    /// The error of a `Failed` event.
+    pub error: ErrorResponse,
+}
+
+impl JobEvent {
+    /// An event of `phase` for `job_id`.
+    pub fn new(phase: JobPhase, job_id: u64) -> Self {
+        let mut wire = WireHeader {
+            job_id,
+            ..WireHeader::default()
+        };
+        wire.kind = JOB_EVENT_KIND;
+        Self {
+            wire,
+            phase: phase as u32,
+            ..Self::default()
+        }
+    }
+
+    /// Checks the schema version and kind; returns the phase.
+    pub fn check(&self) -> Result<JobPhase, WireError> {
+        if self.wire.schema_version != SCHEMA_VERSION {
+            return Err(WireError::SchemaMismatch {
+                got: self.wire.schema_version,
+                expected: SCHEMA_VERSION,
+            });
+        }
+        if self.wire.kind != JOB_EVENT_KIND {
+            return Err(WireError::InvalidField {
+                field: "kind",
+                value: u64::from(self.wire.kind),
+            });
+        }
+        JobPhase::from_raw(self.phase).ok_or(WireError::InvalidField {
+            field: "phase",
+            value: u64::from(self.phase),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn layouts_are_pinned() {
+        assert_eq!(core::mem::size_of::<PinDetail>(), 64);
+        assert_eq!(
+            core::mem::size_of::<GraspDetail>(),
+            8 + 3 * 64 + 24 + 32 + 16 + 8 + 16
+        );
+        assert_eq!(core::mem::size_of::<JobEvent>(), 208);
+    }
+
+    #[test]
+    fn job_event_round_trips_its_phase() {
+        let e = JobEvent::new(JobPhase::Ready, 7);
+        assert_eq!(e.check(), Ok(JobPhase::Ready));
+        let mut bad = e;
+        bad.wire.schema_version = 99;
+        assert!(matches!(
+            bad.check(),
+            Err(WireError::SchemaMismatch { got: 99, .. })
+        ));
+    }
+}
