@@ -13,6 +13,7 @@ mod verify;
 use nalgebra::Vector3;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
+use verify::equilibrium::{Contact, max_min_weight};
 use verify::{Setup, describe, geom, verify, verify_all};
 
 fn gripper(k: u32) -> Gripper {
@@ -41,12 +42,13 @@ fn every_grasp_of_the_bundled_parts_passes_the_verifier() {
                     paper,
                 };
                 let (mut worst_lambda, mut worst_eig) = (f64::INFINITY, f64::NEG_INFINITY);
-                let (mut failed, mut cutting) = (0, Vec::new());
+                let (mut failed, mut cutting, mut free) = (0, Vec::new(), 0);
                 for (grasp, verdict) in set.grasps.iter().zip(verify_all(&s, &set.grasps)) {
                     match verdict {
                         Ok(v) => {
                             worst_lambda = worst_lambda.min(v.min_pin_lambda);
                             worst_eig = v.eigenvalues.iter().copied().fold(worst_eig, f64::max);
+                            free = v.eigenvalues.len().max(free);
                             if let Some(p) = v.penetration {
                                 cutting.push(format!("{}: {p}", describe(grasp)));
                             }
@@ -63,7 +65,8 @@ fn every_grasp_of_the_bundled_parts_passes_the_verifier() {
                 println!(
                     "{name} K={k} paper={paper}: {} grasps ({} feasible), {failed} failed, \
                      {} with a tip cutting the part (e.g. {:?}); smallest pin λ \
-                     {worst_lambda:.3e}, largest eigenvalue {worst_eig:.3e}",
+                     {worst_lambda:.3e}, largest eigenvalue {worst_eig:.3e}, at most {free} \
+                     free motion(s)",
                     set.grasps.len(),
                     set.feasible(),
                     cutting.len(),
@@ -211,4 +214,33 @@ fn verifier_distances_agree_with_sampling() {
             "{p:?} {q:?}: {exact_s} vs sampled {sampled_s}"
         );
     }
+}
+
+#[test]
+fn equilibrium_lp_accepts_and_rejects_known_contact_sets() {
+    // Controls of the LP: a triangle on the plate pressed down by three pins above its
+    // interior is in equilibrium with every pin force positive; pins above a point
+    // outside it, or pins pulling up, are not.
+    let up = Vector3::z();
+    let base = [(0.0, 0.0), (3.0, 0.0), (0.0, 3.0)].map(|(x, y)| Contact {
+        p: Vector3::new(x, y, 0.0),
+        n: up,
+    });
+    let pins = |pts: [(f64, f64); 3], n: Vector3<f64>| {
+        let mut c = base.to_vec();
+        c.extend(pts.map(|(x, y)| Contact {
+            p: Vector3::new(x, y, 1.0),
+            n,
+        }));
+        c
+    };
+    let subset = [3, 4, 5];
+    let inside = pins([(0.5, 0.5), (1.0, 0.4), (0.4, 1.2)], -up);
+    let w = max_min_weight(&inside, &subset).expect("equilibrium exists");
+    assert!(w.min_of_subset > 0.1, "{w:?}");
+    assert!((w.lambda.iter().sum::<f64>() - 1.0).abs() < 1e-7);
+    let outside = pins([(2.5, 2.5), (3.0, 2.0), (2.0, 3.0)], -up);
+    assert!(max_min_weight(&outside, &subset).is_err_and(|e| e.contains("Infeasible")));
+    let pulling = pins([(0.5, 0.5), (1.0, 0.4), (0.4, 1.2)], up);
+    assert!(max_min_weight(&pulling, &subset).is_err());
 }

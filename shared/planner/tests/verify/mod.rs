@@ -66,7 +66,7 @@ pub struct Setup<'a> {
 pub struct Verdict {
     /// The smallest pin λ of the max–min equilibrium.
     pub min_pin_lambda: f64,
-    /// Eigenvalues of the curvature form on the free motions.
+    /// Eigenvalues of the curvature form on the free motions (one per free motion).
     pub eigenvalues: Vec<f64>,
     /// nᵀ𝒦n (numeric).
     pub ntkn: f64,
