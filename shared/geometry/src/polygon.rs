@@ -30,6 +30,34 @@ fn dot(a: P2, b: P2) -> f64 {
     a[0] * b[0] + a[1] * b[1]
 }
 
+/// Precomputed edge half-planes of a convex polygon, for repeated containment tests.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Edges {
+    /// `(unit outward normal, offset)` per edge: inside is `n·p <= c`.
+    pub halfplanes: Vec<(P2, f64)>,
+}
+
+impl Edges {
+    /// The edges of `poly` (at least three vertices expected).
+    pub fn of(poly: &ConvexPolygon) -> Self {
+        Edges {
+            halfplanes: poly.halfplanes(),
+        }
+    }
+
+    /// Signed distance inside (positive) as [`ConvexPolygon::inside_distance`] for a
+    /// proper polygon; −∞ when there is no edge.
+    pub fn inside_distance(&self, p: P2) -> f64 {
+        if self.halfplanes.is_empty() {
+            return f64::NEG_INFINITY;
+        }
+        self.halfplanes
+            .iter()
+            .map(|(n, c)| c - dot(*n, p))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
 /// Distance from point `p` to the segment `a`–`b`.
 pub fn point_segment_distance(p: P2, a: P2, b: P2) -> f64 {
     let ab = sub(b, a);

@@ -1,11 +1,14 @@
 //! A part prepared for one gripper: every bottom support with its frame, support polygon
 //! and the grown pin faces, in grid units.
 
+use crate::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
 use crate::frame::BottomFrame;
+use crate::grasp::enumerate::{Quadruple, quadruples};
 use crate::gripper::Gripper;
 use nalgebra::Vector3;
-use pingrip_geometry::polygon::ConvexPolygon;
+use pingrip_geometry::polygon::{ConvexPolygon, Edges};
 use pingrip_geometry::{Part, SupportKind};
+use std::sync::OnceLock;
 
 /// Smallest w-component of an outward face normal for the face to take a pin.
 pub const PIN_FACE_MIN_NW: f64 = 1e-9;
@@ -27,6 +30,8 @@ pub struct PinFace {
     pub n: Vector3<f64>,
     /// The grown face projected on the (u, v) plane, counter-clockwise.
     pub polygon: ConvexPolygon,
+    /// Its edges, for the strict in-face test.
+    pub edges: Edges,
 }
 
 impl PinFace {
@@ -49,6 +54,8 @@ pub struct Bottom {
     pub frame: BottomFrame,
     /// The support polygon (the facet) in the (u, v) plane, counter-clockwise.
     pub support: ConvexPolygon,
+    /// Its edges, for the centre-of-pressure test.
+    pub support_edges: Edges,
     /// Faces that can take a pin, in increasing face index.
     pub pin_faces: Vec<PinFace>,
     /// Highest vertex above the support plane (grid units).
@@ -56,6 +63,21 @@ pub struct Bottom {
     /// The part's triangles in the object frame (for the physical checks).
     pub triangles: Vec<[Vector3<f64>; 3]>,
 }
+
+/// Step (1) of the planner for one quadruple, independent of K and H: μ, the
+/// equilibrium map and the faces shrunk to the projection of the equilibrium polytope.
+#[derive(Debug, Clone)]
+pub struct QuadEquilibrium {
+    /// μ, when the four normals positively span R³.
+    pub mu: Option<[f64; 3]>,
+    /// The centre-of-pressure and moment map (with `mu`).
+    pub map: Option<EquilibriumMap>,
+    /// The shrunk faces, when the equilibrium LP is feasible.
+    pub shrunk: Option<[ConvexPolygon; 3]>,
+}
+
+/// Outward slack of the shrunk faces over the grown ones (grid units).
+const SHRINK_SLACK: f64 = 1e-7;
 
 /// A part prepared for a gripper (its radius and pitch): independent of K and H.
 #[derive(Debug, Clone)]
@@ -66,6 +88,10 @@ pub struct PreparedPart {
     pub rho: f64,
     /// True when every face lies on the convex hull (pin shafts then never hit the part).
     pub convex: bool,
+    /// Every face quadruple, in the canonical order.
+    pub quadruples: Vec<Quadruple>,
+    /// Step (1) per quadruple, computed on first use (then shared by every K and H).
+    equilibrium: Vec<OnceLock<QuadEquilibrium>>,
 }
 
 impl PreparedPart {
@@ -78,11 +104,52 @@ impl PreparedPart {
             .enumerate()
             .map(|(i, facet)| prepare_bottom(part, i, rho, gripper.pitch, facet))
             .collect();
-        PreparedPart {
+        let mut prep = PreparedPart {
             bottoms,
             rho,
             convex: part_is_convex(part),
-        }
+            quadruples: Vec::new(),
+            equilibrium: Vec::new(),
+        };
+        prep.quadruples = quadruples(&prep);
+        prep.equilibrium = prep.quadruples.iter().map(|_| OnceLock::new()).collect();
+        prep
+    }
+
+    /// The bottom and pin faces of quadruple `qi`.
+    pub fn faces(&self, qi: usize) -> (&Bottom, [&PinFace; 3]) {
+        let q = self.quadruples[qi];
+        let bottom = &self.bottoms[q.bottom as usize];
+        (bottom, q.faces.map(|f| &bottom.pin_faces[f as usize]))
+    }
+
+    /// Step (1) of quadruple `qi`: the μ test, the equilibrium LP and the projection of
+    /// the equilibrium polytope on each face (clarabel), computed once and shared by
+    /// every K and H.
+    pub fn equilibrium(&self, qi: usize) -> &QuadEquilibrium {
+        self.equilibrium[qi].get_or_init(|| {
+            let (bottom, faces) = self.faces(qi);
+            let Some(mu) = positive_mu(faces) else {
+                return QuadEquilibrium {
+                    mu: None,
+                    map: None,
+                    shrunk: None,
+                };
+            };
+            let map = EquilibriumMap::new(faces, mu);
+            let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
+            let shrunk = lp.feasible().map(|_| {
+                [0, 1, 2].map(|i| {
+                    lp.project(i)
+                        .intersect(&faces[i].polygon.offset(SHRINK_SLACK))
+                })
+            });
+            QuadEquilibrium {
+                mu: Some(mu),
+                map: Some(map),
+                shrunk,
+            }
+        })
     }
 }
 
@@ -132,6 +199,7 @@ fn prepare_bottom(
                 [p.x + shift[0], p.y + shift[1]]
             })
             .collect();
+        let polygon = ConvexPolygon::hull_of(&pts);
         pin_faces.push(PinFace {
             face: fi,
             a,
@@ -139,7 +207,8 @@ fn prepare_bottom(
             c,
             l,
             n: Vector3::new(a, b, -1.0) / l,
-            polygon: ConvexPolygon::hull_of(&pts),
+            edges: Edges::of(&polygon),
+            polygon,
         });
     }
     let top = part
@@ -157,6 +226,7 @@ fn prepare_bottom(
         kind: facet.kind,
         normal: facet.normal,
         frame,
+        support_edges: Edges::of(&support),
         support,
         pin_faces,
         top,

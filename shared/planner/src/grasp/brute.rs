@@ -2,7 +2,7 @@
 //! every height combination, tested with Lemma 1 directly. No pruning at all; used to
 //! show the pruned planner is lossless.
 
-use super::enumerate::{quadruples, to_grasp};
+use super::enumerate::to_grasp;
 use super::lemma1;
 use super::quadruple::{Found, for_each_window_candidate};
 use super::{Grasp, GraspSet};
@@ -16,7 +16,7 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
     let k = gripper.grid;
     let top = gripper.height_levels as i64 - 1;
     let step = gripper.step();
-    let quads = quadruples(prep);
+    let quads = &prep.quadruples;
     let per_quad: Vec<Vec<Grasp>> = quads
         .par_iter()
         .enumerate()
@@ -40,7 +40,7 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
                             continue;
                         }
                         let h = [0.0, h2 as f64 * step, h3 as f64 * step];
-                        if let Ok(sol) = lemma1::check(faces, &bottom.support, &map, &o, h) {
+                        if let Ok(sol) = lemma1::check(faces, &bottom.support_edges, &map, &o, h) {
                             let f = Found {
                                 pos,
                                 steps: [0, h2, h3],

@@ -52,9 +52,10 @@ pub fn enumerate(
         levels: gripper.height_levels,
         step: gripper.step(),
     };
-    let quads = quadruples(prep);
-    let picked: Vec<(usize, Quadruple)> = quads
-        .into_iter()
+    let picked: Vec<(usize, Quadruple)> = prep
+        .quadruples
+        .iter()
+        .copied()
         .enumerate()
         .filter(|(i, _)| opts.shard.is_none_or(|(s, n)| n == 0 || *i as u32 % n == s))
         .collect();
@@ -62,8 +63,7 @@ pub fn enumerate(
         .par_iter()
         .map(|&(qi, q)| {
             let bottom = &prep.bottoms[q.bottom as usize];
-            let faces = q.faces.map(|f| &bottom.pin_faces[f as usize]);
-            let r = quadruple::run(bottom, faces, d, opts.pruning);
+            let r = quadruple::run(prep, qi, d, opts.pruning);
             let grasps: Vec<Grasp> = r
                 .found
                 .iter()

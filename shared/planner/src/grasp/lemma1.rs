@@ -4,7 +4,7 @@
 use crate::equilibrium::EquilibriumMap;
 use crate::prepared::PinFace;
 use nalgebra::{Matrix3, Vector3};
-use pingrip_geometry::polygon::ConvexPolygon;
+use pingrip_geometry::polygon::Edges;
 
 /// Strictness margin of the in-face and centre-of-pressure tests (grid units).
 pub const MARGIN: f64 = 1e-9;
@@ -80,7 +80,7 @@ pub enum Failure {
 /// the support.
 pub fn check(
     faces: [&PinFace; 3],
-    support: &ConvexPolygon,
+    support: &Edges,
     map: &EquilibriumMap,
     o: &Orientation,
     h: [f64; 3],
@@ -96,7 +96,7 @@ pub fn check(
         // Rot(−θ)·(q_i − t)
         let u = cs * dx + sn * dy;
         let v = -sn * dx + cs * dy;
-        if faces[i].polygon.inside_distance([u, v]) <= MARGIN {
+        if faces[i].edges.inside_distance([u, v]) <= MARGIN {
             return Err(Failure::Face);
         }
         z[2 * i] = u;

@@ -3,8 +3,8 @@
 use super::lemma1::{self, Failure, Orientation};
 use super::shell::{Shell, Window, shell_points, two_shell_points};
 use super::{Candidates, Pruning, Rejections};
-use crate::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
-use crate::prepared::{Bottom, PinFace};
+use crate::equilibrium::{EquilibriumMap, positive_mu};
+use crate::prepared::{Bottom, PinFace, PreparedPart};
 use pingrip_geometry::polygon::ConvexPolygon;
 
 /// Widening of shells and of the height polygon so rounding never loses a grasp.
@@ -110,13 +110,10 @@ pub(crate) fn for_each_window_candidate(k: u32, mut f: impl FnMut((i64, i64), (i
     }
 }
 
-/// Runs the planner on one quadruple (bottom + three pin faces).
-pub fn run(
-    bottom: &Bottom,
-    faces: [&PinFace; 3],
-    d: Discrete,
-    pruning: Pruning,
-) -> QuadrupleResult {
+/// Runs the planner on quadruple `qi` of a prepared part (step (1) comes from the
+/// part's cache).
+pub fn run(prep: &PreparedPart, qi: usize, d: Discrete, pruning: Pruning) -> QuadrupleResult {
+    let (bottom, faces) = prep.faces(qi);
     let mut res = QuadrupleResult::default();
     res.rejections.triples = 1;
     let Some(mu) = positive_mu(faces) else {
@@ -127,19 +124,25 @@ pub fn run(
     let grown = faces.map(|f| &f.polygon);
     res.candidates.none = window_triples(d.k);
     for_each_shell_candidate(grown, d.k, |_, _| res.candidates.shell += 1);
-    let map = EquilibriumMap::new(faces, mu);
-    let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
-    let shrunk: Option<[ConvexPolygon; 3]> = lp
-        .feasible()
-        .map(|_| [0, 1, 2].map(|i| lp.project(i).intersect(&grown[i].offset(SLACK))));
-    if let Some(s) = &shrunk {
+    if res.candidates.shell == 0 && pruning != Pruning::None {
+        // No pin triple of the grown faces fits the window: the shrunk faces (a subset)
+        // give none either, so the equilibrium LPs are not needed.
+        res.rejections.grid_too_small = 1;
+        return res;
+    }
+    let eq = prep.equilibrium(qi);
+    let Some(map) = eq.map.as_ref() else {
+        return res;
+    };
+    let shrunk = &eq.shrunk;
+    if let Some(s) = shrunk {
         for_each_shell_candidate([&s[0], &s[1], &s[2]], d.k, |_, _| {
             res.candidates.projection_shell += 1
         });
     } else {
         res.rejections.no_equilibrium = 1;
     }
-    let regions: [&ConvexPolygon; 3] = match (pruning, &shrunk) {
+    let regions: [&ConvexPolygon; 3] = match (pruning, shrunk) {
         (Pruning::ProjectionShell, Some(s)) => [&s[0], &s[1], &s[2]],
         (Pruning::ProjectionShell, None) => return res,
         _ => grown,
@@ -147,7 +150,7 @@ pub fn run(
     let mut examined = 0u64;
     let mut eval = |d2: (i64, i64), d3: (i64, i64)| {
         examined += 1;
-        evaluate(bottom, faces, &map, regions, d, [(0, 0), d2, d3], &mut res);
+        evaluate(bottom, faces, map, regions, d, [(0, 0), d2, d3], &mut res);
     };
     match pruning {
         Pruning::None => for_each_window_candidate(d.k, &mut eval),
@@ -193,7 +196,7 @@ fn evaluate(
         }
         in_range += 1;
         let h = [0.0, h2 as f64 * d.step, h3 as f64 * d.step];
-        match lemma1::check(faces, &bottom.support, map, &o, h) {
+        match lemma1::check(faces, &bottom.support_edges, map, &o, h) {
             Ok(sol) => res.found.push(Found {
                 pos,
                 steps: [0, h2, h3],
