@@ -302,7 +302,7 @@ fn ics_vertical_critical_set_when_b_is_zero() {
     };
     assert_eq!(c.delta_at(0.1), None);
     for end in [false, true] {
-        let th = c.thetas_at_end(end);
+        let th: Vec<f64> = c.thetas_at_end(end).collect();
         assert_eq!(th.len(), 2);
         for t in th {
             assert!(c.value(t, 0.5).abs() < 1e-12, "vertical line θ = {t}");

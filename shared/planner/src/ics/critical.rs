@@ -123,7 +123,7 @@ impl CriticalSinusoid {
 
     /// The orientations at which the curve passes through the piece end δ_a (`false`) or
     /// δ_b (`true`): the solutions of A_ij cos(θ + β_ij) = −(B_ij δ_end + C_ij).
-    pub fn thetas_at_end(&self, upper_end: bool) -> Vec<f64> {
+    pub fn thetas_at_end(&self, upper_end: bool) -> impl Iterator<Item = f64> {
         let k = if upper_end {
             self.const_b
         } else {
@@ -171,12 +171,13 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Vec
 
 /// Solutions θ ∈ (−π, π] of `amp`·cos(θ + `phase`) = `rhs` (none if |rhs| > amp; one
 /// double root when |rhs| = amp).
-pub fn solve_cos(amp: f64, phase: f64, rhs: f64) -> Vec<f64> {
-    if amp.is_nan() || amp <= 0.0 || !rhs.is_finite() || rhs.abs() > amp {
-        return Vec::new();
+pub fn solve_cos(amp: f64, phase: f64, rhs: f64) -> impl Iterator<Item = f64> {
+    let mut out = [None, None];
+    if amp > 0.0 && rhs.is_finite() && rhs.abs() <= amp {
+        let w = (rhs / amp).clamp(-1.0, 1.0).acos();
+        let a = super::sinusoid::wrap_angle(w - phase);
+        let b = super::sinusoid::wrap_angle(-w - phase);
+        out = [Some(a), (a != b).then_some(b)];
     }
-    let w = (rhs / amp).clamp(-1.0, 1.0).acos();
-    let a = super::sinusoid::wrap_angle(w - phase);
-    let b = super::sinusoid::wrap_angle(-w - phase);
-    if a == b { vec![a] } else { vec![a, b] }
+    out.into_iter().flatten()
 }

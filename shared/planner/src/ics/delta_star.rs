@@ -119,29 +119,19 @@ pub fn delta_star(sinusoid: &Sinusoid, lines: &[PinLine; 3], chains: &[FaceChain
         }
     }
     let mut best: Option<Critical> = None;
-    let mut offer = |cand: Critical| {
-        if !cand.delta.is_finite() || !cand.theta.is_finite() {
-            return;
-        }
-        let cand = Critical {
-            delta: cand.delta.max(d0),
-            ..cand
-        };
-        if best.is_none_or(|b| cand.delta < b.delta) {
-            best = Some(cand);
-        }
-    };
     for (i, ch) in chains.iter().enumerate() {
-        offer(Critical::face_level(
-            ch.delta_max,
-            t0,
-            CriticalKind::FaceTop,
-            i,
-        ));
+        let cand = Critical::face_level(ch.delta_max, t0, CriticalKind::FaceTop, i);
+        offer(&mut best, cand, d0);
     }
-    for c in critical_sinusoids(lines, chains) {
-        if c.delta_b < d0 {
-            continue;
+    // Every candidate of a piece has δ ≥ max(δ_a, δ0): visit the pieces by increasing δ_a
+    // and stop at the first one that cannot improve on the best candidate.
+    let mut crits = critical_sinusoids(lines, chains);
+    crits.retain(|c| c.delta_b >= d0);
+    crits.sort_by(|a, b| a.delta_a.total_cmp(&b.delta_a));
+    let (a_s, al, b_s) = (sinusoid.amplitude, sinusoid.alpha, sinusoid.offset);
+    for c in &crits {
+        if best.is_some_and(|b| c.delta_a.max(d0) >= b.delta) {
+            break;
         }
         // (a) the minimum of δ(θ) = −(A cos(θ + β) + C)/B: cos = 1 if B > 0, −1 if B < 0.
         if c.b != 0.0 {
@@ -153,39 +143,33 @@ pub fn delta_star(sinusoid: &Sinusoid, lines: &[PinLine; 3], chains: &[FaceChain
             let theta = wrap_angle(theta);
             let delta = -(c.amplitude * cos + c.c) / c.b;
             if delta >= c.delta_a && delta <= c.delta_b && sinusoid.contains(theta, delta) {
-                offer(Critical::pair(
-                    delta,
-                    theta,
-                    CriticalKind::SinusoidMinimum,
-                    &c,
-                ));
+                let cand = Critical::pair(delta, theta, CriticalKind::SinusoidMinimum, c);
+                offer(&mut best, cand, d0);
             }
         }
         // (b) on the contact sinusoid δ = B_s + A_s cos(θ − α):
         // A_ij cos(θ + β) + B_ij (B_s + A_s cos(θ − α)) + C_ij = 0 ⇔ p cos θ + q sin θ = r.
-        let (a_s, al, b_s) = (sinusoid.amplitude, sinusoid.alpha, sinusoid.offset);
         let p = c.amplitude * c.beta.cos() + c.b * a_s * al.cos();
         let q = -c.amplitude * c.beta.sin() + c.b * a_s * al.sin();
         let r = -(c.b * b_s + c.c);
         for theta in solve_cos(p.hypot(q), -q.atan2(p), r) {
             let delta = sinusoid.delta_at(theta);
             if delta >= c.delta_a && delta <= c.delta_b {
-                offer(Critical::pair(
-                    delta,
-                    theta,
-                    CriticalKind::ContactIntersection,
-                    &c,
-                ));
+                let cand = Critical::pair(delta, theta, CriticalKind::ContactIntersection, c);
+                offer(&mut best, cand, d0);
             }
         }
-        // (c) at the piece ends.
+        // (c) at the piece ends. A lower end is the upper end of the previous piece (same
+        // vertex, same zero set) unless the piece is the first of its chain, where
+        // δ_a = δmin_i < δ0; it is kept anyway for polygons with repeated vertices.
         for (upper_end, delta) in [(false, c.delta_a), (true, c.delta_b)] {
             if delta < d0 {
                 continue;
             }
             for theta in c.thetas_at_end(upper_end) {
                 if sinusoid.contains(theta, delta) {
-                    offer(Critical::pair(delta, theta, CriticalKind::PieceEnd, &c));
+                    let cand = Critical::pair(delta, theta, CriticalKind::PieceEnd, c);
+                    offer(&mut best, cand, d0);
                 }
             }
         }
@@ -193,4 +177,18 @@ pub fn delta_star(sinusoid: &Sinusoid, lines: &[PinLine; 3], chains: &[FaceChain
     // The face tops are finite for every non-degenerate face, so `best` is set; fall back
     // to δ0 (no region) for faces without a polygon.
     best.unwrap_or(Critical::face_level(d0, t0, CriticalKind::FaceTop, 0))
+}
+
+/// Keeps the lower of `best` and a finite candidate (clamped to δ ≥ δ0).
+fn offer(best: &mut Option<Critical>, cand: Critical, d0: f64) {
+    if !cand.delta.is_finite() || !cand.theta.is_finite() {
+        return;
+    }
+    let cand = Critical {
+        delta: cand.delta.max(d0),
+        ..cand
+    };
+    if best.is_none_or(|b| cand.delta < b.delta) {
+        *best = Some(cand);
+    }
 }
