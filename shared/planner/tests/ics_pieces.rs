@@ -92,6 +92,8 @@ proptest! {
         }
         prop_assert!(r.contains_pose(input.x0, input.y0, input.theta0, input.delta0));
         prop_assert!(r.delta_star >= r.delta0 && r.delta_star.is_finite());
+        prop_assert!(r.critical.theta.abs() <= std::f64::consts::PI, "θ* = {} not wrapped", r.critical.theta);
+        prop_assert!(r.range_contains(r.critical.theta, r.delta_star));
         prop_assert!((r.sinusoid.delta_max - r.sinusoid.offset - r.sinusoid.amplitude).abs() < 1e-12);
     }
 
@@ -370,4 +372,47 @@ fn ics_b_zero_faces_match_the_twin() {
         checked += 1;
     }
     assert!(checked > 50, "only {checked} B = 0 cases built");
+}
+
+#[test]
+fn ics_check_rejects_inconsistent_inputs() {
+    use pingrip_planner::ics::InputError;
+    let input = grasp(5);
+    assert_eq!(input.check(1e-9), Ok(()));
+    let mut m = input.clone();
+    m.mu = m.mu.map(|v| 2.0 * v);
+    assert!(matches!(m.check(1e-9), Err(InputError::Unbalanced(..))));
+    let mut m = input.clone();
+    m.mu[1] = -m.mu[1];
+    assert!(matches!(
+        m.check(1e-9),
+        Err(InputError::NonPositiveMu { pin: 1, .. })
+    ));
+    let mut m = input.clone();
+    m.delta0 += 1e-6;
+    assert!(matches!(
+        m.check(1e-9),
+        Err(InputError::SinusoidMismatch {
+            field: "delta0",
+            ..
+        })
+    ));
+    let mut m = input.clone();
+    m.x0 += 1e-6;
+    assert!(matches!(m.check(1e-9), Err(InputError::NoContact { .. })));
+    let mut m = input.clone();
+    let far = m.contact_point(2);
+    m.faces[2].polygon = vec![
+        [far[0] + 1.0, far[1]],
+        [far[0] + 2.0, far[1]],
+        [far[0] + 1.5, far[1] + 1.0],
+    ];
+    assert!(matches!(
+        m.check(1e-9),
+        Err(InputError::OutsideFace { pin: 2, .. })
+    ));
+    // Rebuilding the configuration from the grasp gives the same fields.
+    let rebuilt =
+        IcsInput::immobilizing(input.pins, input.heights, input.faces.clone(), input.mu).unwrap();
+    assert!((rebuilt.delta0 - input.delta0).abs() < 1e-12 && (rebuilt.x0 - input.x0).abs() < 1e-12);
 }
