@@ -2,6 +2,7 @@
 //! the three contact segments (each triangle vertex v_ij on its segment E_i), just above it
 //! some orientation in range opens the triangle (a witness θ is found). Uses the raw
 //! geometry of `ics_twin.rs` only, against the closed form of `ics::compute`.
+//! `ICS_ESCAPE_CASES=6000` for a heavier run.
 
 #[path = "ics_twin.rs"]
 mod twin;
@@ -13,7 +14,8 @@ use pingrip_planner::ics::{
 use rayon::prelude::*;
 use twin::{Twin, golden};
 
-const CASES: usize = 400;
+/// Random grasps checked by default; `ICS_ESCAPE_CASES` overrides.
+const DEFAULT_CASES: usize = 400;
 /// Offset from δ* of the two probes (grid units).
 const EPS: f64 = 1e-6;
 /// Uniform θ samples on top of the twin's refined margin.
@@ -60,7 +62,11 @@ fn witness(twin: &Twin, delta: f64, hint: f64) -> Option<f64> {
 
 #[test]
 fn ics_enclosed_below_delta_star_and_open_above() {
-    let failures: Vec<String> = (0..CASES)
+    let cases: usize = std::env::var("ICS_ESCAPE_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(DEFAULT_CASES);
+    let failures: Vec<String> = (0..cases)
         .into_par_iter()
         .filter_map(|k| {
             let input = grasp(k);
@@ -104,7 +110,7 @@ fn ics_enclosed_below_delta_star_and_open_above() {
         .collect();
     assert!(
         failures.is_empty(),
-        "{} of {CASES} fail:\n{}",
+        "{} of {cases} fail:\n{}",
         failures.len(),
         failures.join("\n")
     );

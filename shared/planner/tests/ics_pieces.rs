@@ -236,6 +236,46 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// Arbitrary (not necessarily consistent) inputs, clockwise polygons included: no
+    /// panic, no NaN, δ* ≥ δ0.
+    #[test]
+    fn ics_arbitrary_inputs_stay_finite(
+        grads in proptest::array::uniform3((-3.0f64..3.0, -3.0f64..3.0)),
+        pins in proptest::array::uniform3((0i32..7, 0i32..7)),
+        cs in proptest::array::uniform3(-2.0f64..2.0),
+        mu in proptest::array::uniform3(0.01f64..2.0),
+        radius in 0.1f64..3.0,
+        clockwise in any::<bool>(),
+    ) {
+        let mut square = vec![[-radius, -radius], [radius, -radius], [radius, radius], [-radius, radius]];
+        if clockwise {
+            square.reverse();
+        }
+        let faces = [0, 1, 2].map(|k| ics::PinFace {
+            a: grads[k].0,
+            b: grads[k].1,
+            c: cs[k],
+            polygon: square.clone(),
+        });
+        let input = IcsInput {
+            pins: pins.map(|(q, r)| [q as f64, r as f64]),
+            heights: [0.0, 0.4, 0.8],
+            faces,
+            mu,
+            theta0: 0.0,
+            x0: 0.0,
+            y0: 0.0,
+            delta0: 0.0,
+        };
+        let r = ics::compute(&input);
+        assert_finite(&r);
+        prop_assert!(r.delta_star >= r.delta0);
+    }
+}
+
 /// All numbers of a region are finite.
 fn assert_finite(r: &ics::Ics) {
     let mut v = vec![
