@@ -1,1 +1,119 @@
-//! grasp-enum service: shards of the grasp enumeration
+//! grasp-enum service: one shard of the grasp enumeration of each job.
+//!
+//! Instance `i` of `N` (from the supervisor, `PINGRIP_INSTANCE`/`PINGRIP_INSTANCE_COUNT`)
+//! takes every job from `pingrip/jobs`, validates it (schema version, size limit,
+//! gripper, mesh; a rejection goes back as a `Failed` [`JobEvent`](pingrip_wire::pipeline::JobEvent)),
+//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i`, writes
+//! the shard file and publishes it as zero-copy `[GraspDetail]` batches on
+//! `pingrip/grasp-details` (header: job, shard, seq/total, `LAST` on the last batch;
+//! a shard without grasps sends one empty batch).
+//!
+//! **Restart.** Before enumerating, the shard records `pending-<i>` in the job store;
+//! a restarted instance resumes those jobs and republishes the stored shard, which
+//! graph-build deduplicates by (job, shard, seq).
+//!
+//! The crate also holds what all pipeline services share: the [`store`] layout,
+//! [`convert`]ers between planner and wire types, the extra [`ports`], the test
+//! [`hook`] and the common [`args`].
+#![warn(missing_docs)]
+
+pub mod args;
+pub mod convert;
+pub mod hook;
+pub mod ports;
+mod service;
+pub mod store;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+
+pub use args::CommonArgs;
+pub use service::GraspEnum;
+
+/// Configuration of a grasp-enum instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspEnumConfig {
+    /// Runtime configuration (name, instance = shard, iceoryx2 domain).
+    pub service: ServiceConfig,
+    /// Store and test hook.
+    pub common: CommonArgs,
+    /// Grasps per published batch.
+    pub batch_size: usize,
+    /// Largest part file accepted (bytes).
+    pub max_part_bytes: usize,
+    /// Jaw speed of the cell (mm/s), recorded with the job.
+    pub jaw_speed: f64,
+    /// Pin speed of the cell (mm/s), recorded with the job.
+    pub pin_speed: f64,
+}
+
+impl GraspEnumConfig {
+    /// Defaults for `service` storing under `data_dir`.
+    pub fn new(service: ServiceConfig, data_dir: impl Into<std::path::PathBuf>) -> Self {
+        let g = pingrip_planner::Gripper::default();
+        Self {
+            service,
+            common: CommonArgs::new(data_dir),
+            batch_size: 64,
+            max_part_bytes: 16 << 20,
+            jaw_speed: g.jaw_speed,
+            pin_speed: g.pin_speed,
+        }
+    }
+}
+
+/// Command line of `pingrip-grasp-enum`.
+#[derive(Debug, Parser)]
+#[command(name = "pingrip-grasp-enum", about = "pingrip grasp enumeration shard")]
+pub struct Cli {
+    #[command(flatten)]
+    service: ServiceArgs,
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Grasps per published batch.
+    #[arg(long, default_value_t = 64)]
+    batch_size: usize,
+    /// Largest part file accepted (bytes).
+    #[arg(long, default_value_t = 16 << 20)]
+    max_part_bytes: usize,
+    /// Jaw speed of the cell (mm/s).
+    #[arg(long, default_value_t = 20.0)]
+    jaw_speed: f64,
+    /// Pin speed of the cell (mm/s).
+    #[arg(long, default_value_t = 10.0)]
+    pin_speed: f64,
+}
+
+impl From<Cli> for GraspEnumConfig {
+    fn from(c: Cli) -> Self {
+        Self {
+            service: c.service.into(),
+            common: c.common,
+            batch_size: c.batch_size,
+            max_part_bytes: c.max_part_bytes,
+            jaw_speed: c.jaw_speed,
+            pin_speed: c.pin_speed,
+        }
+    }
+}
+
+/// Runs the service until a stop (signal, stop event, `shutdown.request()`).
+pub fn run(config: &GraspEnumConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
+    args::run_with::<GraspEnum, _>(config.clone(), &config.service, shutdown)
+}
+
+/// The whole `main` of `pingrip-grasp-enum`.
+pub fn main() -> ExitCode {
+    let config: GraspEnumConfig = Cli::parse().into();
+    pingrip_runtime::init_tracing();
+    let shutdown = Shutdown::with_signals();
+    match run(&config, &shutdown) {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            tracing::error!(instance = config.service.instance, "{e}");
+            ExitCode::FAILURE
+        }
+    }
+}
