@@ -66,6 +66,9 @@ pub fn layer_family_edges(
 }
 
 /// Layers grouped by bottom and face triple (each group shares its edge normals).
+/// A family key: bottom and face triple.
+type FamilyKey = (u32, [u32; 3]);
+
 fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer>)> {
     let mut keyed: Vec<((u32, [u32; 3]), &Layer)> = nodes
         .layers
@@ -78,7 +81,7 @@ fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer
         })
         .collect();
     keyed.sort_by_key(|(k, l)| (*k, l.grasps[0]));
-    let mut out: Vec<((u32, [u32; 3]), Vec<&Layer>)> = Vec::new();
+    let mut out: Vec<(FamilyKey, Vec<&Layer>)> = Vec::new();
     for (k, l) in keyed {
         match out.last_mut() {
             Some((lk, v)) if *lk == k => v.push(l),

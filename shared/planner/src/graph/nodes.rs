@@ -6,6 +6,9 @@ use crate::ics::{self, IcsInput};
 use crate::prepared::PreparedPart;
 use serde::{Deserialize, Serialize};
 
+/// A layer key: bottom and prototype.
+type LayerKey = (u32, [(i32, i32, u32); 3]);
+
 /// One node: a grasp placed on the plate by a shift of its prototype.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Node {
@@ -60,7 +63,7 @@ impl NodeSet {
             }
         }
         first.push(nodes.len() as u32);
-        let mut keyed: Vec<((u32, [(i32, i32, u32); 3]), u32)> = grasps
+        let mut keyed: Vec<(LayerKey, u32)> = grasps
             .iter()
             .enumerate()
             .map(|(i, g)| ((g.bottom, g.prototype()), i as u32))

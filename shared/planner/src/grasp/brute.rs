@@ -57,9 +57,8 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
             out
         })
         .collect();
-    let set = GraspSet {
+    GraspSet {
         grasps: per_quad.into_iter().flatten().collect(),
         per_bottom: Vec::new(),
-    };
-    set
+    }
 }

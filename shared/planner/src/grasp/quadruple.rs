@@ -225,8 +225,8 @@ fn height_polygon(
     let (sn, cs) = o.theta.sin_cos();
     let neg_rot = [[-cs, sn], [-sn, -cs]];
     let mut f = regions[0].affine(neg_rot, o.q[0]);
-    for i in 1..3 {
-        f = f.intersect(&regions[i].affine(neg_rot, o.q[i]));
+    for (region, q) in regions.iter().zip(o.q).skip(1) {
+        f = f.intersect(&region.affine(neg_rot, q));
         if f.pts.len() < 3 {
             return None;
         }
