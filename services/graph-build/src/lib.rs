@@ -1,1 +1,70 @@
-//! graph-build service: ICS, dominance graph, artifact
+//! graph-build service: collects every shard of a job from `pingrip/grasp-details`
+//! (deduplicated by job, shard and seq, so a restarted grasp-enum republishing a shard
+//! changes nothing), merges them into the unsharded order, computes the ICS/δ* of every
+//! feasible grasp and the dominance graph, writes the artifact to the job store and
+//! publishes the graph: CSR offsets and targets on `pingrip/graph`, node records on
+//! `pingrip/graph-nodes`, then the `pingrip/graph-ready` event and a `Ready`
+//! [`JobEvent`](pingrip_wire::pipeline::JobEvent).
+//!
+//! **Restart.** Batches live in memory only, but every shard is also in the job store
+//! (written by grasp-enum before it publishes), so a restarted graph-build reloads the
+//! stored shards of unfinished jobs, republishes a graph it built but did not publish,
+//! and ignores batches of jobs already published. A batch dropped by an overflowing
+//! queue is recovered the same way.
+#![warn(missing_docs)]
+
+pub mod collect;
+mod service;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use pingrip_grasp_enum::CommonArgs;
+use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+
+pub use service::GraphBuild;
+
+/// Configuration of graph-build.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GraphBuildConfig {
+    /// Runtime configuration.
+    pub service: ServiceConfig,
+    /// Store and test hook.
+    pub common: CommonArgs,
+}
+
+/// Command line of `pingrip-graph-build`.
+#[derive(Debug, Parser)]
+#[command(
+    name = "pingrip-graph-build",
+    about = "pingrip manipulation-graph builder"
+)]
+pub struct Cli {
+    #[command(flatten)]
+    service: ServiceArgs,
+    #[command(flatten)]
+    common: CommonArgs,
+}
+
+/// Runs the service until a stop.
+pub fn run(config: &GraphBuildConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
+    pingrip_grasp_enum::args::run_with::<GraphBuild, _>(config.clone(), &config.service, shutdown)
+}
+
+/// The whole `main` of `pingrip-graph-build`.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let config = GraphBuildConfig {
+        service: cli.service.into(),
+        common: cli.common,
+    };
+    pingrip_runtime::init_tracing();
+    let shutdown = Shutdown::with_signals();
+    match run(&config, &shutdown) {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            tracing::error!("{e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,309 @@
+//! The graph-build handler.
+use std::collections::{BTreeMap, BTreeSet};
+use std::time::Instant;
+
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::AllocationStrategy;
+use pingrip_grasp_enum::convert::{from_detail, merge_shards};
+use pingrip_grasp_enum::hook::Hook;
+use pingrip_grasp_enum::ports::{self, JobEventSender};
+use pingrip_grasp_enum::store::JobStore;
+use pingrip_planner::PreparedPart;
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::graph::persist;
+use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
+use pingrip_wire::services as names;
+use pingrip_wire::{ErrorCode, ErrorResponse, GraphNode, MessageKind, WireHeader};
+use tracing::{debug, error, info, warn};
+
+use crate::GraphBuildConfig;
+use crate::collect::{Added, JobShards};
+
+/// The graph-build service (see the crate docs).
+#[derive(Debug)]
+pub struct GraphBuild {
+    store: JobStore,
+    batches: Subscriber<Ipc, [GraspDetail], WireHeader>,
+    graph: Publisher<Ipc, [u32], WireHeader>,
+    graph_wake: Notifier<Ipc>,
+    nodes: Publisher<Ipc, [GraphNode], WireHeader>,
+    nodes_wake: Notifier<Ipc>,
+    ready: Notifier<Ipc>,
+    events: JobEventSender,
+    jobs: BTreeMap<u64, (JobShards, Instant)>,
+    /// Jobs whose graph is published: their batches are ignored.
+    finished: BTreeSet<u64>,
+    /// Jobs to build or publish now.
+    due: BTreeSet<u64>,
+    hook: Hook,
+}
+
+impl Handler for GraphBuild {
+    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
+        let cfg: GraphBuildConfig = pingrip_grasp_enum::args::take()?;
+        let node = setup.node();
+        let store = JobStore::open(&cfg.common.data_dir)?;
+        let batches = ports::grasp_details(node)?
+            .subscriber_builder()
+            .create()
+            .map_err(iox_err("create grasp-details subscriber"))?;
+        let graph = catalog::graph(node)?
+            .publisher_builder()
+            .initial_max_slice_len(4096)
+            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .create()
+            .map_err(iox_err("create graph publisher"))?;
+        let nodes = catalog::graph_nodes(node)?
+            .publisher_builder()
+            .initial_max_slice_len(1024)
+            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .create()
+            .map_err(iox_err("create graph-nodes publisher"))?;
+        setup.wake_on(GRASP_DETAILS)?;
+        let config = setup.config();
+        let mut me = Self {
+            graph_wake: setup.notifier(names::GRAPH)?,
+            nodes_wake: setup.notifier(names::GRAPH_NODES)?,
+            ready: setup.notifier(names::GRAPH_READY)?,
+            events: JobEventSender::create(node)?,
+            hook: Hook::new(
+                cfg.common.test_hook_dir.clone(),
+                &config.name,
+                config.instance,
+            ),
+            store,
+            batches,
+            graph,
+            nodes,
+            jobs: BTreeMap::new(),
+            finished: BTreeSet::new(),
+            due: BTreeSet::new(),
+        };
+        me.recover();
+        Ok(me)
+    }
+
+    fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
+        let mut work = Work::Idle;
+        loop {
+            let sample = match self.batches.receive() {
+                Ok(Some(s)) => s,
+                Ok(None) => break,
+                Err(e) => {
+                    error!(error = ?e, "receiving a grasp batch failed");
+                    break;
+                }
+            };
+            work = Work::Busy;
+            let h = *sample.user_header();
+            if let Err(e) = h.check(MessageKind::GraspBatch) {
+                warn!(job = h.job_id, error = %e, "rejected a grasp batch");
+                continue;
+            }
+            let grasps = sample.payload().iter().map(from_detail).collect();
+            drop(sample);
+            self.add_batch(&h, grasps);
+        }
+        if let Some(job) = self.due.pop_first() {
+            work = Work::Busy;
+            if let Err(e) = self.finish(job) {
+                error!(job, error = %e, "building the graph failed");
+                let mut ev = JobEvent::new(JobPhase::Failed, job);
+                ev.error = ErrorResponse::new(ErrorCode::Internal, &e);
+                self.events.send(ev);
+                self.jobs.remove(&job);
+                self.finished.insert(job);
+            }
+        }
+        Ok(work)
+    }
+}
+
+impl GraphBuild {
+    /// Picks up what a previous run left: published graphs are done, built ones are
+    /// (re)published, stored shards are reloaded.
+    fn recover(&mut self) {
+        for job in self.store.jobs() {
+            if self.store.is_published(job) {
+                self.finished.insert(job);
+                continue;
+            }
+            if !self.store.has_job(job) {
+                continue;
+            }
+            if self.store.artifact_path(job).is_file() {
+                info!(job, "graph built before a restart: publishing it");
+                self.due.insert(job);
+                continue;
+            }
+            match self.store.read_job(job) {
+                Ok(stored) => {
+                    let n = stored.meta.shard_count;
+                    let mut shards = JobShards::new(n);
+                    for s in 0..n {
+                        if let Ok(Some(g)) = self.store.read_shard(job, s, n) {
+                            shards.set_complete(s, g);
+                        }
+                    }
+                    info!(
+                        job,
+                        shards = shards.complete(),
+                        of = n,
+                        "resuming a job after a restart"
+                    );
+                    if shards.done() {
+                        self.due.insert(job);
+                    }
+                    self.jobs.insert(job, (shards, Instant::now()));
+                }
+                Err(e) => warn!(job, error = %e, "cannot resume a stored job"),
+            }
+        }
+    }
+
+    fn add_batch(&mut self, h: &WireHeader, grasps: Vec<pingrip_planner::Grasp>) {
+        let job = h.job_id;
+        if self.finished.contains(&job) || self.due.contains(&job) && !self.jobs.contains_key(&job)
+        {
+            debug!(
+                job,
+                shard = h.shard,
+                seq = h.seq,
+                "batch of a finished job ignored"
+            );
+            return;
+        }
+        let (shards, _) = self
+            .jobs
+            .entry(job)
+            .or_insert_with(|| (JobShards::new(h.shard_count), Instant::now()));
+        if shards.shard_count != h.shard_count {
+            warn!(
+                job,
+                got = h.shard_count,
+                expected = shards.shard_count,
+                "batch with another shard count ignored"
+            );
+            return;
+        }
+        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), grasps);
+        match added {
+            Added::Duplicate => {
+                debug!(job, shard = h.shard, seq = h.seq, "duplicate batch ignored");
+                return;
+            }
+            Added::Gap => match self.store.read_shard(job, h.shard, h.shard_count) {
+                Ok(Some(g)) => {
+                    warn!(
+                        job,
+                        shard = h.shard,
+                        "batches were dropped; shard read from the store"
+                    );
+                    shards.set_complete(h.shard, g);
+                }
+                other => {
+                    error!(job, shard = h.shard, result = ?other.err(), "batches were dropped and the shard file is unreadable");
+                }
+            },
+            Added::New => {}
+        }
+        if shards.is_complete(h.shard) {
+            let mut ev = JobEvent::new(JobPhase::Collecting, job);
+            ev.count = shards.complete();
+            ev.total = shards.shard_count;
+            self.events.send(ev);
+        }
+        if shards.done() {
+            self.due.insert(job);
+        }
+    }
+
+    /// Builds (or loads) the graph of `job`, saves it and publishes it.
+    fn finish(&mut self, job: u64) -> Result<(), String> {
+        let started = Instant::now();
+        let stored = self.store.read_job(job).map_err(|e| e.to_string())?;
+        let gripper = &stored.meta.gripper;
+        let path = self.store.artifact_path(job);
+        let graph = match self.jobs.remove(&job) {
+            Some((shards, _)) => {
+                self.hook.point("build");
+                let mut ev = JobEvent::new(JobPhase::Building, job);
+                ev.count = shards.shard_count;
+                ev.total = shards.shard_count;
+                self.events.send(ev);
+                let grasps = merge_shards(shards.take());
+                let feasible: Vec<_> = grasps
+                    .into_iter()
+                    .filter(|g| g.feasibility.feasible)
+                    .collect();
+                let prep = PreparedPart::new(&stored.part, gripper);
+                let graph = ManipulationGraph::build(&prep, feasible, gripper)
+                    .map_err(|e| e.to_string())?;
+                let key = persist::artifact_key(&stored.part, gripper, false);
+                persist::save(&graph, &path, &key).map_err(|e| e.to_string())?;
+                graph
+            }
+            None => self.store.load_graph(&stored).map_err(|e| e.to_string())?.1,
+        };
+        self.publish(job, &graph)?;
+        self.store.mark_published(job).map_err(|e| e.to_string())?;
+        self.finished.insert(job);
+        let (offsets, targets) = graph.edges.as_parts();
+        let mut ev = JobEvent::new(JobPhase::Ready, job);
+        ev.count = offsets.len().saturating_sub(1) as u32;
+        ev.total = targets.len() as u32;
+        ev.elapsed_us = started.elapsed().as_micros() as u64;
+        self.events.send(ev);
+        info!(
+            job,
+            nodes = ev.count,
+            edges = ev.total,
+            ms = started.elapsed().as_millis() as u64,
+            "graph published"
+        );
+        Ok(())
+    }
+
+    fn publish(&self, job: u64, graph: &ManipulationGraph) -> Result<(), String> {
+        let (offsets, targets) = graph.edges.as_parts();
+        for (seq, (kind, data)) in [
+            (MessageKind::GraphOffsets, offsets),
+            (MessageKind::GraphTargets, targets),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let mut s = self
+                .graph
+                .loan_slice_uninit(data.len())
+                .map_err(|e| format!("loan graph slice of {}: {e:?}", data.len()))?;
+            *s.user_header_mut() = WireHeader::new(kind, job).with_seq(seq as u32, 2);
+            s.write_from_slice(data)
+                .send()
+                .map_err(|e| format!("send graph slice: {e:?}"))?;
+        }
+        let nodes = &graph.nodes.nodes;
+        let mut s = self
+            .nodes
+            .loan_slice_uninit(nodes.len())
+            .map_err(|e| format!("loan node slice of {}: {e:?}", nodes.len()))?;
+        *s.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
+        s.write_from_fn(|i| GraphNode {
+            grasp_id: nodes[i].grasp,
+            shift_q: i32::from(nodes[i].sq),
+            shift_r: i32::from(nodes[i].sr),
+            reserved: 0,
+        })
+        .send()
+        .map_err(|e| format!("send node slice: {e:?}"))?;
+        for n in [&self.graph_wake, &self.nodes_wake, &self.ready] {
+            if let Err(e) = n.notify() {
+                debug!(error = ?e, "graph notify failed");
+            }
+        }
+        Ok(())
+    }
+}
