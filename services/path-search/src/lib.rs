@@ -1,1 +1,73 @@
-//! path-search service: plan queries
+//! path-search service: answers plan requests (`pingrip/plan`, request-response) on
+//! the graphs of the job store. One or more replicas; each loads a graph from its
+//! artifact on first use and keeps it with a goal-tree cache, so a repeated goal is a
+//! walk down a cached tree. `fastest = 1` runs Dijkstra on the actuation time.
+//!
+//! Replies stream the steps in slices of up to [`STEPS_PER_REPLY`] (header seq/total,
+//! `LAST` on the last); an unknown graph or node, or no path, is an error reply with an
+//! empty payload. The loop polls for `spin-budget-us` after the last request before it
+//! blocks (low latency while busy, no CPU while idle).
+#![warn(missing_docs)]
+
+pub mod graphs;
+mod service;
+pub mod steps;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+use pingrip_grasp_enum::CommonArgs;
+use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+
+pub use service::PathSearch;
+
+/// Steps per reply slice.
+pub const STEPS_PER_REPLY: usize = 64;
+
+/// Configuration of a path-search replica.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PathSearchConfig {
+    /// Runtime configuration (its `spin_budget` is the spin-then-block budget).
+    pub service: ServiceConfig,
+    /// Store and test hook.
+    pub common: CommonArgs,
+    /// Graphs held in memory.
+    pub max_graphs: usize,
+}
+
+/// Command line of `pingrip-path-search`.
+#[derive(Debug, Parser)]
+#[command(name = "pingrip-path-search", about = "pingrip plan queries")]
+pub struct Cli {
+    #[command(flatten)]
+    service: ServiceArgs,
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Graphs held in memory.
+    #[arg(long, default_value_t = 8)]
+    max_graphs: usize,
+}
+
+/// Runs the service until a stop.
+pub fn run(config: &PathSearchConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
+    pingrip_grasp_enum::args::run_with::<PathSearch, _>(config.clone(), &config.service, shutdown)
+}
+
+/// The whole `main` of `pingrip-path-search`.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let config = PathSearchConfig {
+        service: cli.service.into(),
+        common: cli.common,
+        max_graphs: cli.max_graphs,
+    };
+    pingrip_runtime::init_tracing();
+    let shutdown = Shutdown::with_signals();
+    match run(&config, &shutdown) {
+        Ok(_) => ExitCode::SUCCESS,
+        Err(e) => {
+            tracing::error!("{e}");
+            ExitCode::FAILURE
+        }
+    }
+}

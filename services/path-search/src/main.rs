@@ -1,0 +1,4 @@
+//! `pingrip-path-search`: see the library docs.
+fn main() -> std::process::ExitCode {
+    pingrip_path_search::main()
+}
