@@ -1,0 +1,303 @@
+//! The actuator handler: one plan at a time, one step per poll.
+use std::time::{Duration, Instant};
+
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::server::Server;
+use pingrip_grasp_enum::hook::Hook;
+use pingrip_path_search::steps::from_wire;
+use pingrip_planner::Gripper;
+use pingrip_planner::plan::{self, Plan, PlanStep as Step};
+use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_wire::services as names;
+use pingrip_wire::{
+    ErrorCode, ErrorResponse, GripperState, MessageKind, PlanStep, Pose2, ReplyHeader, WireHeader,
+};
+use tracing::{debug, error, info, warn};
+
+use crate::ActuatorConfig;
+use crate::journal::{Journal, Progress, plan_hash};
+use crate::sim::SimGripper;
+
+type Active =
+    iceoryx2::active_request::ActiveRequest<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>;
+
+/// A plan being executed.
+#[derive(Debug)]
+struct Execution {
+    active: Active,
+    steps: Vec<Step>,
+    progress: Progress,
+    /// Simulated time left of the current step (`None`: not started).
+    left: Option<Duration>,
+}
+
+/// The actuator service (see the crate docs).
+#[derive(Debug)]
+pub struct Actuator {
+    cell: Gripper,
+    time_scale: f64,
+    server: Server<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>,
+    wake: Notifier<Ipc>,
+    state: Publisher<Ipc, GripperState, WireHeader>,
+    state_wake: Notifier<Ipc>,
+    journal: Journal,
+    gripper: SimGripper,
+    running: Option<Execution>,
+    hook: Hook,
+}
+
+impl Handler for Actuator {
+    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
+        let cfg: ActuatorConfig = pingrip_grasp_enum::args::take()?;
+        cfg.cell.validate()?;
+        let node = setup.node();
+        let server = catalog::execute(node)?
+            .server_builder()
+            .create()
+            .map_err(iox_err("create execute server"))?;
+        let state = catalog::gripper_state(node)?
+            .publisher_builder()
+            .create()
+            .map_err(iox_err("create gripper-state publisher"))?;
+        setup.wake_on(names::EXECUTE)?;
+        let config = setup.config();
+        let journal = Journal::open(&cfg.common.data_dir, config.instance)?;
+        let gripper = journal.read().map(|p| p.gripper).unwrap_or_default();
+        let me = Self {
+            cell: cfg.cell.clone(),
+            time_scale: cfg.time_scale.max(0.0),
+            server,
+            wake: setup.notifier(names::EXECUTE)?,
+            state,
+            state_wake: setup.notifier(names::GRIPPER_STATE)?,
+            journal,
+            gripper,
+            running: None,
+            hook: Hook::new(
+                cfg.common.test_hook_dir.clone(),
+                &config.name,
+                config.instance,
+            ),
+        };
+        me.publish_state(0, 0, false);
+        Ok(me)
+    }
+
+    fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
+        let mut work = Work::Idle;
+        loop {
+            let active = match self.server.receive() {
+                Ok(Some(a)) => a,
+                Ok(None) => break,
+                Err(e) => {
+                    error!(error = ?e, "receiving an execute request failed");
+                    break;
+                }
+            };
+            work = Work::Busy;
+            if self.running.is_some() {
+                reply_error(
+                    &active,
+                    ErrorCode::Busy,
+                    "the actuator is executing another plan",
+                );
+                continue;
+            }
+            match self.start(active) {
+                Ok(Some(exec)) => self.running = Some(exec),
+                Ok(None) => {}
+                Err((active, code, msg)) => {
+                    warn!(job = active.user_header().job_id, error = %msg, "plan refused");
+                    reply_error(&active, code, &msg);
+                }
+            }
+            self.notify();
+        }
+        if self.running.is_some() {
+            self.advance();
+            work = Work::Busy;
+        }
+        Ok(work)
+    }
+}
+
+impl Actuator {
+    fn notify(&self) {
+        if let Err(e) = self.wake.notify() {
+            debug!(error = ?e, "execute notify failed");
+        }
+    }
+
+    /// Validates a plan and starts (or resumes) it.
+    #[allow(
+        clippy::result_large_err,
+        reason = "the request goes back to the caller for the reply"
+    )]
+    fn start(&mut self, active: Active) -> Result<Option<Execution>, (Active, ErrorCode, String)> {
+        let h = *active.user_header();
+        if let Err(e) = h.check(MessageKind::Execute) {
+            let code = ErrorResponse::from(&e).error_code();
+            return Err((active, code, e.to_string()));
+        }
+        let wire: Vec<PlanStep> = active.payload().to_vec();
+        let Some(steps) = wire.iter().map(from_wire).collect::<Option<Vec<_>>>() else {
+            return Err((
+                active,
+                ErrorCode::BadRequest,
+                "a plan step has invalid pin counts or heights".into(),
+            ));
+        };
+        let plan = Plan {
+            nodes: Vec::new(),
+            steps,
+            seconds: 0.0,
+        };
+        if let Err(e) = plan::check_limits(&plan, &self.cell) {
+            return Err((
+                active,
+                ErrorCode::BadRequest,
+                format!("plan violates the cell limits: {e}"),
+            ));
+        }
+        let hash = plan_hash(&wire);
+        let n = plan.steps.len() as u32;
+        let mut progress = Progress {
+            job: h.job_id,
+            plan_hash: hash,
+            done: 0,
+            steps: n,
+            gripper: self.gripper.clone(),
+        };
+        if let Some(p) = self
+            .journal
+            .read()
+            .filter(|p| p.job == h.job_id && p.plan_hash == hash)
+        {
+            info!(
+                job = h.job_id,
+                done = p.done,
+                of = n,
+                "resuming a plan after a restart"
+            );
+            progress = p;
+            if progress.done > 0 {
+                // Tell the client where the plan stands before continuing.
+                send_state(
+                    &active,
+                    &self.state_of(h.job_id, progress.done - 1, false),
+                    progress.done - 1,
+                    n,
+                );
+            }
+        }
+        if progress.done >= n {
+            if n == 0 {
+                send_state(&active, &self.state_of(h.job_id, 0, false), 0, 1);
+            }
+            return Ok(None);
+        }
+        info!(job = h.job_id, steps = n, "executing a plan");
+        Ok(Some(Execution {
+            active,
+            steps: plan.steps,
+            progress,
+            left: None,
+        }))
+    }
+
+    /// Runs the current step for at most one slice of simulated time.
+    fn advance(&mut self) {
+        let Some(exec) = self.running.as_mut() else {
+            return;
+        };
+        let i = exec.progress.done as usize;
+        let step = &exec.steps[i];
+        let left = *exec.left.get_or_insert_with(|| {
+            Duration::from_secs_f64(self.gripper.step_seconds(step, &self.cell) * self.time_scale)
+        });
+        let slice = left.min(Duration::from_millis(20));
+        let t = Instant::now();
+        std::thread::sleep(slice);
+        let left = left.saturating_sub(t.elapsed().max(slice));
+        if !left.is_zero() {
+            exec.left = Some(left);
+            return;
+        }
+        exec.left = None;
+        self.gripper.apply(step);
+        exec.progress.done += 1;
+        exec.progress.gripper = self.gripper.clone();
+        if let Err(e) = self.journal.write(&exec.progress) {
+            error!(error = %e, "writing the actuator journal failed");
+        }
+        let (job, done, n) = (exec.progress.job, exec.progress.done, exec.progress.steps);
+        let state = self.state_of(job, done - 1, false);
+        if let Some(exec) = self.running.as_ref() {
+            send_state(&exec.active, &state, done - 1, n);
+        }
+        self.publish_state(job, done - 1, false);
+        self.notify();
+        if done == 1 {
+            self.hook.point("step");
+        }
+        if done >= n {
+            info!(job, steps = n, "plan executed");
+            self.running = None;
+        }
+    }
+
+    fn state_of(&self, job: u64, step: u32, moving: bool) -> GripperState {
+        let [x, y, theta] = self.gripper.pose;
+        GripperState {
+            wire: WireHeader::new(MessageKind::GripperState, job).with_seq(step, 0),
+            step,
+            moving: u32::from(moving),
+            jaw_opening: self.gripper.jaw,
+            pose: Pose2 { x, y, theta },
+        }
+    }
+
+    fn publish_state(&self, job: u64, step: u32, moving: bool) {
+        let s = self.state_of(job, step, moving);
+        let sent = self.state.loan_uninit().map(|mut m| {
+            *m.user_header_mut() = s.wire;
+            m.write_payload(s).send()
+        });
+        if !matches!(sent, Ok(Ok(_))) {
+            warn!(job, step, "publishing the gripper state failed");
+        }
+        if let Err(e) = self.state_wake.notify() {
+            debug!(error = ?e, "gripper-state notify failed");
+        }
+    }
+}
+
+fn send_state(active: &Active, state: &GripperState, step: u32, total: u32) {
+    let mut header = ReplyHeader::ok(MessageKind::GripperState, state.wire.job_id);
+    header.wire = header.wire.with_seq(step, total);
+    let sent = active.loan_uninit().map(|mut r| {
+        *r.user_header_mut() = header;
+        r.write_payload(*state).send()
+    });
+    if !matches!(sent, Ok(Ok(()))) {
+        warn!(step, "sending step progress failed (client gone?)");
+    }
+}
+
+fn reply_error(active: &Active, code: ErrorCode, msg: &str) {
+    let job = active.user_header().job_id;
+    let mut header = ReplyHeader::err(
+        MessageKind::GripperState,
+        job,
+        ErrorResponse::new(code, msg),
+    );
+    header.wire = header.wire.with_seq(0, 1);
+    let sent = active.loan_uninit().map(|mut r| {
+        *r.user_header_mut() = header;
+        r.write_payload(GripperState::default()).send()
+    });
+    if !matches!(sent, Ok(Ok(()))) {
+        error!(job, "sending an error reply failed");
+    }
+}

@@ -1,0 +1,47 @@
+//! The simulated gripper: pin extensions, jaw separation, part pose, and the
+//! actuation time of a step (the same model as `pingrip_planner::plan::step_seconds`).
+use std::collections::BTreeMap;
+
+use pingrip_planner::Gripper;
+use pingrip_planner::plan::PlanStep;
+use serde::{Deserialize, Serialize};
+
+/// State of the simulated gripper.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SimGripper {
+    /// Extended pins: (q, r) → extension steps.
+    pub pins: BTreeMap<(i32, i32), i32>,
+    /// Jaw separation (mm).
+    pub jaw: f64,
+    /// Part pose x, y (mm), θ (rad).
+    pub pose: [f64; 3],
+}
+
+impl SimGripper {
+    /// Actuation time (s) of `step` from the current state: retract, jaw to the open
+    /// separation, set the pins, close.
+    pub fn step_seconds(&self, step: &PlanStep, g: &Gripper) -> f64 {
+        let travel = |h: i32| f64::from(h.max(0)) * g.height_step / g.pin_speed;
+        let retract = step
+            .retract
+            .iter()
+            .map(|[q, r]| travel(self.pins.get(&(*q, *r)).copied().unwrap_or(0)))
+            .fold(0.0, f64::max);
+        let set = step.set.iter().map(|p| travel(p.h)).fold(0.0, f64::max);
+        let jaw =
+            ((step.open_to - self.jaw).abs() + (step.open_to - step.close_to).abs()) / g.jaw_speed;
+        retract + set + jaw
+    }
+
+    /// Applies `step`.
+    pub fn apply(&mut self, step: &PlanStep) {
+        for [q, r] in &step.retract {
+            self.pins.remove(&(*q, *r));
+        }
+        for p in &step.set {
+            self.pins.insert((p.q, p.r), p.h);
+        }
+        self.jaw = step.close_to;
+        self.pose = step.pose_after;
+    }
+}
