@@ -1,0 +1,614 @@
+//! The client of a running cell: jobs, graph, plans, execution, status.
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
+use iceoryx2::config::Config;
+use iceoryx2::port::client::Client as IoxClient;
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::notifier::Notifier;
+use iceoryx2::port::publisher::Publisher;
+use iceoryx2::port::subscriber::Subscriber;
+use iceoryx2::prelude::*;
+use pingrip_grasp_enum::convert::params_from_gripper;
+use pingrip_grasp_enum::ports;
+use pingrip_planner::Gripper;
+use pingrip_runtime::{Ipc, catalog, create_node, iox_err};
+use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent, JobPhase};
+use pingrip_wire::services as names;
+use pingrip_wire::{
+    ChildStatus, GraphNode, GripperState, JobHeader, MessageKind, PartFormat, PlanRequest,
+    PlanStep, ReplyHeader, WireHeader, child_name,
+};
+
+use crate::error::{ClientError, ClientResult};
+
+/// A job's progress, as reported to [`Client::wait_graph`]'s callback.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// The job.
+    pub job: u64,
+    /// What happened.
+    pub phase: JobPhase,
+    /// Reporting shard (grasp-enum phases).
+    pub shard: u32,
+    /// Phase-dependent count (grasps of a shard, shards held, nodes).
+    pub count: u32,
+    /// Phase-dependent total (shards, edges).
+    pub total: u32,
+    /// Time since the job was submitted.
+    pub elapsed: Duration,
+}
+
+/// The result of a job: every grasp (merged shards) and the graph.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JobResult {
+    /// The job id (= graph id).
+    pub job: u64,
+    /// Every grasp the shards published, in the unsharded order.
+    pub grasps: Vec<GraspDetail>,
+    /// Whether every batch of every shard arrived (else `grasps` is partial).
+    pub grasps_complete: bool,
+    /// CSR offsets (`nodes + 1`).
+    pub offsets: Vec<u32>,
+    /// CSR targets.
+    pub targets: Vec<u32>,
+    /// Graph nodes.
+    pub nodes: Vec<GraphNode>,
+}
+
+/// What a job submission is.
+#[derive(Debug, Clone)]
+pub struct JobSpec<'a> {
+    /// Part name (logs).
+    pub name: &'a str,
+    /// The part file's bytes.
+    pub bytes: &'a [u8],
+    /// Its format.
+    pub format: PartFormat,
+    /// The gripper to plan for.
+    pub gripper: &'a Gripper,
+}
+
+#[derive(Debug, Default)]
+struct Collected {
+    events: Vec<JobEvent>,
+    batches: BTreeMap<(u32, u32), Vec<GraspDetail>>,
+    batch_totals: BTreeMap<u32, u32>,
+    shard_count: u32,
+    offsets: Option<Vec<u32>>,
+    targets: Option<Vec<u32>>,
+    nodes: Option<Vec<GraphNode>>,
+}
+
+/// A connection to a cell's services. Not `Send` (iceoryx2 ports).
+#[derive(Debug)]
+pub struct Client {
+    cfg: Config,
+    _node: Node<Ipc>,
+    jobs: Publisher<Ipc, [u8], JobHeader>,
+    jobs_wake: Notifier<Ipc>,
+    events: Subscriber<Ipc, JobEvent, ()>,
+    events_wake: Listener<Ipc>,
+    details: Subscriber<Ipc, [GraspDetail], WireHeader>,
+    details_wake: Listener<Ipc>,
+    graph: Subscriber<Ipc, [u32], WireHeader>,
+    graph_nodes: Subscriber<Ipc, [GraphNode], WireHeader>,
+    other_wakes: Vec<Listener<Ipc>>,
+    plan: IoxClient<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>,
+    plan_notify: Notifier<Ipc>,
+    plan_wake: Listener<Ipc>,
+    exec: IoxClient<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>,
+    exec_notify: Notifier<Ipc>,
+    exec_wake: Listener<Ipc>,
+    collected: HashMap<u64, Collected>,
+    /// Spin budget of plan queries before blocking.
+    pub spin_budget: Duration,
+}
+
+fn listener(node: &Node<Ipc>, name: &str) -> ClientResult<Listener<Ipc>> {
+    Ok(catalog::event(node, name)?
+        .listener_builder()
+        .create()
+        .map_err(iox_err(format!("create listener on `{name}`")))?)
+}
+
+fn notifier(node: &Node<Ipc>, name: &str) -> ClientResult<Notifier<Ipc>> {
+    Ok(catalog::event(node, name)?
+        .notifier_builder()
+        .default_event_id(EventId::new(names::EVENT_DATA))
+        .create()
+        .map_err(iox_err(format!("create notifier on `{name}`")))?)
+}
+
+fn drain(l: &Listener<Ipc>) {
+    let _ = l.try_wait(|_| {});
+}
+
+/// A fresh job id: unique per process and time, never 0.
+pub fn new_job_id() -> u64 {
+    static N: AtomicU64 = AtomicU64::new(1);
+    let t = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_micros() as u64)
+        .unwrap_or(0);
+    ((t << 12) ^ (u64::from(std::process::id()) << 44) ^ N.fetch_add(1, Ordering::Relaxed)).max(1)
+}
+
+impl Client {
+    /// Connects to the cell of the iceoryx2 domain `cfg` (the cell's
+    /// `iceoryx_settings().to_config()`).
+    pub fn connect(cfg: &Config) -> ClientResult<Self> {
+        static N: AtomicU64 = AtomicU64::new(0);
+        let node = create_node(
+            &format!(
+                "pingrip-client-{}-{}",
+                std::process::id(),
+                N.fetch_add(1, Ordering::Relaxed)
+            ),
+            cfg,
+        )?;
+        let jobs = catalog::jobs(&node)?
+            .publisher_builder()
+            .initial_max_slice_len(64 << 10)
+            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .create()
+            .map_err(iox_err("create jobs publisher"))?;
+        let events = ports::job_events(&node)?
+            .subscriber_builder()
+            .buffer_size(ports::JOB_EVENTS_BUFFER)
+            .create()
+            .map_err(iox_err("create job-events subscriber"))?;
+        let details = ports::grasp_details(&node)?
+            .subscriber_builder()
+            .buffer_size(ports::GRASP_DETAILS_BUFFER)
+            .create()
+            .map_err(iox_err("create grasp-details subscriber"))?;
+        let graph = catalog::graph(&node)?
+            .subscriber_builder()
+            .create()
+            .map_err(iox_err("create graph subscriber"))?;
+        let graph_nodes = catalog::graph_nodes(&node)?
+            .subscriber_builder()
+            .create()
+            .map_err(iox_err("create graph-nodes subscriber"))?;
+        let plan = catalog::plan(&node)?
+            .client_builder()
+            .create()
+            .map_err(iox_err("create plan client"))?;
+        let exec = catalog::execute(&node)?
+            .client_builder()
+            .initial_max_slice_len(64)
+            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .create()
+            .map_err(iox_err("create execute client"))?;
+        let other_wakes = vec![
+            listener(&node, names::GRAPH)?,
+            listener(&node, names::GRAPH_NODES)?,
+            listener(&node, names::GRAPH_READY)?,
+        ];
+        Ok(Self {
+            cfg: cfg.clone(),
+            jobs_wake: notifier(&node, names::JOBS)?,
+            events_wake: listener(&node, JOB_EVENTS)?,
+            details_wake: listener(&node, GRASP_DETAILS)?,
+            plan_notify: notifier(&node, names::PLAN)?,
+            plan_wake: listener(&node, names::PLAN)?,
+            exec_notify: notifier(&node, names::EXECUTE)?,
+            exec_wake: listener(&node, names::EXECUTE)?,
+            jobs,
+            events,
+            details,
+            graph,
+            graph_nodes,
+            other_wakes,
+            plan,
+            exec,
+            collected: HashMap::new(),
+            spin_budget: Duration::from_micros(200),
+            _node: node,
+        })
+    }
+
+    /// Publishes a job with a raw header (tests use it to send malformed headers);
+    /// returns its job id. Prefer [`Client::submit`].
+    pub fn submit_raw(&mut self, header: JobHeader, bytes: &[u8]) -> ClientResult<u64> {
+        let job = header.wire.job_id;
+        self.collected.entry(job).or_default();
+        let mut s = self
+            .jobs
+            .loan_slice_uninit(bytes.len())
+            .map_err(iox_err(format!("loan a job of {} bytes", bytes.len())))?;
+        *s.user_header_mut() = header;
+        s.write_from_slice(bytes)
+            .send()
+            .map_err(iox_err("send the job"))?;
+        self.jobs_wake.notify().map_err(iox_err("notify the job"))?;
+        Ok(job)
+    }
+
+    /// The header [`Client::submit`] sends.
+    pub fn job_header(job: u64, spec: &JobSpec<'_>) -> JobHeader {
+        JobHeader {
+            wire: WireHeader::new(MessageKind::Job, job),
+            part_format: spec.format as u32,
+            reserved: 0,
+            gripper: params_from_gripper(spec.gripper),
+            part_name: child_name(spec.name),
+        }
+    }
+
+    /// Submits a job and waits until every grasp-enum shard accepted it (so it is in the
+    /// job store and survives restarts), or one refused it. Returns the job id.
+    pub fn submit(&mut self, spec: &JobSpec<'_>, timeout: Duration) -> ClientResult<u64> {
+        let job = new_job_id();
+        self.submit_raw(Self::job_header(job, spec), spec.bytes)?;
+        self.wait_accepted(job, timeout)?;
+        Ok(job)
+    }
+
+    /// Waits until every shard accepted `job` or one refused it.
+    pub fn wait_accepted(&mut self, job: u64, timeout: Duration) -> ClientResult<()> {
+        let start = Instant::now();
+        loop {
+            self.pump();
+            let c = self.collected.entry(job).or_default();
+            let mut accepted = BTreeSet::new();
+            let mut count = 0;
+            for e in &c.events {
+                match e.check() {
+                    Ok(JobPhase::Failed) => {
+                        return Err(ClientError::from_wire(
+                            "grasp-enum",
+                            e.error
+                                .to_result()
+                                .err()
+                                .unwrap_or(pingrip_wire::WireError::Remote {
+                                    code: pingrip_wire::ErrorCode::Internal,
+                                    message: "job failed".into(),
+                                }),
+                        ));
+                    }
+                    Ok(JobPhase::Accepted) => {
+                        accepted.insert(e.wire.shard);
+                        count = e.wire.shard_count;
+                    }
+                    _ => {}
+                }
+            }
+            if count > 0 && accepted.len() as u32 >= count {
+                return Ok(());
+            }
+            if start.elapsed() > timeout {
+                return Err(ClientError::Timeout {
+                    what: format!("acceptance of job {job}"),
+                    timeout,
+                });
+            }
+            let _ = self
+                .events_wake
+                .timed_wait(|_| {}, Duration::from_millis(5));
+        }
+    }
+
+    /// Receives everything pending on the job services.
+    fn pump(&mut self) {
+        drain(&self.events_wake);
+        drain(&self.details_wake);
+        for l in &self.other_wakes {
+            drain(l);
+        }
+        while let Ok(Some(e)) = self.events.receive() {
+            let e = *e.payload();
+            if let Some(c) = self.collected.get_mut(&e.wire.job_id) {
+                c.events.push(e);
+            }
+        }
+        while let Ok(Some(s)) = self.details.receive() {
+            let h = *s.user_header();
+            if h.check(MessageKind::GraspBatch).is_err() {
+                continue;
+            }
+            if let Some(c) = self.collected.get_mut(&h.job_id) {
+                c.shard_count = h.shard_count;
+                if h.is_last() {
+                    c.batch_totals.insert(h.shard, h.seq + 1);
+                }
+                c.batches
+                    .entry((h.shard, h.seq))
+                    .or_insert_with(|| s.payload().to_vec());
+            }
+        }
+        while let Ok(Some(s)) = self.graph.receive() {
+            let h = *s.user_header();
+            if let Some(c) = self.collected.get_mut(&h.job_id) {
+                match h.message_kind() {
+                    Some(MessageKind::GraphOffsets) => c.offsets = Some(s.payload().to_vec()),
+                    Some(MessageKind::GraphTargets) => c.targets = Some(s.payload().to_vec()),
+                    _ => {}
+                }
+            }
+        }
+        while let Ok(Some(s)) = self.graph_nodes.receive() {
+            let h = *s.user_header();
+            if h.check(MessageKind::GraphNodes).is_ok() {
+                if let Some(c) = self.collected.get_mut(&h.job_id) {
+                    c.nodes = Some(s.payload().to_vec());
+                }
+            }
+        }
+    }
+
+    /// Waits for the graph of `job`, calling `progress` for every job event.
+    pub fn wait_graph(
+        &mut self,
+        job: u64,
+        timeout: Duration,
+        mut progress: impl FnMut(&Progress),
+    ) -> ClientResult<JobResult> {
+        let start = Instant::now();
+        let mut seen = 0;
+        loop {
+            self.pump();
+            let c = self.collected.entry(job).or_default();
+            let mut ready = false;
+            for e in &c.events[seen..] {
+                let Ok(phase) = e.check() else { continue };
+                progress(&Progress {
+                    job,
+                    phase,
+                    shard: e.wire.shard,
+                    count: e.count,
+                    total: e.total,
+                    elapsed: start.elapsed(),
+                });
+                match phase {
+                    JobPhase::Failed => {
+                        let err =
+                            e.error
+                                .to_result()
+                                .err()
+                                .unwrap_or(pingrip_wire::WireError::Remote {
+                                    code: pingrip_wire::ErrorCode::Internal,
+                                    message: "job failed".into(),
+                                });
+                        return Err(ClientError::from_wire("pipeline", err));
+                    }
+                    JobPhase::Ready => ready = true,
+                    _ => {}
+                }
+            }
+            seen = c.events.len();
+            if ready && c.offsets.is_some() && c.targets.is_some() && c.nodes.is_some() {
+                let c = self.collected.remove(&job).unwrap_or_default();
+                return Ok(assemble(job, c));
+            }
+            if start.elapsed() > timeout {
+                return Err(ClientError::Timeout {
+                    what: format!("graph of job {job}"),
+                    timeout,
+                });
+            }
+            let _ = self
+                .events_wake
+                .timed_wait(|_| {}, Duration::from_millis(5));
+        }
+    }
+
+    /// A plan from node `from` to node `to` of graph `graph` (fewest steps, or
+    /// `fastest`: least actuation time). Retries when the answering replicas vanish
+    /// (restart); takes the first complete stream when several replicas answer.
+    pub fn plan(
+        &mut self,
+        graph: u64,
+        from: u32,
+        to: u32,
+        fastest: bool,
+        timeout: Duration,
+    ) -> ClientResult<Vec<PlanStep>> {
+        let req = PlanRequest {
+            graph_id: graph,
+            from_node: from,
+            to_node: to,
+            fastest: u32::from(fastest),
+            reserved: 0,
+        };
+        self.plan_raw(
+            WireHeader::new(MessageKind::PlanRequest, graph),
+            req,
+            timeout,
+        )
+    }
+
+    /// [`Client::plan`] with a raw header (tests send malformed ones).
+    pub fn plan_raw(
+        &mut self,
+        header: WireHeader,
+        req: PlanRequest,
+        timeout: Duration,
+    ) -> ClientResult<Vec<PlanStep>> {
+        let start = Instant::now();
+        loop {
+            let mut r = self
+                .plan
+                .loan_uninit()
+                .map_err(iox_err("loan a plan request"))?;
+            *r.user_header_mut() = header;
+            let pending = r
+                .write_payload(req)
+                .send()
+                .map_err(iox_err("send a plan request"))?;
+            let _ = self.plan_notify.notify();
+            let mut streams: HashMap<u128, BTreeMap<u32, (ReplyHeader, Vec<PlanStep>)>> =
+                HashMap::new();
+            let result = pingrip_runtime::spin_then_wait(
+                self.spin_budget,
+                timeout.saturating_sub(start.elapsed()),
+                Some(&self.plan_wake),
+                || -> ClientResult<Option<Option<ClientResult<Vec<PlanStep>>>>> {
+                    while let Some(resp) =
+                        pending.receive().map_err(iox_err("receive a plan reply"))?
+                    {
+                        let h = *resp.user_header();
+                        if let Err(e) = h.check(MessageKind::PlanReply) {
+                            return Ok(Some(Some(Err(ClientError::from_wire("path-search", e)))));
+                        }
+                        let s = streams.entry(resp.origin().value()).or_default();
+                        s.insert(h.wire.seq, (h, resp.payload().to_vec()));
+                        let total = h.wire.total;
+                        if s.len() as u32 == total && s.keys().copied().eq(0..total) {
+                            let steps = s.values().flat_map(|(_, v)| v.iter().copied()).collect();
+                            return Ok(Some(Some(Ok(steps))));
+                        }
+                    }
+                    if pending.number_of_server_connections() == 0 || !pending.is_connected() {
+                        return Ok(Some(None));
+                    }
+                    Ok(None)
+                },
+            )?;
+            match result {
+                Some(Some(r)) => return r,
+                Some(None) if start.elapsed() < timeout => {
+                    // Every replica that got the request is gone: ask again.
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+                _ => {
+                    return Err(ClientError::Timeout {
+                        what: format!(
+                            "plan {}→{} of graph {}",
+                            req.from_node, req.to_node, req.graph_id
+                        ),
+                        timeout,
+                    });
+                }
+            }
+        }
+    }
+
+    /// Executes `steps` (a plan of job `job`) on the actuator; `progress` gets the
+    /// gripper state after each step. Retries when the actuator restarts (it resumes
+    /// the same plan where it stopped). Returns the state after the last step.
+    pub fn execute(
+        &mut self,
+        job: u64,
+        steps: &[PlanStep],
+        timeout: Duration,
+        mut progress: impl FnMut(&GripperState),
+    ) -> ClientResult<GripperState> {
+        let start = Instant::now();
+        let mut reported = BTreeSet::new();
+        loop {
+            let r = self
+                .exec
+                .loan_slice_uninit(steps.len())
+                .map_err(iox_err(format!("loan a plan of {} steps", steps.len())))?;
+            let mut r = r;
+            *r.user_header_mut() = WireHeader::new(MessageKind::Execute, job);
+            let pending = r
+                .write_from_slice(steps)
+                .send()
+                .map_err(iox_err("send the plan"))?;
+            let _ = self.exec_notify.notify();
+            let mut last = None;
+            let mut vanished = false;
+            while start.elapsed() < timeout {
+                while let Some(resp) = pending
+                    .receive()
+                    .map_err(iox_err("receive execution progress"))?
+                {
+                    let h = *resp.user_header();
+                    h.check(MessageKind::GripperState)
+                        .map_err(|e| ClientError::from_wire("actuator", e))?;
+                    let state = *resp.payload();
+                    if reported.insert(state.step) {
+                        progress(&state);
+                    }
+                    if h.wire.is_last() {
+                        last = Some(state);
+                    }
+                }
+                if last.is_some() {
+                    break;
+                }
+                if pending.number_of_server_connections() == 0 || !pending.is_connected() {
+                    vanished = true;
+                    break;
+                }
+                let _ = self.exec_wake.timed_wait(|_| {}, Duration::from_millis(5));
+            }
+            if let Some(s) = last {
+                return Ok(s);
+            }
+            if !vanished || start.elapsed() >= timeout {
+                return Err(ClientError::Timeout {
+                    what: format!("execution of job {job}"),
+                    timeout,
+                });
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+
+    /// [`Client::execute`] without progress and with a raw header (tests).
+    pub fn execute_raw(
+        &mut self,
+        header: WireHeader,
+        steps: &[PlanStep],
+        timeout: Duration,
+    ) -> ClientResult<GripperState> {
+        let mut r = self
+            .exec
+            .loan_slice_uninit(steps.len())
+            .map_err(iox_err("loan a plan"))?;
+        *r.user_header_mut() = header;
+        let pending = r
+            .write_from_slice(steps)
+            .send()
+            .map_err(iox_err("send the plan"))?;
+        let _ = self.exec_notify.notify();
+        let start = Instant::now();
+        while start.elapsed() < timeout {
+            while let Some(resp) = pending
+                .receive()
+                .map_err(iox_err("receive execution progress"))?
+            {
+                let h = *resp.user_header();
+                h.check(MessageKind::GripperState)
+                    .map_err(|e| ClientError::from_wire("actuator", e))?;
+                if h.wire.is_last() {
+                    return Ok(*resp.payload());
+                }
+            }
+            let _ = self.exec_wake.timed_wait(|_| {}, Duration::from_millis(5));
+        }
+        Err(ClientError::Timeout {
+            what: "execution".into(),
+            timeout,
+        })
+    }
+
+    /// The supervisor's table of children.
+    pub fn status(&self, timeout: Duration) -> ClientResult<Vec<ChildStatus>> {
+        Ok(pingrip_supervisor::query_status(&self.cfg, timeout)?)
+    }
+}
+
+fn assemble(job: u64, c: Collected) -> JobResult {
+    let complete = c.shard_count > 0
+        && (0..c.shard_count).all(|s| {
+            c.batch_totals
+                .get(&s)
+                .is_some_and(|t| (0..*t).all(|q| c.batches.contains_key(&(s, q))))
+        });
+    let mut grasps: Vec<GraspDetail> = c.batches.into_values().flatten().collect();
+    grasps.sort_by_key(|g| g.quadruple);
+    JobResult {
+        job,
+        grasps,
+        grasps_complete: complete,
+        offsets: c.offsets.unwrap_or_default(),
+        targets: c.targets.unwrap_or_default(),
+        nodes: c.nodes.unwrap_or_default(),
+    }
+}

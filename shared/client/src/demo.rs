@@ -1,0 +1,226 @@
+//! The demo: start a whole cell, take the bundled tetrahedron from job to executed
+//! plan, print each phase's time, stop the cell.
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use pingrip_planner::Gripper;
+use pingrip_wire::PartFormat;
+
+use crate::cell::{Cell, CellOptions, exe_dir};
+use crate::client::{Client, JobSpec};
+use crate::error::{ClientError, ClientResult};
+
+/// The bundled demo part.
+pub const TETRAHEDRON: &[u8] = include_bytes!("../../../deploy/parts/tetrahedron.obj");
+
+/// Options of [`demo`].
+#[derive(Debug, Clone)]
+pub struct DemoOptions {
+    /// Directory with `pingrip-supervisor` and the service binaries.
+    pub bin_dir: PathBuf,
+    /// Scratch directory (cell config, job store, iceoryx2 root); removed afterwards.
+    pub work_dir: PathBuf,
+    /// The gripper (the demo default is the default cell with a 4×4 grid, fast).
+    pub gripper: Gripper,
+    /// Simulated time per second of actuation.
+    pub time_scale: f64,
+    /// Print the phases to stdout.
+    pub print: bool,
+}
+
+impl Default for DemoOptions {
+    fn default() -> Self {
+        Self {
+            bin_dir: exe_dir(),
+            work_dir: std::env::temp_dir().join(format!("pingrip-demo-{}", std::process::id())),
+            gripper: Gripper {
+                grid: 4,
+                ..Gripper::default()
+            },
+            time_scale: 0.01,
+            print: true,
+        }
+    }
+}
+
+/// How the demo went.
+#[derive(Debug, Clone, Default)]
+pub struct DemoReport {
+    /// (phase, duration), in order.
+    pub phases: Vec<(String, Duration)>,
+    /// Grasps found.
+    pub grasps: usize,
+    /// Graph nodes and edges.
+    pub graph: (usize, usize),
+    /// Plan steps executed.
+    pub steps: usize,
+    /// Whether the cell stopped cleanly.
+    pub clean_stop: bool,
+}
+
+/// Writes the demo's cell config; returns (cell config path, data dir).
+fn write_cell(opts: &DemoOptions) -> ClientResult<(PathBuf, PathBuf)> {
+    let io = |e: std::io::Error| ClientError::Cell(format!("{}: {e}", opts.work_dir.display()));
+    std::fs::create_dir_all(&opts.work_dir).map_err(io)?;
+    let data = opts.work_dir.join("data");
+    let g = &opts.gripper;
+    let cell_file = opts.work_dir.join("cell.toml");
+    std::fs::write(
+        &cell_file,
+        format!(
+            "[gripper]\ngrid = {}\npitch = {:?}\npin-radius = {:?}\nheight-levels = {}\nheight-step = {:?}\n\
+             jaw-min = {:?}\njaw-max = {:?}\njaw-speed = {:?}\npin-speed = {:?}\n",
+            g.grid, g.pitch, g.pin_radius, g.height_levels, g.height_step, g.jaw_min, g.jaw_max, g.jaw_speed, g.pin_speed
+        ),
+    )
+    .map_err(io)?;
+    let prefix = format!("pgdemo{}_", std::process::id() % 100_000);
+    let d = data.display();
+    let args = format!("args = [\"--data-dir\", \"{d}\"]");
+    let config = format!(
+        "[iceoryx2]\nprefix = \"{prefix}\"\nroot-path = \"{}\"\n\n[supervisor]\nbin-dir = \"{}\"\n\n\
+         [[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = 2\n{args}\n\n\
+         [[service]]\nname = \"graph-build\"\nbinary = \"pingrip-graph-build\"\n{args}\n\n\
+         [[service]]\nname = \"path-search\"\nbinary = \"pingrip-path-search\"\ninstances = 2\nspin-budget-us = 200\n{args}\n\n\
+         [[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\n\
+         args = [\"--data-dir\", \"{d}\", \"--cell\", \"{}\", \"--time-scale\", \"{}\"]\n",
+        opts.work_dir.join("iox").display(),
+        opts.bin_dir.display(),
+        cell_file.display(),
+        opts.time_scale,
+    );
+    let path = opts.work_dir.join("pingrip.toml");
+    std::fs::write(&path, config).map_err(io)?;
+    Ok((path, data))
+}
+
+/// Breadth-first distances from `from` over a CSR; the farthest reachable node.
+pub fn farthest_from(offsets: &[u32], targets: &[u32], from: u32) -> Option<u32> {
+    let n = offsets.len().checked_sub(1)?;
+    if from as usize >= n {
+        return None;
+    }
+    let mut dist = vec![u32::MAX; n];
+    let mut queue = std::collections::VecDeque::from([from]);
+    dist[from as usize] = 0;
+    let mut best = from;
+    while let Some(u) = queue.pop_front() {
+        let (lo, hi) = (
+            offsets[u as usize] as usize,
+            offsets[u as usize + 1] as usize,
+        );
+        for &v in targets.get(lo..hi).unwrap_or(&[]) {
+            if dist[v as usize] == u32::MAX {
+                dist[v as usize] = dist[u as usize] + 1;
+                if dist[v as usize] > dist[best as usize] {
+                    best = v;
+                }
+                queue.push_back(v);
+            }
+        }
+    }
+    Some(best)
+}
+
+/// Runs the demo (see the module docs).
+pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
+    let mut report = DemoReport::default();
+    let say = |s: &str| {
+        if opts.print {
+            println!("{s}");
+        }
+    };
+    let phase = |name: &str, t: Instant, report: &mut DemoReport| {
+        let d = t.elapsed();
+        if opts.print {
+            println!("  {name:<22} {:>9.1} ms", d.as_secs_f64() * 1e3);
+        }
+        report.phases.push((name.to_string(), d));
+    };
+    let (config, _data) = write_cell(opts)?;
+    let t = Instant::now();
+    let mut cell = Cell::start(&CellOptions {
+        supervisor: opts.bin_dir.join("pingrip-supervisor"),
+        config,
+        env: Vec::new(),
+        log: Some("warn".into()),
+    })?;
+    let mut client = Client::connect(&cell.iox)?;
+    wait_running(&client, 6, Duration::from_secs(30))?;
+    phase("cell started", t, &mut report);
+
+    say("pingrip demo: tetrahedron");
+    let t = Instant::now();
+    let spec = JobSpec {
+        name: "tetrahedron",
+        bytes: TETRAHEDRON,
+        format: PartFormat::Obj,
+        gripper: &opts.gripper,
+    };
+    let job = client.submit(&spec, Duration::from_secs(30))?;
+    phase("job accepted", t, &mut report);
+    let t = Instant::now();
+    let result = client.wait_graph(job, Duration::from_secs(60), |_| {})?;
+    phase("grasps + graph", t, &mut report);
+    report.grasps = result.grasps.len();
+    report.graph = (result.nodes.len(), result.targets.len());
+    let to = farthest_from(&result.offsets, &result.targets, 0).ok_or_else(|| {
+        ClientError::BadReply {
+            service: "graph-build",
+            message: "the graph has no nodes".into(),
+        }
+    })?;
+    let t = Instant::now();
+    let steps = client.plan(job, 0, to, false, Duration::from_secs(30))?;
+    phase("plan", t, &mut report);
+    let t = Instant::now();
+    client.execute(job, &steps, Duration::from_secs(60), |_| {})?;
+    phase("execute", t, &mut report);
+    report.steps = steps.len();
+    say(&format!(
+        "  {} grasps, graph {} nodes / {} edges, plan 0 -> {to}: {} steps",
+        report.grasps, report.graph.0, report.graph.1, report.steps
+    ));
+    drop(client);
+    let t = Instant::now();
+    report.clean_stop = cell.stop();
+    phase("cell stopped", t, &mut report);
+    let _ = std::fs::remove_dir_all(&opts.work_dir);
+    Ok(report)
+}
+
+/// Waits until the supervisor reports `children` children running.
+pub fn wait_running(client: &Client, children: usize, timeout: Duration) -> ClientResult<()> {
+    let start = Instant::now();
+    loop {
+        if let Ok(rows) = client.status(Duration::from_millis(500)) {
+            let running = rows
+                .iter()
+                .filter(|r| r.state == pingrip_wire::ChildState::Running)
+                .count();
+            if running >= children {
+                return Ok(());
+            }
+        }
+        if start.elapsed() > timeout {
+            return Err(ClientError::Timeout {
+                what: format!("{children} running children"),
+                timeout,
+            });
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// Whether `dir` holds every binary the demo needs.
+pub fn binaries_present(dir: &Path) -> bool {
+    [
+        "pingrip-supervisor",
+        "pingrip-grasp-enum",
+        "pingrip-graph-build",
+        "pingrip-path-search",
+        "pingrip-actuator",
+    ]
+    .iter()
+    .all(|b| dir.join(b).is_file())
+}
