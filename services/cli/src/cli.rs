@@ -2,9 +2,12 @@
 
 use std::path::PathBuf;
 
-use clap::{ArgAction, Args, Parser, Subcommand};
+use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
+use pingrip_planner::rank::Metric;
 
+use crate::graph_args::GraphSourceArgs;
 use crate::gripper_args::GripperArgs;
+use crate::node_spec::NodeSpec;
 use crate::part_args::PartArgs;
 
 /// The whole command line.
@@ -33,11 +36,47 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// The long `--help` text of `grasps`.
+const GRASPS_ABOUT: &str = "Enumerate every immobilizing grasp of a part (Lemma 1 of Sudsang–Ponce) \
+                  on every bottom support (facet of the part's convex hull), then check \
+                  each one against the physical cell: jaw range, top plate and retracted \
+                  pins clear of the part, pin shafts clear of a non-convex part.\n\n\
+                  Every Lemma-1 grasp is counted and listed in --json, each with its \
+                  feasible flag and reason; --paper skips the physical checks.";
+
+/// The long `--help` text of `graph`.
+const GRAPH_ABOUT: &str = "Build the manipulation graph of a part (section 3 of Sudsang–Ponce): \
+                  every grasp shifted over the plate is a node; an edge s → s′ means \
+                  that opening to δ*′, swapping the pins and closing to δ′0 moves the \
+                  part from s to s′. Prints prototypes (layers), nodes, edges, weakly \
+                  connected components and the time of each phase.\n\n\
+                  With --artifact FILE the graph is read from FILE when it is valid for \
+                  this part, cell and mode; otherwise the reason is printed, the graph \
+                  rebuilt and FILE written.";
+
+/// The long `--help` text of `plan`.
+const PLAN_ABOUT: &str = "Plan an in-hand manipulation: the regrasps that move the part from one \
+                  node of the manipulation graph to another, each step with the pins to \
+                  retract, the pins to set (absolute q, r, h), the jaw separations to \
+                  open to (δ*′) and close to (δ′0), the part's pose after the step and \
+                  the step's actuation time; the plan is checked against the cell.\n\n\
+                  Fewest regrasps (breadth-first search) by default; --fastest minimises \
+                  the actuation time (Dijkstra). --reach NODE reports what NODE can \
+                  reach instead.";
+
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Enumerate every immobilizing grasp of a part, print a Table-1 style summary.
+    #[command(long_about = GRASPS_ABOUT)]
     Grasps(GraspsArgs),
+    /// Build (or load) the manipulation graph of a part and print its summary.
+    #[command(long_about = GRAPH_ABOUT)]
+    Graph(GraphArgs),
+    /// Plan an in-hand manipulation between two nodes of the graph, or report what a
+    /// node can reach.
+    #[command(long_about = PLAN_ABOUT)]
+    Plan(PlanArgs),
     /// Print the cell in force (file or built-in, with flag overrides) as TOML.
     Cell(CellArgs),
 }
@@ -61,17 +100,13 @@ Summary table: one row per bottom support, then the totals.
 A bottom with no grasp gets a line saying why, with counts: no positively
 spanning face triple, no equilibrium, grid too small for the part, or every
 candidate failing the face, centre-of-pressure or height-range test.
+With --best N a second table lists the N best grasps (rank, id, bottom, the
+four margins in mm, the combined score, δ0 and δ* in mm).
 All lengths are mm, angles radians; the JSON schema is pingrip/grasps@1.";
 
 /// `pingrip grasps`.
 #[derive(Debug, Args)]
 #[command(
-    long_about = "Enumerate every immobilizing grasp of a part (Lemma 1 of Sudsang–Ponce) \
-                  on every bottom support (facet of the part's convex hull), then check \
-                  each one against the physical cell: jaw range, top plate and retracted \
-                  pins clear of the part, pin shafts clear of a non-convex part.\n\n\
-                  Every Lemma-1 grasp is counted and listed in --json, each with its \
-                  feasible flag and reason; --paper skips the physical checks.",
     after_help = GRASPS_COLUMNS
 )]
 pub struct GraspsArgs {
@@ -86,7 +121,114 @@ pub struct GraspsArgs {
     #[arg(long)]
     pub paper: bool,
     /// Also write every grasp as JSON (schema pingrip/grasps@1) to FILE, or to stdout
-    /// with `-` (the summary then goes to stderr).
+    /// with `-` (the summary then goes to stderr). With --best, only the N best, best
+    /// first, each with its "scores", "delta0" and "delta_star" (mm).
+    #[arg(long, value_name = "FILE|-")]
+    pub json: Option<PathBuf>,
+    /// List only the N best grasps by --by (the physically feasible ones; every grasp
+    /// with --paper). Ranking computes the inescapable region of each grasp.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub best: Option<u64>,
+    /// What --best ranks by (all margins in mm, larger is better).
+    #[arg(long, value_enum, value_name = "METRIC", default_value_t = MetricArg::Combined, requires = "best")]
+    pub by: MetricArg,
+}
+
+/// The ranking metrics of `grasps --best` (see `pingrip_planner::rank`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MetricArg {
+    /// Capture margin δ* − δ0: how far the part may sit off the grasp pose and still
+    /// be caught by closing the jaw.
+    Capture,
+    /// Smallest distance of a contact point to the boundary of its face.
+    Contact,
+    /// Distance of the centre of pressure to the boundary of the bottom support.
+    Cop,
+    /// Clearance between the part's top and the retracted pin tips at the executed
+    /// jaw separation.
+    Clearance,
+    /// Mean of the four margins, each divided by its best value over the ranked grasps
+    /// (0..1).
+    Combined,
+}
+
+impl From<MetricArg> for Metric {
+    fn from(m: MetricArg) -> Metric {
+        match m {
+            MetricArg::Capture => Metric::Capture,
+            MetricArg::Contact => Metric::Contact,
+            MetricArg::Cop => Metric::Cop,
+            MetricArg::Clearance => Metric::Clearance,
+            MetricArg::Combined => Metric::Combined,
+        }
+    }
+}
+
+impl MetricArg {
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            MetricArg::Capture => "capture",
+            MetricArg::Contact => "contact",
+            MetricArg::Cop => "cop",
+            MetricArg::Clearance => "clearance",
+            MetricArg::Combined => "combined",
+        }
+    }
+}
+
+/// How the nodes of the graph are named, for the `--help` of `graph` and `plan`.
+const NODE_HELP: &str = "\
+Nodes: a node is a grasp placed on the plate, its prototype shifted by (SQ, SR).
+Name one by its index (0..nodes-1), or as gGRASP@SQ,SR (also GRASP:SQ,SR), GRASP
+being the grasp's id in `pingrip graph --json` (the graph's grasps: the feasible
+ones, or all of them with --paper).";
+
+/// `pingrip graph`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = NODE_HELP
+)]
+pub struct GraphArgs {
+    /// The part, the cell, the mode and the artifact.
+    #[command(flatten)]
+    pub source: GraphSourceArgs,
+    /// Also write the graph's summary and grasps as JSON (schema pingrip/graph@1) to
+    /// FILE, or to stdout with `-` (the summary then goes to stderr).
+    #[arg(long, value_name = "FILE|-")]
+    pub json: Option<PathBuf>,
+}
+
+/// `pingrip plan`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = NODE_HELP
+)]
+pub struct PlanArgs {
+    /// The part, the cell, the mode and the artifact.
+    #[command(flatten)]
+    pub source: GraphSourceArgs,
+    /// The start node.
+    #[arg(
+        long,
+        value_name = "NODE",
+        required_unless_present = "reach",
+        requires = "to"
+    )]
+    pub from: Option<NodeSpec>,
+    /// The goal node.
+    #[arg(long, value_name = "NODE", requires = "from")]
+    pub to: Option<NodeSpec>,
+    /// Minimise the actuation time (Dijkstra) instead of the number of regrasps.
+    #[arg(long, conflicts_with = "reach")]
+    pub fastest: bool,
+    /// Instead of a plan: how many nodes and distinct poses NODE can reach, and the
+    /// weakly connected components of each bottom support.
+    #[arg(long, value_name = "NODE", conflicts_with_all = ["from", "to"])]
+    pub reach: Option<NodeSpec>,
+    /// Also write the plan (schema pingrip/plan@1) or the reachability report (schema
+    /// pingrip/reach@1) as JSON to FILE, or to stdout with `-` (the text then goes to
+    /// stderr).
     #[arg(long, value_name = "FILE|-")]
     pub json: Option<PathBuf>,
 }

@@ -7,9 +7,14 @@
 //! - [`cell`]: the cell file (`deploy/cell.toml`) and where it is found.
 //! - [`gripper_args`]: `--cell` and the gripper flags every subcommand shares.
 //! - [`part_args`]: `PART` and `--unit`.
+//! - [`graph_args`]: `PART`, the gripper flags, `--paper` and `--artifact` of the graph
+//!   subcommands; [`graph_source`] loads or builds the graph they name.
+//! - [`node_spec`]: `NODE` (`17`, `g3@1,2`, `3:1,2`).
+//! - [`ranking`]: `grasps --best`; [`reach`]: `plan --reach`.
 //! - [`commands`]: one file per subcommand.
 //! - [`report`]: the summary table and the JSON output.
-//! - [`output_file`]: output files that appear whole or not at all.
+//! - [`output_file`]: output files that appear whole or not at all; [`json_out`]:
+//!   `--json FILE|-` of every subcommand.
 //! - [`progress`]: the terminal progress bar.
 //!
 //! Results go to stdout, everything for the operator's eyes to stderr. Log levels (on
@@ -21,10 +26,16 @@
 pub mod cell;
 pub mod cli;
 pub mod commands;
+pub mod graph_args;
+pub mod graph_source;
 pub mod gripper_args;
+pub mod json_out;
+pub mod node_spec;
 pub mod output_file;
 pub mod part_args;
 pub mod progress;
+pub mod ranking;
+pub mod reach;
 pub mod report;
 
 use std::io::Write;
@@ -38,6 +49,16 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Grasps(args) => {
             let _span = tracing::info_span!("grasps", part = %args.part.part.display()).entered();
             commands::grasps::run(args, out, err)
+        }
+        Command::Graph(args) => {
+            let _span =
+                tracing::info_span!("graph", part = %args.source.part.part.display()).entered();
+            commands::graph::run(args, out, err)
+        }
+        Command::Plan(args) => {
+            let _span =
+                tracing::info_span!("plan", part = %args.source.part.part.display()).entered();
+            commands::plan::run(args, out, err)
         }
         Command::Cell(args) => commands::cell::run(args, out),
     }

@@ -1,4 +1,6 @@
-//! A progress bar over face quadruples while the enumeration runs, on a terminal only.
+//! Progress on a terminal only: a bar over face quadruples while the enumeration runs,
+//! a spinner for phases without a count (graph build, artifact load and save). Nothing
+//! is drawn when stderr is not a terminal (piped, redirected, tests).
 
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -42,6 +44,31 @@ pub fn with_progress<T>(total: u64, label: &str, work: impl FnOnce(&AtomicU64) -
         };
         work(&done)
     })
+}
+
+/// Runs `work` under a spinner labelled `label` (with the elapsed time) when stderr is
+/// a terminal; the spinner is cleared when `work` returns, even by a panic.
+pub fn with_spinner<T>(label: &str, work: impl FnOnce() -> T) -> T {
+    if !std::io::stderr().is_terminal() {
+        return work();
+    }
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template("{spinner} {prefix}, {elapsed}") {
+        bar.set_style(style);
+    }
+    bar.set_prefix(label.to_owned());
+    bar.enable_steady_tick(REFRESH);
+    let _clear = ClearOnDrop(bar);
+    work()
+}
+
+/// Clears a spinner when dropped.
+struct ClearOnDrop(ProgressBar);
+
+impl Drop for ClearOnDrop {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
 }
 
 /// Ends the watcher loop when dropped.

@@ -1,24 +1,19 @@
-//! `pingrip grasps PART`: every immobilizing grasp, a summary table and optional JSON.
+//! `pingrip grasps PART`: every immobilizing grasp, a summary table and optional JSON;
+//! with `--best N`, the N best by a ranking metric.
 
-use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::io::Write;
 use std::time::Instant;
 
-use anyhow::Context;
 use pingrip_planner::grasp::enumerate::{enumerate, quadruples};
 use pingrip_planner::{EnumerateOptions, PreparedPart};
 
 use crate::cli::GraspsArgs;
-use crate::output_file::OutputFile;
-use crate::progress::with_progress;
+use crate::json_out::{JsonOut, emit};
+use crate::progress::{with_progress, with_spinner};
+use crate::ranking::rank_best;
 use crate::report::grasps_json::GraspsDoc;
+use crate::report::ranked::write_ranking;
 use crate::report::table::{Summary, write_summary};
-
-/// Where `--json` goes.
-enum JsonTarget {
-    Stdout,
-    File(OutputFile, String),
-}
 
 /// Runs the enumeration and reports. The summary goes to `out`, or to `err` when the
 /// JSON goes to stdout (`--json -`), so that stdout stays valid JSON.
@@ -31,15 +26,7 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
 
     // Create the JSON file before the (possibly long) enumeration: a bad path fails
     // fast, and a failed run leaves no partial file (see `OutputFile`).
-    let json = match args.json.as_deref() {
-        None => None,
-        Some(p) if p == Path::new("-") => Some(JsonTarget::Stdout),
-        Some(p) => {
-            let f = OutputFile::create(p)
-                .with_context(|| format!("--json {}: cannot create the file", p.display()))?;
-            Some(JsonTarget::File(f, p.display().to_string()))
-        }
-    };
+    let json = JsonOut::open(args.json.as_deref())?;
 
     let t1 = Instant::now();
     let prep = PreparedPart::new(&part, &cell.gripper);
@@ -57,6 +44,20 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         "enumeration done"
     );
 
+    let ranking = args.best.map(|n| {
+        let t = Instant::now();
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        let r = with_spinner("ranking (ICS of every grasp)", || {
+            rank_best(&prep, &set, &cell.gripper, args.paper, n, args.by)
+        });
+        tracing::info!(
+            ranked = r.ranked,
+            seconds = t.elapsed().as_secs_f64(),
+            "ranked"
+        );
+        r
+    });
+
     let summary = Summary {
         part: &part,
         cell: &cell,
@@ -65,22 +66,27 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         load_time,
         enumerate_time,
     };
-    let doc = GraspsDoc::new(&part.name, &cell.gripper, &set, args.paper);
-    match json {
-        None => write_summary(out, &summary).context("writing the summary")?,
-        Some(JsonTarget::Stdout) => {
-            doc.write(BufWriter::new(&mut *out))
-                .context("writing the JSON to stdout")?;
-            write_summary(err, &summary).context("writing the summary")?;
-        }
-        Some(JsonTarget::File(mut file, name)) => {
-            doc.write(file.writer())
-                .and_then(|()| file.commit())
-                .with_context(|| format!("--json {name}: writing the file"))?;
-            write_summary(out, &summary).context("writing the summary")?;
-            writeln!(out, "json:    {name} ({} grasps)", set.grasps.len())
-                .context("writing the summary")?;
-        }
-    }
-    Ok(())
+    let doc = GraspsDoc::new(
+        &part.name,
+        &cell.gripper,
+        &set,
+        args.paper,
+        ranking.as_ref(),
+    );
+    let listed = ranking.as_ref().map_or(set.grasps.len(), |r| r.best.len());
+    emit(
+        json,
+        out,
+        err,
+        &format!("{listed} grasps"),
+        |w| doc.write(w),
+        |w| {
+            write_summary(w, &summary)?;
+            if let Some(r) = &ranking {
+                writeln!(w)?;
+                write_ranking(w, r, &|id| set.grasps[id].bottom, cell.gripper.pitch)?;
+            }
+            Ok(())
+        },
+    )
 }

@@ -1,4 +1,6 @@
 //! One file per subcommand, each a `run(args)`.
 
 pub mod cell;
+pub mod graph;
 pub mod grasps;
+pub mod plan;

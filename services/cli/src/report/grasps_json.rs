@@ -3,13 +3,19 @@
 //! Field names are fixed by the schema; fields may be added, never renamed. Lengths are
 //! mm (grid units × pitch), angles radians, `normal` and `contact` in the mesh frame.
 //! The grasps are serialised one by one straight into the writer (no copy of the set).
+//! With `--best N` the list holds the N best, best first, each with its `scores` and
+//! its region's `delta0` and `delta_star` (mm, `null` when δ* is not finite); `id`
+//! stays the grasp's position in the whole enumeration.
 
 use std::io::{self, Write};
 
 use pingrip_planner::grasp::{BottomSummary, Rejections};
+use pingrip_planner::rank::Scores;
 use pingrip_planner::{Grasp, GraspSet, Gripper};
 use serde::Serialize;
 use serde::ser::Serializer;
+
+use crate::ranking::Ranking;
 
 /// The schema name and version written in every document.
 pub const SCHEMA: &str = "pingrip/grasps@1";
@@ -29,7 +35,7 @@ pub struct GraspsDoc<'a> {
     pub gripper: GripperJson,
     /// Counts.
     pub summary: SummaryJson,
-    /// Every Lemma-1 grasp, `id` = position in this list.
+    /// Every Lemma-1 grasp, `id` = position in this list (the N best with `--best`).
     #[serde(serialize_with = "grasps_seq")]
     pub grasps: GraspsSeq<'a>,
 }
@@ -117,6 +123,31 @@ pub struct GraspJson {
     pub infeasible_reason: Option<String>,
     /// Absolute placement with the most clearance. Extra field.
     pub execution: ExecutionJson,
+    /// δ0 and δ* of the grasp's maximal ICS, when they were computed. Extra fields.
+    #[serde(flatten)]
+    pub region: Option<RegionJson>,
+    /// The ranking scores, with `--best`. Extra field.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scores: Option<Scores>,
+}
+
+/// The jaw separations of a grasp's maximal inescapable region (mm).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct RegionJson {
+    /// δ0, the immobilizing separation (normalised heights).
+    pub delta0: f64,
+    /// δ*, the largest separation that still imprisons the part; `null` when infinite.
+    pub delta_star: Option<f64>,
+}
+
+impl RegionJson {
+    /// From grid units to mm.
+    pub fn new(delta0: f64, delta_star: f64, pitch: f64) -> Self {
+        RegionJson {
+            delta0: delta0 * pitch,
+            delta_star: delta_star.is_finite().then_some(delta_star * pitch),
+        }
+    }
 }
 
 /// One pin of a grasp.
@@ -159,15 +190,24 @@ pub struct ExecutionJson {
 pub struct GraspsSeq<'a> {
     grasps: &'a [Grasp],
     pitch: f64,
+    ranking: Option<&'a Ranking>,
 }
 
 fn grasps_seq<S: Serializer>(seq: &GraspsSeq<'_>, s: S) -> Result<S::Ok, S::Error> {
-    s.collect_seq(
-        seq.grasps
-            .iter()
-            .enumerate()
-            .map(|(id, g)| GraspJson::new(id, g, seq.pitch)),
-    )
+    match seq.ranking {
+        None => s.collect_seq(
+            seq.grasps
+                .iter()
+                .enumerate()
+                .map(|(id, g)| GraspJson::new(id, g, seq.pitch)),
+        ),
+        Some(r) => s.collect_seq(r.best.iter().map(|b| {
+            let mut j = GraspJson::new(b.id, &seq.grasps[b.id], seq.pitch);
+            j.region = Some(RegionJson::new(b.delta0, b.delta_star, seq.pitch));
+            j.scores = Some(b.scores);
+            j
+        })),
+    }
 }
 
 impl GraspJson {
@@ -195,6 +235,23 @@ impl GraspJson {
                 height_offset: g.feasibility.height_offset,
                 jaw: g.feasibility.jaw_mm,
             },
+            region: None,
+            scores: None,
+        }
+    }
+}
+
+impl GripperJson {
+    /// The gripper's parameters as written in the schema.
+    pub fn new(gripper: &Gripper) -> Self {
+        GripperJson {
+            grid: gripper.grid,
+            pitch: gripper.pitch,
+            pin_radius: gripper.pin_radius,
+            height_levels: gripper.height_levels,
+            height_step: gripper.height_step,
+            jaw_min: gripper.jaw_min,
+            jaw_max: gripper.jaw_max,
         }
     }
 }
@@ -219,22 +276,21 @@ impl BottomJson {
 }
 
 impl<'a> GraspsDoc<'a> {
-    /// The document for `set`, enumerated for `gripper` (`paper`: checks skipped).
-    pub fn new(part: &'a str, gripper: &Gripper, set: &'a GraspSet, paper: bool) -> Self {
+    /// The document for `set`, enumerated for `gripper` (`paper`: checks skipped);
+    /// with a `ranking`, its grasps only.
+    pub fn new(
+        part: &'a str,
+        gripper: &Gripper,
+        set: &'a GraspSet,
+        paper: bool,
+        ranking: Option<&'a Ranking>,
+    ) -> Self {
         GraspsDoc {
             schema: SCHEMA,
             units: "mm",
             part,
             paper,
-            gripper: GripperJson {
-                grid: gripper.grid,
-                pitch: gripper.pitch,
-                pin_radius: gripper.pin_radius,
-                height_levels: gripper.height_levels,
-                height_step: gripper.height_step,
-                jaw_min: gripper.jaw_min,
-                jaw_max: gripper.jaw_max,
-            },
+            gripper: GripperJson::new(gripper),
             summary: SummaryJson {
                 grasps: set.grasps.len() as u64,
                 prototypes: set.prototypes() as u64,
@@ -244,6 +300,7 @@ impl<'a> GraspsDoc<'a> {
             grasps: GraspsSeq {
                 grasps: &set.grasps,
                 pitch: gripper.pitch,
+                ranking,
             },
         }
     }

@@ -31,8 +31,8 @@ const HEADER: [&str; 8] = ["bottom", "kind", "grasps", "feasible", "G", "N", "S"
 
 /// Writes the summary.
 pub fn write_summary(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
-    write_part(out, s)?;
-    write_cell(out, s)?;
+    write_part(out, s.part)?;
+    write_cell(out, s.cell, s.paper)?;
     writeln!(out)?;
     write_table(out, s)?;
     write_diagnostics(out, s)?;
@@ -45,17 +45,18 @@ pub fn write_summary(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
     )
 }
 
-fn write_part(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
-    let r = &s.part.report;
+/// The `part:` line (and its notes).
+pub fn write_part(out: &mut dyn Write, part: &Part) -> io::Result<()> {
+    let r = &part.report;
     writeln!(
         out,
         "part:    {}: {} triangles, {} planar faces after merging, {} convex faces, \
          {} bottom supports",
-        s.part.name,
+        part.name,
         r.triangles_in,
         r.planar_faces,
         r.convex_faces,
-        s.part.hull.len()
+        part.hull.len()
     )?;
     for note in &r.notes {
         writeln!(out, "note:    {note}")?;
@@ -63,14 +64,15 @@ fn write_part(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
     Ok(())
 }
 
-fn write_cell(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
-    let g = &s.cell.gripper;
-    let overrides = if s.cell.overrides.is_empty() {
+/// The `cell:`, `gripper:` and `mode:` lines.
+pub fn write_cell(out: &mut dyn Write, cell: &Cell, paper: bool) -> io::Result<()> {
+    let g = &cell.gripper;
+    let overrides = if cell.overrides.is_empty() {
         String::new()
     } else {
-        format!(", overridden by {}", s.cell.overrides.join(" "))
+        format!(", overridden by {}", cell.overrides.join(" "))
     };
-    writeln!(out, "cell:    {}{overrides}", s.cell.source)?;
+    writeln!(out, "cell:    {}{overrides}", cell.source)?;
     writeln!(
         out,
         "gripper: {k}×{k} pins, pitch {} mm, pin radius {} mm, {} heights × {} mm, jaw {}–{} mm",
@@ -82,7 +84,7 @@ fn write_cell(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
         g.jaw_max,
         k = g.grid
     )?;
-    let mode = if s.paper {
+    let mode = if paper {
         "paper (Lemma 1 only, physical checks skipped)"
     } else {
         "Lemma 1 + physical checks (jaw range, plate and shaft clearance)"

@@ -60,3 +60,39 @@ pub fn grasps_json(extra: &[&str]) -> serde_json::Value {
     assert!(out.status.success(), "pingrip failed: {}", stderr(&out));
     serde_json::from_slice(&out.stdout).expect("stdout is valid JSON")
 }
+
+/// Runs `args`, asserts success, returns stdout parsed as JSON (for `--json -`).
+pub fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = pingrip(args);
+    assert!(out.status.success(), "{args:?} failed: {}", stderr(&out));
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{args:?}: stdout is not JSON ({e}): {}", stdout(&out)))
+}
+
+/// Runs `args`, asserts exit status 1 with a `pingrip: ` message and no panic; the
+/// message.
+pub fn fails(args: &[&str]) -> String {
+    let out = pingrip(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "exit status of {args:?}: {err}");
+    assert!(!err.contains("panicked"), "no panic: {err}");
+    assert!(err.contains("pingrip: "), "{err}");
+    err
+}
+
+/// `[PART, "--grid", "4"]`: the tetrahedron on a 4×4 plate, fast enough for tests.
+pub fn small() -> Vec<String> {
+    vec![
+        tetrahedron().to_str().expect("utf-8 path").to_owned(),
+        "--grid".to_owned(),
+        "4".to_owned(),
+    ]
+}
+
+/// `cmd` on [`small`] with `extra` flags.
+pub fn small_args<'a>(cmd: &'a str, base: &'a [String], extra: &[&'a str]) -> Vec<&'a str> {
+    let mut v = vec![cmd];
+    v.extend(base.iter().map(String::as_str));
+    v.extend_from_slice(extra);
+    v
+}
