@@ -4,8 +4,10 @@
 //! faces, no penetration, the 6-D wrench equilibrium (clarabel LP) with strictly
 //! positive pin forces, negative definiteness of the relative curvature form (2) on the
 //! first-order free motions and its closed form (8), resting on the plate, and the
-//! physical-feasibility verdict. Negative controls: a pose perturbed by 1e-3 is
-//! rejected, and the verifier's distances agree with brute-force sampling.
+//! physical-feasibility verdict. Completeness: the from-scratch Lemma 1 enumerator of
+//! `verify/independent.rs` finds exactly the planner's grasp set. Controls: a pose
+//! perturbed by 1e-3 and a flipped feasibility verdict are rejected, the LP accepts and
+//! rejects known contact sets, and the distances agree with brute-force sampling.
 
 mod common;
 mod verify;
@@ -14,7 +16,7 @@ use nalgebra::Vector3;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
 use verify::equilibrium::{Contact, max_min_weight};
-use verify::{Setup, describe, geom, verify, verify_all};
+use verify::{Setup, describe, geom, independent, verify, verify_all};
 
 fn gripper(k: u32) -> Gripper {
     Gripper {
@@ -212,6 +214,43 @@ fn verifier_distances_agree_with_sampling() {
         assert!(
             exact_s <= sampled_s + 1e-12 && sampled_s - exact_s <= seg_res,
             "{p:?} {q:?}: {exact_s} vs sampled {sampled_s}"
+        );
+    }
+}
+
+#[test]
+fn an_independent_enumerator_finds_the_same_grasps() {
+    // Completeness, not only soundness: a from-scratch Lemma 1 enumeration (no planner
+    // code, every position and height) gives the planner's grasp set.
+    for (name, k) in common::SMALL_PARTS.iter().flat_map(|n| [(n, 4), (n, 5)]) {
+        let part = common::load(name);
+        let g = gripper(k);
+        let prep = PreparedPart::new(&part, &g);
+        let planner = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+        let planner = planner.canonical_keys(&prep);
+        let mine = independent::lemma1_keys(&part, &prep, &g);
+        let missing: Vec<_> = mine
+            .iter()
+            .filter(|k| planner.binary_search(k).is_err())
+            .collect();
+        let extra: Vec<_> = planner
+            .iter()
+            .filter(|k| mine.binary_search(k).is_err())
+            .collect();
+        println!(
+            "{name} K={k}: {} grasps independently, {} by the planner",
+            mine.len(),
+            planner.len()
+        );
+        assert!(!mine.is_empty(), "{name} K={k}: nothing to compare");
+        assert!(
+            missing.is_empty() && extra.is_empty() && mine.len() == planner.len(),
+            "{name} K={k}: independent {} grasps, planner {}; missing from the planner {:?}, \
+             not found independently {:?}",
+            mine.len(),
+            planner.len(),
+            missing.iter().take(3).collect::<Vec<_>>(),
+            extra.iter().take(3).collect::<Vec<_>>()
         );
     }
 }

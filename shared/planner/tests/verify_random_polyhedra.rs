@@ -1,7 +1,8 @@
 //! Random convex polyhedra with generic coordinates (the convex hull of 6–10 random
 //! points in a 3–4 grid-unit box), small grids (K = 3–4, H = 4–6):
 //! (a) the pruned planner (ProjectionShell and Shell) finds exactly the grasp set of the
-//!     brute-force enumerator, compared as sets of canonical keys;
+//!     brute-force enumerator, and so does the from-scratch enumerator of
+//!     `verify/independent.rs`, compared as sets of canonical keys;
 //! (b) every grasp it finds passes the independent verifier of `verify/mod.rs`,
 //!     enumerated without `paper` so that the physical-feasibility verdicts are checked
 //!     too (the grasp set itself does not depend on `paper`, which (a) also checks).
@@ -86,6 +87,12 @@ proptest! {
         let g = Gripper { grid: k, height_levels: levels, ..Gripper::default() };
         let prep = PreparedPart::new(&part, &g);
         let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
+        let independent = verify::independent::lemma1_keys(&part, &prep, &g);
+        prop_assert!(
+            independent == brute,
+            "K={} H={}: the independent enumerator finds {} grasps, brute force {}\npoints: {:?}",
+            k, levels, independent.len(), brute.len(), pts
+        );
         for (pruning, paper) in [
             (Pruning::ProjectionShell, true),
             (Pruning::Shell, true),

@@ -69,21 +69,27 @@ pub fn max_min_weight(contacts: &[Contact], subset: &[usize]) -> Result<Weights,
         SupportedConeT::ZeroConeT(7),
         SupportedConeT::NonnegativeConeT(n + subset.len()),
     ];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| format!("clarabel settings: {e:?}"))?;
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
-        .map_err(|e| format!("clarabel setup: {e:?}"))?;
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved => {
+    // Presolve and equilibration off: the data are well scaled and the solve is twice as
+    // fast; the default settings are the fallback when that solve does not converge.
+    let mut status = SolverStatus::Unsolved;
+    for fast in [true, false] {
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .presolve_enable(!fast)
+            .equilibrate_enable(!fast)
+            .build()
+            .map_err(|e| format!("clarabel settings: {e:?}"))?;
+        let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings)
+            .map_err(|e| format!("clarabel setup: {e:?}"))?;
+        solver.solve();
+        status = solver.solution.status;
+        if status == SolverStatus::Solved {
             let x = &solver.solution.x;
-            Ok(Weights {
+            return Ok(Weights {
                 lambda: x[..n].to_vec(),
                 min_of_subset: x[t],
-            })
+            });
         }
-        s => Err(format!("equilibrium LP: {s:?}")),
     }
+    Err(format!("equilibrium LP: {status:?}"))
 }

@@ -31,6 +31,7 @@
 pub mod curvature;
 pub mod equilibrium;
 pub mod geom;
+pub mod independent;
 
 use equilibrium::Contact;
 use nalgebra::{Matrix3, Point3, Vector3};
