@@ -49,6 +49,7 @@ impl Handler for GraspEnum {
             .publisher_builder()
             .initial_max_slice_len(cfg.batch_size.max(1))
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .set_backpressure_handler(ports::bounded_backpressure())
             .create()
             .map_err(iox_err("create grasp-details publisher"))?;
         let batches_wake = setup.notifier(pingrip_wire::pipeline::GRASP_DETAILS)?;

@@ -1,0 +1,62 @@
+//! The whole pipeline through the supervisor (real service binaries: 2 grasp-enum
+//! shards, graph-build, 2 path-search replicas, actuator) gives exactly the grasp set,
+//! graph and plans of the in-process planner, for the tetrahedron and poly10 at K = 4,
+//! and executes the plan.
+mod pipeline_support;
+
+use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job};
+
+#[test]
+fn pipeline_matches_the_in_process_planner() {
+    let cell = TestCell::start("pipeline_reference", &CellSpec::default());
+    let mut client = cell.client();
+    let g = gripper4();
+    for name in ["tetrahedron.obj", "poly10.obj"] {
+        let bytes = part(name);
+        let want = reference(name, &bytes, &g);
+        eprintln!(
+            "{name}: {} grasps, {} nodes in-process",
+            want.grasps.len(),
+            want.graph.num_nodes()
+        );
+        let got = run_job(&mut client, name, &bytes, &g);
+        want.assert_matches(&got);
+        let goal = want.goal();
+        for fastest in [false, true] {
+            let steps = client
+                .plan(got.job, 0, goal, fastest, REQUEST)
+                .expect("a plan");
+            assert_eq!(
+                steps,
+                want.plan(0, goal, fastest),
+                "{name}: plan 0 -> {goal} (fastest {fastest})"
+            );
+        }
+        // A repeated goal is answered too (warm goal-tree cache).
+        let again = client
+            .plan(got.job, 0, goal, false, REQUEST)
+            .expect("a repeated plan");
+        assert_eq!(again, want.plan(0, goal, false));
+        let steps = want.plan(0, goal, false);
+        let mut seen = Vec::new();
+        let last = client
+            .execute(got.job, &steps, REQUEST, |s| seen.push(s.step))
+            .expect("the plan executes");
+        let n = steps.len() as u32;
+        if n > 0 {
+            assert_eq!(
+                seen,
+                (0..n).collect::<Vec<_>>(),
+                "{name}: every step reported once, in order"
+            );
+            let end = steps.last().expect("a step");
+            assert_eq!(last.jaw_opening, end.close_to);
+            assert_eq!(last.pose, end.pose_after);
+        }
+    }
+    let rows = cell.status();
+    assert!(
+        rows.iter().all(|r| r.restarts == 0),
+        "no child restarted: {rows:?}"
+    );
+}

@@ -1,0 +1,372 @@
+//! Shared by the `pipeline_*` and `faults_*` tests: a whole cell (real service
+//! binaries under the fixture supervisor) in an isolated domain, the test hook, and the
+//! in-process planner reference every result is compared with.
+#![allow(
+    dead_code,
+    reason = "each test file uses a different part of the support"
+)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+use std::time::Duration;
+
+use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, farthest_from};
+use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
+use pingrip_grasp_enum::convert::to_detail;
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::search::{TreeCache, dijkstra_path};
+use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, plan};
+use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until, status};
+use pingrip_wire::pipeline::GraspDetail;
+use pingrip_wire::{ChildStatus, GraphNode, PartFormat, PlanStep};
+
+/// The directory holding `pingrip-supervisor`'s stand-in (`fixture-supervisor`) and,
+/// after [`service_bin_dir`], the four service binaries.
+fn target_profile_dir() -> PathBuf {
+    Path::new(pingrip_tests::fixture!("fixture-supervisor"))
+        .parent()
+        .expect("fixture binary has a directory")
+        .to_path_buf()
+}
+
+/// Builds the service binaries (once per test process; a no-op when up to date) next
+/// to the fixture supervisor, which resolves bare binary names in its own directory.
+/// Cargo builds only this crate's binaries for its tests, so the services are built
+/// here with the same cargo, profile and target directory.
+pub fn service_bin_dir() -> PathBuf {
+    static BUILT: OnceLock<PathBuf> = OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let dir = target_profile_dir();
+            let profile = dir
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("debug")
+                .to_string();
+            let target = dir.parent().expect("target dir").to_path_buf();
+            let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+            let mut cmd = Command::new(cargo);
+            cmd.current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+                .args(["build", "--quiet", "--bins", "--target-dir"])
+                .arg(&target);
+            for p in [
+                "pingrip-grasp-enum",
+                "pingrip-graph-build",
+                "pingrip-path-search",
+                "pingrip-actuator",
+            ] {
+                cmd.args(["-p", p]);
+            }
+            match profile.as_str() {
+                "debug" => {}
+                "release" => {
+                    cmd.arg("--release");
+                }
+                other => {
+                    cmd.args(["--profile", other]);
+                }
+            }
+            let status = cmd
+                .status()
+                .expect("run cargo build for the service binaries");
+            assert!(status.success(), "building the service binaries failed");
+            dir
+        })
+        .clone()
+}
+
+/// The grid-4 gripper of the tests (default cell otherwise).
+pub fn gripper4() -> Gripper {
+    Gripper {
+        grid: 4,
+        ..Gripper::default()
+    }
+}
+
+/// A bundled part file.
+pub fn part(name: &str) -> Vec<u8> {
+    std::fs::read(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../deploy/parts")
+            .join(name),
+    )
+    .expect("read a bundled part")
+}
+
+/// What the cell runs.
+#[derive(Debug, Clone)]
+pub struct CellSpec {
+    /// grasp-enum instances.
+    pub grasp_enum: u32,
+    /// path-search replicas.
+    pub path_search: u32,
+    /// grasp-enum `--max-part-bytes`.
+    pub max_part_bytes: usize,
+    /// grasp-enum `--batch-size`.
+    pub batch_size: usize,
+}
+
+impl Default for CellSpec {
+    fn default() -> Self {
+        Self {
+            grasp_enum: 2,
+            path_search: 2,
+            max_part_bytes: 1 << 20,
+            batch_size: 64,
+        }
+    }
+}
+
+/// A running cell in its own domain. Drop order: the cell (stop ladder), then the
+/// domain (kills leftovers, removes shm and files).
+#[derive(Debug)]
+pub struct TestCell {
+    pub cell: Cell,
+    pub domain: TestDomain,
+    /// Test hook directory.
+    pub hooks: PathBuf,
+    /// Job store.
+    pub data: PathBuf,
+    /// Number of children.
+    pub children: usize,
+}
+
+impl TestCell {
+    /// Starts the cell and waits until every child heartbeats.
+    pub fn start(tag: &str, spec: &CellSpec) -> Self {
+        let bin = service_bin_dir();
+        let domain = TestDomain::new(tag);
+        let data = domain.dir.join("data");
+        let hooks = domain.dir.join("hooks");
+        std::fs::create_dir_all(&hooks).expect("hook dir");
+        let g = gripper4();
+        let cell_file = domain.dir.join("gripper.toml");
+        std::fs::write(
+            &cell_file,
+            format!(
+                "[gripper]\ngrid = {}\npitch = {:?}\npin-radius = {:?}\nheight-levels = {}\nheight-step = {:?}\n\
+                 jaw-min = {:?}\njaw-max = {:?}\njaw-speed = {:?}\npin-speed = {:?}\n",
+                g.grid, g.pitch, g.pin_radius, g.height_levels, g.height_step, g.jaw_min, g.jaw_max, g.jaw_speed, g.pin_speed
+            ),
+        )
+        .expect("write the gripper cell");
+        let common = format!(
+            "\"--data-dir\", \"{}\", \"--test-hook-dir\", \"{}\"",
+            data.display(),
+            hooks.display()
+        );
+        let services = vec![
+            format!(
+                "[[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = {}\n\
+                 args = [{common}, \"--batch-size\", \"{}\", \"--max-part-bytes\", \"{}\"]\n",
+                spec.grasp_enum, spec.batch_size, spec.max_part_bytes
+            ),
+            format!(
+                "[[service]]\nname = \"graph-build\"\nbinary = \"pingrip-graph-build\"\nargs = [{common}]\n"
+            ),
+            format!(
+                "[[service]]\nname = \"path-search\"\nbinary = \"pingrip-path-search\"\ninstances = {}\n\
+                 spin-budget-us = 200\nargs = [{common}]\n",
+                spec.path_search
+            ),
+            format!(
+                "[[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\n\
+                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"0.001\"]\n",
+                cell_file.display()
+            ),
+        ];
+        let config = domain.write_cell("", &services);
+        let log = std::env::var("PINGRIP_TEST_LOG").unwrap_or_else(|_| "warn".into());
+        let cell = Cell::start(&CellOptions {
+            supervisor: bin.join("fixture-supervisor"),
+            config,
+            env: Vec::new(),
+            log: Some(log),
+        })
+        .expect("start the cell");
+        let children = (spec.grasp_enum + spec.path_search + 2) as usize;
+        let me = Self {
+            cell,
+            domain,
+            hooks,
+            data,
+            children,
+        };
+        me.wait_running();
+        me
+    }
+
+    /// A client of this cell.
+    pub fn client(&self) -> Client {
+        Client::connect(&self.domain.config).expect("connect a client")
+    }
+
+    /// The supervisor's table.
+    pub fn status(&self) -> Vec<ChildStatus> {
+        poll_until(DEADLINE, "a status answer", || status(&self.domain.config))
+    }
+
+    /// Waits until every child is `Running`.
+    pub fn wait_running(&self) {
+        poll_until(DEADLINE, "every child running", || {
+            let rows = status(&self.domain.config)?;
+            (rows.len() == self.children
+                && rows
+                    .iter()
+                    .all(|r| r.state == pingrip_wire::ChildState::Running))
+            .then_some(())
+        });
+    }
+
+    /// Arms the test hook: the next instance of `service` reaching `point` stalls.
+    pub fn arm(&self, service: &str, point: &str) {
+        std::fs::write(self.hooks.join(format!("{service}.{point}")), b"").expect("arm the hook");
+    }
+
+    /// Waits until an instance of `service` stalled at the hook; returns (instance, pid).
+    pub fn wait_stalled(hooks: &Path, service: &str) -> (u32, u32) {
+        poll_until(
+            DEADLINE,
+            &format!("{service} stalled at the test hook"),
+            || {
+                for e in std::fs::read_dir(hooks).ok()?.flatten() {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    let Some(rest) = name.strip_prefix(&format!("{service}-")) else {
+                        continue;
+                    };
+                    let Some(inst) = rest.strip_suffix(".stalled") else {
+                        continue;
+                    };
+                    let pid = std::fs::read_to_string(e.path())
+                        .ok()?
+                        .trim()
+                        .parse()
+                        .ok()?;
+                    return Some((inst.parse().ok()?, pid));
+                }
+                None
+            },
+        )
+    }
+}
+
+/// SIGKILLs `pid`.
+pub fn sigkill(pid: u32) {
+    // SAFETY: kill(2) on a single pid; no memory involved.
+    #[allow(unsafe_code, reason = "kill(2) needs libc")]
+    unsafe {
+        libc::kill(pid as i32, libc::SIGKILL);
+    }
+}
+
+/// The in-process planner's answer for a part: every grasp (wire image) and the graph.
+#[derive(Debug)]
+pub struct Reference {
+    pub gripper: Gripper,
+    pub grasps: Vec<GraspDetail>,
+    pub graph: ManipulationGraph,
+}
+
+/// Enumerates (unsharded) and builds the graph in-process.
+pub fn reference(name: &str, bytes: &[u8], gripper: &Gripper) -> Reference {
+    let part =
+        parse_part(name, bytes, MeshFormat::Obj, &LoadOptions::default()).expect("parse the part");
+    let prep = PreparedPart::new(&part, gripper);
+    let opts = EnumerateOptions {
+        pruning: Pruning::ProjectionShell,
+        shard: None,
+    };
+    let set = enumerate(&prep, gripper, &opts, false, None);
+    let grasps = set.grasps.iter().map(to_detail).collect();
+    let feasible = set
+        .grasps
+        .into_iter()
+        .filter(|g| g.feasibility.feasible)
+        .collect();
+    let graph = ManipulationGraph::build(&prep, feasible, gripper).expect("build the graph");
+    Reference {
+        gripper: gripper.clone(),
+        grasps,
+        graph,
+    }
+}
+
+impl Reference {
+    /// The reference plan in wire form.
+    pub fn plan(&self, from: u32, to: u32, fastest: bool) -> Vec<PlanStep> {
+        let g = &self.graph;
+        let path = if fastest {
+            dijkstra_path(&g.edges, from, to, |a, b| {
+                plan::step_seconds(g, &self.gripper, a, b)
+            })
+            .map(|(_, p)| p)
+        } else {
+            TreeCache::new(&g.edges, 16).path(from, to)
+        }
+        .expect("a reference path");
+        plan::plan_from_path(g, &self.gripper, path)
+            .steps
+            .iter()
+            .map(|s| pingrip_path_search::steps::to_wire(s).expect("wire step"))
+            .collect()
+    }
+
+    /// The graph's nodes in wire form.
+    pub fn nodes(&self) -> Vec<GraphNode> {
+        self.graph
+            .nodes
+            .nodes
+            .iter()
+            .map(|n| GraphNode {
+                grasp_id: n.grasp,
+                shift_q: i32::from(n.sq),
+                shift_r: i32::from(n.sr),
+                reserved: 0,
+            })
+            .collect()
+    }
+
+    /// The farthest node from node 0 (a plan goal with the most steps).
+    pub fn goal(&self) -> u32 {
+        let (o, t) = self.graph.edges.as_parts();
+        farthest_from(o, t, 0).expect("a non-empty graph")
+    }
+
+    /// Asserts that a pipeline result is exactly this reference.
+    pub fn assert_matches(&self, r: &JobResult) {
+        assert!(r.grasps_complete, "every grasp batch arrived");
+        assert_eq!(r.grasps.len(), self.grasps.len(), "grasp count");
+        assert!(
+            r.grasps == self.grasps,
+            "grasp records differ from the in-process planner"
+        );
+        let (o, t) = self.graph.edges.as_parts();
+        assert_eq!(r.offsets, o, "CSR offsets");
+        assert_eq!(r.targets, t, "CSR targets");
+        assert_eq!(r.nodes, self.nodes(), "graph nodes");
+    }
+}
+
+/// Submits a bundled part and waits for its graph.
+pub fn run_job(client: &mut Client, name: &str, bytes: &[u8], gripper: &Gripper) -> JobResult {
+    let spec = JobSpec {
+        name,
+        bytes,
+        format: PartFormat::Obj,
+        gripper,
+    };
+    let job = client.submit(&spec, DEADLINE).expect("submit the job");
+    client
+        .wait_graph(job, DEADLINE, |p| {
+            eprintln!(
+                "  job {job:x}: {:?} shard {} {}/{} at {:?}",
+                p.phase, p.shard, p.count, p.total, p.elapsed
+            )
+        })
+        .expect("the graph")
+}
+
+/// Deadline for one request.
+pub const REQUEST: Duration = Duration::from_secs(30);
