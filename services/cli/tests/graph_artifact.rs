@@ -113,3 +113,20 @@ fn plan_uses_the_artifact_too() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stdout(&out).contains("loaded"), "{}", stdout(&out));
 }
+
+#[test]
+fn unwritable_artifact_is_an_error_naming_the_flag() {
+    let base = small();
+    let out = pingrip(&small_args(
+        "graph",
+        &base,
+        &["--artifact", "/nonexistent/dir/tetra.graph"],
+    ));
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("--artifact /nonexistent/dir/tetra.graph"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}

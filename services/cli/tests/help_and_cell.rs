@@ -10,7 +10,7 @@ fn top_level_help_lists_subcommands() {
     let out = pingrip(&["--help"]);
     assert!(out.status.success());
     let text = stdout(&out);
-    for s in ["grasps", "cell", "Exit status"] {
+    for s in ["grasps", "graph", "plan", "cell", "Exit status"] {
         assert!(text.contains(s), "`{s}` in {text}");
     }
 }
@@ -121,5 +121,41 @@ fn no_grasp_says_why_per_bottom() {
     for line in why {
         assert!(line.contains("grid too small"), "the reason: {line}");
         assert!(line.contains("1 face triple"), "with counts: {line}");
+    }
+}
+
+#[test]
+fn graph_and_plan_help_mention_their_flags_and_node_syntax() {
+    for (cmd, flags) in [
+        (
+            "graph",
+            &[
+                "<PART>",
+                "--grid",
+                "--paper",
+                "--artifact",
+                "--json",
+                "pingrip/graph@1",
+            ][..],
+        ),
+        (
+            "plan",
+            &[
+                "--from",
+                "--to",
+                "--fastest",
+                "--reach",
+                "--artifact",
+                "--paper",
+                "pingrip/plan@1",
+            ][..],
+        ),
+    ] {
+        let out = pingrip(&[cmd, "--help"]);
+        assert!(out.status.success());
+        let text = stdout(&out);
+        for f in flags.iter().chain(&["gGRASP@SQ,SR", "GRASP:SQ,SR"]) {
+            assert!(text.contains(f), "`{f}` in {cmd} --help");
+        }
     }
 }

@@ -46,3 +46,38 @@ fn invalid_flag_is_an_error_value_not_a_panic() {
     assert!(pingrip_cli::error_report(&e).contains("--height-levels 0"));
     assert!(out.is_empty());
 }
+
+#[test]
+fn graph_and_plan_in_process() {
+    let part = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../deploy/parts/tetrahedron.obj"
+    );
+    let cell = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/cell.toml");
+    let go = |args: &[&str]| {
+        let mut argv = vec!["pingrip"];
+        argv.extend_from_slice(args);
+        argv.extend_from_slice(&[part, "--cell", cell, "--grid", "4"]);
+        let cli = Cli::try_parse_from(argv).expect("arguments parse");
+        let (mut out, mut err) = (Vec::new(), Vec::new());
+        let r = pingrip_cli::run(&cli, &mut out, &mut err);
+        (
+            r,
+            String::from_utf8(out).unwrap(),
+            String::from_utf8(err).unwrap(),
+        )
+    };
+    let (r, out, err) = go(&["graph", "--json", "-"]);
+    r.expect("graph runs");
+    let doc: serde_json::Value = serde_json::from_str(&out).expect("pure JSON");
+    assert_eq!(doc["schema"], "pingrip/graph@1");
+    assert!(err.contains("nodes"), "{err}");
+
+    let (r, out, _) = go(&["plan", "--from", "0", "--to", "0"]);
+    r.expect("a node reaches itself");
+    assert!(out.contains("0 steps"), "{out}");
+
+    let (r, _, _) = go(&["plan", "--reach", "99999999"]);
+    let e = r.expect_err("no such node");
+    assert!(pingrip_cli::error_report(&e).contains("--reach node 99999999"));
+}

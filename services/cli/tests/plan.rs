@@ -270,3 +270,58 @@ fn reach_report_counts() {
     assert!(text.contains("distinct poses"), "{text}");
     assert!(text.contains("components per bottom"), "{text}");
 }
+
+#[test]
+fn plan_beyond_the_jaw_range_is_reported() {
+    // --paper skips the physical checks, so the graph keeps grasps whose jaw separations
+    // this cell (jaw at most 20 mm) cannot reach: the plan is printed, the violation
+    // named, and the exit status is 1.
+    let dir = temp_dir("plan-limits");
+    let cell = dir.join("small_jaw.toml");
+    let text = std::fs::read_to_string(common::cell_toml())
+        .unwrap()
+        .replace("jaw-max = 120.0", "jaw-max = 20.0");
+    assert!(text.contains("jaw-max = 20.0"));
+    std::fs::write(&cell, text).unwrap();
+    let art = dir.join("tetra.graph");
+    let mut base = small();
+    base.extend(
+        [
+            "--paper",
+            "--cell",
+            cell.to_str().unwrap(),
+            "--artifact",
+            art.to_str().unwrap(),
+            "--json",
+            "-",
+        ]
+        .map(str::to_owned),
+    );
+    let n = u(&json_of(&small_args("graph", &base, &[]))["nodes"]);
+    let (a, b) = (0..n)
+        .step_by((n / 40).max(1) as usize)
+        .find_map(|s| {
+            let s_arg = s.to_string();
+            let r = json_of(&small_args("plan", &base, &["--reach", &s_arg]));
+            let reached = r["nodes"].as_array().unwrap().iter().map(u);
+            reached.clone().find(|&t| t != s).map(|t| (s, t))
+        })
+        .expect("a node that reaches another");
+    let (sa, sb) = (a.to_string(), b.to_string());
+    let out = pingrip(&small_args("plan", &base, &["--from", &sa, "--to", &sb]));
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("the plan exceeds the cell's limits"), "{err}");
+    assert!(err.contains("jaw separation"), "{err}");
+    assert!(
+        err.contains("limits:  VIOLATED"),
+        "the text says so too: {err}"
+    );
+    let p: Value = serde_json::from_slice(&out.stdout).expect("the plan is still written");
+    assert!(
+        p["violation"]
+            .as_str()
+            .is_some_and(|s| s.contains("[0, 20] mm")),
+        "{p}"
+    );
+}

@@ -113,11 +113,16 @@ fn unreachable(run: &GraphRun, a: u32, b: u32, labels: &[u32]) -> anyhow::Error 
     };
     anyhow!(
         "no plan from node {a} ({}) to node {b} ({}): the goal is unreachable: {why} \
-         (start's component: {} nodes, goal's component: {} nodes; the start reaches {} nodes)",
+         (start's component: {}, goal's component: {}; the start reaches {})",
         node_label(g, a),
         node_label(g, b),
-        size(a),
-        size(b),
-        reached
+        nodes(size(a)),
+        nodes(size(b)),
+        nodes(reached)
     )
+}
+
+/// `1 node`, `2 nodes`.
+fn nodes(n: usize) -> String {
+    format!("{n} node{}", if n == 1 { "" } else { "s" })
 }
