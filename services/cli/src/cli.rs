@@ -37,32 +37,35 @@ pub struct Cli {
 }
 
 /// The long `--help` text of `grasps`.
-const GRASPS_ABOUT: &str = "Enumerate every immobilizing grasp of a part (Lemma 1 of Sudsang–Ponce) \
-                  on every bottom support (facet of the part's convex hull), then check \
-                  each one against the physical cell: jaw range, top plate and retracted \
-                  pins clear of the part, pin shafts clear of a non-convex part.\n\n\
-                  Every Lemma-1 grasp is counted and listed in --json, each with its \
-                  feasible flag and reason; --paper skips the physical checks.";
+const GRASPS_ABOUT: &str = "\
+    Enumerate every immobilizing grasp of a part (Lemma 1 of Sudsang–Ponce) \
+    on every bottom support (facet of the part's convex hull), then check \
+    each one against the physical cell: jaw range, top plate and retracted \
+    pins clear of the part, pin shafts clear of a non-convex part.\n\n\
+    Every Lemma-1 grasp is counted and listed in --json, each with its \
+    feasible flag and reason; --paper skips the physical checks.";
 
 /// The long `--help` text of `graph`.
-const GRAPH_ABOUT: &str = "Build the manipulation graph of a part (section 3 of Sudsang–Ponce): \
-                  every grasp shifted over the plate is a node; an edge s → s′ means \
-                  that opening to δ*′, swapping the pins and closing to δ′0 moves the \
-                  part from s to s′. Prints prototypes (layers), nodes, edges, weakly \
-                  connected components and the time of each phase.\n\n\
-                  With --artifact FILE the graph is read from FILE when it is valid for \
-                  this part, cell and mode; otherwise the reason is printed, the graph \
-                  rebuilt and FILE written.";
+const GRAPH_ABOUT: &str = "\
+    Build the manipulation graph of a part (section 3 of Sudsang–Ponce): \
+    every grasp shifted over the plate is a node; an edge s → s′ means \
+    that opening to δ*′, swapping the pins and closing to δ′0 moves the \
+    part from s to s′. Prints prototypes (layers), nodes, edges, weakly \
+    connected components and the time of each phase.\n\n\
+    With --artifact FILE the graph is read from FILE when it is valid for \
+    this part, cell and mode; otherwise the reason is printed, the graph \
+    rebuilt and FILE written.";
 
 /// The long `--help` text of `plan`.
-const PLAN_ABOUT: &str = "Plan an in-hand manipulation: the regrasps that move the part from one \
-                  node of the manipulation graph to another, each step with the pins to \
-                  retract, the pins to set (absolute q, r, h), the jaw separations to \
-                  open to (δ*′) and close to (δ′0), the part's pose after the step and \
-                  the step's actuation time; the plan is checked against the cell.\n\n\
-                  Fewest regrasps (breadth-first search) by default; --fastest minimises \
-                  the actuation time (Dijkstra). --reach NODE reports what NODE can \
-                  reach instead.";
+const PLAN_ABOUT: &str = "\
+    Plan an in-hand manipulation: the regrasps that move the part from one \
+    node of the manipulation graph to another, each step with the pins to \
+    retract, the pins to set (absolute q, r, h), the jaw separations to \
+    open to (δ*′) and close to (δ′0), the part's pose after the step and \
+    the step's actuation time; the plan is checked against the cell.\n\n\
+    Fewest regrasps (breadth-first search) by default; --fastest minimises \
+    the actuation time (Dijkstra). --reach NODE reports what NODE can \
+    reach instead.";
 
 /// The subcommands.
 #[derive(Debug, Subcommand)]
