@@ -21,38 +21,37 @@ fn pipeline_matches_the_in_process_planner() {
         );
         let got = run_job(&mut client, name, &bytes, &g);
         want.assert_matches(&got);
-        let goal = want.goal();
+        let (from, goal) = want.endpoints();
         for fastest in [false, true] {
             let steps = client
-                .plan(got.job, 0, goal, fastest, REQUEST)
+                .plan(got.job, from, goal, fastest, REQUEST)
                 .expect("a plan");
             assert_eq!(
                 steps,
-                want.plan(0, goal, fastest),
-                "{name}: plan 0 -> {goal} (fastest {fastest})"
+                want.plan(from, goal, fastest),
+                "{name}: plan {from} -> {goal} (fastest {fastest})"
             );
         }
         // A repeated goal is answered too (warm goal-tree cache).
         let again = client
-            .plan(got.job, 0, goal, false, REQUEST)
+            .plan(got.job, from, goal, false, REQUEST)
             .expect("a repeated plan");
-        assert_eq!(again, want.plan(0, goal, false));
-        let steps = want.plan(0, goal, false);
+        assert_eq!(again, want.plan(from, goal, false));
+        let steps = want.plan(from, goal, false);
         let mut seen = Vec::new();
         let last = client
             .execute(got.job, &steps, REQUEST, |s| seen.push(s.step))
             .expect("the plan executes");
         let n = steps.len() as u32;
-        if n > 0 {
-            assert_eq!(
-                seen,
-                (0..n).collect::<Vec<_>>(),
-                "{name}: every step reported once, in order"
-            );
-            let end = steps.last().expect("a step");
-            assert_eq!(last.jaw_opening, end.close_to);
-            assert_eq!(last.pose, end.pose_after);
-        }
+        assert!(n > 0, "{name}: a plan with steps");
+        assert_eq!(
+            seen,
+            (0..n).collect::<Vec<_>>(),
+            "{name}: every step reported once, in order"
+        );
+        let end = steps.last().expect("a step");
+        assert_eq!(last.jaw_opening, end.close_to);
+        assert_eq!(last.pose, end.pose_after);
     }
     let rows = cell.status();
     assert!(

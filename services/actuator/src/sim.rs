@@ -9,7 +9,8 @@ use serde::{Deserialize, Serialize};
 /// State of the simulated gripper.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SimGripper {
-    /// Extended pins: (q, r) → extension steps.
+    /// Extended pins: (q, r) → extension steps (a list of `[q, r, h]` in the journal).
+    #[serde(with = "pin_list")]
     pub pins: BTreeMap<(i32, i32), i32>,
     /// Jaw separation (mm).
     pub jaw: f64,
@@ -43,5 +44,44 @@ impl SimGripper {
         }
         self.jaw = step.close_to;
         self.pose = step.pose_after;
+    }
+}
+
+mod pin_list {
+    use std::collections::BTreeMap;
+
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(
+        m: &BTreeMap<(i32, i32), i32>,
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        m.iter()
+            .map(|((q, r), h)| [*q, *r, *h])
+            .collect::<Vec<_>>()
+            .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<BTreeMap<(i32, i32), i32>, D::Error> {
+        Ok(Vec::<[i32; 3]>::deserialize(d)?
+            .into_iter()
+            .map(|[q, r, h]| ((q, r), h))
+            .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn state_round_trips_through_json() {
+        let mut g = SimGripper::default();
+        g.pins.insert((1, 2), 3);
+        g.jaw = 4.5;
+        let back: SimGripper = serde_json::from_str(&serde_json::to_string(&g).unwrap()).unwrap();
+        assert_eq!(back, g);
     }
 }

@@ -122,6 +122,47 @@ pub fn farthest_from(offsets: &[u32], targets: &[u32], from: u32) -> Option<u32>
     Some(best)
 }
 
+/// A start and goal with a long plan: of the first `tries` nodes with out-edges, the one
+/// whose farthest reachable node is farthest. `(from, to, hops)`.
+pub fn pick_endpoints(offsets: &[u32], targets: &[u32], tries: usize) -> Option<(u32, u32, u32)> {
+    let n = offsets.len().checked_sub(1)? as u32;
+    let mut best: Option<(u32, u32, u32)> = None;
+    for from in (0..n)
+        .filter(|&u| offsets[u as usize + 1] > offsets[u as usize])
+        .take(tries)
+    {
+        let to = farthest_from(offsets, targets, from)?;
+        let hops = hops(offsets, targets, from, to);
+        if best.is_none_or(|b| hops > b.2) {
+            best = Some((from, to, hops));
+        }
+    }
+    best.or(if n > 0 { Some((0, 0, 0)) } else { None })
+}
+
+fn hops(offsets: &[u32], targets: &[u32], from: u32, to: u32) -> u32 {
+    let n = offsets.len() - 1;
+    let mut dist = vec![u32::MAX; n];
+    let mut queue = std::collections::VecDeque::from([from]);
+    dist[from as usize] = 0;
+    while let Some(u) = queue.pop_front() {
+        if u == to {
+            return dist[u as usize];
+        }
+        let (lo, hi) = (
+            offsets[u as usize] as usize,
+            offsets[u as usize + 1] as usize,
+        );
+        for &v in targets.get(lo..hi).unwrap_or(&[]) {
+            if dist[v as usize] == u32::MAX {
+                dist[v as usize] = dist[u as usize] + 1;
+                queue.push_back(v);
+            }
+        }
+    }
+    0
+}
+
 /// Runs the demo (see the module docs).
 pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
     let mut report = DemoReport::default();
@@ -164,21 +205,21 @@ pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
     phase("grasps + graph", t, &mut report);
     report.grasps = result.grasps.len();
     report.graph = (result.nodes.len(), result.targets.len());
-    let to = farthest_from(&result.offsets, &result.targets, 0).ok_or_else(|| {
+    let (from, to, _) = pick_endpoints(&result.offsets, &result.targets, 32).ok_or_else(|| {
         ClientError::BadReply {
             service: "graph-build",
             message: "the graph has no nodes".into(),
         }
     })?;
     let t = Instant::now();
-    let steps = client.plan(job, 0, to, false, Duration::from_secs(30))?;
+    let steps = client.plan(job, from, to, false, Duration::from_secs(30))?;
     phase("plan", t, &mut report);
     let t = Instant::now();
     client.execute(job, &steps, Duration::from_secs(60), |_| {})?;
     phase("execute", t, &mut report);
     report.steps = steps.len();
     say(&format!(
-        "  {} grasps, graph {} nodes / {} edges, plan 0 -> {to}: {} steps",
+        "  {} grasps, graph {} nodes / {} edges, plan {from} -> {to}: {} steps",
         report.grasps, report.graph.0, report.graph.1, report.steps
     ));
     drop(client);

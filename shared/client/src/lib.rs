@@ -20,6 +20,7 @@ mod error;
 pub use cell::{Cell, CellOptions, exe_dir};
 pub use client::{Client, JobResult, JobSpec, Progress, new_job_id};
 pub use demo::{
-    DemoOptions, DemoReport, TETRAHEDRON, binaries_present, demo, farthest_from, wait_running,
+    DemoOptions, DemoReport, TETRAHEDRON, binaries_present, demo, farthest_from, pick_endpoints,
+    wait_running,
 };
 pub use error::{ClientError, ClientResult};

@@ -11,7 +11,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 use std::time::Duration;
 
-use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, farthest_from};
+use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_grasp_enum::convert::to_detail;
 use pingrip_planner::graph::ManipulationGraph;
@@ -328,10 +328,12 @@ impl Reference {
             .collect()
     }
 
-    /// The farthest node from node 0 (a plan goal with the most steps).
-    pub fn goal(&self) -> u32 {
+    /// A start and goal with a long plan (see `pingrip_client::pick_endpoints`).
+    pub fn endpoints(&self) -> (u32, u32) {
         let (o, t) = self.graph.edges.as_parts();
-        farthest_from(o, t, 0).expect("a non-empty graph")
+        let (from, to, hops) = pick_endpoints(o, t, 32).expect("a non-empty graph");
+        eprintln!("plan endpoints {from} -> {to} ({hops} hops)");
+        (from, to)
     }
 
     /// Asserts that a pipeline result is exactly this reference.
