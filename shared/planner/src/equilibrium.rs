@@ -15,6 +15,9 @@ use clarabel::solver::{
 use nalgebra::{Matrix3, Vector3};
 use pingrip_geometry::polygon::ConvexPolygon;
 
+/// Number of LPs solved (for benchmarks and diagnostics).
+pub static LP_COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
 /// Outward margin added to a computed projection so solver error never loses a grasp
 /// (grid units).
 pub const PROJECTION_SLACK: f64 = 1e-6;
@@ -139,6 +142,7 @@ impl EquilibriumLp {
 
     /// Maximises `q·z`; the maximiser, or `None` when the polytope is empty.
     fn maximise(&mut self, q: [f64; 6]) -> Option<[f64; 6]> {
+        LP_COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let neg: Vec<f64> = q.iter().map(|x| -x).collect();
         self.solver.update_q(&neg).ok()?;
         self.solver.solve();
