@@ -157,7 +157,8 @@ impl Actuator {
             return Err((
                 active,
                 ErrorCode::BadRequest,
-                format!("plan violates the cell limits: {e}"),
+                // The wire message is ASCII.
+                format!("plan violates the cell limits: {e}").replace('×', "x"),
             ));
         }
         let hash = plan_hash(&wire);
