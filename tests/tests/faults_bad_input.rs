@@ -139,7 +139,7 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
     refused(
         client.execute(got.job, &off_plate, REQUEST, |_| {}),
         ErrorCode::BadRequest,
-        "plate",
+        "4x4 plate",
     );
     let mut bad = WireHeader::new(MessageKind::Execute, got.job);
     bad.schema_version = 3;
