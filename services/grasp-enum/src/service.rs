@@ -125,6 +125,10 @@ impl Handler for GraspEnum {
 
 impl GraspEnum {
     /// Validates a job and stores it; the error goes back to the submitter.
+    #[allow(
+        clippy::result_large_err,
+        reason = "the wire record is sent as is; one per rejected job"
+    )]
     fn accept(&self, header: &JobHeader, bytes: &[u8]) -> Result<(), ErrorResponse> {
         let bad = |m: String| ErrorResponse::new(ErrorCode::BadRequest, &m);
         let format = header.check().map_err(|e| ErrorResponse::from(&e))?;

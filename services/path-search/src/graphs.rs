@@ -70,10 +70,10 @@ impl Graphs {
     pub fn get(&mut self, id: u64) -> Result<&mut Loaded, QueryError> {
         if !self.graphs.contains_key(&id) {
             let loaded = self.load(id)?;
-            if self.graphs.len() >= self.capacity {
-                if let Some(k) = self.graphs.keys().next().copied() {
-                    self.graphs.remove(&k);
-                }
+            if self.graphs.len() >= self.capacity
+                && let Some(k) = self.graphs.keys().next().copied()
+            {
+                self.graphs.remove(&k);
             }
             self.graphs.insert(id, loaded);
         }

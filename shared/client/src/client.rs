@@ -331,10 +331,10 @@ impl Client {
         }
         while let Ok(Some(s)) = self.graph_nodes.receive() {
             let h = *s.user_header();
-            if h.check(MessageKind::GraphNodes).is_ok() {
-                if let Some(c) = self.collected.get_mut(&h.job_id) {
-                    c.nodes = Some(s.payload().to_vec());
-                }
+            if h.check(MessageKind::GraphNodes).is_ok()
+                && let Some(c) = self.collected.get_mut(&h.job_id)
+            {
+                c.nodes = Some(s.payload().to_vec());
             }
         }
     }
