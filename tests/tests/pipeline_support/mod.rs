@@ -31,7 +31,8 @@ fn target_profile_dir() -> PathBuf {
         .to_path_buf()
 }
 
-/// Builds the service binaries (once per test process; a no-op when up to date) next
+/// Builds the service binaries and `pingrip-supervisor` (for the demo) (once per test
+/// process; a no-op when up to date) next
 /// to the fixture supervisor, which resolves bare binary names in its own directory.
 /// Cargo builds only this crate's binaries for its tests, so the services are built
 /// here with the same cargo, profile and target directory.
@@ -56,6 +57,7 @@ pub fn service_bin_dir() -> PathBuf {
                 "pingrip-graph-build",
                 "pingrip-path-search",
                 "pingrip-actuator",
+                "pingrip-supervisor",
             ] {
                 cmd.args(["-p", p]);
             }
