@@ -82,6 +82,78 @@ pub enum Command {
     Plan(PlanArgs),
     /// Print the cell in force (file or built-in, with flag overrides) as TOML.
     Cell(CellArgs),
+    /// Run the supervisor of a cell in the foreground (Ctrl-C stops every service).
+    Up(CellConfigArg),
+    /// Show every service of the running cell: state, pid, restarts, last exit.
+    Status(CellConfigArg),
+    /// Submit a part to the running cell and wait for its grasps and graph.
+    Submit(SubmitArgs),
+    /// Plan between two nodes of a submitted job through path-search, then execute the
+    /// plan on the actuator (--plan-only to stop after planning).
+    Execute(ExecuteArgs),
+    /// Start a whole cell, take the bundled tetrahedron from job to executed plan,
+    /// print each phase's time, shut down cleanly.
+    Demo(DemoArgs),
+}
+
+/// Which running cell (`deploy/pingrip.toml` format).
+#[derive(Debug, Args)]
+pub struct CellConfigArg {
+    /// The cell's supervisor configuration; default $PINGRIP_CONFIG, else
+    /// deploy/pingrip.toml in the working directory.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+}
+
+/// `pingrip submit`.
+#[derive(Debug, Args)]
+pub struct SubmitArgs {
+    /// The part (OBJ or STL, mm).
+    pub part: PathBuf,
+    /// The cell and gripper overrides.
+    #[command(flatten)]
+    pub gripper: GripperArgs,
+    /// Which running cell.
+    #[command(flatten)]
+    pub cell: CellConfigArg,
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 120)]
+    pub timeout_s: u64,
+}
+
+/// `pingrip execute`.
+#[derive(Debug, Args)]
+pub struct ExecuteArgs {
+    /// The job (= graph) id printed by `submit`.
+    #[arg(long)]
+    pub job: u64,
+    /// Start node.
+    #[arg(long)]
+    pub from: u32,
+    /// Goal node.
+    #[arg(long)]
+    pub to: u32,
+    /// Least actuation time instead of fewest regrasps.
+    #[arg(long)]
+    pub fastest: bool,
+    /// Print the plan, do not execute it.
+    #[arg(long)]
+    pub plan_only: bool,
+    /// Which running cell.
+    #[command(flatten)]
+    pub cell: CellConfigArg,
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 60)]
+    pub timeout_s: u64,
+}
+
+/// `pingrip demo`.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// The cell and gripper overrides (the demo uses a 4×4 grid unless --grid says
+    /// otherwise, to stay quick).
+    #[command(flatten)]
+    pub gripper: GripperArgs,
 }
 
 /// The columns of the `grasps` summary, for its `--help` (lines kept under 80 columns

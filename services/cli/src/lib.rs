@@ -61,6 +61,11 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
             commands::plan::run(args, out, err)
         }
         Command::Cell(args) => commands::cell::run(args, out),
+        Command::Up(args) => commands::online::up(args),
+        Command::Status(args) => commands::online::status(args, out),
+        Command::Submit(args) => commands::online::submit(args, out),
+        Command::Execute(args) => commands::online::execute(args, out),
+        Command::Demo(args) => commands::online::demo(args),
     }
 }
 

@@ -3,4 +3,5 @@
 pub mod cell;
 pub mod graph;
 pub mod grasps;
+pub mod online;
 pub mod plan;

@@ -1,0 +1,213 @@
+//! The commands that talk to a running cell (`up`, `status`, `submit`, `execute`) and
+//! `demo`, which starts one, runs the bundled tetrahedron end to end and stops it.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, bail};
+use pingrip_client::{Client, DemoOptions, JobSpec, exe_dir};
+use pingrip_supervisor::{CellConfig, query_cell_status};
+use pingrip_wire::PartFormat;
+
+use crate::cli::{CellConfigArg, DemoArgs, ExecuteArgs, SubmitArgs};
+
+/// The cell configuration in force: `--config`, else `$PINGRIP_CONFIG`, else
+/// `deploy/pingrip.toml` (relative to the working directory).
+pub fn config_path(arg: &CellConfigArg) -> PathBuf {
+    arg.config
+        .clone()
+        .or_else(|| {
+            std::env::var_os("PINGRIP_CONFIG")
+                .filter(|v| !v.is_empty())
+                .map(PathBuf::from)
+        })
+        .unwrap_or_else(|| PathBuf::from("deploy/pingrip.toml"))
+}
+
+fn load_cell(arg: &CellConfigArg) -> anyhow::Result<CellConfig> {
+    let path = config_path(arg);
+    CellConfig::load(&path).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
+fn connect(arg: &CellConfigArg) -> anyhow::Result<Client> {
+    let cell = load_cell(arg)?;
+    let iox = cell
+        .iceoryx_settings()
+        .to_config()
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    Client::connect(&iox)
+        .map_err(|e| anyhow::anyhow!("connecting to the cell of {}: {e}", cell.path.display()))
+}
+
+/// `pingrip up`: the supervisor in the foreground (this process becomes it).
+pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
+    use std::os::unix::process::CommandExt;
+    let cell = load_cell(arg)?;
+    let supervisor = exe_dir().join("pingrip-supervisor");
+    if !supervisor.exists() {
+        bail!(
+            "{} not found: build the services first (cargo build --release --workspace --bins)",
+            supervisor.display()
+        );
+    }
+    let e = std::process::Command::new(&supervisor)
+        .arg("--config")
+        .arg(&cell.path)
+        .arg("run")
+        .exec();
+    Err(e).with_context(|| format!("starting {}", supervisor.display()))
+}
+
+/// `pingrip status`: every child of the running supervisor.
+pub fn status(arg: &CellConfigArg, out: &mut dyn Write) -> anyhow::Result<()> {
+    let cell = load_cell(arg)?;
+    let rows = query_cell_status(&cell, Duration::from_secs(2))
+        .map_err(|e| anyhow::anyhow!("no supervisor answers for {}: {e}", cell.path.display()))?;
+    writeln!(
+        out,
+        "{:<14} {:>4} {:<10} {:>8} {:>8}  last exit",
+        "service", "inst", "state", "pid", "restarts"
+    )?;
+    for r in rows {
+        writeln!(
+            out,
+            "{:<14} {:>4} {:<10} {:>8} {:>8}  {:?} {}",
+            r.name.to_string(),
+            r.instance,
+            format!("{:?}", r.state),
+            r.pid,
+            r.restarts,
+            r.last_exit,
+            r.last_exit_value
+        )?;
+    }
+    Ok(())
+}
+
+fn part_format(path: &Path) -> anyhow::Result<PartFormat> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("obj") => Ok(PartFormat::Obj),
+        Some("stl") => Ok(PartFormat::Stl),
+        _ => bail!("{}: the cell takes OBJ or STL parts", path.display()),
+    }
+}
+
+/// `pingrip submit PART`: a job to the running cell; waits for its graph.
+pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let cell = args.gripper.resolve()?;
+    let bytes =
+        std::fs::read(&args.part).with_context(|| format!("reading {}", args.part.display()))?;
+    let format = part_format(&args.part)?;
+    let name = args
+        .part
+        .file_name()
+        .map_or_else(|| "part".into(), |n| n.to_string_lossy().into_owned());
+    let mut client = connect(&args.cell)?;
+    let t = Instant::now();
+    let spec = JobSpec {
+        name: &name,
+        bytes: &bytes,
+        format,
+        gripper: &cell.gripper,
+    };
+    let job = client
+        .submit(&spec, Duration::from_secs(args.timeout_s))
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    writeln!(
+        out,
+        "job {job} accepted ({:.1} ms)",
+        t.elapsed().as_secs_f64() * 1e3
+    )?;
+    let result = client
+        .wait_graph(job, Duration::from_secs(args.timeout_s), |p| {
+            tracing::info!(job = p.job, phase = ?p.phase, count = p.count, total = p.total, "progress");
+        })
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    writeln!(
+        out,
+        "job {job}: {} grasps, graph of {} nodes and {} edges ({:.1} ms)",
+        result.grasps.len(),
+        result.nodes.len(),
+        result.targets.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    )?;
+    writeln!(
+        out,
+        "next: pingrip execute --job {job} --from NODE --to NODE"
+    )?;
+    Ok(())
+}
+
+/// `pingrip execute`: plan through path-search and execute on the actuator.
+pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let mut client = connect(&args.cell)?;
+    let timeout = Duration::from_secs(args.timeout_s);
+    let t = Instant::now();
+    let steps = client
+        .plan(args.job, args.from, args.to, args.fastest, timeout)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    writeln!(
+        out,
+        "plan {} -> {}: {} steps ({:.2} ms)",
+        args.from,
+        args.to,
+        steps.len(),
+        t.elapsed().as_secs_f64() * 1e3
+    )?;
+    if args.plan_only {
+        for (i, s) in steps.iter().enumerate() {
+            writeln!(
+                out,
+                "  step {:>3}: open to {:.3} mm, close to {:.3} mm, pose ({:.3}, {:.3}) mm {:.2}°",
+                i + 1,
+                s.open_to,
+                s.close_to,
+                s.pose_after.x,
+                s.pose_after.y,
+                s.pose_after.theta.to_degrees()
+            )?;
+        }
+        return Ok(());
+    }
+    let t = Instant::now();
+    let state = client
+        .execute(args.job, &steps, timeout, |s| {
+            tracing::info!(step = s.step, jaw = s.jaw_opening, "gripper");
+        })
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    writeln!(
+        out,
+        "executed {} steps ({:.1} ms): jaw {:.3} mm, part at ({:.3}, {:.3}) mm {:.2}°",
+        steps.len(),
+        t.elapsed().as_secs_f64() * 1e3,
+        state.jaw_opening,
+        state.pose.x,
+        state.pose.y,
+        state.pose.theta.to_degrees()
+    )?;
+    Ok(())
+}
+
+/// `pingrip demo`.
+pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
+    let cell = args.gripper.resolve()?;
+    let mut opts = DemoOptions {
+        print: true,
+        ..DemoOptions::default()
+    };
+    opts.gripper = pingrip_planner::Gripper {
+        grid: args.gripper.grid.unwrap_or(4),
+        ..cell.gripper
+    };
+    let report = pingrip_client::demo(&opts).map_err(|e| anyhow::anyhow!("demo failed: {e}"))?;
+    if !report.clean_stop {
+        bail!("the cell did not stop cleanly");
+    }
+    Ok(())
+}
