@@ -10,6 +10,7 @@ use pingrip_grasp_enum::convert::{from_detail, merge_shards};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::{self, JobEventSender};
 use pingrip_grasp_enum::store::JobStore;
+use pingrip_grasp_enum::worker::Worker;
 use pingrip_planner::PreparedPart;
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::persist;
@@ -38,7 +39,38 @@ pub struct GraphBuild {
     finished: BTreeSet<u64>,
     /// Jobs to build or publish now.
     due: BTreeSet<u64>,
+    /// The job the worker builds.
+    building: Option<u64>,
+    worker: Worker<Result<(ManipulationGraph, Instant), String>>,
     hook: Hook,
+}
+
+/// Builds the graph of `job` from its shards and saves the artifact, or (no shards:
+/// built before a restart) loads the artifact; runs on the worker thread.
+fn build_graph(
+    store: &JobStore,
+    job: u64,
+    shards: Option<JobShards>,
+) -> Result<(ManipulationGraph, Instant), String> {
+    let started = Instant::now();
+    let stored = store.read_job(job).map_err(|e| e.to_string())?;
+    let gripper = &stored.meta.gripper;
+    let Some(shards) = shards else {
+        return Ok((
+            store.load_graph(&stored).map_err(|e| e.to_string())?.1,
+            started,
+        ));
+    };
+    let grasps = merge_shards(shards.take());
+    let feasible: Vec<_> = grasps
+        .into_iter()
+        .filter(|g| g.feasibility.feasible)
+        .collect();
+    let prep = PreparedPart::new(&stored.part, gripper);
+    let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;
+    let key = persist::artifact_key(&stored.part, gripper, false);
+    persist::save(&graph, &store.artifact_path(job), &key).map_err(|e| e.to_string())?;
+    Ok((graph, started))
 }
 
 impl Handler for GraphBuild {
@@ -81,6 +113,8 @@ impl Handler for GraphBuild {
             jobs: BTreeMap::new(),
             finished: BTreeSet::new(),
             due: BTreeSet::new(),
+            building: None,
+            worker: Worker::default(),
         };
         me.recover();
         Ok(me)
@@ -107,15 +141,38 @@ impl Handler for GraphBuild {
             drop(sample);
             self.add_batch(&h, grasps);
         }
-        if let Some(job) = self.due.pop_first() {
+        if let Some(result) = self.worker.finished() {
             work = Work::Busy;
-            if let Err(e) = self.finish(job) {
-                error!(job, error = %e, "building the graph failed");
-                let mut ev = JobEvent::new(JobPhase::Failed, job);
-                ev.error = ErrorResponse::new(ErrorCode::Internal, &e);
+            let job = self.building.take().unwrap_or_default();
+            match result.and_then(|r| r) {
+                Ok((graph, started)) => {
+                    if let Err(e) = self.finish(job, &graph, started) {
+                        self.failed(job, &e);
+                    }
+                }
+                Err(e) => self.failed(job, &e),
+            }
+        }
+        if !self.worker.is_busy()
+            && let Some(job) = self.due.pop_first()
+        {
+            work = Work::Busy;
+            let shards = self.jobs.remove(&job).map(|(s, _)| s);
+            if let Some(s) = &shards {
+                self.hook.point("build");
+                let mut ev = JobEvent::new(JobPhase::Building, job);
+                ev.count = s.shard_count;
+                ev.total = s.shard_count;
                 self.events.send(ev);
-                self.jobs.remove(&job);
-                self.finished.insert(job);
+            }
+            let store = self.store.clone();
+            self.building = Some(job);
+            if let Err(e) = self
+                .worker
+                .start("build", move || build_graph(&store, job, shards))
+            {
+                self.building = None;
+                self.failed(job, &format!("cannot start the worker: {e}"));
             }
         }
         Ok(work)
@@ -166,7 +223,9 @@ impl GraphBuild {
 
     fn add_batch(&mut self, h: &WireHeader, grasps: Vec<pingrip_planner::Grasp>) {
         let job = h.job_id;
-        if self.finished.contains(&job) || self.due.contains(&job) && !self.jobs.contains_key(&job)
+        if self.finished.contains(&job)
+            || self.building == Some(job)
+            || (self.due.contains(&job) && !self.jobs.contains_key(&job))
         {
             debug!(
                 job,
@@ -221,34 +280,23 @@ impl GraphBuild {
         }
     }
 
-    /// Builds (or loads) the graph of `job`, saves it and publishes it.
-    fn finish(&mut self, job: u64) -> Result<(), String> {
-        let started = Instant::now();
-        let stored = self.store.read_job(job).map_err(|e| e.to_string())?;
-        let gripper = &stored.meta.gripper;
-        let path = self.store.artifact_path(job);
-        let graph = match self.jobs.remove(&job) {
-            Some((shards, _)) => {
-                self.hook.point("build");
-                let mut ev = JobEvent::new(JobPhase::Building, job);
-                ev.count = shards.shard_count;
-                ev.total = shards.shard_count;
-                self.events.send(ev);
-                let grasps = merge_shards(shards.take());
-                let feasible: Vec<_> = grasps
-                    .into_iter()
-                    .filter(|g| g.feasibility.feasible)
-                    .collect();
-                let prep = PreparedPart::new(&stored.part, gripper);
-                let graph = ManipulationGraph::build(&prep, feasible, gripper)
-                    .map_err(|e| e.to_string())?;
-                let key = persist::artifact_key(&stored.part, gripper, false);
-                persist::save(&graph, &path, &key).map_err(|e| e.to_string())?;
-                graph
-            }
-            None => self.store.load_graph(&stored).map_err(|e| e.to_string())?.1,
-        };
-        self.publish(job, &graph)?;
+    fn failed(&mut self, job: u64, e: &str) {
+        error!(job, error = %e, "building the graph failed");
+        let mut ev = JobEvent::new(JobPhase::Failed, job);
+        ev.error = ErrorResponse::new(ErrorCode::Internal, e);
+        self.events.send(ev);
+        self.jobs.remove(&job);
+        self.finished.insert(job);
+    }
+
+    /// Publishes the built graph of `job` and records it.
+    fn finish(
+        &mut self,
+        job: u64,
+        graph: &ManipulationGraph,
+        started: Instant,
+    ) -> Result<(), String> {
+        self.publish(job, graph)?;
         self.store.mark_published(job).map_err(|e| e.to_string())?;
         self.finished.insert(job);
         let (offsets, targets) = graph.edges.as_parts();

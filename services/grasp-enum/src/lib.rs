@@ -23,6 +23,7 @@ pub mod hook;
 pub mod ports;
 mod service;
 pub mod store;
+pub mod worker;
 
 use std::process::ExitCode;
 

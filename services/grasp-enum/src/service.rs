@@ -20,6 +20,7 @@ use crate::convert::{gripper_from_params, to_detail};
 use crate::hook::Hook;
 use crate::ports::{self, JobEventSender};
 use crate::store::{JobMeta, JobStore};
+use crate::worker::Worker;
 
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
@@ -33,7 +34,53 @@ pub struct GraspEnum {
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
     queue: VecDeque<u64>,
+    worker: Worker<Result<Computed, String>>,
+    current: Option<u64>,
     hook: Hook,
+}
+
+/// A shard computed (or reloaded) by the worker.
+#[derive(Debug)]
+struct Computed {
+    job: u64,
+    shards: u32,
+    grasps: Vec<Grasp>,
+    started: Instant,
+}
+
+/// Enumerates shard `shard` of `job` (or reloads the stored shard) and stores it; runs
+/// on the worker thread.
+fn compute_shard(store: &JobStore, job: u64, shard: u32) -> Result<Computed, String> {
+    let started = Instant::now();
+    let stored = store.read_job(job).map_err(|e| e.to_string())?;
+    let shards = stored.meta.shard_count;
+    let grasps = match store
+        .read_shard(job, shard, shards)
+        .map_err(|e| e.to_string())?
+    {
+        Some(g) => {
+            info!(job, grasps = g.len(), "republishing the stored shard");
+            g
+        }
+        None => {
+            let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
+            let opts = EnumerateOptions {
+                pruning: Pruning::ProjectionShell,
+                shard: Some((shard, shards)),
+            };
+            let set = enumerate(&prep, &stored.meta.gripper, &opts, false, None);
+            store
+                .write_shard(job, shard, shards, &set.grasps)
+                .map_err(|e| e.to_string())?;
+            set.grasps
+        }
+    };
+    Ok(Computed {
+        job,
+        shards,
+        grasps,
+        started,
+    })
 }
 
 impl Handler for GraspEnum {
@@ -75,6 +122,8 @@ impl Handler for GraspEnum {
             batches_wake,
             events,
             queue,
+            worker: Worker::default(),
+            current: None,
         })
     }
 
@@ -109,15 +158,26 @@ impl Handler for GraspEnum {
                 }
             }
         }
-        if let Some(job) = self.queue.pop_front() {
-            if let Err(e) = self.run_job(job) {
-                error!(job, error = %e, "shard failed; the job stays pending");
-                let mut ev = JobEvent::new(JobPhase::Failed, job);
-                ev.wire = ev.wire.with_shard(self.shard, self.shards);
-                ev.error = ErrorResponse::new(ErrorCode::Internal, &e);
-                self.events.send(ev);
-            }
+        if let Some(result) = self.worker.finished() {
             work = Work::Busy;
+            let job = self.current.take().unwrap_or_default();
+            if let Err(e) = result.and_then(|r| r).and_then(|c| self.publish_shard(c)) {
+                self.shard_failed(job, &e);
+            }
+        }
+        if !self.worker.is_busy()
+            && let Some(job) = self.queue.pop_front()
+        {
+            work = Work::Busy;
+            let (store, shard) = (self.store.clone(), self.shard);
+            self.current = Some(job);
+            if let Err(e) = self
+                .worker
+                .start("enumerate", move || compute_shard(&store, job, shard))
+            {
+                self.current = None;
+                self.shard_failed(job, &format!("cannot start the worker: {e}"));
+            }
         }
         Ok(work)
     }
@@ -163,33 +223,22 @@ impl GraspEnum {
         self.store.mark_pending(job, self.shard).map_err(internal)
     }
 
-    /// Enumerates (or reloads) this shard of `job` and publishes it.
-    fn run_job(&mut self, job: u64) -> Result<(), String> {
-        let started = Instant::now();
-        let stored = self.store.read_job(job).map_err(|e| e.to_string())?;
-        let shards = stored.meta.shard_count;
-        let grasps: Vec<Grasp> = match self
-            .store
-            .read_shard(job, self.shard, shards)
-            .map_err(|e| e.to_string())?
-        {
-            Some(g) => {
-                info!(job, grasps = g.len(), "republishing the stored shard");
-                g
-            }
-            None => {
-                let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
-                let opts = EnumerateOptions {
-                    pruning: Pruning::ProjectionShell,
-                    shard: Some((self.shard, shards)),
-                };
-                let set = enumerate(&prep, &stored.meta.gripper, &opts, false, None);
-                self.store
-                    .write_shard(job, self.shard, shards, &set.grasps)
-                    .map_err(|e| e.to_string())?;
-                set.grasps
-            }
-        };
+    fn shard_failed(&self, job: u64, e: &str) {
+        error!(job, error = %e, "shard failed; the job stays pending");
+        let mut ev = JobEvent::new(JobPhase::Failed, job);
+        ev.wire = ev.wire.with_shard(self.shard, self.shards);
+        ev.error = ErrorResponse::new(ErrorCode::Internal, e);
+        self.events.send(ev);
+    }
+
+    /// Publishes a computed shard as batches and clears its pending mark.
+    fn publish_shard(&mut self, c: Computed) -> Result<(), String> {
+        let Computed {
+            job,
+            shards,
+            grasps,
+            started,
+        } = c;
         let batch = self.cfg.batch_size.max(1);
         let total = grasps.len().div_ceil(batch).max(1) as u32;
         for seq in 0..total {
