@@ -66,40 +66,46 @@ impl Graphs {
         }
     }
 
-    /// The graph of job `id`, loaded from the store if needed.
-    pub fn get(&mut self, id: u64) -> Result<&mut Loaded, QueryError> {
-        if !self.graphs.contains_key(&id) {
-            let loaded = self.load(id)?;
-            if self.graphs.len() >= self.capacity
-                && let Some(k) = self.graphs.keys().next().copied()
-            {
-                self.graphs.remove(&k);
-            }
-            self.graphs.insert(id, loaded);
-        }
-        self.graphs
-            .get_mut(&id)
-            .ok_or((ErrorCode::Internal, "graph vanished".into()))
+    /// The graph of job `id`, if held.
+    pub fn get(&mut self, id: u64) -> Option<&mut Loaded> {
+        self.graphs.get_mut(&id)
     }
 
-    fn load(&self, id: u64) -> Result<Loaded, QueryError> {
-        if !self.store.has_job(id) {
-            return Err((
-                ErrorCode::NotFound,
-                format!("graph {id} is unknown (no such job)"),
-            ));
+    /// Holds `loaded` as graph `id` (evicting one when full).
+    pub fn insert(&mut self, id: u64, loaded: Loaded) {
+        if self.graphs.len() >= self.capacity
+            && !self.graphs.contains_key(&id)
+            && let Some(k) = self.graphs.keys().next().copied()
+        {
+            self.graphs.remove(&k);
         }
-        if !self.store.artifact_path(id).is_file() {
-            return Err((ErrorCode::NotFound, format!("graph {id} is not built yet")));
-        }
-        let internal = |e: StoreError| (ErrorCode::Internal, e.to_string());
-        let job = self.store.read_job(id).map_err(internal)?;
-        let (_, graph) = self.store.load_graph(&job).map_err(internal)?;
-        let cache = TreeCache::new(&graph.edges, 16);
-        Ok(Loaded {
-            graph,
-            gripper: job.meta.gripper,
-            cache,
-        })
+        self.graphs.insert(id, loaded);
     }
+
+    /// The job store.
+    pub fn store(&self) -> &JobStore {
+        &self.store
+    }
+}
+
+/// Loads graph `id` from `store` (slow: recomputes the regions; run it off the loop).
+pub fn load(store: &JobStore, id: u64) -> Result<Loaded, QueryError> {
+    if !store.has_job(id) {
+        return Err((
+            ErrorCode::NotFound,
+            format!("graph {id} is unknown (no such job)"),
+        ));
+    }
+    if !store.artifact_path(id).is_file() {
+        return Err((ErrorCode::NotFound, format!("graph {id} is not built yet")));
+    }
+    let internal = |e: StoreError| (ErrorCode::Internal, e.to_string());
+    let job = store.read_job(id).map_err(internal)?;
+    let (_, graph) = store.load_graph(&job).map_err(internal)?;
+    let cache = TreeCache::new(&graph.edges, 16);
+    Ok(Loaded {
+        graph,
+        gripper: job.meta.gripper,
+        cache,
+    })
 }

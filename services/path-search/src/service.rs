@@ -1,4 +1,5 @@
-//! The path-search handler.
+//! The path-search handler. Graphs load on a worker thread; requests for a graph that
+//! is loading wait (parked) and are answered when it is in.
 use std::time::Instant;
 
 use iceoryx2::port::notifier::Notifier;
@@ -6,6 +7,8 @@ use iceoryx2::port::server::Server;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::store::JobStore;
+use pingrip_grasp_enum::worker::Worker;
+use pingrip_planner::plan::Plan;
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::services as names;
 use pingrip_wire::{
@@ -13,8 +16,11 @@ use pingrip_wire::{
 };
 use tracing::{debug, error, info, warn};
 
-use crate::graphs::{self, Graphs};
+use crate::graphs::{self, Graphs, Loaded, QueryError};
 use crate::{PathSearchConfig, STEPS_PER_REPLY};
+
+type Active =
+    iceoryx2::active_request::ActiveRequest<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
 
 /// The path-search service (see the crate docs).
 #[derive(Debug)]
@@ -22,11 +28,12 @@ pub struct PathSearch {
     server: Server<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>,
     wake: Notifier<Ipc>,
     graphs: Graphs,
+    /// Requests waiting for their graph to load.
+    parked: Vec<(Active, Instant)>,
+    loading: Option<u64>,
+    worker: Worker<Result<Loaded, QueryError>>,
     hook: Hook,
 }
-
-type Active =
-    iceoryx2::active_request::ActiveRequest<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
 
 impl Handler for PathSearch {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
@@ -43,6 +50,9 @@ impl Handler for PathSearch {
             server,
             wake: setup.notifier(names::PLAN)?,
             graphs: Graphs::new(JobStore::open(&cfg.common.data_dir)?, cfg.max_graphs),
+            parked: Vec::new(),
+            loading: None,
+            worker: Worker::default(),
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
                 &config.name,
@@ -53,6 +63,25 @@ impl Handler for PathSearch {
 
     fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
         let mut work = Work::Idle;
+        if let Some(result) = self.worker.finished() {
+            work = Work::Busy;
+            let id = self.loading.take().unwrap_or_default();
+            let result = result.unwrap_or_else(|e| Err((ErrorCode::Internal, e)));
+            match result {
+                Ok(loaded) => {
+                    info!(job = id, nodes = loaded.graph.num_nodes(), "graph loaded");
+                    self.graphs.insert(id, loaded);
+                }
+                Err(e) => {
+                    for (active, started) in self.take_parked(id) {
+                        self.reply(&active, started, Err(e.clone()));
+                    }
+                }
+            }
+            for (active, started) in self.take_parked(id) {
+                self.answer(active, started);
+            }
+        }
         loop {
             let active = match self.server.receive() {
                 Ok(Some(a)) => a,
@@ -64,9 +93,25 @@ impl Handler for PathSearch {
             };
             work = Work::Busy;
             self.hook.point("request");
-            self.answer(&active);
-            if let Err(e) = self.wake.notify() {
-                debug!(error = ?e, "plan notify failed");
+            self.answer(active, Instant::now());
+        }
+        if !self.worker.is_busy()
+            && let Some(id) = self.parked.first().map(|(a, _)| a.payload().graph_id)
+        {
+            let store = self.graphs.store().clone();
+            self.loading = Some(id);
+            if let Err(e) = self
+                .worker
+                .start("load-graph", move || graphs::load(&store, id))
+            {
+                self.loading = None;
+                for (active, started) in self.take_parked(id) {
+                    self.reply(
+                        &active,
+                        started,
+                        Err((ErrorCode::Internal, format!("cannot start the loader: {e}"))),
+                    );
+                }
             }
         }
         Ok(work)
@@ -74,38 +119,51 @@ impl Handler for PathSearch {
 }
 
 impl PathSearch {
-    fn answer(&mut self, active: &Active) {
-        let started = Instant::now();
+    fn take_parked(&mut self, id: u64) -> Vec<(Active, Instant)> {
+        let (mine, rest) = std::mem::take(&mut self.parked)
+            .into_iter()
+            .partition(|(a, _)| a.payload().graph_id == id);
+        self.parked = rest;
+        mine
+    }
+
+    /// Answers `active` now, or parks it until its graph is loaded.
+    fn answer(&mut self, active: Active, started: Instant) {
         let h = *active.user_header();
+        if let Err(e) = h.check(MessageKind::PlanRequest) {
+            let code = ErrorResponse::from(&e).error_code();
+            return self.reply(&active, started, Err((code, e.to_string())));
+        }
+        let req = *active.payload();
+        match self.graphs.get(req.graph_id) {
+            Some(l) => {
+                let result = graphs::plan(l, req.from_node, req.to_node, req.fastest != 0);
+                self.reply(&active, started, result);
+            }
+            None => self.parked.push((active, started)),
+        }
+    }
+
+    /// Streams a plan (or the error) back.
+    fn reply(&self, active: &Active, started: Instant, result: Result<Plan, QueryError>) {
         let req = *active.payload();
         let job = req.graph_id;
-        let result = match h.check(MessageKind::PlanRequest) {
-            Err(e) => Err((ErrorResponse::from(&e).error_code(), e.to_string())),
-            Ok(()) => self
-                .graphs
-                .get(job)
-                .and_then(|l| graphs::plan(l, req.from_node, req.to_node, req.fastest != 0)),
-        };
-        let steps: Vec<PlanStep> = match result {
-            Ok(plan) => match plan
-                .steps
+        let steps: Vec<PlanStep> = match result.and_then(|plan| {
+            plan.steps
                 .iter()
                 .map(crate::steps::to_wire)
                 .collect::<Option<Vec<_>>>()
-            {
-                Some(s) => s,
-                None => {
-                    return reply_error(
-                        active,
-                        job,
-                        ErrorCode::Internal,
-                        "plan step does not fit the wire format",
-                    );
-                }
-            },
+                .ok_or((
+                    ErrorCode::Internal,
+                    "a plan step does not fit the wire format".into(),
+                ))
+        }) {
+            Ok(s) => s,
             Err((code, msg)) => {
                 warn!(job, from = req.from_node, to = req.to_node, error = %msg, "plan request refused");
-                return reply_error(active, job, code, &msg);
+                reply_error(active, job, code, &msg);
+                self.notify();
+                return;
             }
         };
         let total = steps.len().div_ceil(STEPS_PER_REPLY).max(1) as u32;
@@ -124,6 +182,7 @@ impl PathSearch {
                 Err(e) => return error!(job, error = ?e, "loaning plan steps failed"),
             }
         }
+        self.notify();
         info!(
             job,
             from = req.from_node,
@@ -132,6 +191,12 @@ impl PathSearch {
             us = started.elapsed().as_micros() as u64,
             "plan sent"
         );
+    }
+
+    fn notify(&self) {
+        if let Err(e) = self.wake.notify() {
+            debug!(error = ?e, "plan notify failed");
+        }
     }
 }
 
