@@ -134,6 +134,13 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
         ErrorCode::BadRequest,
         "cell limits",
     );
+    let mut nan = steps.clone();
+    nan[1].close_to = f64::NAN;
+    refused(
+        client.execute(got.job, &nan, REQUEST, |_| {}),
+        ErrorCode::BadRequest,
+        "step 1: a jaw separation or pose value is not a finite number",
+    );
     let mut off_plate = steps.clone();
     off_plate[0].set[0].q = 40;
     refused(

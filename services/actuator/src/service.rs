@@ -161,6 +161,20 @@ impl Actuator {
                 format!("plan violates the cell limits: {e}").replace('×', "x"),
             ));
         }
+        if let Some(i) = wire.iter().position(|s| {
+            ![
+                s.open_to,
+                s.close_to,
+                s.pose_after.x,
+                s.pose_after.y,
+                s.pose_after.theta,
+            ]
+            .iter()
+            .all(|v| v.is_finite())
+        }) {
+            let msg = format!("step {i}: a jaw separation or pose value is not a finite number");
+            return Err((active, ErrorCode::BadRequest, msg));
+        }
         let hash = plan_hash(&wire);
         let n = plan.steps.len() as u32;
         let mut progress = Progress {
@@ -215,7 +229,10 @@ impl Actuator {
         let i = exec.progress.done as usize;
         let step = &exec.steps[i];
         let left = *exec.left.get_or_insert_with(|| {
-            Duration::from_secs_f64(self.gripper.step_seconds(step, &self.cell) * self.time_scale)
+            Duration::try_from_secs_f64(
+                self.gripper.step_seconds(step, &self.cell) * self.time_scale,
+            )
+            .unwrap_or(Duration::from_secs(3600))
         });
         let slice = left.min(Duration::from_millis(20));
         let t = Instant::now();
