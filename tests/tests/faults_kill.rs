@@ -110,6 +110,28 @@ fn grasp_enum_killed_mid_job() {
 }
 
 #[test]
+fn grasp_enum_down_while_the_job_is_submitted() {
+    let cell = TestCell::start("faults_kill_grasp_enum_down", &CellSpec::default());
+    let mut client = cell.client();
+    let (name, bytes, g) = ("poly10.obj", part("poly10.obj"), gripper4());
+    let want = reference(name, &bytes, &g);
+    let pid = cell
+        .status()
+        .into_iter()
+        .find(|r| r.name == "grasp-enum" && r.instance == 1)
+        .map(|r| r.pid)
+        .expect("grasp-enum/1 runs");
+    sigkill(pid);
+    // Submitted while the shard is dead or restarting: the client repeats the job until
+    // every shard accepted it.
+    let got = run_job(&mut client, name, &bytes, &g);
+    want.assert_matches(&got);
+    let row = restarted(&cell, "grasp-enum", 1);
+    assert_eq!(row.last_exit, ExitKind::Signal);
+    others_untouched(&cell, "grasp-enum", 1);
+}
+
+#[test]
 fn graph_build_killed_mid_job() {
     let cell = TestCell::start("faults_kill_graph_build", &CellSpec::default());
     let mut client = cell.client();

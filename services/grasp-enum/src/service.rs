@@ -147,7 +147,10 @@ impl Handler for GraspEnum {
                     let mut ev = JobEvent::new(JobPhase::Accepted, job);
                     ev.wire = ev.wire.with_shard(self.shard, self.shards);
                     self.events.send(ev);
-                    self.queue.push_back(job);
+                    // A repeated submission of a job this shard already holds.
+                    if self.current != Some(job) && !self.queue.contains(&job) {
+                        self.queue.push_back(job);
+                    }
                 }
                 Err(err) => {
                     warn!(job, part = %header.part_name, error = %err.message, "job rejected");

@@ -125,6 +125,10 @@ fn drain(l: &Listener<Ipc>) {
     let _ = l.try_wait(|_| {});
 }
 
+/// How long [`Client::submit`] waits for every shard's acceptance before it sends the
+/// job again.
+pub const RESUBMIT_AFTER: Duration = Duration::from_secs(2);
+
 /// A fresh job id: unique per process and time, never 0.
 pub fn new_job_id() -> u64 {
     static N: AtomicU64 = AtomicU64::new(1);
@@ -240,11 +244,37 @@ impl Client {
 
     /// Submits a job and waits until every grasp-enum shard accepted it (so it is in the
     /// job store and survives restarts), or one refused it. Returns the job id.
+    ///
+    /// A shard that was restarting when the job went out never saw it (the jobs service
+    /// keeps no history), so the job is sent again every [`RESUBMIT_AFTER`] until all
+    /// shards accepted; shards that already have it ignore the repeat.
     pub fn submit(&mut self, spec: &JobSpec<'_>, timeout: Duration) -> ClientResult<u64> {
         let job = new_job_id();
-        self.submit_raw(Self::job_header(job, spec), spec.bytes)?;
-        self.wait_accepted(job, timeout)?;
-        Ok(job)
+        let header = Self::job_header(job, spec);
+        let start = Instant::now();
+        loop {
+            self.submit_raw(header, spec.bytes)?;
+            let left = timeout.saturating_sub(start.elapsed());
+            match self.wait_accepted(job, left.min(RESUBMIT_AFTER)) {
+                Err(ClientError::Timeout { .. }) if start.elapsed() < timeout => {
+                    tracing::debug!(
+                        job,
+                        "not every shard accepted the job yet; sending it again"
+                    );
+                }
+                Err(ClientError::Timeout { .. }) => {
+                    return Err(ClientError::Timeout {
+                        what: format!("acceptance of job {job}"),
+                        timeout,
+                    });
+                }
+                Err(e) => {
+                    self.collected.remove(&job);
+                    return Err(e);
+                }
+                Ok(()) => return Ok(job),
+            }
+        }
     }
 
     /// Waits until every shard accepted `job` or one refused it.
