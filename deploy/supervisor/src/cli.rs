@@ -40,6 +40,32 @@ enum Command {
     },
 }
 
+/// Writes the children's status as a table (one row per child instance).
+pub fn write_status_table(
+    out: &mut dyn std::io::Write,
+    rows: &[pingrip_wire::ChildStatus],
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT",
+        "CHILD", "INST", "STATE", "PID", "RESTARTS"
+    )?;
+    for r in rows {
+        writeln!(
+            out,
+            "{:<20} {:>4} {:<9} {:>8} {:>8} {:?} {}",
+            r.name.to_string(),
+            r.instance,
+            format!("{:?}", r.state),
+            r.pid,
+            r.restarts,
+            r.last_exit,
+            r.last_exit_value
+        )?;
+    }
+    Ok(())
+}
+
 /// The whole `pingrip-supervisor` binary (also linked by the test fixture binary).
 pub fn cli_main() -> ExitCode {
     let cli = Cli::parse();
@@ -63,25 +89,10 @@ pub fn cli_main() -> ExitCode {
         }
         Command::Status { timeout_ms } => {
             match crate::query_cell_status(&cell, Duration::from_millis(timeout_ms)) {
-                Ok(rows) => {
-                    println!(
-                        "{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT",
-                        "CHILD", "INST", "STATE", "PID", "RESTARTS"
-                    );
-                    for r in rows {
-                        println!(
-                            "{:<20} {:>4} {:<9} {:>8} {:>8} {:?} {}",
-                            r.name.to_string(),
-                            r.instance,
-                            format!("{:?}", r.state),
-                            r.pid,
-                            r.restarts,
-                            r.last_exit,
-                            r.last_exit_value
-                        );
-                    }
-                    ExitCode::SUCCESS
-                }
+                Ok(rows) => match write_status_table(&mut std::io::stdout(), &rows) {
+                    Ok(()) => ExitCode::SUCCESS,
+                    Err(e) => fail(&e),
+                },
                 Err(e) => fail(&e),
             }
         }

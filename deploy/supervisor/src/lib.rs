@@ -27,7 +27,7 @@ mod status;
 mod supervisor;
 
 pub use child::signal_group;
-pub use cli::cli_main;
+pub use cli::{cli_main, write_status_table};
 pub use config::{
     CellConfig, ConfigError, IceoryxSection, Policy, ResolvedService, ServiceSpec,
     SupervisorSection,

@@ -64,24 +64,7 @@ pub fn status(arg: &CellConfigArg, out: &mut dyn Write) -> anyhow::Result<()> {
     let cell = load_cell(arg)?;
     let rows = query_cell_status(&cell, Duration::from_secs(2))
         .map_err(|e| anyhow::anyhow!("no supervisor answers for {}: {e}", cell.path.display()))?;
-    writeln!(
-        out,
-        "{:<14} {:>4} {:<10} {:>8} {:>8}  last exit",
-        "service", "inst", "state", "pid", "restarts"
-    )?;
-    for r in rows {
-        writeln!(
-            out,
-            "{:<14} {:>4} {:<10} {:>8} {:>8}  {:?} {}",
-            r.name.to_string(),
-            r.instance,
-            format!("{:?}", r.state),
-            r.pid,
-            r.restarts,
-            r.last_exit,
-            r.last_exit_value
-        )?;
-    }
+    pingrip_supervisor::write_status_table(out, &rows)?;
     Ok(())
 }
 
