@@ -4,7 +4,7 @@
 //!
 //! | name | pattern | payload / header |
 //! |---|---|---|
-//! | [`GRASP_DETAILS`] | pub-sub | `[GraspDetail]` / [`WireHeader`](crate::WireHeader) (kind `GraspBatch`) |
+//! | [`GRASP_DETAILS`] | pub-sub | `[GraspDetail]` / [`WireHeader`] (kind `GraspBatch`) |
 //! | [`JOB_EVENTS`] | pub-sub | [`JobEvent`] / none |
 //!
 //! Both have a paired event service of the same name (notify
