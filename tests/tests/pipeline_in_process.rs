@@ -1,0 +1,89 @@
+//! The four services driven in-process through their library `run(config)` (one thread
+//! each, no supervisor): the job still gives the in-process planner's result, and every
+//! service stops on `Shutdown::request`.
+mod pipeline_support;
+
+use std::time::Duration;
+
+use pingrip_actuator::ActuatorConfig;
+use pingrip_client::Client;
+use pingrip_graph_build::GraphBuildConfig;
+use pingrip_grasp_enum::{CommonArgs, GraspEnumConfig};
+use pingrip_path_search::PathSearchConfig;
+use pingrip_runtime::{ServiceConfig, Shutdown, StopReason};
+use pingrip_tests::harness::TestDomain;
+use pipeline_support::{REQUEST, gripper4, part, reference, run_job};
+
+#[test]
+fn services_run_in_process_threads() {
+    let domain = TestDomain::new("pipeline_in_process");
+    let data = domain.dir.join("data");
+    let shutdown = Shutdown::new();
+    let service = |name: &str, instance: u32, count: u32| {
+        let mut c = ServiceConfig::new(name);
+        c.instance = instance;
+        c.instance_count = count;
+        c.iceoryx = domain.settings();
+        c.heartbeat_period = Duration::from_millis(50);
+        c
+    };
+    let mut threads = Vec::new();
+    for i in 0..2 {
+        let mut cfg = GraspEnumConfig::new(service("grasp-enum", i, 2), &data);
+        cfg.batch_size = 64;
+        let s = shutdown.clone();
+        threads.push(std::thread::spawn(move || {
+            pingrip_grasp_enum::run(&cfg, &s)
+        }));
+    }
+    let gb = GraphBuildConfig {
+        service: service("graph-build", 0, 1),
+        common: CommonArgs::new(&data),
+    };
+    let s = shutdown.clone();
+    threads.push(std::thread::spawn(move || {
+        pingrip_graph_build::run(&gb, &s)
+    }));
+    let mut ps_service = service("path-search", 0, 1);
+    ps_service.spin_budget = Duration::from_micros(200);
+    let ps = PathSearchConfig {
+        service: ps_service,
+        common: CommonArgs::new(&data),
+        max_graphs: 4,
+    };
+    let s = shutdown.clone();
+    threads.push(std::thread::spawn(move || {
+        pingrip_path_search::run(&ps, &s)
+    }));
+    let act = ActuatorConfig {
+        service: service("actuator", 0, 1),
+        common: CommonArgs::new(&data),
+        cell: gripper4(),
+        time_scale: 0.001,
+    };
+    let s = shutdown.clone();
+    threads.push(std::thread::spawn(move || pingrip_actuator::run(&act, &s)));
+
+    {
+        let mut client = Client::connect(&domain.config).expect("connect");
+        let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+        let want = reference(name, &bytes, &g);
+        let got = run_job(&mut client, name, &bytes, &g);
+        want.assert_matches(&got);
+        let (from, to) = want.endpoints();
+        let steps = client
+            .plan(got.job, from, to, false, REQUEST)
+            .expect("a plan");
+        assert_eq!(steps, want.plan(from, to, false));
+        let last = client
+            .execute(got.job, &steps, REQUEST, |_| {})
+            .expect("execute");
+        assert_eq!(last.step as usize, steps.len() - 1);
+    }
+
+    shutdown.request();
+    for t in threads {
+        let r = t.join().expect("service thread");
+        assert!(matches!(r, Ok(StopReason::Requested)), "{r:?}");
+    }
+}
