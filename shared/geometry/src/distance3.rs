@@ -69,7 +69,11 @@ pub fn segment_segment_distance(p0: &V, p1: &V, q0: &V, q1: &V) -> f64 {
         } else {
             let b = d1.dot(&d2);
             let denom = a * e - b * b;
-            let mut s0 = if denom > 0.0 { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+            let mut s0 = if denom > 0.0 {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let mut t0 = (b * s0 + f) / e;
             if t0 < 0.0 {
                 t0 = 0.0;
@@ -109,7 +113,11 @@ mod tests {
     use super::*;
 
     fn tri() -> [V; 3] {
-        [V::new(0.0, 0.0, 0.0), V::new(1.0, 0.0, 0.0), V::new(0.0, 1.0, 0.0)]
+        [
+            V::new(0.0, 0.0, 0.0),
+            V::new(1.0, 0.0, 0.0),
+            V::new(0.0, 1.0, 0.0),
+        ]
     }
 
     #[test]

@@ -32,7 +32,10 @@ fn main() {
             }
         }
     }
-    println!("LPs solved: {}", pingrip_planner::equilibrium::LP_COUNT.load(std::sync::atomic::Ordering::Relaxed));
+    println!(
+        "LPs solved: {}",
+        pingrip_planner::equilibrium::LP_COUNT.load(std::sync::atomic::Ordering::Relaxed)
+    );
     println!(
         "{n} spanning quadruples, {feas} feasible, LPs {:?}",
         t.elapsed()

@@ -16,6 +16,13 @@ use rayon::prelude::*;
 /// Edges from the points of layer `a` to the triangles of the layers `family` (layers
 /// of one bottom and one face triple: their edge normals are the same), appended to
 /// `out`: one dominance problem for the whole family.
+///
+/// Shifting both nodes by the same vector changes neither side of the test, so whether
+/// s = (g, σ) lies in the ICS of s′ = (g′, σ′) depends only on Δ = σ − σ′. The points
+/// are therefore the grasps of `a` at every relative shift Δ ∈ [−(K−1), K−1]², the
+/// thresholds the grasps of the family at their prototype placement, and every
+/// dominance pair ((g, Δ), g′) stands for the block of node pairs (σ, σ − Δ) that fit
+/// the plate: the dominance works on O(grasps·K²) items whatever the number of nodes.
 pub fn layer_family_edges(
     grasps: &[Grasp],
     regions: &[Ics],
@@ -26,43 +33,60 @@ pub fn layer_family_edges(
 ) {
     let theta = grasps[a.grasps[0] as usize].theta;
     let normals = regions[family[0].grasps[0] as usize].edge_normals(theta);
-    let mut tri_nodes: Vec<u32> = Vec::new();
+    let k = nodes.k as i64;
+    let mut tri_grasps: Vec<u32> = Vec::new();
     let mut thresholds: Vec<[f64; 3]> = Vec::new();
     for &g in family.iter().flat_map(|b| b.grasps.iter()) {
         let r = &regions[g as usize];
-        if !r.range_contains(theta, r.delta_star) {
+        if nodes.of_grasp(g).is_empty() || !r.range_contains(theta, r.delta_star) {
             continue;
         }
         let base = r.thresholds(theta, r.delta_star);
-        for n in nodes.of_grasp(g) {
-            let node = nodes.nodes[n as usize];
-            let (sq, sr) = (node.sq as f64, node.sr as f64);
-            tri_nodes.push(n);
-            thresholds.push(std::array::from_fn(|i| {
-                base[i] + sq * normals[i][0] + sr * normals[i][1] - POSE_EPS
-            }));
-        }
+        tri_grasps.push(g);
+        thresholds.push(base.map(|y| y - POSE_EPS));
     }
     if thresholds.is_empty() {
         return;
     }
-    let mut pt_nodes: Vec<u32> = Vec::new();
+    let mut pt_keys: Vec<(u32, i64, i64)> = Vec::new();
     let mut points: Vec<[f64; 3]> = Vec::new();
     for &g in &a.grasps {
-        for n in nodes.of_grasp(g) {
-            let [x, y, _] = node_pose(grasps, &nodes.nodes[n as usize]);
-            pt_nodes.push(n);
-            points.push(normals.map(|nr| x * nr[0] + y * nr[1]));
+        if nodes.of_grasp(g).is_empty() {
+            continue;
+        }
+        let gr = &grasps[g as usize];
+        for dr in -(k - 1)..k {
+            for dq in -(k - 1)..k {
+                let (x, y) = (gr.x + dq as f64, gr.y + dr as f64);
+                pt_keys.push((g, dq, dr));
+                points.push(normals.map(|nr| x * nr[0] + y * nr[1]));
+            }
         }
     }
     let mut pairs = Vec::new();
     dominance_pairs(&points, &thresholds, &mut pairs);
-    out.extend(
-        pairs
-            .into_iter()
-            .map(|(p, t)| (pt_nodes[p as usize], tri_nodes[t as usize]))
-            .filter(|(s, t)| s != t),
-    );
+    for (p, t) in pairs {
+        let (g, dq, dr) = pt_keys[p as usize];
+        let h = tri_grasps[t as usize];
+        let (wg, hg) = grasps[g as usize].extent();
+        let (wh, hh) = grasps[h as usize].extent();
+        let (wg, hg, wh, hh) = (wg as i64, hg as i64, wh as i64, hh as i64);
+        // σ valid for g: [0, K−1−W_g]; σ − Δ valid for h: [Δ, K−1−W_h+Δ].
+        let q0 = dq.max(0);
+        let q1 = (k - 1 - wg).min(k - 1 - wh + dq);
+        let r0 = dr.max(0);
+        let r1 = (k - 1 - hg).min(k - 1 - hh + dr);
+        for sr in r0..=r1 {
+            for sq in q0..=q1 {
+                if g == h && dq == 0 && dr == 0 {
+                    continue;
+                }
+                let s = nodes.at(g, wg as u32, sq as u32, sr as u32);
+                let t = nodes.at(h, wh as u32, (sq - dq) as u32, (sr - dr) as u32);
+                out.push((s, t));
+            }
+        }
+    }
 }
 
 /// Layers grouped by bottom and face triple (each group shares its edge normals).

@@ -16,7 +16,7 @@
 //! # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
 //! ```
 
-use rayon::slice::ParallelSliceMut;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Why a graph could not be built or loaded.
@@ -102,13 +102,65 @@ impl Csr {
     where
         C: AsRef<[(u32, u32)]> + Sync,
     {
-        let total = chunks.iter().map(|c| c.as_ref().len()).sum();
-        let mut all = Vec::with_capacity(total);
+        // Counting sort by source (O(V + E)), then each successor list sorted and
+        // deduplicated in parallel: the same result as sorting all edges.
+        let n = nodes as usize;
+        let mut counts = vec![0usize; n + 1];
         for chunk in chunks {
-            all.extend_from_slice(chunk.as_ref());
+            for &(source, target) in chunk.as_ref() {
+                if source >= nodes || target >= nodes {
+                    return Err(CsrError::NodeOutOfRange {
+                        from: source,
+                        to: target,
+                        nodes,
+                    });
+                }
+                counts[source as usize + 1] += 1;
+            }
         }
-        all.par_sort_unstable();
-        Self::from_sorted(nodes, &all)
+        for u in 0..n {
+            counts[u + 1] += counts[u];
+        }
+        let mut next = counts.clone();
+        let mut raw = vec![0u32; counts[n]];
+        for chunk in chunks {
+            for &(source, target) in chunk.as_ref() {
+                raw[next[source as usize]] = target;
+                next[source as usize] += 1;
+            }
+        }
+        let mut rows: Vec<&mut [u32]> = Vec::with_capacity(n);
+        let mut rest: &mut [u32] = &mut raw;
+        for u in 0..n {
+            let (row, tail) = rest.split_at_mut(counts[u + 1] - counts[u]);
+            rows.push(row);
+            rest = tail;
+        }
+        let kept: Vec<usize> = rows
+            .into_par_iter()
+            .map(|row| {
+                row.sort_unstable();
+                let mut w = 0;
+                for r in 0..row.len() {
+                    if r == 0 || row[r] != row[w - 1] {
+                        row[w] = row[r];
+                        w += 1;
+                    }
+                }
+                w
+            })
+            .collect();
+        let total: usize = kept.iter().sum();
+        if total > u32::MAX as usize {
+            return Err(CsrError::TooManyEdges);
+        }
+        let mut offsets = vec![0u32; n + 1];
+        let mut targets = Vec::with_capacity(total);
+        for u in 0..n {
+            targets.extend_from_slice(&raw[counts[u]..counts[u] + kept[u]]);
+            offsets[u + 1] = targets.len() as u32;
+        }
+        Ok(Self { offsets, targets })
     }
 
     /// Builds from lexicographically sorted edges, skipping repeats.

@@ -38,6 +38,8 @@ pub struct NodeSet {
     pub first: Vec<u32>,
     /// Layers in order of their first grasp.
     pub layers: Vec<Layer>,
+    /// K, the plate the shifts were laid out on.
+    pub k: u32,
 }
 
 impl NodeSet {
@@ -88,7 +90,14 @@ impl NodeSet {
             nodes,
             first,
             layers,
+            k,
         }
+    }
+
+    /// The node of grasp `g` at shift (sq, sr), without bounds checks beyond the
+    /// layout: `first[g] + sr·(K − W) + sq`.
+    pub fn at(&self, g: u32, w: u32, sq: u32, sr: u32) -> u32 {
+        self.first[g as usize] + sr * (self.k - w) + sq
     }
 
     /// The nodes of grasp `g`.
