@@ -1,6 +1,6 @@
 //! The graph-build handler.
 use std::collections::{BTreeMap, BTreeSet};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
@@ -35,6 +35,8 @@ pub struct GraphBuild {
     ready: Notifier<Ipc>,
     events: JobEventSender,
     jobs: BTreeMap<u64, (JobShards, Instant)>,
+    /// Last sweep of the store for shards whose batches did not all arrive.
+    swept: Instant,
     /// Jobs whose graph is published: their batches are ignored.
     finished: BTreeSet<u64>,
     /// Jobs to build or publish now.
@@ -72,6 +74,10 @@ fn build_graph(
     persist::save(&graph, &store.artifact_path(job), &key).map_err(|e| e.to_string())?;
     Ok((graph, started))
 }
+
+/// How often, and after how long without completion, a job's missing shards are looked
+/// up in the store.
+const SWEEP_PERIOD: Duration = Duration::from_secs(1);
 
 impl Handler for GraphBuild {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
@@ -115,6 +121,7 @@ impl Handler for GraphBuild {
             due: BTreeSet::new(),
             building: None,
             worker: Worker::default(),
+            swept: Instant::now(),
         };
         me.recover();
         Ok(me)
@@ -140,6 +147,10 @@ impl Handler for GraphBuild {
             let grasps = sample.payload().iter().map(from_detail).collect();
             drop(sample);
             self.add_batch(&h, grasps);
+        }
+        if self.swept.elapsed() >= SWEEP_PERIOD {
+            self.swept = Instant::now();
+            self.sweep();
         }
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
@@ -217,6 +228,34 @@ impl GraphBuild {
                     self.jobs.insert(job, (shards, Instant::now()));
                 }
                 Err(e) => warn!(job, error = %e, "cannot resume a stored job"),
+            }
+        }
+    }
+
+    /// Completes, from the store, every shard of an unfinished job that its shard has
+    /// finished publishing (no `pending-<i>` mark) but whose batches did not all arrive
+    /// here (e.g. the last batch was discarded while this service was slow).
+    fn sweep(&mut self) {
+        for (job, (shards, since)) in &mut self.jobs {
+            if since.elapsed() < SWEEP_PERIOD {
+                continue;
+            }
+            let n = shards.shard_count;
+            for s in 0..n {
+                if shards.is_complete(s) || self.store.is_pending(*job, s) {
+                    continue;
+                }
+                if let Ok(Some(g)) = self.store.read_shard(*job, s, n) {
+                    warn!(
+                        job,
+                        shard = s,
+                        "shard finished but its batches are missing here; read from the store"
+                    );
+                    shards.set_complete(s, g);
+                }
+            }
+            if shards.done() {
+                self.due.insert(*job);
             }
         }
     }

@@ -206,6 +206,11 @@ impl JobStore {
         }
     }
 
+    /// Whether shard `shard` still owes `job` batches.
+    pub fn is_pending(&self, job: u64, shard: u32) -> bool {
+        self.pending_path(job, shard).is_file()
+    }
+
     /// Jobs shard `shard` has not finished (to resume after a restart), oldest first.
     pub fn pending_jobs(&self, shard: u32) -> Vec<u64> {
         self.jobs()
