@@ -9,8 +9,13 @@
 //! **Restart.** Batches live in memory only, but every shard is also in the job store
 //! (written by grasp-enum before it publishes), so a restarted graph-build reloads the
 //! stored shards of unfinished jobs, republishes a graph it built but did not publish,
-//! and ignores batches of jobs already published. A batch dropped by an overflowing
-//! queue is recovered the same way.
+//! and ignores batches of jobs already published. Batches that never arrive (discarded
+//! while this service was slow) are recovered the same way: a shard whose last batch
+//! came with gaps, or that finished publishing (no `pending-<i>` mark) without all its
+//! batches arriving, is read from its shard file (swept once a second).
+//!
+//! The ICS/dominance build runs on a worker thread, so the loop keeps heartbeating
+//! and collecting while it runs.
 #![warn(missing_docs)]
 
 pub mod collect;

@@ -10,7 +10,13 @@
 //!
 //! **Restart.** Before enumerating, the shard records `pending-<i>` in the job store;
 //! a restarted instance resumes those jobs and republishes the stored shard, which
-//! graph-build deduplicates by (job, shard, seq).
+//! graph-build deduplicates by (job, shard, seq). A shard that was down when a job was
+//! published gets it again from the client, which repeats a job until every shard
+//! accepted it; a shard that already holds the job only acknowledges the repeat.
+//!
+//! The enumeration runs on a [`worker`] thread; the loop keeps heartbeating and
+//! accepting jobs meanwhile. Publishing waits for a full subscriber queue for at most
+//! [`ports::BACKPRESSURE_WAIT`].
 //!
 //! The crate also holds what all pipeline services share: the [`store`] layout,
 //! [`convert`]ers between planner and wire types, the extra [`ports`], the test

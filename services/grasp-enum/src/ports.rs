@@ -23,8 +23,8 @@ pub type JobEventsService = ps::PortFactory<Ipc, JobEvent, ()>;
 pub const GRASP_DETAILS_BUFFER: usize = 32;
 
 /// How long a publisher waits for a full subscriber queue before it discards the batch
-/// for that subscriber.
-pub const BACKPRESSURE_WAIT: Duration = Duration::from_secs(1);
+/// for that subscriber (well below any heartbeat deadline: the wait blocks the loop).
+pub const BACKPRESSURE_WAIT: Duration = Duration::from_millis(250);
 /// The wait for a subscriber that already made us discard (slow or dead: a dead
 /// subscriber's port stays until the supervisor cleans its node).
 pub const BACKPRESSURE_WAIT_STALLED: Duration = Duration::from_millis(5);
