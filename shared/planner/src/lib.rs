@@ -16,6 +16,7 @@ pub mod gripper;
 pub mod ics;
 pub mod plan;
 pub mod prepared;
+pub mod projection;
 pub mod rank;
 pub mod search;
 

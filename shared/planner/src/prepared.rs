@@ -5,6 +5,7 @@ use crate::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
 use crate::frame::BottomFrame;
 use crate::grasp::enumerate::{Quadruple, quadruples};
 use crate::gripper::Gripper;
+use crate::projection::exact_projection;
 use nalgebra::Vector3;
 use pingrip_geometry::polygon::{ConvexPolygon, Edges};
 use pingrip_geometry::{Part, SupportKind};
@@ -123,9 +124,10 @@ impl PreparedPart {
         (bottom, q.faces.map(|f| &bottom.pin_faces[f as usize]))
     }
 
-    /// Step (1) of quadruple `qi`: the μ test, the equilibrium LP and the projection of
-    /// the equilibrium polytope on each face (clarabel), computed once and shared by
-    /// every K and H.
+    /// Step (1) of quadruple `qi`: the μ test, the equilibrium feasibility LP (clarabel)
+    /// and the projection of the equilibrium polytope on each face (exact, by
+    /// [`exact_projection`]; the clarabel support-function projection where W is flat),
+    /// computed once and shared by every K and H.
     pub fn equilibrium(&self, qi: usize) -> &QuadEquilibrium {
         self.equilibrium[qi].get_or_init(|| {
             let (bottom, faces) = self.faces(qi);
@@ -138,10 +140,12 @@ impl PreparedPart {
             };
             let map = EquilibriumMap::new(faces, mu);
             let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
+            let grown = faces.map(|f| &f.polygon);
             let shrunk = lp.feasible().map(|_| {
                 [0, 1, 2].map(|i| {
-                    lp.project(i)
-                        .intersect(&faces[i].polygon.offset(SHRINK_SLACK))
+                    let p = exact_projection(&bottom.support, grown, &map, i)
+                        .unwrap_or_else(|| lp.project(i));
+                    p.intersect(&faces[i].polygon.offset(SHRINK_SLACK))
                 })
             });
             QuadEquilibrium {
