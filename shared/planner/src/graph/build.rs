@@ -63,11 +63,35 @@ pub fn layer_family_edges(
             }
         }
     }
+    // Only a point above the smallest threshold in every coordinate can dominate one.
+    let lo = thresholds.iter().fold([f64::INFINITY; 3], |m, t| {
+        std::array::from_fn(|i| m[i].min(t[i]))
+    });
+    let mut kept_keys: Vec<(u32, i64, i64)> = Vec::with_capacity(points.len());
+    let mut kept: Vec<[f64; 3]> = Vec::with_capacity(points.len());
+    for (key, p) in pt_keys.iter().zip(&points) {
+        if (0..3).all(|i| p[i] >= lo[i]) {
+            kept_keys.push(*key);
+            kept.push(*p);
+        }
+    }
+    // And only a threshold below the largest point in every coordinate is dominated.
+    let hi = kept.iter().fold([f64::NEG_INFINITY; 3], |m, p| {
+        std::array::from_fn(|i| m[i].max(p[i]))
+    });
+    let mut tri_kept: Vec<u32> = Vec::with_capacity(thresholds.len());
+    let mut thr_kept: Vec<[f64; 3]> = Vec::with_capacity(thresholds.len());
+    for (g, t) in tri_grasps.iter().zip(&thresholds) {
+        if (0..3).all(|i| t[i] <= hi[i]) {
+            tri_kept.push(*g);
+            thr_kept.push(*t);
+        }
+    }
     let mut pairs = Vec::new();
-    dominance_pairs(&points, &thresholds, &mut pairs);
+    dominance_pairs(&kept, &thr_kept, &mut pairs);
     for (p, t) in pairs {
-        let (g, dq, dr) = pt_keys[p as usize];
-        let h = tri_grasps[t as usize];
+        let (g, dq, dr) = kept_keys[p as usize];
+        let h = tri_kept[t as usize];
         let (wg, hg) = grasps[g as usize].extent();
         let (wh, hh) = grasps[h as usize].extent();
         let (wg, hg, wh, hh) = (wg as i64, hg as i64, wh as i64, hh as i64);
