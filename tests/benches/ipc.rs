@@ -1,0 +1,715 @@
+//! What the process split costs (issue 4): a running cell (the real `pingrip-supervisor`
+//! and service binaries, each in its own process, zero-copy iceoryx2) against the same
+//! work done in-process, in one run. Prints markdown tables for `BENCHMARKS.md`.
+//!
+//! 1. Warm plan query (same goal repeatedly, its goal tree cached) through
+//!    `pingrip/plan` vs `TreeCache::path` + `plan_from_path` on the same graph.
+//! 2. The demo's job (tetrahedron, 4×4 gripper): submit → graph received vs
+//!    enumerate + `ManipulationGraph::build` in-process.
+//! 3. SIGKILL of path-search (and of graph-build) until it answers again.
+//!
+//! Needs the service binaries of the same profile next to the bench's directory:
+//!
+//! ```sh
+//! cargo build --release --workspace --bins && cargo bench -p pingrip-tests --bench ipc
+//! ```
+//!
+//! `PINGRIP_BENCH_QUERIES` (20 000), `PINGRIP_BENCH_JOBS` (5) and `PINGRIP_BENCH_KILLS`
+//! (10) shrink a run. No timing asserts: the goals are printed next to the numbers.
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use pingrip_client::{Cell, CellOptions, Client, JobSpec, binaries_present, pick_endpoints};
+use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
+use pingrip_grasp_enum::store::JobStore;
+use pingrip_planner::graph::{ManipulationGraph, persist};
+use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::plan::plan_from_path;
+use pingrip_planner::search::TreeCache;
+use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
+use pingrip_runtime::{catalog, create_node};
+use pingrip_tests::harness::TestDomain;
+use pingrip_wire::services as names;
+use pingrip_wire::{ChildState, PartFormat, PlanRequest, PlanStep};
+
+const PART: &str = "tetrahedron.obj";
+/// Spin budget of path-search, as in `deploy/pingrip.toml`.
+const PATH_SEARCH_SPIN_US: u64 = 200;
+
+fn env_usize(name: &str, default: usize) -> usize {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+/// `target/<profile>/`: benches run from `target/<profile>/deps/`.
+fn bin_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("the bench executable's path");
+    let deps = exe.parent().expect("bench executable has a directory");
+    deps.parent().unwrap_or(deps).to_path_buf()
+}
+
+fn gripper4() -> Gripper {
+    Gripper {
+        grid: 4,
+        ..Gripper::default()
+    }
+}
+
+fn part_bytes() -> Vec<u8> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../deploy/parts")
+        .join(PART);
+    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Percentile `q` (0..1) of sorted nanoseconds, in µs.
+fn pct(sorted: &[u64], q: f64) -> f64 {
+    let i = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
+    sorted[i] as f64 / 1e3
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Stats {
+    p50: f64,
+    p99: f64,
+    p999: f64,
+    max: f64,
+}
+
+fn stats(mut ns: Vec<u64>) -> Stats {
+    ns.sort_unstable();
+    Stats {
+        p50: pct(&ns, 0.5),
+        p99: pct(&ns, 0.99),
+        p999: pct(&ns, 0.999),
+        max: pct(&ns, 1.0),
+    }
+}
+
+fn median_ms(v: &[Duration]) -> f64 {
+    let mut ms: Vec<f64> = v.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+    ms.sort_by(f64::total_cmp);
+    ms[ms.len() / 2]
+}
+
+fn min_med_max(v: &[Duration]) -> (f64, f64, f64) {
+    let mut ms: Vec<f64> = v.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+    ms.sort_by(f64::total_cmp);
+    (ms[0], ms[ms.len() / 2], ms[ms.len() - 1])
+}
+
+fn load_avg() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_default()
+}
+
+/// Supervisor timings of a cell.
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    label: &'static str,
+    tick_ms: u64,
+    backoff_ms: u64,
+    heartbeat_ms: u64,
+}
+
+/// `deploy/pingrip.toml`'s values; the backoff is its first-restart delay, kept flat
+/// (factor 1) and with `max-restarts` raised so that every kill sees the same policy.
+const DEPLOY: Timing = Timing {
+    label: "deploy timings (tick 100, backoff 200, heartbeat 200 ms)",
+    tick_ms: 100,
+    backoff_ms: 200,
+    heartbeat_ms: 200,
+};
+/// The integration tests' cell (`TestDomain::write_cell`).
+const FAST: Timing = Timing {
+    label: "test-cell timings (tick 20, backoff 20, heartbeat 50 ms)",
+    tick_ms: 20,
+    backoff_ms: 20,
+    heartbeat_ms: 50,
+};
+
+/// A cell in its own iceoryx2 domain (the harness's guard cleans up after it).
+struct BenchCell {
+    cell: Cell,
+    _domain: TestDomain,
+}
+
+fn start_cell(bin: &Path, work: &Path, timing: Timing, path_search: u32, tag: &str) -> BenchCell {
+    let domain = TestDomain::new(tag);
+    let data = work.join("data");
+    let g = gripper4();
+    let gripper_file = work.join("gripper.toml");
+    std::fs::write(
+        &gripper_file,
+        format!(
+            "[gripper]\ngrid = {}\npitch = {:?}\npin-radius = {:?}\nheight-levels = {}\nheight-step = {:?}\n\
+             jaw-min = {:?}\njaw-max = {:?}\njaw-speed = {:?}\npin-speed = {:?}\n",
+            g.grid, g.pitch, g.pin_radius, g.height_levels, g.height_step, g.jaw_min, g.jaw_max,
+            g.jaw_speed, g.pin_speed
+        ),
+    )
+    .expect("write the gripper cell");
+    let iox_toml = Path::new(env!("CARGO_MANIFEST_DIR")).join("../deploy/iceoryx2.toml");
+    let args = format!("args = [\"--data-dir\", \"{}\"]", data.display());
+    let text = format!(
+        "[iceoryx2]\nconfig-file = \"{iox}\"\nprefix = \"{prefix}\"\nroot-path = \"{root}\"\n\n\
+         [supervisor]\ntick-ms = {tick}\nbin-dir = \"{bin}\"\n\n\
+         [defaults]\nrestart = \"on-failure\"\nmax-restarts = 1000\nrestart-window-ms = 60000\n\
+         backoff = {{ initial-ms = {b}, max-ms = {b}, factor = 1.0 }}\n\
+         term-after-ms = 1500\nstop-timeout-ms = 3000\nheartbeat-period-ms = {hb}\n\
+         heartbeat-deadline-ms = 2000\nstartup-timeout-ms = 10000\nspin-budget-us = 0\n\n\
+         [[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = 2\n{args}\n\n\
+         [[service]]\nname = \"graph-build\"\nbinary = \"pingrip-graph-build\"\ninstances = 1\n\
+         startup-timeout-ms = 20000\n{args}\n\n\
+         [[service]]\nname = \"path-search\"\nbinary = \"pingrip-path-search\"\n\
+         instances = {path_search}\nspin-budget-us = {PATH_SEARCH_SPIN_US}\n{args}\n\n\
+         [[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\nrestart = \"always\"\n\
+         args = [\"--data-dir\", \"{data}\", \"--cell\", \"{cell}\", \"--time-scale\", \"0.01\"]\n",
+        iox = iox_toml.display(),
+        prefix = domain.prefix,
+        root = domain.root.display(),
+        tick = timing.tick_ms,
+        bin = bin.display(),
+        b = timing.backoff_ms,
+        hb = timing.heartbeat_ms,
+        data = data.display(),
+        cell = gripper_file.display(),
+    );
+    let config = domain.dir.join("pingrip.toml");
+    std::fs::write(&config, text).expect("write the cell config");
+    let cell = Cell::start(&CellOptions {
+        supervisor: bin.join("pingrip-supervisor"),
+        config,
+        env: Vec::new(),
+        log: Some(std::env::var("PINGRIP_BENCH_LOG").unwrap_or_else(|_| "warn".into())),
+    })
+    .expect("start the cell");
+    let me = BenchCell {
+        cell,
+        _domain: domain,
+    };
+    let children = 2 + 1 + path_search as usize + 1;
+    let client = me.client();
+    pingrip_client::wait_running(&client, children, Duration::from_secs(60))
+        .expect("every child running");
+    me
+}
+
+impl BenchCell {
+    fn client(&self) -> Client {
+        Client::connect(&self.cell.iox).expect("connect a client")
+    }
+}
+
+/// The in-process planner on the demo's part and gripper.
+struct Local {
+    graph: ManipulationGraph,
+    total: Duration,
+    enumerate: Duration,
+    build: Duration,
+    /// Saving the artifact as graph-build does (not part of `total`).
+    save: Duration,
+}
+
+fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Local {
+    let t = Instant::now();
+    let part =
+        parse_part(PART, bytes, MeshFormat::Obj, &LoadOptions::default()).expect("parse the part");
+    let prep = PreparedPart::new(&part, gripper);
+    let opts = EnumerateOptions {
+        pruning: Pruning::ProjectionShell,
+        shard: None,
+    };
+    let set = enumerate(&prep, gripper, &opts, false, None);
+    let enumerate = t.elapsed();
+    let t_build = Instant::now();
+    let feasible = set
+        .grasps
+        .into_iter()
+        .filter(|g| g.feasibility.feasible)
+        .collect();
+    let graph = ManipulationGraph::build(&prep, feasible, gripper).expect("build the graph");
+    let (total, build) = (t.elapsed(), t_build.elapsed());
+    let t_save = Instant::now();
+    let key = persist::artifact_key(&part, gripper, false);
+    persist::save(&graph, &scratch.join("graph.artifact"), &key).expect("save the artifact");
+    Local {
+        graph,
+        total,
+        enumerate,
+        build,
+        save: t_save.elapsed(),
+    }
+}
+
+/// One job through the cell: (job, graph CSR, total time, time to "accepted", phase times).
+struct JobRun {
+    job: u64,
+    offsets: Vec<u32>,
+    targets: Vec<u32>,
+    total: Duration,
+    accepted: Duration,
+    phases: Vec<(String, Duration)>,
+}
+
+fn through_services(client: &mut Client, bytes: &[u8], gripper: &Gripper) -> JobRun {
+    let spec = JobSpec {
+        name: "tetrahedron",
+        bytes,
+        format: PartFormat::Obj,
+        gripper,
+    };
+    let t = Instant::now();
+    let job = client
+        .submit(&spec, Duration::from_secs(60))
+        .expect("submit");
+    let accepted = t.elapsed();
+    let mut phases = Vec::new();
+    let result = client
+        .wait_graph(job, Duration::from_secs(120), |p| {
+            phases.push((
+                format!("{:?} shard {}", p.phase, p.shard),
+                accepted + p.elapsed,
+            ))
+        })
+        .expect("the graph");
+    JobRun {
+        job,
+        offsets: result.offsets,
+        targets: result.targets,
+        total: t.elapsed(),
+        accepted,
+        phases,
+    }
+}
+
+fn child_row(client: &Client, name: &str) -> Option<pingrip_wire::ChildStatus> {
+    client
+        .status(Duration::from_millis(500))
+        .ok()?
+        .into_iter()
+        .find(|r| r.name == name && r.instance == 0)
+}
+
+fn sigkill(pid: u32) {
+    // SAFETY: kill(2) on a single pid; no memory involved.
+    #[allow(unsafe_code, reason = "kill(2) needs libc")]
+    unsafe {
+        libc::kill(pid as i32, libc::SIGKILL);
+    }
+}
+
+/// `kills` × SIGKILL path-search/0, each timed until a plan query sent right after the
+/// kill returns: `Client::plan` notices that the killed server is gone (once its node is
+/// reaped) and asks again every 20 ms until the restarted replica answers.
+fn restart_path_search(client: &mut Client, req: PlanRequest, kills: usize) -> Vec<Duration> {
+    let mut times = Vec::new();
+    for _ in 0..kills {
+        client
+            .plan(
+                req.graph_id,
+                req.from_node,
+                req.to_node,
+                false,
+                Duration::from_secs(30),
+            )
+            .expect("a plan before the kill");
+        let row = wait_row_running(client, "path-search", 0);
+        let t = Instant::now();
+        sigkill(row.pid);
+        client
+            .plan(
+                req.graph_id,
+                req.from_node,
+                req.to_node,
+                false,
+                Duration::from_secs(60),
+            )
+            .expect("a plan after the restart");
+        times.push(t.elapsed());
+    }
+    times
+}
+
+fn wait_row_running(client: &Client, name: &str, not_pid: u32) -> pingrip_wire::ChildStatus {
+    let start = Instant::now();
+    loop {
+        if let Some(r) = child_row(client, name)
+            && r.state == ChildState::Running
+            && r.pid != 0
+            && r.pid != not_pid
+        {
+            return r;
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(30),
+            "{name} not running again within 30 s"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+}
+
+/// `kills` × SIGKILL graph-build/0, each timed until the supervisor reports a new
+/// process running (its first heartbeat); graph-build has no query of its own.
+fn restart_graph_build(client: &Client, kills: usize) -> Vec<Duration> {
+    let mut times = Vec::new();
+    for _ in 0..kills {
+        let row = wait_row_running(client, "graph-build", 0);
+        std::thread::sleep(Duration::from_millis(50));
+        let t = Instant::now();
+        sigkill(row.pid);
+        wait_row_running(client, "graph-build", row.pid);
+        times.push(t.elapsed());
+    }
+    times
+}
+
+fn main() {
+    let bin = bin_dir();
+    if !binaries_present(&bin) {
+        eprintln!(
+            "error: the service binaries are not in {} (pingrip-supervisor, pingrip-grasp-enum, \
+             pingrip-graph-build, pingrip-path-search, pingrip-actuator).\n\
+             Build them with the bench's profile first:\n  \
+             cargo build --release --workspace --bins && cargo bench -p pingrip-tests --bench ipc",
+            bin.display()
+        );
+        std::process::exit(2);
+    }
+    let queries = env_usize("PINGRIP_BENCH_QUERIES", 20_000).max(1);
+    let jobs = env_usize("PINGRIP_BENCH_JOBS", 5).max(1);
+    let kills = env_usize("PINGRIP_BENCH_KILLS", 10).max(1);
+    let work = PathBuf::from(format!("/tmp/pgt/bench-ipc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&work);
+    std::fs::create_dir_all(&work).expect("bench work dir");
+    let bytes = part_bytes();
+    let gripper = gripper4();
+    let start_load = load_avg();
+    println!("# pingrip IPC bench (issue 4)\n");
+    println!("binaries: {}", bin.display());
+    println!("load average at start: {start_load}\n");
+
+    // ---- 2. The demo's job, services vs in-process (deploy cell, 2 path-search replicas).
+    let bc = start_cell(&bin, &work, DEPLOY, 2, "bench-ipc-deploy2");
+    let mut client = bc.client();
+    let mut svc = Vec::new();
+    let mut local = Vec::new();
+    let mut last_run = None;
+    let mut graph = None;
+    // One warm-up of each (page cache, lazy statics), then alternate.
+    let _ = through_services(&mut client, &bytes, &gripper);
+    let _ = in_process(&bytes, &gripper, &work);
+    let (mut enum_t, mut build_t, mut save_t) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..jobs {
+        let run = through_services(&mut client, &bytes, &gripper);
+        svc.push(run.total);
+        let l = in_process(&bytes, &gripper, &work);
+        local.push(l.total);
+        enum_t.push(l.enumerate);
+        build_t.push(l.build);
+        save_t.push(l.save);
+        graph = Some(l.graph);
+        last_run = Some(run);
+    }
+    let run = last_run.expect("at least one job");
+    let graph = graph.expect("at least one in-process graph");
+    let (o, t) = graph.edges.as_parts();
+    assert_eq!(
+        (run.offsets.as_slice(), run.targets.as_slice()),
+        (o, t),
+        "the cell's graph is the in-process graph"
+    );
+    let (from, to, hops) = pick_endpoints(o, t, 32).expect("a non-empty graph");
+    let req = PlanRequest {
+        graph_id: run.job,
+        from_node: from,
+        to_node: to,
+        fastest: 0,
+        reserved: 0,
+    };
+
+    // ---- 1. Warm plan queries.
+    let mut cache = TreeCache::new(&graph.edges, 16);
+    let path = cache.path(from, to).expect("a path");
+    let want: Vec<PlanStep> = plan_from_path(&graph, &gripper, path)
+        .steps
+        .iter()
+        .map(|s| pingrip_path_search::steps::to_wire(s).expect("wire step"))
+        .collect();
+    let mut inproc = Vec::with_capacity(queries);
+    let mut inproc_wire = Vec::with_capacity(queries);
+    for _ in 0..1000 {
+        black_box(plan_from_path(
+            &graph,
+            &gripper,
+            cache.path(from, to).expect("path"),
+        ));
+    }
+    for _ in 0..queries {
+        let t = Instant::now();
+        let p = plan_from_path(&graph, &gripper, cache.path(from, to).expect("path"));
+        inproc.push(t.elapsed().as_nanos() as u64);
+        black_box(p);
+    }
+    for _ in 0..queries {
+        let t = Instant::now();
+        let p = plan_from_path(&graph, &gripper, cache.path(from, to).expect("path"));
+        let w: Vec<PlanStep> = p
+            .steps
+            .iter()
+            .filter_map(pingrip_path_search::steps::to_wire)
+            .collect();
+        inproc_wire.push(t.elapsed().as_nanos() as u64);
+        black_box(w);
+    }
+    let inproc = stats(inproc);
+    let inproc_wire = stats(inproc_wire);
+
+    let ipc_queries = |client: &mut Client| {
+        // The client spins for its whole timeout: it polls, never blocks.
+        client.spin_budget = Duration::from_secs(1);
+        let got = client
+            .plan(run.job, from, to, false, Duration::from_secs(30))
+            .expect("a plan");
+        assert_eq!(got, want, "the service's plan is the in-process plan");
+        for _ in 0..1000 {
+            black_box(client.plan(run.job, from, to, false, Duration::from_secs(1))).ok();
+        }
+        let mut ns = Vec::with_capacity(queries);
+        let mut failed = 0;
+        for _ in 0..queries {
+            let t = Instant::now();
+            let r = client.plan(run.job, from, to, false, Duration::from_secs(1));
+            ns.push(t.elapsed().as_nanos() as u64);
+            failed += usize::from(r.is_err());
+        }
+        (stats(ns), failed)
+    };
+    let load_q2 = load_avg();
+    let (ipc2, failed2) = ipc_queries(&mut client);
+    drop(client);
+    let mut bc = bc;
+    bc.cell.stop();
+    drop(bc);
+
+    // One replica: the same queries, then the restarts (a single replica is the one that
+    // must come back), with the deploy timings and the test-cell timings.
+    let bc = start_cell(&bin, &work, DEPLOY, 1, "bench-ipc-deploy1");
+    let mut client = bc.client();
+    let load_q1 = load_avg();
+    let (ipc1, failed1) = ipc_queries(&mut client);
+
+    // Where the restarted path-search spends time before its first answer: loading the
+    // artifact from the job store and building the goal-tree cache.
+    let store = JobStore::open(&work.join("data")).expect("job store");
+    let mut loads = Vec::new();
+    for _ in 0..5 {
+        let t = Instant::now();
+        let job = store.read_job(run.job).expect("read job");
+        let (_, g) = store.load_graph(&job).expect("load graph");
+        let c = TreeCache::new(&g.edges, 16);
+        loads.push(t.elapsed());
+        black_box((g, c));
+    }
+
+    // The notify() each plan query sends (the service is spinning, so it only costs).
+    let notify_ns = {
+        let node = create_node("bench-notify", &bc.cell.iox).expect("node");
+        let n = catalog::event(&node, names::PLAN)
+            .expect("plan event")
+            .notifier_builder()
+            .default_event_id(iceoryx2::prelude::EventId::new(names::EVENT_DATA))
+            .create()
+            .expect("notifier");
+        let mut ns = Vec::with_capacity(2000);
+        for _ in 0..2000 {
+            let t = Instant::now();
+            let _ = n.notify();
+            ns.push(t.elapsed().as_nanos() as u64);
+        }
+        stats(ns)
+    };
+
+    let load_r = load_avg();
+    let ps_deploy = restart_path_search(&mut client, req, kills);
+    let gb_deploy = restart_graph_build(&client, kills);
+    drop(client);
+    let mut bc = bc;
+    bc.cell.stop();
+    drop(bc);
+
+    let bc = start_cell(&bin, &work, FAST, 1, "bench-ipc-fast1");
+    let mut client = bc.client();
+    // The same job with a 50 ms heartbeat: the services' worker threads finish between
+    // two wake-ups of their loop, so the heartbeat period shows up in the job time.
+    let _ = through_services(&mut client, &bytes, &gripper);
+    let svc_fast: Vec<Duration> = (0..jobs)
+        .map(|_| through_services(&mut client, &bytes, &gripper).total)
+        .collect();
+    let ps_fast = restart_path_search(&mut client, req, kills);
+    let gb_fast = restart_graph_build(&client, kills);
+    drop(client);
+    let mut bc = bc;
+    bc.cell.stop();
+    drop(bc);
+    let end_load = load_avg();
+    let _ = std::fs::remove_dir_all(&work);
+
+    // ---- Report.
+    println!(
+        "graph: {} nodes, {} edges; query {from} → {to}: {hops} hops, {} steps ({} reply slice(s))",
+        graph.num_nodes(),
+        t.len(),
+        want.len(),
+        want.len()
+            .div_ceil(pingrip_path_search::STEPS_PER_REPLY)
+            .max(1)
+    );
+    println!(
+        "path-search spin budget {PATH_SEARCH_SPIN_US} µs (deploy/pingrip.toml); client spin budget \
+         = its whole timeout (polls)\n"
+    );
+    println!("## 1. Warm plan query ({queries} queries, µs)\n");
+    println!("| case | p50 | p99 | p99.9 | max | failed |");
+    println!("|---|---|---|---|---|---|");
+    let row = |name: &str, s: Stats, failed: usize| {
+        println!(
+            "| {name} | {:.2} | {:.2} | {:.2} | {:.1} | {failed} |",
+            s.p50, s.p99, s.p999, s.max
+        )
+    };
+    row(
+        "in-process: `TreeCache::path` + `plan_from_path`",
+        inproc,
+        0,
+    );
+    row(
+        "in-process: + `to_wire` (what the service also does)",
+        inproc_wire,
+        0,
+    );
+    row(
+        &format!("IPC, 1 path-search replica (load {load_q1})"),
+        ipc1,
+        failed1,
+    );
+    row(
+        &format!("IPC, 2 path-search replicas, as deployed (load {load_q2})"),
+        ipc2,
+        failed2,
+    );
+    row(
+        "one `notify()` on `pingrip/plan` (part of every query)",
+        notify_ns,
+        0,
+    );
+    println!();
+    for (name, s) in [("1 replica", ipc1), ("2 replicas", ipc2)] {
+        println!(
+            "- IPC overhead, {name}: p50 {:.2} µs, p99 {:.2} µs, p99.9 {:.2} µs \
+             (goals: p99 < 50 µs {}, overhead < 10 µs at p50 {} / p99 {})",
+            s.p50 - inproc.p50,
+            s.p99 - inproc.p99,
+            s.p999 - inproc.p999,
+            if s.p99 < 50.0 { "met" } else { "NOT met" },
+            if s.p50 - inproc.p50 < 10.0 {
+                "met"
+            } else {
+                "NOT met"
+            },
+            if s.p99 - inproc.p99 < 10.0 {
+                "met"
+            } else {
+                "NOT met"
+            },
+        );
+    }
+
+    println!(
+        "\n## 2. The demo's job, submit → graph received ({jobs} runs each, alternating, ms)\n"
+    );
+    let (smin, smed, smax) = min_med_max(&svc);
+    let (lmin, lmed, lmax) = min_med_max(&local);
+    println!("| case | min | median | max |");
+    println!("|---|---|---|---|");
+    let (fmin, fmed, fmax) = min_med_max(&svc_fast);
+    println!(
+        "| through the cell, heartbeat 200 ms (deploy timings; 2 grasp-enum shards, graph-build) | {smin:.1} | {smed:.1} | {smax:.1} |"
+    );
+    println!(
+        "| through the cell, heartbeat 50 ms (test-cell timings) | {fmin:.1} | {fmed:.1} | {fmax:.1} |"
+    );
+    println!(
+        "| in-process (parse + prepare + enumerate + `ManipulationGraph::build`) | {lmin:.1} | {lmed:.1} | {lmax:.1} |"
+    );
+    println!(
+        "\noverhead: median {:.1} ms = {:.0} % of the in-process time (goal < 10 %: {})",
+        smed - lmed,
+        (smed - lmed) / lmed * 100.0,
+        if (smed - lmed) / lmed < 0.10 {
+            "met"
+        } else {
+            "NOT met"
+        }
+    );
+    println!(
+        "overhead with a 50 ms heartbeat: median {:.1} ms = {:.0} %",
+        fmed - lmed,
+        (fmed - lmed) / lmed * 100.0
+    );
+    println!(
+        "\nin-process split (medians): parse + prepare + enumerate {:.1} ms, filter + build {:.1} ms; \
+         saving the artifact as graph-build does before `Ready` (not in the in-process time): {:.1} ms",
+        median_ms(&enum_t),
+        median_ms(&build_t),
+        median_ms(&save_t)
+    );
+    println!(
+        "\nlast run's timeline (ms since submit): accepted {:.1}",
+        run.accepted.as_secs_f64() * 1e3
+    );
+    for (p, t) in &run.phases {
+        println!("- {p}: {:.1}", t.as_secs_f64() * 1e3);
+    }
+    println!("- graph received: {:.1}", run.total.as_secs_f64() * 1e3);
+
+    println!("\n## 3. Restart after SIGKILL until it answers again ({kills} kills each, ms)\n");
+    println!("| service, cell timings | until | min | median | max | goal < 200 ms |");
+    println!("|---|---|---|---|---|---|");
+    for (svc_name, until, timing, v) in [
+        (
+            "path-search",
+            "a plan query is answered",
+            DEPLOY,
+            &ps_deploy,
+        ),
+        ("graph-build", "status: new pid running", DEPLOY, &gb_deploy),
+        ("path-search", "a plan query is answered", FAST, &ps_fast),
+        ("graph-build", "status: new pid running", FAST, &gb_fast),
+    ] {
+        let (a, m, b) = min_med_max(v);
+        println!(
+            "| {svc_name}, {} | {until} | {a:.1} | {m:.1} | {b:.1} | {} |",
+            timing.label,
+            if b < 200.0 {
+                "met"
+            } else if m < 200.0 {
+                "median only"
+            } else {
+                "NOT met"
+            }
+        );
+    }
+    println!(
+        "\npath-search's first answer includes loading the graph artifact + goal-tree cache: \
+         median {:.1} ms in-process (`JobStore::load_graph` + `TreeCache::new`)",
+        median_ms(&loads)
+    );
+    println!(
+        "\nload average: start {start_load}, queries {load_q2} / {load_q1}, restarts {load_r}, end {end_load}"
+    );
+}
