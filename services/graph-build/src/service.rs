@@ -186,6 +186,10 @@ impl Handler for GraphBuild {
                 self.failed(job, &format!("cannot start the worker: {e}"));
             }
         }
+        if matches!(work, Work::Idle) && self.worker.is_busy() {
+            // The worker's result wakes nothing: poll again soon, not a period later.
+            work = Work::Pending;
+        }
         Ok(work)
     }
 }

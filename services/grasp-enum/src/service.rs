@@ -182,6 +182,10 @@ impl Handler for GraspEnum {
                 self.shard_failed(job, &format!("cannot start the worker: {e}"));
             }
         }
+        if matches!(work, Work::Idle) && self.worker.is_busy() {
+            // The worker's result wakes nothing: poll again soon, not a period later.
+            work = Work::Pending;
+        }
         Ok(work)
     }
 }

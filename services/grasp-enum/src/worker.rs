@@ -2,8 +2,8 @@
 //! blocks the service loop: it keeps heartbeating (the supervisor would otherwise take
 //! it for hung), keeps accepting requests and still stops on a signal.
 //!
-//! The loop does not wake when the worker finishes; it sees the result at its next
-//! poll, at the latest one heartbeat period later.
+//! The loop does not wake when the worker finishes; a handler with a busy worker
+//! reports `Work::Pending`, so the loop polls again within `PENDING_POLL`.
 use std::thread::JoinHandle;
 
 /// A background computation returning `T`.

@@ -114,6 +114,10 @@ impl Handler for PathSearch {
                 }
             }
         }
+        if matches!(work, Work::Idle) && self.worker.is_busy() {
+            // The worker's result wakes nothing: poll again soon, not a period later.
+            work = Work::Pending;
+        }
         Ok(work)
     }
 }

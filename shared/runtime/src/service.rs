@@ -21,7 +21,14 @@ pub enum Work {
     Busy,
     /// Nothing to do; the loop spins until the budget is used, then blocks.
     Idle,
+    /// Nothing to do now, but a background computation will finish without any event
+    /// to wake the loop: block at most [`PENDING_POLL`] before polling again.
+    Pending,
 }
+
+/// How long a loop whose handler reported [`Work::Pending`] blocks before it polls
+/// again (a background result is picked up within this, not a heartbeat period).
+pub const PENDING_POLL: Duration = Duration::from_millis(1);
 
 /// Why [`run`] returned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -233,10 +240,15 @@ pub fn run<H: Handler>(
     let reason = 'outer: loop {
         // Work phase: poll until idle for `spin_budget`.
         let mut last_work = Instant::now();
+        let mut pending = false;
         loop {
             let busy = match handler.poll(&ctx) {
                 Ok(Work::Busy) => true,
                 Ok(Work::Idle) => false,
+                Ok(Work::Pending) => {
+                    pending = true;
+                    false
+                }
                 Err(e) => {
                     error!(error = %e, "poll failed; still serving");
                     false
@@ -261,7 +273,11 @@ pub fn run<H: Handler>(
         // Block phase: wake-ups, stop event, heartbeat tick, or a signal (EINTR).
         let result = waitset.wait_and_process_once_with_timeout(
             |_| CallbackProgression::Continue,
-            heartbeat.time_to_next(),
+            if pending {
+                heartbeat.time_to_next().min(PENDING_POLL)
+            } else {
+                heartbeat.time_to_next()
+            },
         );
         match result {
             Ok(WaitSetRunResult::AllEventsHandled | WaitSetRunResult::StopRequest) => {}
