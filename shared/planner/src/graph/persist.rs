@@ -2,25 +2,26 @@
 //! keyed by the part, the gripper and the algorithm version. A stale or corrupt file
 //! is reported as such and the caller rebuilds: it is never trusted.
 //!
-//! Sections: `grasps` (JSON of the graph's grasps), `offsets` and `targets` (the CSR).
-//! Nodes and layers are re-derived from the grasps, the regions recomputed (both
-//! deterministic), and the loaded CSR is checked against the node count.
+//! Sections: `grasps` and `regions` (the graph's grasps and their maximal ICS, postcard),
+//! `offsets` and `targets` (the CSR). Nodes and layers are re-derived from the grasps
+//! (deterministic); the loaded CSR is checked against the node count and the regions
+//! against the grasps.
 
 use super::ManipulationGraph;
 use super::csr::Csr;
-use super::nodes::{NodeSet, ics_input};
+use super::nodes::NodeSet;
 use crate::artifact::{
     ArtifactError, ArtifactFile, ArtifactKey, hash_bytes, u32s_to_bytes, write_artifact,
 };
 use crate::grasp::Grasp;
 use crate::gripper::Gripper;
+use crate::ics::Ics;
 use crate::prepared::PreparedPart;
 use pingrip_geometry::Part;
-use rayon::prelude::*;
 use std::path::Path;
 
 /// Bumped whenever the planner's output for the same inputs may change.
-pub const ALGORITHM_VERSION: u32 = 1;
+pub const ALGORITHM_VERSION: u32 = 2;
 
 /// The key of a part + gripper (+ `--paper`) graph.
 pub fn artifact_key(part: &Part, gripper: &Gripper, paper: bool) -> ArtifactKey {
@@ -48,16 +49,21 @@ pub fn save(
     path: &Path,
     key: &ArtifactKey,
 ) -> Result<(), ArtifactError> {
-    let grasps = serde_json::to_vec(&graph.grasps).map_err(|e| ArtifactError::Corrupt {
-        path: path.to_path_buf(),
-        section: format!("grasps (encoding: {e})"),
-    })?;
+    let encode = |name: &str, r: Result<Vec<u8>, postcard::Error>| {
+        r.map_err(|e| ArtifactError::Corrupt {
+            path: path.to_path_buf(),
+            section: format!("{name} (encoding: {e})"),
+        })
+    };
+    let grasps = encode("grasps", postcard::to_stdvec(&graph.grasps))?;
+    let regions = encode("regions", postcard::to_stdvec(&graph.regions))?;
     let (offsets, targets) = graph.edges.as_parts();
     write_artifact(
         path,
         key,
         &[
             ("grasps", &grasps),
+            ("regions", &regions),
             ("offsets", &u32s_to_bytes(offsets)),
             ("targets", &u32s_to_bytes(targets)),
         ],
@@ -72,12 +78,16 @@ pub fn load(
     gripper: &Gripper,
 ) -> Result<ManipulationGraph, ArtifactError> {
     let mut file = ArtifactFile::open(path, key)?;
+    let corrupt = |section: String| ArtifactError::Corrupt {
+        path: path.to_path_buf(),
+        section,
+    };
     let grasps_bytes = file.read_bytes("grasps")?;
     let grasps: Vec<Grasp> =
-        serde_json::from_slice(&grasps_bytes).map_err(|e| ArtifactError::Corrupt {
-            path: path.to_path_buf(),
-            section: format!("grasps ({e})"),
-        })?;
+        postcard::from_bytes(&grasps_bytes).map_err(|e| corrupt(format!("grasps ({e})")))?;
+    let regions_bytes = file.read_bytes("regions")?;
+    let regions: Vec<Ics> =
+        postcard::from_bytes(&regions_bytes).map_err(|e| corrupt(format!("regions ({e})")))?;
     let offsets = file.read_u32s("offsets")?;
     let targets = file.read_u32s("targets")?;
     let edges = Csr::from_parts(offsets, targets).map_err(|e| ArtifactError::Corrupt {
@@ -95,11 +105,14 @@ pub fn load(
             section: "grasps/offsets (do not match the part)".into(),
         });
     }
-    let step = gripper.step();
-    let regions = grasps
-        .par_iter()
-        .map(|g| crate::ics::compute(&ics_input(prep, g, step)))
-        .collect();
+    if regions.len() != grasps.len()
+        || regions
+            .iter()
+            .zip(&grasps)
+            .any(|(r, g)| (r.delta0 - g.delta).abs() > 1e-9 || r.delta_star < r.delta0)
+    {
+        return Err(corrupt("regions (do not match the grasps)".into()));
+    }
     Ok(ManipulationGraph {
         grasps,
         regions,
