@@ -129,6 +129,7 @@ pub fn delta_star(sinusoid: &Sinusoid, lines: &[PinLine; 3], chains: &[FaceChain
     crits.retain(|c| c.delta_b >= d0);
     crits.sort_by(|a, b| a.delta_a.total_cmp(&b.delta_a));
     let (a_s, al, b_s) = (sinusoid.amplitude, sinusoid.alpha, sinusoid.offset);
+    let (al_sin, al_cos) = al.sin_cos();
     for c in &crits {
         if best.is_some_and(|b| c.delta_a.max(d0) >= b.delta) {
             break;
@@ -149,8 +150,9 @@ pub fn delta_star(sinusoid: &Sinusoid, lines: &[PinLine; 3], chains: &[FaceChain
         }
         // (b) on the contact sinusoid δ = B_s + A_s cos(θ − α):
         // A_ij cos(θ + β) + B_ij (B_s + A_s cos(θ − α)) + C_ij = 0 ⇔ p cos θ + q sin θ = r.
-        let p = c.amplitude * c.beta.cos() + c.b * a_s * al.cos();
-        let q = -c.amplitude * c.beta.sin() + c.b * a_s * al.sin();
+        let (beta_sin, beta_cos) = c.beta.sin_cos();
+        let p = c.amplitude * beta_cos + c.b * a_s * al_cos;
+        let q = -c.amplitude * beta_sin + c.b * a_s * al_sin;
         let r = -(c.b * b_s + c.c);
         for theta in solve_cos(p.hypot(q), -q.atan2(p), r) {
             let delta = sinusoid.delta_at(theta);
