@@ -41,7 +41,16 @@ pub fn layer_family_edges(
         if nodes.of_grasp(g).is_empty() || !r.range_contains(theta, r.delta_star) {
             continue;
         }
-        let base = r.thresholds(theta, r.delta_star);
+        // y_i = (q_i, r_i)·N_i + e_i − d_i δ* with the family's common normals (the
+        // same value as `Ics::thresholds`, without recomputing the trigonometry).
+        let base: [f64; 3] = std::array::from_fn(|i| {
+            let l = &r.lines[i];
+            if l.horizontal {
+                l.level - r.delta_star
+            } else {
+                l.q * normals[i][0] + l.r * normals[i][1] + l.e - l.d * r.delta_star
+            }
+        });
         tri_grasps.push(g);
         thresholds.push(base.map(|y| y - POSE_EPS));
     }
