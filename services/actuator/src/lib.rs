@@ -113,14 +113,7 @@ pub fn main() -> ExitCode {
         cell,
         time_scale: cli.time_scale,
     };
-    let shutdown = Shutdown::with_signals();
-    match run(&config, &shutdown) {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(e) => {
-            tracing::error!("{e}");
-            ExitCode::FAILURE
-        }
-    }
+    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }
 
 #[cfg(test)]

@@ -63,13 +63,5 @@ pub fn main() -> ExitCode {
         service: cli.service.into(),
         common: cli.common,
     };
-    pingrip_runtime::init_tracing();
-    let shutdown = Shutdown::with_signals();
-    match run(&config, &shutdown) {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(e) => {
-            tracing::error!("{e}");
-            ExitCode::FAILURE
-        }
-    }
+    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }

@@ -114,13 +114,5 @@ pub fn run(config: &GraspEnumConfig, shutdown: &Shutdown) -> Result<StopReason, 
 /// The whole `main` of `pingrip-grasp-enum`.
 pub fn main() -> ExitCode {
     let config: GraspEnumConfig = Cli::parse().into();
-    pingrip_runtime::init_tracing();
-    let shutdown = Shutdown::with_signals();
-    match run(&config, &shutdown) {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(e) => {
-            tracing::error!(instance = config.service.instance, "{e}");
-            ExitCode::FAILURE
-        }
-    }
+    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }

@@ -61,13 +61,5 @@ pub fn main() -> ExitCode {
         common: cli.common,
         max_graphs: cli.max_graphs,
     };
-    pingrip_runtime::init_tracing();
-    let shutdown = Shutdown::with_signals();
-    match run(&config, &shutdown) {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(e) => {
-            tracing::error!("{e}");
-            ExitCode::FAILURE
-        }
-    }
+    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }

@@ -44,7 +44,9 @@ pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
-pub use service::{Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, service_main};
+pub use service::{
+    Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
+};
 pub use shutdown::Shutdown;
 pub use spin::{drain, spin_then_wait};
 

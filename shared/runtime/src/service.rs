@@ -338,13 +338,19 @@ struct Cli {
 pub fn service_main<H: Handler>() -> ExitCode {
     use clap::Parser;
     let cli = Cli::parse();
+    let config: ServiceConfig = cli.service.into();
+    serve(|shutdown| run::<H>(&config, shutdown))
+}
+
+/// The tail of every service `main`: tracing, signal-driven [`Shutdown`], `run`, and the
+/// exit status (the error logged).
+pub fn serve(run: impl FnOnce(&Shutdown) -> Result<StopReason, RuntimeError>) -> ExitCode {
     crate::init_tracing();
     let shutdown = Shutdown::with_signals();
-    let config: ServiceConfig = cli.service.into();
-    match run::<H>(&config, &shutdown) {
+    match run(&shutdown) {
         Ok(_) => ExitCode::SUCCESS,
         Err(e) => {
-            error!(service = %config.name, instance = config.instance, "{e}");
+            error!("{e}");
             ExitCode::FAILURE
         }
     }
