@@ -11,9 +11,11 @@
 //! growth and where the edge list would exhaust memory). `PINGRIP_BENCH_REPORT=0` skips
 //! the tables, `PINGRIP_BENCH_CRITERION=0` the groups.
 
+mod common;
+
+use common::{median_time, ms, part};
 use criterion::{Criterion, criterion_group};
 use pingrip_geometry::Part;
-use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::graph::build::{build_edges, build_edges_brute};
 use pingrip_planner::graph::nodes::{NodeSet, ics_input};
 use pingrip_planner::graph::{ManipulationGraph, persist};
@@ -36,14 +38,6 @@ struct Case {
     paper: bool,
     prep: PreparedPart,
     grasps: Vec<Grasp>,
-}
-
-fn part(name: &str) -> Part {
-    let path = format!(
-        "{}/../../deploy/parts/{name}.obj",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part loads")
 }
 
 fn case(name: &str, k: u32, feasible_only: bool) -> Case {
@@ -158,23 +152,6 @@ fn bench_graph(c: &mut Criterion) {
         group.finish();
         let _ = std::fs::remove_file(&path);
     }
-}
-
-/// Median wall time of `f` over up to `max_reps` runs lasting about `budget`.
-fn median_time<T>(budget: Duration, max_reps: usize, mut f: impl FnMut() -> T) -> Duration {
-    let start = Instant::now();
-    let mut times = Vec::new();
-    while times.is_empty() || (start.elapsed() < budget && times.len() < max_reps) {
-        let t = Instant::now();
-        black_box(f());
-        times.push(t.elapsed());
-    }
-    times.sort_unstable();
-    times[times.len() / 2]
-}
-
-fn ms(d: Duration) -> String {
-    format!("{:.2}", d.as_secs_f64() * 1e3)
 }
 
 fn mib(bytes: u64) -> String {

@@ -9,9 +9,11 @@
 //! `PINGRIP_BENCH_REPORT=0` to skip the tables, `PINGRIP_BENCH_CRITERION=0` to skip the
 //! groups.
 
+mod common;
+
+use common::{median_time, ms, part};
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use pingrip_geometry::Part;
-use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::grasp::brute::enumerate_brute;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::grasp::{Candidates, GraspSet};
@@ -22,14 +24,6 @@ use std::time::{Duration, Instant};
 const PARTS: [&str; 2] = ["tetrahedron", "poly10"];
 const TABLE_K: std::ops::RangeInclusive<u32> = 3..=7;
 const H: u32 = 10;
-
-fn part(name: &str) -> Part {
-    let path = format!(
-        "{}/../../deploy/parts/{name}.obj",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part loads")
-}
 
 /// The default cell with K×K pins and H levels; `scale` > 1 shrinks pitch, pin radius and
 /// height step alike, i.e. makes the part `scale` times larger in grid units.
@@ -134,23 +128,6 @@ fn bench_table1(c: &mut Criterion) {
         }
         group.finish();
     }
-}
-
-/// Median wall time of `f` over up to `max_reps` runs lasting about `budget`.
-fn median_time<T>(budget: Duration, max_reps: usize, mut f: impl FnMut() -> T) -> Duration {
-    let start = Instant::now();
-    let mut times = Vec::new();
-    while times.is_empty() || (start.elapsed() < budget && times.len() < max_reps) {
-        let t = Instant::now();
-        black_box(f());
-        times.push(t.elapsed());
-    }
-    times.sort_unstable();
-    times[times.len() / 2]
-}
-
-fn ms(d: Duration) -> String {
-    format!("{:.2}", d.as_secs_f64() * 1e3)
 }
 
 fn report_table1(parts: &[(&str, Part)]) {

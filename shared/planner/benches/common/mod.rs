@@ -1,0 +1,35 @@
+//! Helpers shared by the planner's benches: the bundled parts and the median timer of
+//! the markdown reports.
+#![allow(dead_code)] // each bench uses a subset
+
+use pingrip_geometry::Part;
+use pingrip_geometry::mesh::{LoadOptions, load_part};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// A bundled part (`deploy/parts/NAME.obj`), in mm.
+pub fn part(name: &str) -> Part {
+    let path = format!(
+        "{}/../../deploy/parts/{name}.obj",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part loads")
+}
+
+/// Median wall time of `f` over up to `max_reps` runs lasting about `budget`.
+pub fn median_time<T>(budget: Duration, max_reps: usize, mut f: impl FnMut() -> T) -> Duration {
+    let start = Instant::now();
+    let mut times = Vec::new();
+    while times.is_empty() || (start.elapsed() < budget && times.len() < max_reps) {
+        let t = Instant::now();
+        black_box(f());
+        times.push(t.elapsed());
+    }
+    times.sort_unstable();
+    times[times.len() / 2]
+}
+
+/// Milliseconds with two decimals.
+pub fn ms(d: Duration) -> String {
+    format!("{:.2}", d.as_secs_f64() * 1e3)
+}
