@@ -335,6 +335,8 @@ fn ics_vertical_critical_set_when_b_is_zero() {
         piece: 0,
         amplitude: 2.0,
         beta: 0.3,
+        beta_cos: 0.3f64.cos(),
+        beta_sin: 0.3f64.sin(),
         b: 0.0,
         c: 1.0,
         delta_a: 0.0,

@@ -91,6 +91,10 @@ pub struct CriticalSinusoid {
     pub amplitude: f64,
     /// β_ij.
     pub beta: f64,
+    /// cos β_ij (computed once per pair).
+    pub beta_cos: f64,
+    /// sin β_ij.
+    pub beta_sin: f64,
     /// B_ij.
     pub b: f64,
     /// C_ij.
@@ -133,10 +137,14 @@ impl CriticalSinusoid {
     }
 }
 
+/// The critical sinusoids of a grasp, inline up to 24 (six pairs of triangles' chains):
+/// computing δ* allocates nothing for them.
+pub type CriticalSet = smallvec::SmallVec<[CriticalSinusoid; 24]>;
+
 /// All critical sinusoids of a grasp: six ordered pairs × the pieces of both chains of
 /// E_i. Pairs of (nearly) parallel lines and horizontal faces contribute none.
-pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Vec<CriticalSinusoid> {
-    let mut out = Vec::new();
+pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> CriticalSet {
+    let mut out = CriticalSet::new();
     for i in 0..3 {
         for j in 0..3 {
             if i == j || lines[i].horizontal || lines[j].horizontal {
@@ -146,6 +154,7 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Vec
             if t.parallel() {
                 continue;
             }
+            let (beta_sin, beta_cos) = t.beta.sin_cos();
             for side in [ChainSide::Lower, ChainSide::Upper] {
                 for (piece, p) in chains[i].chain(side).iter().enumerate() {
                     out.push(CriticalSinusoid {
@@ -155,6 +164,8 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Vec
                         piece,
                         amplitude: t.amplitude,
                         beta: t.beta,
+                        beta_cos,
+                        beta_sin,
                         b: t.b0 + p.f * t.sin,
                         c: t.c0 + p.g * t.sin,
                         delta_a: p.delta_a,
@@ -167,6 +178,28 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Vec
         }
     }
     out
+}
+
+/// The solutions of `amp`·cos(θ + φ) = `rhs` as unit vectors (cos θ, sin θ), given
+/// (cos φ, sin φ): the same roots as [`solve_cos`] without evaluating an angle, so that a
+/// candidate can be tested (and usually rejected) before its θ is needed.
+pub fn solve_cos_dir(amp: f64, phase: [f64; 2], rhs: f64) -> impl Iterator<Item = [f64; 2]> {
+    let mut out = [None, None];
+    if amp > 0.0 && rhs.is_finite() && rhs.abs() <= amp {
+        let k = (rhs / amp).clamp(-1.0, 1.0);
+        let s = (1.0 - k * k).max(0.0).sqrt();
+        let [pc, ps] = phase;
+        // θ = ±w − φ with cos w = k, sin w = s.
+        let plus = [k * pc + s * ps, s * pc - k * ps];
+        let minus = [k * pc - s * ps, -s * pc - k * ps];
+        out = [Some(plus), (s > 0.0).then_some(minus)];
+    }
+    out.into_iter().flatten()
+}
+
+/// The angle in (−π, π] of a unit vector (cos θ, sin θ).
+pub fn dir_angle(dir: [f64; 2]) -> f64 {
+    super::sinusoid::wrap_angle(dir[1].atan2(dir[0]))
 }
 
 /// Solutions θ ∈ (−π, π] of `amp`·cos(θ + `phase`) = `rhs` (none if |rhs| > amp; one

@@ -36,10 +36,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::critical::{CriticalSinusoid, PairTerms, critical_sinusoids, solve_cos};
+use super::critical::{CriticalSinusoid, PairTerms, critical_sinusoids, dir_angle, solve_cos_dir};
 use super::line::PinLine;
 use super::segments::{ChainSide, FaceChains};
-use super::sinusoid::{Sinusoid, wrap_angle};
+use super::sinusoid::{RANGE_EPS, Sinusoid};
 
 /// What kind of event fixes δ*.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -130,47 +130,62 @@ pub fn delta_star(sinusoid: &Sinusoid, lines: &[PinLine; 3], chains: &[FaceChain
     crits.sort_by(|a, b| a.delta_a.total_cmp(&b.delta_a));
     let (a_s, al, b_s) = (sinusoid.amplitude, sinusoid.alpha, sinusoid.offset);
     let (al_sin, al_cos) = al.sin_cos();
+    // E(δ, θ) ≥ −ε with θ given by its unit vector: cos(θ − α) = cos θ cos α + sin θ sin α.
+    let in_range = |dir: [f64; 2], delta: f64| {
+        delta - a_s * (dir[0] * al_cos + dir[1] * al_sin) - b_s >= -RANGE_EPS
+    };
+    // Whether a candidate at δ could still lower the best one (tested before any θ).
+    let improves =
+        |best: &Option<Critical>, delta: f64| best.is_none_or(|b| delta.max(d0) < b.delta);
     for c in &crits {
         if best.is_some_and(|b| c.delta_a.max(d0) >= b.delta) {
             break;
         }
-        // (a) the minimum of δ(θ) = −(A cos(θ + β) + C)/B: cos = 1 if B > 0, −1 if B < 0.
+        // (a) the minimum of δ(θ) = −(A cos(θ + β) + C)/B: cos = 1 if B > 0, −1 if B < 0,
+        // at θ = −β or π − β.
         if c.b != 0.0 {
-            let (theta, cos) = if c.b > 0.0 {
-                (-c.beta, 1.0)
+            let (dir, cos) = if c.b > 0.0 {
+                ([c.beta_cos, -c.beta_sin], 1.0)
             } else {
-                (std::f64::consts::PI - c.beta, -1.0)
+                ([-c.beta_cos, c.beta_sin], -1.0)
             };
-            let theta = wrap_angle(theta);
             let delta = -(c.amplitude * cos + c.c) / c.b;
-            if delta >= c.delta_a && delta <= c.delta_b && sinusoid.contains(theta, delta) {
-                let cand = Critical::pair(delta, theta, CriticalKind::SinusoidMinimum, c);
+            if delta >= c.delta_a
+                && delta <= c.delta_b
+                && improves(&best, delta)
+                && in_range(dir, delta)
+            {
+                let cand = Critical::pair(delta, dir_angle(dir), CriticalKind::SinusoidMinimum, c);
                 offer(&mut best, cand, d0);
             }
         }
         // (b) on the contact sinusoid δ = B_s + A_s cos(θ − α):
-        // A_ij cos(θ + β) + B_ij (B_s + A_s cos(θ − α)) + C_ij = 0 ⇔ p cos θ + q sin θ = r.
-        let (beta_sin, beta_cos) = c.beta.sin_cos();
-        let p = c.amplitude * beta_cos + c.b * a_s * al_cos;
-        let q = -c.amplitude * beta_sin + c.b * a_s * al_sin;
+        // A_ij cos(θ + β) + B_ij (B_s + A_s cos(θ − α)) + C_ij = 0 ⇔ p cos θ + q sin θ = r,
+        // i.e. R cos(θ − φ) = r with R = |(p, q)|, (cos φ, sin φ) = (p, q)/R.
+        let p = c.amplitude * c.beta_cos + c.b * a_s * al_cos;
+        let q = -c.amplitude * c.beta_sin + c.b * a_s * al_sin;
         let r = -(c.b * b_s + c.c);
-        for theta in solve_cos(p.hypot(q), -q.atan2(p), r) {
-            let delta = sinusoid.delta_at(theta);
-            if delta >= c.delta_a && delta <= c.delta_b {
-                let cand = Critical::pair(delta, theta, CriticalKind::ContactIntersection, c);
-                offer(&mut best, cand, d0);
+        let big_r = (p * p + q * q).sqrt();
+        if big_r > 0.0 {
+            for dir in solve_cos_dir(big_r, [p / big_r, -q / big_r], r) {
+                let delta = b_s + a_s * (dir[0] * al_cos + dir[1] * al_sin);
+                if delta >= c.delta_a && delta <= c.delta_b && improves(&best, delta) {
+                    let theta = dir_angle(dir);
+                    let cand = Critical::pair(delta, theta, CriticalKind::ContactIntersection, c);
+                    offer(&mut best, cand, d0);
+                }
             }
         }
         // (c) at the piece ends. A lower end is the upper end of the previous piece (same
         // vertex, same zero set) unless the piece is the first of its chain, where
         // δ_a = δmin_i < δ0; it is kept anyway for polygons with repeated vertices.
-        for (upper_end, delta) in [(false, c.delta_a), (true, c.delta_b)] {
-            if delta < d0 {
+        for (k, delta) in [(c.const_a, c.delta_a), (c.const_b, c.delta_b)] {
+            if delta < d0 || !improves(&best, delta) {
                 continue;
             }
-            for theta in c.thetas_at_end(upper_end) {
-                if sinusoid.contains(theta, delta) {
-                    let cand = Critical::pair(delta, theta, CriticalKind::PieceEnd, c);
+            for dir in solve_cos_dir(c.amplitude, [c.beta_cos, c.beta_sin], -k) {
+                if in_range(dir, delta) {
+                    let cand = Critical::pair(delta, dir_angle(dir), CriticalKind::PieceEnd, c);
                     offer(&mut best, cand, d0);
                 }
             }

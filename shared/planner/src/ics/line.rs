@@ -124,8 +124,21 @@ impl PinLine {
             return [0.0, self.level];
         }
         let (s, c) = self.alpha.sin_cos();
+        self.eta_delta_sc(uv, s, c)
+    }
+
+    fn eta_delta_sc(&self, uv: [f64; 2], s: f64, c: f64) -> [f64; 2] {
         let eta = uv[0] * s - uv[1] * c;
         let delta = (uv[0] * c + uv[1] * s + self.e) / self.d;
         [eta, delta]
+    }
+
+    /// [`PinLine::eta_delta`] of every point of a polygon (one sin/cos for all of them).
+    pub fn eta_delta_all(&self, uvs: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        if self.horizontal {
+            return vec![[0.0, self.level]; uvs.len()];
+        }
+        let (s, c) = self.alpha.sin_cos();
+        uvs.iter().map(|&uv| self.eta_delta_sc(uv, s, c)).collect()
     }
 }
