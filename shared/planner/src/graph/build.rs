@@ -8,14 +8,63 @@
 
 use super::csr::{Csr, CsrError};
 use super::nodes::{Layer, NodeSet, node_pose};
+use super::rows::RowBlock;
 use crate::dominance::dominance_pairs;
 use crate::grasp::Grasp;
+use crate::ics::sinusoid::RANGE_EPS;
 use crate::ics::{Ics, POSE_EPS};
 use rayon::prelude::*;
 
+/// [`Ics::range_contains`] at δ* for a known (cos θ, sin θ): E(δ*, θ) ≥ −ε ⇔
+/// A cos α cos θ + A sin α sin θ ≤ δ* − B + ε, so a test costs two products instead of a
+/// cosine (it runs for every triangle grasp against every point layer).
+#[derive(Debug, Clone, Copy)]
+struct TopRange {
+    ac: f64,
+    as_: f64,
+    limit: f64,
+}
+
+impl TopRange {
+    fn new(r: &Ics) -> TopRange {
+        let s = &r.sinusoid;
+        let (sa, ca) = s.alpha.sin_cos();
+        TopRange {
+            ac: s.amplitude * ca,
+            as_: s.amplitude * sa,
+            limit: r.delta_star - s.offset + RANGE_EPS,
+        }
+    }
+
+    fn contains(&self, [c, s]: [f64; 2]) -> bool {
+        self.ac * c + self.as_ * s <= self.limit
+    }
+}
+
+/// Buffers one worker reuses for every (point layer, family) problem.
+#[derive(Debug, Default)]
+struct Scratch {
+    tri_grasps: Vec<u32>,
+    thresholds: Vec<[f64; 3]>,
+    keys: Vec<(u32, i64, i64)>,
+    points: Vec<[f64; 3]>,
+    tri_kept: Vec<u32>,
+    thr_kept: Vec<[f64; 3]>,
+    pairs: Vec<(u32, u32)>,
+}
+
+/// What the edges of one point layer need.
+struct GraphInput<'a> {
+    grasps: &'a [Grasp],
+    regions: &'a [Ics],
+    tops: &'a [TopRange],
+    nodes: &'a NodeSet,
+}
+
 /// Edges from the points of layer `a` to the triangles of the layers `family` (layers
 /// of one bottom and one face triple: their edge normals are the same), appended to
-/// `out`: one dominance problem for the whole family.
+/// `out` as (local source, target): one dominance problem for the whole family. The
+/// local index of node (a.grasps[p], σ) is `base[p]` + its index among the grasp's nodes.
 ///
 /// Shifting both nodes by the same vector changes neither side of the test, so whether
 /// s = (g, σ) lies in the ICS of s′ = (g′, σ′) depends only on Δ = σ − σ′. The points
@@ -23,43 +72,58 @@ use rayon::prelude::*;
 /// thresholds the grasps of the family at their prototype placement, and every
 /// dominance pair ((g, Δ), g′) stands for the block of node pairs (σ, σ − Δ) that fit
 /// the plate: the dominance works on O(grasps·K²) items whatever the number of nodes.
-pub fn layer_family_edges(
-    grasps: &[Grasp],
-    regions: &[Ics],
-    nodes: &NodeSet,
+fn layer_family_edges(
+    input: &GraphInput<'_>,
     a: &Layer,
+    base: &[u32],
     family: &[&Layer],
+    sc: &mut Scratch,
     out: &mut Vec<(u32, u32)>,
 ) {
+    let GraphInput {
+        grasps,
+        regions,
+        tops,
+        nodes,
+    } = *input;
     let theta = grasps[a.grasps[0] as usize].theta;
+    let dir = {
+        let (s, c) = theta.sin_cos();
+        [c, s]
+    };
     let normals = regions[family[0].grasps[0] as usize].edge_normals(theta);
     let k = nodes.k as i64;
-    let mut tri_grasps: Vec<u32> = Vec::new();
-    let mut thresholds: Vec<[f64; 3]> = Vec::new();
+    sc.tri_grasps.clear();
+    sc.thresholds.clear();
     for &g in family.iter().flat_map(|b| b.grasps.iter()) {
         let r = &regions[g as usize];
-        if nodes.of_grasp(g).is_empty() || !r.range_contains(theta, r.delta_star) {
+        if nodes.of_grasp(g).is_empty() || !tops[g as usize].contains(dir) {
             continue;
         }
         // y_i = (q_i, r_i)·N_i + e_i − d_i δ* with the family's common normals (the
         // same value as `Ics::thresholds`, without recomputing the trigonometry).
-        let base: [f64; 3] = std::array::from_fn(|i| {
+        let y: [f64; 3] = std::array::from_fn(|i| {
             let l = &r.lines[i];
-            if l.horizontal {
+            let y = if l.horizontal {
                 l.level - r.delta_star
             } else {
                 l.q * normals[i][0] + l.r * normals[i][1] + l.e - l.d * r.delta_star
-            }
+            };
+            y - POSE_EPS
         });
-        tri_grasps.push(g);
-        thresholds.push(base.map(|y| y - POSE_EPS));
+        sc.tri_grasps.push(g);
+        sc.thresholds.push(y);
     }
-    if thresholds.is_empty() {
+    if sc.thresholds.is_empty() {
         return;
     }
-    let mut pt_keys: Vec<(u32, i64, i64)> = Vec::new();
-    let mut points: Vec<[f64; 3]> = Vec::new();
-    for &g in &a.grasps {
+    // Only a point above the smallest threshold in every coordinate can dominate one.
+    let lo = sc.thresholds.iter().fold([f64::INFINITY; 3], |m, t| {
+        std::array::from_fn(|i| m[i].min(t[i]))
+    });
+    sc.keys.clear();
+    sc.points.clear();
+    for (pos, &g) in a.grasps.iter().enumerate() {
         if nodes.of_grasp(g).is_empty() {
             continue;
         }
@@ -67,59 +131,82 @@ pub fn layer_family_edges(
         for dr in -(k - 1)..k {
             for dq in -(k - 1)..k {
                 let (x, y) = (gr.x + dq as f64, gr.y + dr as f64);
-                pt_keys.push((g, dq, dr));
-                points.push(normals.map(|nr| x * nr[0] + y * nr[1]));
+                let p = normals.map(|nr| x * nr[0] + y * nr[1]);
+                if (0..3).all(|i| p[i] >= lo[i]) {
+                    sc.keys.push((pos as u32, dq, dr));
+                    sc.points.push(p);
+                }
             }
         }
     }
-    // Only a point above the smallest threshold in every coordinate can dominate one.
-    let lo = thresholds.iter().fold([f64::INFINITY; 3], |m, t| {
-        std::array::from_fn(|i| m[i].min(t[i]))
-    });
-    let mut kept_keys: Vec<(u32, i64, i64)> = Vec::with_capacity(points.len());
-    let mut kept: Vec<[f64; 3]> = Vec::with_capacity(points.len());
-    for (key, p) in pt_keys.iter().zip(&points) {
-        if (0..3).all(|i| p[i] >= lo[i]) {
-            kept_keys.push(*key);
-            kept.push(*p);
-        }
-    }
     // And only a threshold below the largest point in every coordinate is dominated.
-    let hi = kept.iter().fold([f64::NEG_INFINITY; 3], |m, p| {
+    let hi = sc.points.iter().fold([f64::NEG_INFINITY; 3], |m, p| {
         std::array::from_fn(|i| m[i].max(p[i]))
     });
-    let mut tri_kept: Vec<u32> = Vec::with_capacity(thresholds.len());
-    let mut thr_kept: Vec<[f64; 3]> = Vec::with_capacity(thresholds.len());
-    for (g, t) in tri_grasps.iter().zip(&thresholds) {
+    sc.tri_kept.clear();
+    sc.thr_kept.clear();
+    for (g, t) in sc.tri_grasps.iter().zip(&sc.thresholds) {
         if (0..3).all(|i| t[i] <= hi[i]) {
-            tri_kept.push(*g);
-            thr_kept.push(*t);
+            sc.tri_kept.push(*g);
+            sc.thr_kept.push(*t);
         }
     }
-    let mut pairs = Vec::new();
-    dominance_pairs(&kept, &thr_kept, &mut pairs);
-    for (p, t) in pairs {
-        let (g, dq, dr) = kept_keys[p as usize];
-        let h = tri_kept[t as usize];
+    sc.pairs.clear();
+    dominance_pairs(&sc.points, &sc.thr_kept, &mut sc.pairs);
+    // σ valid for g: [0, K−1−W_g]; σ − Δ valid for h: [Δ, K−1−W_h+Δ].
+    let block = |(p, t): (u32, u32)| {
+        let (pos, dq, dr) = sc.keys[p as usize];
+        let g = a.grasps[pos as usize];
+        let h = sc.tri_kept[t as usize];
         let (wg, hg) = grasps[g as usize].extent();
         let (wh, hh) = grasps[h as usize].extent();
         let (wg, hg, wh, hh) = (wg as i64, hg as i64, wh as i64, hh as i64);
-        // σ valid for g: [0, K−1−W_g]; σ − Δ valid for h: [Δ, K−1−W_h+Δ].
-        let q0 = dq.max(0);
-        let q1 = (k - 1 - wg).min(k - 1 - wh + dq);
-        let r0 = dr.max(0);
-        let r1 = (k - 1 - hg).min(k - 1 - hh + dr);
+        let q = (dq.max(0), (k - 1 - wg).min(k - 1 - wh + dq));
+        let r = (dr.max(0), (k - 1 - hg).min(k - 1 - hh + dr));
+        (pos, g, h, dq, dr, wg, wh, q, r)
+    };
+    let total: i64 = sc
+        .pairs
+        .iter()
+        .map(|&pt| {
+            let (.., q, r) = block(pt);
+            (q.1 - q.0 + 1).max(0) * (r.1 - r.0 + 1).max(0)
+        })
+        .sum();
+    out.reserve(total.max(0) as usize);
+    for &pt in &sc.pairs {
+        let (pos, g, h, dq, dr, wg, wh, (q0, q1), (r0, r1)) = block(pt);
+        if g == h && dq == 0 && dr == 0 {
+            continue;
+        }
         for sr in r0..=r1 {
             for sq in q0..=q1 {
-                if g == h && dq == 0 && dr == 0 {
-                    continue;
-                }
-                let s = nodes.at(g, wg as u32, sq as u32, sr as u32);
+                let s = base[pos as usize] + (sr * (k - wg) + sq) as u32;
                 let t = nodes.at(h, wh as u32, (sq - dq) as u32, (sr - dr) as u32);
                 out.push((s, t));
             }
         }
     }
+}
+
+/// The rows of every node of layer `a`: its edges to the layers of its bottom.
+fn layer_rows(
+    input: &GraphInput<'_>,
+    fams: &[(u32, Vec<&Layer>)],
+    a: &Layer,
+    sc: &mut Scratch,
+) -> RowBlock {
+    let mut sources = Vec::new();
+    let mut base = Vec::with_capacity(a.grasps.len());
+    for &g in &a.grasps {
+        base.push(sources.len() as u32);
+        sources.extend(input.nodes.of_grasp(g));
+    }
+    let mut out = Vec::new();
+    for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
+        layer_family_edges(input, a, &base, fam, sc, &mut out);
+    }
+    RowBlock::from_local_edges(sources, &out)
 }
 
 /// Layers grouped by bottom and face triple (each group shares its edge normals).
@@ -151,18 +238,19 @@ fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer
 /// Every edge of the graph, in parallel over point layers; deterministic CSR.
 pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
     let fams = families(grasps, nodes);
-    let chunks: Vec<Vec<(u32, u32)>> = nodes
+    let tops: Vec<TopRange> = regions.iter().map(TopRange::new).collect();
+    let input = GraphInput {
+        grasps,
+        regions,
+        tops: &tops,
+        nodes,
+    };
+    let blocks: Vec<RowBlock> = nodes
         .layers
         .par_iter()
-        .map(|a| {
-            let mut out = Vec::new();
-            for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
-                layer_family_edges(grasps, regions, nodes, a, fam, &mut out);
-            }
-            out
-        })
+        .map_init(Scratch::default, |sc, a| layer_rows(&input, &fams, a, sc))
         .collect();
-    Csr::from_edge_chunks(nodes.nodes.len() as u32, &chunks)
+    Csr::from_row_blocks(nodes.nodes.len() as u32, &blocks)
 }
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with

@@ -16,6 +16,7 @@
 //! # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
 //! ```
 
+use super::rows::RowBlock;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -159,6 +160,79 @@ impl Csr {
         for u in 0..n {
             targets.extend_from_slice(&raw[counts[u]..counts[u] + kept[u]]);
             offsets[u + 1] = targets.len() as u32;
+        }
+        Ok(Self { offsets, targets })
+    }
+
+    /// Concatenates rows built by workers ([`RowBlock`]), each block holding the
+    /// canonical rows of its own source nodes. Nodes in no block have no successors. The
+    /// result is identical to [`Csr::from_edges`] on all the blocks' edges.
+    ///
+    /// # Errors
+    ///
+    /// [`CsrError::NodeOutOfRange`] for an edge with an endpoint `>= nodes`,
+    /// [`CsrError::Malformed`] if a node is the source of two blocks' rows or a block is
+    /// not canonical, [`CsrError::TooManyEdges`] beyond `u32::MAX` edges.
+    ///
+    /// ```
+    /// use pingrip_planner::graph::{csr::Csr, rows::RowBlock};
+    /// let blocks = [
+    ///     RowBlock::from_local_edges(vec![2], &[(0, 0), (0, 1)]),
+    ///     RowBlock::from_local_edges(vec![0], &[(0, 2)]),
+    /// ];
+    /// let g = Csr::from_row_blocks(3, &blocks)?;
+    /// assert_eq!(g, Csr::from_edges(3, &mut vec![(2, 0), (2, 1), (0, 2)])?);
+    /// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+    /// ```
+    pub fn from_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
+        const NONE: (u32, u32) = (u32::MAX, 0);
+        let n = nodes as usize;
+        let mut row_of = vec![NONE; n];
+        let mut total = 0usize;
+        for (b, block) in blocks.iter().enumerate() {
+            if block.offsets.len() != block.sources.len() + 1
+                || block.offsets.last().copied().unwrap_or(0) as usize != block.targets.len()
+            {
+                return Err(CsrError::Malformed {
+                    reason: "a row block's offsets do not match its rows",
+                });
+            }
+            for (i, &s) in block.sources.iter().enumerate() {
+                let row = block.row(i);
+                if row.windows(2).any(|w| w[0] >= w[1]) {
+                    return Err(CsrError::Malformed {
+                        reason: "a row block's row is not sorted and distinct",
+                    });
+                }
+                // Sorted: the last target is the largest.
+                let last = row.last().copied().unwrap_or(0);
+                if s >= nodes || last >= nodes {
+                    return Err(CsrError::NodeOutOfRange {
+                        from: s,
+                        to: last,
+                        nodes,
+                    });
+                }
+                if row_of[s as usize] != NONE {
+                    return Err(CsrError::Malformed {
+                        reason: "a node is the source of two row blocks",
+                    });
+                }
+                row_of[s as usize] = (b as u32, i as u32);
+                total += row.len();
+            }
+        }
+        if total > u32::MAX as usize {
+            return Err(CsrError::TooManyEdges);
+        }
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0u32);
+        let mut targets = Vec::with_capacity(total);
+        for &(b, i) in &row_of {
+            if b != u32::MAX {
+                targets.extend_from_slice(blocks[b as usize].row(i as usize));
+            }
+            offsets.push(targets.len() as u32);
         }
         Ok(Self { offsets, targets })
     }
@@ -341,6 +415,66 @@ mod tests {
             );
             prop_assert_eq!(parallel, sequential);
         }
+    }
+
+    proptest! {
+        #[test]
+        fn row_blocks_equal_sequential((n, edges) in edge_lists(), owner in prop::collection::vec(0usize..4, 40)) {
+            // Sources dealt to four blocks at random, each block with its own local order.
+            let mut sources: Vec<Vec<u32>> = vec![Vec::new(); 4];
+            for u in 0..n {
+                sources[owner[u as usize]].push(u);
+            }
+            for (b, s) in sources.iter_mut().enumerate() {
+                if b % 2 == 1 {
+                    s.reverse();
+                }
+            }
+            let blocks: Vec<RowBlock> = sources
+                .into_iter()
+                .map(|src| {
+                    let local: Vec<(u32, u32)> = edges
+                        .iter()
+                        .filter_map(|&(u, v)| {
+                            src.iter().position(|&s| s == u).map(|i| (i as u32, v))
+                        })
+                        .collect();
+                    RowBlock::from_local_edges(src, &local)
+                })
+                .collect();
+            let rows = Csr::from_row_blocks(n, &blocks).unwrap();
+            prop_assert_eq!(rows, Csr::from_edges(n, &mut edges.clone()).unwrap());
+        }
+    }
+
+    #[test]
+    fn bad_row_blocks_are_errors() {
+        let twice = [
+            RowBlock::from_local_edges(vec![0], &[(0, 1)]),
+            RowBlock::from_local_edges(vec![0], &[]),
+        ];
+        assert!(matches!(
+            Csr::from_row_blocks(2, &twice),
+            Err(CsrError::Malformed { .. })
+        ));
+        let far = [RowBlock::from_local_edges(vec![1], &[(0, 5)])];
+        assert_eq!(
+            Csr::from_row_blocks(2, &far),
+            Err(CsrError::NodeOutOfRange {
+                from: 1,
+                to: 5,
+                nodes: 2
+            })
+        );
+        let unsorted = [RowBlock {
+            sources: vec![0],
+            offsets: vec![0, 2],
+            targets: vec![1, 0],
+        }];
+        assert!(matches!(
+            Csr::from_row_blocks(2, &unsorted),
+            Err(CsrError::Malformed { .. })
+        ));
     }
 
     #[test]

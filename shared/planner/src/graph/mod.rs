@@ -4,12 +4,14 @@
 //!
 //! - [`nodes`]: node layout and layers, ICS of every grasp.
 //! - [`build`]: edges by 3-D dominance, and the brute-force reference.
-//! - [`csr`]: compact adjacency.
+//! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from.
+//! - [`persist`]: the versioned artifact.
 
 pub mod build;
 pub mod csr;
 pub mod nodes;
 pub mod persist;
+pub mod rows;
 
 use crate::grasp::Grasp;
 use crate::gripper::Gripper;
