@@ -39,6 +39,7 @@ mod logging;
 mod service;
 mod shutdown;
 mod spin;
+mod wake;
 
 pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
@@ -48,7 +49,8 @@ pub use service::{
     Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
 };
 pub use shutdown::Shutdown;
-pub use spin::{drain, spin_then_wait};
+pub use spin::{drain, spin_then_wait, wait_any};
+pub use wake::Waker;
 
 /// The iceoryx2 service type used by all pingrip processes.
 pub type Ipc = iceoryx2::service::ipc::Service;

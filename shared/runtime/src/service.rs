@@ -10,8 +10,8 @@ use pingrip_wire::services as names;
 use tracing::{debug, error, info, info_span, warn};
 
 use crate::{
-    HandlerResult, Ipc, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, catalog, create_node,
-    iox_err,
+    HandlerResult, Ipc, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, Waker, catalog,
+    create_node, iox_err,
 };
 
 /// What a [`Handler::poll`] call achieved.
@@ -47,6 +47,7 @@ pub struct Setup<'a> {
     node: &'a Node<Ipc>,
     config: &'a ServiceConfig,
     wake: Vec<(String, Listener<Ipc>)>,
+    waker: &'a Waker,
 }
 
 impl<'a> Setup<'a> {
@@ -69,6 +70,12 @@ impl<'a> Setup<'a> {
             .map_err(iox_err(format!("create wake-up listener on `{name}`")))?;
         self.wake.push((name.to_string(), listener));
         Ok(())
+    }
+
+    /// Wakes this loop from another thread (a background worker that finished), so
+    /// the handler is polled at once.
+    pub fn waker(&self) -> Waker {
+        self.waker.clone()
     }
 
     /// A notifier on the event service `name` that sends
@@ -197,10 +204,12 @@ pub fn run<H: Handler>(
         .create()
         .map_err(iox_err("create stop listener"))?;
 
+    let waker = Waker::new().map_err(|e| RuntimeError::Setup(Box::new(e)))?;
     let mut setup = Setup {
         node: &node,
         config,
         wake: Vec::new(),
+        waker: &waker,
     };
     let mut handler = H::setup(&mut setup).map_err(RuntimeError::Setup)?;
     let wake = setup.wake;
@@ -225,6 +234,9 @@ pub fn run<H: Handler>(
                 .map_err(iox_err(format!("attach wake-up `{name}`")))?,
         );
     }
+    let _waker_guard = waitset
+        .attach_notification(waker.attachment())
+        .map_err(iox_err("attach the loop's waker"))?;
     let _tick = waitset
         .attach_interval(config.heartbeat_period)
         .map_err(iox_err("attach heartbeat interval"))?;
@@ -290,6 +302,7 @@ pub fn run<H: Handler>(
             }
         }
         stop_event |= drain_stop(&stop_listener);
+        waker.drain();
         for (name, l) in &wake {
             if let Err(e) = l.try_wait(|_| {}) {
                 warn!(error = ?e, wake = %name, "draining a wake-up listener failed");

@@ -56,3 +56,30 @@ pub fn spin_then_wait<T, E: From<RuntimeError>>(
         }
     }
 }
+
+/// Blocks until any of `listeners` has a notification pending or `timeout` passes
+/// (one `poll(2)` on their file descriptors; nothing is drained, and a signal ends the
+/// wait early). Returns whether one is readable. For a client that waits on several
+/// event services without keeping a WaitSet.
+pub fn wait_any(listeners: &[&Listener<Ipc>], timeout: Duration) -> bool {
+    use iceoryx2::prelude::FileDescriptorBased;
+    let mut fds: Vec<libc::pollfd> = listeners
+        .iter()
+        .map(|l| libc::pollfd {
+            // SAFETY: the descriptor is only polled, never closed or kept; the
+            // listener outlives this call.
+            #[allow(unsafe_code, reason = "the listener's raw descriptor, for poll(2)")]
+            fd: unsafe { l.file_descriptor().native_handle() },
+            events: libc::POLLIN,
+            revents: 0,
+        })
+        .collect();
+    let ms = timeout.as_micros().div_ceil(1000).min(i32::MAX as u128) as i32;
+    // SAFETY: `fds` is a valid array of `fds.len()` pollfd records for the whole call.
+    #[allow(
+        unsafe_code,
+        reason = "poll(2) on the listeners' descriptors needs libc"
+    )]
+    let n = unsafe { libc::poll(fds.as_mut_ptr(), fds.len() as libc::nfds_t, ms) };
+    n > 0
+}
