@@ -1,15 +1,20 @@
 //! graph-build service: collects every shard of a job from `pingrip/grasp-details`
 //! (deduplicated by job, shard and seq, so a restarted grasp-enum republishing a shard
 //! changes nothing), merges them into the unsharded order, computes the ICS/δ* of every
-//! feasible grasp and the dominance graph, writes the artifact to the job store and
-//! publishes the graph: CSR offsets and targets on `pingrip/graph`, node records on
+//! feasible grasp and the dominance graph, marks the job `built` and publishes the
+//! graph: CSR offsets and targets on `pingrip/graph`, node records on
 //! `pingrip/graph-nodes`, then the `pingrip/graph-ready` event and a `Ready`
-//! [`JobEvent`](pingrip_wire::pipeline::JobEvent).
+//! [`JobEvent`](pingrip_wire::pipeline::JobEvent). Only then does a second thread save
+//! the artifact to the job store and mark the job `published`, off the job's critical
+//! path (path-search, asked for a `built` graph whose artifact is not there yet, waits
+//! for it).
 //!
 //! **Restart.** Batches live in memory only, but every shard is also in the job store
-//! (written by grasp-enum before it publishes), so a restarted graph-build reloads the
-//! stored shards of unfinished jobs, republishes a graph it built but did not publish,
-//! and ignores batches of jobs already published. Batches that never arrive (discarded
+//! (written by grasp-enum right after it publishes, before its `pending-<i>` mark
+//! goes), so a restarted graph-build reloads the stored shards of unfinished jobs,
+//! republishes a graph whose artifact is saved but not marked published, rebuilds (and
+//! republishes) one that was published but not yet saved, and ignores batches of jobs
+//! marked published. Batches that never arrive (discarded
 //! while this service was slow) are recovered the same way: a shard whose last batch
 //! came with gaps, or that finished publishing (no `pending-<i>` mark) without all its
 //! batches arriving, is read from its shard file (swept once a second).

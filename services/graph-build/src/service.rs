@@ -10,7 +10,7 @@ use pingrip_grasp_enum::convert::{from_detail, merge_shards};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::{self, JobEventSender};
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_grasp_enum::worker::Worker;
+use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::PreparedPart;
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::persist;
@@ -43,36 +43,89 @@ pub struct GraphBuild {
     due: BTreeSet<u64>,
     /// The job the worker builds.
     building: Option<u64>,
-    worker: Worker<Result<(ManipulationGraph, Instant), String>>,
+    worker: Worker<Result<Built, String>>,
+    /// Saves artifacts of published graphs.
+    saver: Worker<(u64, Result<(), String>)>,
+    /// Published graphs waiting for `saver`.
+    to_save: std::collections::VecDeque<(
+        u64,
+        ManipulationGraph,
+        pingrip_planner::artifact::ArtifactKey,
+    )>,
     hook: Hook,
 }
 
-/// Builds the graph of `job` from its shards and saves the artifact, or (no shards:
-/// built before a restart) loads the artifact; runs on the worker thread.
-fn build_graph(
-    store: &JobStore,
-    job: u64,
-    shards: Option<JobShards>,
-) -> Result<(ManipulationGraph, Instant), String> {
+/// A graph the worker built (to publish, then save) or loaded from its artifact (built
+/// before a restart: to publish only).
+#[derive(Debug)]
+struct Built {
+    graph: ManipulationGraph,
+    /// `Some(key)`: built now, the artifact is still to be saved.
+    unsaved: Option<pingrip_planner::artifact::ArtifactKey>,
+    started: Instant,
+}
+
+/// Builds the graph of `job` from its shards and marks it built, or (no shards: built
+/// before a restart) loads the artifact; runs on the worker thread. The artifact is
+/// saved after publishing ([`save_graph`]), off the job's critical path.
+fn build_graph(store: &JobStore, job: u64, shards: Option<JobShards>) -> Result<Built, String> {
     let started = Instant::now();
     let stored = store.read_job(job).map_err(|e| e.to_string())?;
     let gripper = &stored.meta.gripper;
     let Some(shards) = shards else {
-        return Ok((
-            store.load_graph(&stored).map_err(|e| e.to_string())?.1,
+        return Ok(Built {
+            graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
+            unsaved: None,
             started,
-        ));
+        });
     };
-    let grasps = merge_shards(shards.take());
-    let feasible: Vec<_> = grasps
-        .into_iter()
-        .filter(|g| g.feasibility.feasible)
-        .collect();
+    // Batches hold only feasible grasps already; shards read from the store hold all.
+    let feasible = merge_shards(
+        shards
+            .take()
+            .into_iter()
+            .map(|s| s.into_iter().filter(|g| g.feasibility.feasible).collect()),
+    );
     let prep = PreparedPart::new(&stored.part, gripper);
+    let merged_us = started.elapsed().as_micros() as u64;
     let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;
-    let key = persist::artifact_key(&stored.part, gripper, false);
-    persist::save(&graph, &store.artifact_path(job), &key).map_err(|e| e.to_string())?;
-    Ok((graph, started))
+    store.mark_built(job).map_err(|e| e.to_string())?;
+    debug!(
+        job,
+        merged_us,
+        us = started.elapsed().as_micros() as u64,
+        "graph built"
+    );
+    Ok(Built {
+        graph,
+        unsaved: Some(persist::artifact_key(&stored.part, gripper, false)),
+        started,
+    })
+}
+
+/// Saves the artifact of a published graph, then records the job as published; runs on
+/// the save thread. On failure the `built` mark is withdrawn (path-search then answers
+/// "not built yet" instead of waiting for the artifact).
+fn save_graph(
+    store: &JobStore,
+    job: u64,
+    graph: &ManipulationGraph,
+    key: &pingrip_planner::artifact::ArtifactKey,
+) -> Result<(), String> {
+    let t = Instant::now();
+    let saved = persist::save(graph, &store.artifact_path(job), key)
+        .map_err(|e| e.to_string())
+        .and_then(|()| store.mark_published(job).map_err(|e| e.to_string()));
+    if saved.is_err() {
+        store.clear_built(job);
+    }
+    debug!(
+        job,
+        us = t.elapsed().as_micros() as u64,
+        ok = saved.is_ok(),
+        "artifact saved"
+    );
+    saved
 }
 
 /// How often, and after how long without completion, a job's missing shards are looked
@@ -120,7 +173,9 @@ impl Handler for GraphBuild {
             finished: BTreeSet::new(),
             due: BTreeSet::new(),
             building: None,
-            worker: Worker::default(),
+            worker: Worker::with_waker(setup.waker()),
+            saver: Worker::with_waker(setup.waker()),
+            to_save: std::collections::VecDeque::new(),
             swept: Instant::now(),
         };
         me.recover();
@@ -144,8 +199,22 @@ impl Handler for GraphBuild {
                 warn!(job = h.job_id, error = %e, "rejected a grasp batch");
                 continue;
             }
-            let grasps = sample.payload().iter().map(from_detail).collect();
+            // Only feasible grasps enter the graph: convert just those.
+            let grasps = sample
+                .payload()
+                .iter()
+                .filter(|d| d.feasible != 0)
+                .map(from_detail)
+                .collect();
             drop(sample);
+            if h.seq == 0 || h.is_last() {
+                debug!(
+                    job = h.job_id,
+                    shard = h.shard,
+                    seq = h.seq,
+                    "batch received"
+                );
+            }
             self.add_batch(&h, grasps);
         }
         if self.swept.elapsed() >= SWEEP_PERIOD {
@@ -156,12 +225,44 @@ impl Handler for GraphBuild {
             work = Work::Busy;
             let job = self.building.take().unwrap_or_default();
             match result.and_then(|r| r) {
-                Ok((graph, started)) => {
-                    if let Err(e) = self.finish(job, &graph, started) {
+                Ok(built) => match self.finish(job, &built.graph, built.started) {
+                    Ok(()) => match built.unsaved {
+                        Some(key) => self.to_save.push_back((job, built.graph, key)),
+                        None => {
+                            if let Err(e) = self.store.mark_published(job) {
+                                warn!(job, error = %e, "cannot record the graph as published");
+                            }
+                        }
+                    },
+                    Err(e) => {
+                        if built.unsaved.is_some() {
+                            self.store.clear_built(job);
+                        }
                         self.failed(job, &e);
                     }
-                }
+                },
                 Err(e) => self.failed(job, &e),
+            }
+        }
+        if let Some(result) = self.saver.finished() {
+            work = Work::Busy;
+            let (job, r) = result.unwrap_or_else(|e| (0, Err(e)));
+            if let Err(e) = r {
+                // Not `published`: a restart rebuilds the graph from the shards.
+                error!(job, error = %e, "saving the graph artifact failed");
+            }
+        }
+        if !self.saver.is_busy()
+            && let Some((job, graph, key)) = self.to_save.pop_front()
+        {
+            work = Work::Busy;
+            let store = self.store.clone();
+            if let Err(e) = self
+                .saver
+                .start("save", move || (job, save_graph(&store, job, &graph, &key)))
+            {
+                self.store.clear_built(job);
+                error!(job, error = %e, "cannot start the artifact writer");
             }
         }
         if !self.worker.is_busy()
@@ -186,15 +287,33 @@ impl Handler for GraphBuild {
                 self.failed(job, &format!("cannot start the worker: {e}"));
             }
         }
-        if matches!(work, Work::Idle) && self.worker.is_busy() {
-            // The worker's result wakes nothing: poll again soon, not a period later.
+        if matches!(work, Work::Idle) && (unwoken(&self.worker) || unwoken(&self.saver)) {
+            // A busy worker that cannot wake the loop: poll again soon, not a period later.
             work = Work::Pending;
         }
         Ok(work)
     }
+
+    fn on_stop(&mut self, _ctx: &Context<'_>) {
+        self.finish_saving();
+    }
 }
 
 impl GraphBuild {
+    /// A graceful stop finishes saving published graphs (else they are rebuilt after
+    /// the restart).
+    fn finish_saving(&mut self) {
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while self.saver.is_busy() && self.saver.finished().is_none() && Instant::now() < deadline {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        while let Some((job, graph, key)) = self.to_save.pop_front() {
+            if let Err(e) = save_graph(&self.store, job, &graph, &key) {
+                error!(job, error = %e, "saving the graph artifact failed");
+            }
+        }
+    }
+
     /// Picks up what a previous run left: published graphs are done, built ones are
     /// (re)published, stored shards are reloaded.
     fn recover(&mut self) {
@@ -306,6 +425,12 @@ impl GraphBuild {
                     );
                     shards.set_complete(h.shard, g);
                 }
+                // The shard file is written after the batches: the sweep reads it later.
+                Ok(None) => warn!(
+                    job,
+                    shard = h.shard,
+                    "batches were dropped; the shard is read from the store once stored"
+                ),
                 other => {
                     error!(job, shard = h.shard, result = ?other.err(), "batches were dropped and the shard file is unreadable");
                 }
@@ -332,7 +457,7 @@ impl GraphBuild {
         self.finished.insert(job);
     }
 
-    /// Publishes the built graph of `job` and records it.
+    /// Publishes the built graph of `job` (its artifact is saved afterwards).
     fn finish(
         &mut self,
         job: u64,
@@ -340,7 +465,6 @@ impl GraphBuild {
         started: Instant,
     ) -> Result<(), String> {
         self.publish(job, graph)?;
-        self.store.mark_published(job).map_err(|e| e.to_string())?;
         self.finished.insert(job);
         let (offsets, targets) = graph.edges.as_parts();
         let mut ev = JobEvent::new(JobPhase::Ready, job);

@@ -95,16 +95,90 @@ pub fn params_from_gripper(g: &Gripper) -> GripperParams {
     }
 }
 
-/// Merges shards into the unsharded order: a stable sort on the quadruple index.
+/// Merges shards into the unsharded order: a stable sort on the quadruple index. Shards
+/// already in quadruple order (as the enumeration emits them) are merged in one pass; a
+/// quadruple belongs to one shard, so ties keep their order either way.
 pub fn merge_shards(shards: impl IntoIterator<Item = Vec<Grasp>>) -> Vec<Grasp> {
-    let mut all: Vec<Grasp> = shards.into_iter().flatten().collect();
-    all.sort_by_key(|g| g.quadruple);
+    let shards: Vec<Vec<Grasp>> = shards.into_iter().collect();
+    let sorted = shards
+        .iter()
+        .all(|s| s.windows(2).all(|w| w[0].quadruple <= w[1].quadruple));
+    if !sorted {
+        let mut all: Vec<Grasp> = shards.into_iter().flatten().collect();
+        all.sort_by_key(|g| g.quadruple);
+        return all;
+    }
+    let mut all = Vec::with_capacity(shards.iter().map(Vec::len).sum());
+    let mut heads: Vec<std::iter::Peekable<std::vec::IntoIter<Grasp>>> = shards
+        .into_iter()
+        .map(|s| s.into_iter().peekable())
+        .collect();
+    loop {
+        // The first head with the smallest quadruple (earlier shards first on ties).
+        let mut best: Option<(usize, u32)> = None;
+        for (i, h) in heads.iter_mut().enumerate() {
+            if let Some(g) = h.peek()
+                && best.is_none_or(|(_, q)| g.quadruple < q)
+            {
+                best = Some((i, g.quadruple));
+            }
+        }
+        let Some((i, _)) = best else { break };
+        all.extend(heads[i].next());
+    }
     all
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn merging_sorted_and_unsorted_shards_is_a_stable_sort() {
+        let g = |quadruple: u32, mu: f64| Grasp {
+            quadruple,
+            mu: [mu; 3],
+            ..sample()
+        };
+        let a = vec![g(0, 1.0), g(2, 1.0), g(2, 2.0), g(4, 1.0)];
+        let b = vec![g(1, 1.0), g(3, 1.0), g(3, 2.0), g(5, 1.0)];
+        let mut want: Vec<Grasp> = a.iter().chain(&b).cloned().collect();
+        want.sort_by_key(|g| g.quadruple);
+        assert_eq!(merge_shards([a.clone(), b.clone()]), want);
+        let mut c = b.clone();
+        c.reverse();
+        let mut want: Vec<Grasp> = a.iter().chain(&c).cloned().collect();
+        want.sort_by_key(|g| g.quadruple);
+        assert_eq!(merge_shards([a, c]), want);
+        assert_eq!(merge_shards(Vec::<Vec<Grasp>>::new()), Vec::<Grasp>::new());
+    }
+
+    fn sample() -> Grasp {
+        Grasp {
+            bottom: 2,
+            quadruple: 9,
+            pins: [Pin {
+                q: 1,
+                r: 2,
+                h: 3,
+                face: 4,
+                centre: [0.1, 0.2, 1.0 / 3.0],
+                contact: [5.5, -1e-300, 7.0],
+            }; 3],
+            mu: [0.3, 0.3, 0.4],
+            theta: std::f64::consts::PI,
+            x: 1.25,
+            y: -0.5,
+            delta: 2.0 / 7.0,
+            cop: [0.01, 0.02],
+            feasibility: Feasibility {
+                feasible: true,
+                reason: None,
+                height_offset: 2,
+                jaw_mm: 33.3,
+            },
+        }
+    }
 
     #[test]
     fn feasible_grasp_round_trips_bit_exactly() {

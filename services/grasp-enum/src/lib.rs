@@ -3,14 +3,17 @@
 //! Instance `i` of `N` (from the supervisor, `PINGRIP_INSTANCE`/`PINGRIP_INSTANCE_COUNT`)
 //! takes every job from `pingrip/jobs`, validates it (schema version, size limit,
 //! gripper, mesh; a rejection goes back as a `Failed` [`JobEvent`](pingrip_wire::pipeline::JobEvent)),
-//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i`, writes
-//! the shard file and publishes it as zero-copy `[GraspDetail]` batches on
-//! `pingrip/grasp-details` (header: job, shard, seq/total, `LAST` on the last batch;
-//! a shard without grasps sends one empty batch).
+//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i` (started
+//! as soon as the job is validated, overlapping the store writes), publishes them as
+//! zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job, shard,
+//! seq/total, `LAST` on the last batch; a shard without grasps sends one empty batch),
+//! and then writes the shard file on a second thread.
 //!
-//! **Restart.** Before enumerating, the shard records `pending-<i>` in the job store;
-//! a restarted instance resumes those jobs and republishes the stored shard, which
-//! graph-build deduplicates by (job, shard, seq). A shard that was down when a job was
+//! **Restart.** Before acknowledging a job, the shard records `pending-<i>` in the job
+//! store; the mark goes only once the shard is published *and* its file written. A
+//! restarted instance resumes those jobs (republishing the stored shard, or recomputing
+//! it when the file was not written yet), which graph-build deduplicates by (job,
+//! shard, seq). A shard that was down when a job was
 //! published gets it again from the client, which repeats a job until every shard
 //! accepted it; a shard that already holds the job only acknowledges the repeat.
 //!
@@ -63,7 +66,7 @@ impl GraspEnumConfig {
         Self {
             service,
             common: CommonArgs::new(data_dir),
-            batch_size: 64,
+            batch_size: 128,
             max_part_bytes: 16 << 20,
             jaw_speed: g.jaw_speed,
             pin_speed: g.pin_speed,
@@ -79,8 +82,8 @@ pub struct Cli {
     service: ServiceArgs,
     #[command(flatten)]
     common: CommonArgs,
-    /// Grasps per published batch.
-    #[arg(long, default_value_t = 64)]
+    /// Grasps per published batch (fewer, larger batches wake the receivers less).
+    #[arg(long, default_value_t = 128)]
     batch_size: usize,
     /// Largest part file accepted (bytes).
     #[arg(long, default_value_t = 16 << 20)]

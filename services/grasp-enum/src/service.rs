@@ -1,5 +1,5 @@
 //! The grasp-enum handler: accept jobs, enumerate this instance's shard, publish it.
-use std::collections::VecDeque;
+use std::collections::{BTreeSet, VecDeque};
 use std::time::Instant;
 
 use iceoryx2::port::notifier::Notifier;
@@ -19,8 +19,8 @@ use crate::GraspEnumConfig;
 use crate::convert::{gripper_from_params, to_detail};
 use crate::hook::Hook;
 use crate::ports::{self, JobEventSender};
-use crate::store::{JobMeta, JobStore};
-use crate::worker::Worker;
+use crate::store::{JobMeta, JobStore, StoredJob};
+use crate::worker::{Worker, unwoken};
 
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
@@ -33,9 +33,16 @@ pub struct GraspEnum {
     batches: Publisher<Ipc, [GraspDetail], WireHeader>,
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
-    queue: VecDeque<u64>,
+    /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
+    queue: VecDeque<(u64, Option<StoredJob>)>,
     worker: Worker<Result<Computed, String>>,
     current: Option<u64>,
+    /// Jobs whose storing failed after their enumeration started: result dropped.
+    cancelled: BTreeSet<u64>,
+    /// Writes a published shard to the store, then clears its `pending-<i>` mark.
+    persist: Worker<(u64, Result<(), String>)>,
+    /// Published shards waiting for `persist`.
+    to_persist: VecDeque<(u64, u32, Vec<Grasp>)>,
     hook: Hook,
 }
 
@@ -45,42 +52,76 @@ struct Computed {
     job: u64,
     shards: u32,
     grasps: Vec<Grasp>,
+    /// Read back from the store (nothing to write after publishing).
+    stored: bool,
     started: Instant,
 }
 
-/// Enumerates shard `shard` of `job` (or reloads the stored shard) and stores it; runs
-/// on the worker thread.
-fn compute_shard(store: &JobStore, job: u64, shard: u32) -> Result<Computed, String> {
+/// Enumerates shard `shard` of `job` (or reloads the stored shard); runs on the worker
+/// thread. `accepted` is the job as just accepted (else it is read from the store).
+/// The shard file is written after publishing ([`GraspEnum::poll`]), off the job's
+/// critical path; until then `pending-<i>` keeps the shard owed.
+fn compute_shard(
+    store: &JobStore,
+    job: u64,
+    shard: u32,
+    accepted: Option<StoredJob>,
+) -> Result<Computed, String> {
     let started = Instant::now();
-    let stored = store.read_job(job).map_err(|e| e.to_string())?;
+    let stored = match accepted {
+        Some(s) => s,
+        None => store.read_job(job).map_err(|e| e.to_string())?,
+    };
     let shards = stored.meta.shard_count;
-    let grasps = match store
+    if let Some(g) = store
         .read_shard(job, shard, shards)
         .map_err(|e| e.to_string())?
     {
-        Some(g) => {
-            info!(job, grasps = g.len(), "republishing the stored shard");
-            g
-        }
-        None => {
-            let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
-            let opts = EnumerateOptions {
-                pruning: Pruning::ProjectionShell,
-                shard: Some((shard, shards)),
-            };
-            let set = enumerate(&prep, &stored.meta.gripper, &opts, false, None);
-            store
-                .write_shard(job, shard, shards, &set.grasps)
-                .map_err(|e| e.to_string())?;
-            set.grasps
-        }
+        info!(job, grasps = g.len(), "republishing the stored shard");
+        return Ok(Computed {
+            job,
+            shards,
+            grasps: g,
+            stored: true,
+            started,
+        });
+    }
+    let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
+    let opts = EnumerateOptions {
+        pruning: Pruning::ProjectionShell,
+        shard: Some((shard, shards)),
     };
+    let set = enumerate(&prep, &stored.meta.gripper, &opts, false, None);
+    debug!(
+        job,
+        grasps = set.grasps.len(),
+        us = started.elapsed().as_micros() as u64,
+        "shard enumerated"
+    );
     Ok(Computed {
         job,
         shards,
-        grasps,
+        grasps: set.grasps,
+        stored: false,
         started,
     })
+}
+
+/// Writes a published shard and clears its pending mark; runs on the persist thread.
+fn persist_shard(
+    store: &JobStore,
+    job: u64,
+    shard: u32,
+    shards: u32,
+    grasps: &[Grasp],
+) -> Result<(), String> {
+    let t = Instant::now();
+    store
+        .write_shard(job, shard, shards, grasps)
+        .map_err(|e| e.to_string())?;
+    store.clear_pending(job, shard).map_err(|e| e.to_string())?;
+    debug!(job, us = t.elapsed().as_micros() as u64, "shard stored");
+    Ok(())
 }
 
 impl Handler for GraspEnum {
@@ -103,7 +144,11 @@ impl Handler for GraspEnum {
         let events = JobEventSender::create(node)?;
         setup.wake_on(names::JOBS)?;
         let config = setup.config();
-        let queue: VecDeque<u64> = store.pending_jobs(config.instance).into();
+        let queue: VecDeque<(u64, Option<StoredJob>)> = store
+            .pending_jobs(config.instance)
+            .into_iter()
+            .map(|j| (j, None))
+            .collect();
         if !queue.is_empty() {
             info!(jobs = ?queue, "resuming unfinished jobs of this shard");
         }
@@ -122,8 +167,11 @@ impl Handler for GraspEnum {
             batches_wake,
             events,
             queue,
-            worker: Worker::default(),
+            worker: Worker::with_waker(setup.waker()),
             current: None,
+            cancelled: BTreeSet::new(),
+            persist: Worker::with_waker(setup.waker()),
+            to_persist: VecDeque::new(),
         })
     }
 
@@ -141,19 +189,34 @@ impl Handler for GraspEnum {
             work = Work::Busy;
             let header = *sample.user_header();
             let job = header.wire.job_id;
-            match self.accept(&header, sample.payload()) {
+            // Validate, start enumerating, then store: the enumeration (on the worker)
+            // overlaps the store writes, and `Accepted` still goes out only once the job
+            // is stored (what the client relies on to survive restarts).
+            let result = self.validate(&header, sample.payload()).and_then(|stored| {
+                // A repeated submission of a job this shard already holds.
+                if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
+                    let meta = stored.meta.clone();
+                    self.queue.push_back((job, Some(stored)));
+                    self.start_next();
+                    self.store_job(job, &meta, sample.payload())
+                } else {
+                    let meta = stored.meta;
+                    self.store_job(job, &meta, sample.payload())
+                }
+            });
+            match result {
                 Ok(()) => {
                     info!(job, part = %header.part_name, "job accepted");
                     let mut ev = JobEvent::new(JobPhase::Accepted, job);
                     ev.wire = ev.wire.with_shard(self.shard, self.shards);
                     self.events.send(ev);
-                    // A repeated submission of a job this shard already holds.
-                    if self.current != Some(job) && !self.queue.contains(&job) {
-                        self.queue.push_back(job);
-                    }
                 }
                 Err(err) => {
                     warn!(job, part = %header.part_name, error = %err.message, "job rejected");
+                    self.queue.retain(|(j, _)| *j != job);
+                    if self.current == Some(job) {
+                        self.cancelled.insert(job);
+                    }
                     let mut ev = JobEvent::new(JobPhase::Failed, job);
                     ev.wire = ev.wire.with_shard(self.shard, self.shards);
                     ev.error = err;
@@ -164,39 +227,89 @@ impl Handler for GraspEnum {
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
             let job = self.current.take().unwrap_or_default();
-            if let Err(e) = result.and_then(|r| r).and_then(|c| self.publish_shard(c)) {
-                self.shard_failed(job, &e);
+            if self.cancelled.remove(&job) {
+                debug!(job, "result of a job that could not be stored dropped");
+            } else {
+                match result.and_then(|r| r).and_then(|c| self.publish_shard(c)) {
+                    Ok(Some(write)) => self.to_persist.push_back(write),
+                    Ok(None) => {}
+                    Err(e) => self.shard_failed(job, &e),
+                }
             }
         }
-        if !self.worker.is_busy()
-            && let Some(job) = self.queue.pop_front()
+        if let Some(result) = self.persist.finished() {
+            work = Work::Busy;
+            let (job, r) = result.unwrap_or_else(|e| (0, Err(e)));
+            if let Err(e) = r {
+                // `pending-<i>` stays: a restart recomputes and republishes the shard.
+                error!(job, error = %e, "storing a published shard failed");
+            }
+        }
+        if !self.persist.is_busy()
+            && let Some((job, shards, grasps)) = self.to_persist.pop_front()
         {
             work = Work::Busy;
             let (store, shard) = (self.store.clone(), self.shard);
-            self.current = Some(job);
-            if let Err(e) = self
-                .worker
-                .start("enumerate", move || compute_shard(&store, job, shard))
-            {
-                self.current = None;
-                self.shard_failed(job, &format!("cannot start the worker: {e}"));
+            if let Err(e) = self.persist.start("store-shard", move || {
+                (job, persist_shard(&store, job, shard, shards, &grasps))
+            }) {
+                error!(job, error = %e, "cannot start the shard writer; the shard stays pending");
             }
         }
-        if matches!(work, Work::Idle) && self.worker.is_busy() {
-            // The worker's result wakes nothing: poll again soon, not a period later.
+        if !self.worker.is_busy() && !self.queue.is_empty() {
+            work = Work::Busy;
+            self.start_next();
+        }
+        if matches!(work, Work::Idle) && (unwoken(&self.worker) || unwoken(&self.persist)) {
+            // A busy worker that cannot wake the loop: poll again soon, not a period later.
             work = Work::Pending;
         }
         Ok(work)
     }
+
+    fn on_stop(&mut self, _ctx: &Context<'_>) {
+        // A graceful stop finishes storing published shards (else they are recomputed).
+        let deadline = Instant::now() + std::time::Duration::from_secs(2);
+        while Instant::now() < deadline {
+            if self.persist.finished().is_some() || !self.persist.is_busy() {
+                let Some((job, shards, grasps)) = self.to_persist.pop_front() else {
+                    break;
+                };
+                if let Err(e) = persist_shard(&self.store, job, self.shard, shards, &grasps) {
+                    error!(job, error = %e, "storing a published shard failed");
+                }
+            } else {
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+        }
+    }
 }
 
 impl GraspEnum {
-    /// Validates a job and stores it; the error goes back to the submitter.
+    /// Starts the next queued job on the worker, if it is free.
+    fn start_next(&mut self) {
+        if self.worker.is_busy() {
+            return;
+        }
+        let Some((job, accepted)) = self.queue.pop_front() else {
+            return;
+        };
+        let (store, shard) = (self.store.clone(), self.shard);
+        self.current = Some(job);
+        if let Err(e) = self.worker.start("enumerate", move || {
+            compute_shard(&store, job, shard, accepted)
+        }) {
+            self.current = None;
+            self.shard_failed(job, &format!("cannot start the worker: {e}"));
+        }
+    }
+
+    /// Validates a job (the parsed job, or the error for the submitter).
     #[allow(
         clippy::result_large_err,
         reason = "the wire record is sent as is; one per rejected job"
     )]
-    fn accept(&self, header: &JobHeader, bytes: &[u8]) -> Result<(), ErrorResponse> {
+    fn validate(&self, header: &JobHeader, bytes: &[u8]) -> Result<StoredJob, ErrorResponse> {
         let bad = |m: String| ErrorResponse::new(ErrorCode::BadRequest, &m);
         let format = header.check().map_err(|e| ErrorResponse::from(&e))?;
         let job = header.wire.job_id;
@@ -217,16 +330,26 @@ impl GraspEnum {
             PartFormat::Stl => (MeshFormat::Stl, "stl"),
         };
         let name = header.part_name.to_string();
-        parse_part(&name, bytes, mesh, &LoadOptions::default()).map_err(|e| bad(e.to_string()))?;
+        let part = parse_part(&name, bytes, mesh, &LoadOptions::default())
+            .map_err(|e| bad(e.to_string()))?;
         let meta = JobMeta {
             name,
             format: fmt.into(),
             gripper,
             shard_count: self.shards,
         };
+        Ok(StoredJob { job, meta, part })
+    }
+
+    /// Stores a validated job and marks this shard pending for it.
+    #[allow(
+        clippy::result_large_err,
+        reason = "the wire record is sent as is; one per rejected job"
+    )]
+    fn store_job(&self, job: u64, meta: &JobMeta, bytes: &[u8]) -> Result<(), ErrorResponse> {
         let internal =
             |e: crate::store::StoreError| ErrorResponse::new(ErrorCode::Internal, &e.to_string());
-        self.store.write_job(job, &meta, bytes).map_err(internal)?;
+        self.store.write_job(job, meta, bytes).map_err(internal)?;
         self.store.mark_pending(job, self.shard).map_err(internal)
     }
 
@@ -238,12 +361,18 @@ impl GraspEnum {
         self.events.send(ev);
     }
 
-    /// Publishes a computed shard as batches and clears its pending mark.
-    fn publish_shard(&mut self, c: Computed) -> Result<(), String> {
+    /// Publishes a computed shard as batches. A stored shard's pending mark is cleared
+    /// at once; a computed one is returned to be written (then its mark is cleared).
+    #[allow(
+        clippy::type_complexity,
+        reason = "(job, shard count, grasps) of the write that follows"
+    )]
+    fn publish_shard(&mut self, c: Computed) -> Result<Option<(u64, u32, Vec<Grasp>)>, String> {
         let Computed {
             job,
             shards,
             grasps,
+            stored,
             started,
         } = c;
         let batch = self.cfg.batch_size.max(1);
@@ -269,9 +398,11 @@ impl GraspEnum {
                 self.hook.point("batch");
             }
         }
-        self.store
-            .clear_pending(job, self.shard)
-            .map_err(|e| e.to_string())?;
+        if stored {
+            self.store
+                .clear_pending(job, self.shard)
+                .map_err(|e| e.to_string())?;
+        }
         let mut ev = JobEvent::new(JobPhase::ShardDone, job);
         ev.wire = ev.wire.with_shard(self.shard, shards);
         ev.count = grasps.len() as u32;
@@ -285,6 +416,6 @@ impl GraspEnum {
             ms = started.elapsed().as_millis() as u64,
             "shard published"
         );
-        Ok(())
+        Ok((!stored).then_some((job, shards, grasps)))
     }
 }

@@ -4,10 +4,11 @@
 //! | file | written by | meaning |
 //! |---|---|---|
 //! | `job.json`, `part` | grasp-enum (first shard to accept) | the validated job |
-//! | `pending-<i>` | grasp-enum shard `i` | shard `i` accepted the job and has not finished publishing |
-//! | `shard-<i>-of-<n>.json` | grasp-enum shard `i` | the complete shard (written before publishing) |
-//! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::graph::persist`) |
-//! | `published` | graph-build | the graph went out on `pingrip/graph` |
+//! | `pending-<i>` | grasp-enum shard `i` | shard `i` accepted the job and has not yet published and stored its shard |
+//! | `shard-<i>-of-<n>.bin` | grasp-enum shard `i` | the complete shard (postcard; written right after publishing it, before `pending-<i>` goes) |
+//! | `built` | graph-build | the graph is built and about to go out; its artifact follows |
+//! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::graph::persist`), saved after publishing |
+//! | `published` | graph-build | the graph went out on `pingrip/graph` and its artifact is saved |
 //!
 //! Every file is written to a temporary name and renamed, so a reader never sees half a
 //! file, and rewriting identical content (a restarted shard) is harmless.
@@ -221,7 +222,7 @@ impl JobStore {
 
     fn shard_path(&self, job: u64, shard: u32, count: u32) -> PathBuf {
         self.job_dir(job)
-            .join(format!("shard-{shard}-of-{count}.json"))
+            .join(format!("shard-{shard}-of-{count}.bin"))
     }
 
     /// Stores a complete shard.
@@ -233,11 +234,11 @@ impl JobStore {
         grasps: &[Grasp],
     ) -> Result<(), StoreError> {
         let path = self.shard_path(job, shard, count);
-        let json = serde_json::to_vec(grasps).map_err(|e| StoreError::Corrupt {
+        let bytes = postcard::to_stdvec(grasps).map_err(|e| StoreError::Corrupt {
             path: path.clone(),
             message: e.to_string(),
         })?;
-        write_atomic(&path, &json)
+        write_atomic(&path, &bytes)
     }
 
     /// A complete shard, if stored (`None` when missing).
@@ -253,7 +254,7 @@ impl JobStore {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(io(&path)(e)),
         };
-        serde_json::from_slice(&bytes)
+        postcard::from_bytes(&bytes)
             .map(Some)
             .map_err(|e| StoreError::Corrupt {
                 path,
@@ -264,6 +265,22 @@ impl JobStore {
     /// Path of the graph artifact of `job`.
     pub fn artifact_path(&self, job: u64) -> PathBuf {
         self.job_dir(job).join("graph.pgraph")
+    }
+
+    /// Records that the graph of `job` is built and goes out now; its artifact follows
+    /// (path-search waits for it instead of answering "not built yet").
+    pub fn mark_built(&self, job: u64) -> Result<(), StoreError> {
+        write_atomic(&self.job_dir(job).join("built"), b"")
+    }
+
+    /// Withdraws [`JobStore::mark_built`] (the artifact could not be saved).
+    pub fn clear_built(&self, job: u64) {
+        let _ = std::fs::remove_file(self.job_dir(job).join("built"));
+    }
+
+    /// Whether the graph of `job` is built (its artifact is saved or being saved).
+    pub fn is_built(&self, job: u64) -> bool {
+        self.job_dir(job).join("built").is_file()
     }
 
     /// Records that the graph of `job` was published.

@@ -2,23 +2,61 @@
 //! blocks the service loop: it keeps heartbeating (the supervisor would otherwise take
 //! it for hung), keeps accepting requests and still stops on a signal.
 //!
-//! The loop does not wake when the worker finishes; a handler with a busy worker
-//! reports `Work::Pending`, so the loop polls again within `PENDING_POLL`.
+//! A worker made [`Worker::with_waker`] wakes the service loop when it finishes, so the
+//! result is picked up at once; without one (unit tests) the handler reports
+//! `Work::Pending` and the loop polls again within `PENDING_POLL`.
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
+
+use pingrip_runtime::Waker;
+
+type Slot<T> = Arc<Mutex<Option<Result<T, String>>>>;
 
 /// A background computation returning `T`.
 #[derive(Debug)]
 pub struct Worker<T> {
-    handle: Option<JoinHandle<T>>,
+    handle: Option<JoinHandle<()>>,
+    slot: Slot<T>,
+    waker: Option<Waker>,
 }
 
 impl<T> Default for Worker<T> {
     fn default() -> Self {
-        Self { handle: None }
+        Self {
+            handle: None,
+            slot: Arc::new(Mutex::new(None)),
+            waker: None,
+        }
     }
 }
 
+/// Whether `w` is busy and will not wake the loop when done (its handler should then
+/// report `Work::Pending`).
+pub fn unwoken<T: Send + 'static>(w: &Worker<T>) -> bool {
+    w.is_busy() && !w.wakes_loop()
+}
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "the worker panicked".into())
+}
+
 impl<T: Send + 'static> Worker<T> {
+    /// A worker that wakes the service loop (`Setup::waker`) when it finishes.
+    pub fn with_waker(waker: Waker) -> Self {
+        Self {
+            waker: Some(waker),
+            ..Self::default()
+        }
+    }
+
+    /// Whether finishing wakes the loop (else the handler should report `Pending`).
+    pub fn wakes_loop(&self) -> bool {
+        self.waker.is_some()
+    }
+
     /// Whether a computation is running (or finished and not collected).
     pub fn is_busy(&self) -> bool {
         self.handle.is_some()
@@ -31,12 +69,21 @@ impl<T: Send + 'static> Worker<T> {
         f: impl FnOnce() -> T + Send + 'static,
     ) -> std::io::Result<()> {
         let span = tracing::Span::current();
+        let slot = Arc::clone(&self.slot);
+        let waker = self.waker.clone();
         self.handle = Some(
             std::thread::Builder::new()
                 .name(name.into())
                 .spawn(move || {
-                    let _entered = span.enter();
-                    f()
+                    let result = {
+                        let _entered = span.enter();
+                        std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))
+                            .map_err(|p| panic_message(&*p))
+                    };
+                    *slot.lock().unwrap_or_else(|p| p.into_inner()) = Some(result);
+                    if let Some(w) = waker {
+                        w.wake();
+                    }
                 })?,
         );
         Ok(())
@@ -44,16 +91,11 @@ impl<T: Send + 'static> Worker<T> {
 
     /// The result once the computation finished (a panic becomes `Err`).
     pub fn finished(&mut self) -> Option<Result<T, String>> {
-        if !self.handle.as_ref()?.is_finished() {
-            return None;
-        }
-        let handle = self.handle.take()?;
-        Some(handle.join().map_err(|p| {
-            p.downcast_ref::<String>()
-                .cloned()
-                .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "the worker panicked".into())
-        }))
+        self.handle.as_ref()?;
+        let result = self.slot.lock().unwrap_or_else(|p| p.into_inner()).take()?;
+        // The thread only returns after filling the slot: detach it.
+        self.handle = None;
+        Some(result)
     }
 }
 

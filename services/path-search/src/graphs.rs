@@ -88,6 +88,11 @@ impl Graphs {
     }
 }
 
+/// How long a load waits for the artifact of a graph that is built and published but
+/// not yet saved (graph-build saves it right after publishing; longer only when
+/// graph-build died in between and rebuilds it after its restart).
+pub const ARTIFACT_WAIT: std::time::Duration = std::time::Duration::from_secs(30);
+
 /// Loads graph `id` from `store` (slow: recomputes the regions; run it off the loop).
 pub fn load(store: &JobStore, id: u64) -> Result<Loaded, QueryError> {
     if !store.has_job(id) {
@@ -96,8 +101,14 @@ pub fn load(store: &JobStore, id: u64) -> Result<Loaded, QueryError> {
             format!("graph {id} is unknown (no such job)"),
         ));
     }
-    if !store.artifact_path(id).is_file() {
-        return Err((ErrorCode::NotFound, format!("graph {id} is not built yet")));
+    // graph-build publishes a graph before it saves the artifact (`built` marks that
+    // window): wait for the file rather than answer "not built yet".
+    let since = std::time::Instant::now();
+    while !store.artifact_path(id).is_file() {
+        if !store.is_built(id) || since.elapsed() > ARTIFACT_WAIT {
+            return Err((ErrorCode::NotFound, format!("graph {id} is not built yet")));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
     }
     let internal = |e: StoreError| (ErrorCode::Internal, e.to_string());
     let job = store.read_job(id).map_err(internal)?;

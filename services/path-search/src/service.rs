@@ -7,7 +7,7 @@ use iceoryx2::port::server::Server;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_grasp_enum::worker::Worker;
+use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::plan::Plan;
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::services as names;
@@ -52,7 +52,7 @@ impl Handler for PathSearch {
             graphs: Graphs::new(JobStore::open(&cfg.common.data_dir)?, cfg.max_graphs),
             parked: Vec::new(),
             loading: None,
-            worker: Worker::default(),
+            worker: Worker::with_waker(setup.waker()),
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
                 &config.name,
@@ -114,8 +114,8 @@ impl Handler for PathSearch {
                 }
             }
         }
-        if matches!(work, Work::Idle) && self.worker.is_busy() {
-            // The worker's result wakes nothing: poll again soon, not a period later.
+        if matches!(work, Work::Idle) && unwoken(&self.worker) {
+            // A busy worker that cannot wake the loop: poll again soon, not a period later.
             work = Work::Pending;
         }
         Ok(work)
