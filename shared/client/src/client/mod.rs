@@ -317,10 +317,19 @@ impl Client {
                     timeout,
                 });
             }
-            let _ = self
-                .events_wake
-                .timed_wait(|_| {}, Duration::from_millis(5));
+            self.wait_job_traffic();
         }
+    }
+
+    /// Blocks until any job service (events, grasp batches, graph) is notified, at most
+    /// 5 ms. Waking on the batches too keeps this subscriber's queue drained, so a
+    /// shard never waits on the client's backpressure.
+    fn wait_job_traffic(&self) {
+        let mut all = Vec::with_capacity(2 + self.other_wakes.len());
+        all.push(&self.events_wake);
+        all.push(&self.details_wake);
+        all.extend(self.other_wakes.iter());
+        pingrip_runtime::wait_any(&all, Duration::from_millis(5));
     }
 
     /// Receives everything pending on the job services.
@@ -421,9 +430,7 @@ impl Client {
                     timeout,
                 });
             }
-            let _ = self
-                .events_wake
-                .timed_wait(|_| {}, Duration::from_millis(5));
+            self.wait_job_traffic();
         }
     }
 
