@@ -120,9 +120,18 @@ struct JobRun {
     total: Duration,
     accepted: Duration,
     phases: Vec<(String, Duration)>,
+    /// Until the job store records the graph as published and saved (after the graph
+    /// was received: the services persist off the critical path). Not in `total`; the
+    /// bench waits for it so that the in-process run that follows has the cores.
+    persisted: Duration,
 }
 
-fn through_services(client: &mut Client, bytes: &[u8], gripper: &Gripper) -> JobRun {
+fn through_services(
+    client: &mut Client,
+    store: &JobStore,
+    bytes: &[u8],
+    gripper: &Gripper,
+) -> JobRun {
     let spec = JobSpec {
         name: "tetrahedron",
         bytes,
@@ -143,13 +152,23 @@ fn through_services(client: &mut Client, bytes: &[u8], gripper: &Gripper) -> Job
             ))
         })
         .expect("the graph");
+    let total = t.elapsed();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while !(store.is_published(job) && (0..2).all(|s| !store.is_pending(job, s))) {
+        assert!(
+            Instant::now() < deadline,
+            "job {job} not persisted within 30 s"
+        );
+        std::thread::sleep(Duration::from_micros(500));
+    }
     JobRun {
         job,
         offsets: result.offsets,
         targets: result.targets,
-        total: t.elapsed(),
+        total,
         accepted,
         phases,
+        persisted: t.elapsed(),
     }
 }
 
@@ -261,17 +280,18 @@ fn main() {
 
     // ---- 2. The demo's job, services vs in-process (deploy cell, 2 path-search replicas).
     let bc = start_cell(&bin, &work, DEPLOY, 2, "bench-ipc-deploy2");
+    let store = JobStore::open(&work.join("data")).expect("job store");
     let mut client = bc.client();
     let mut svc = Vec::new();
     let mut local = Vec::new();
     let mut last_run = None;
     let mut graph = None;
     // One warm-up of each (page cache, lazy statics), then alternate.
-    let _ = through_services(&mut client, &bytes, &gripper);
+    let _ = through_services(&mut client, &store, &bytes, &gripper);
     let _ = in_process(&bytes, &gripper, &work);
     let (mut enum_t, mut build_t, mut save_t) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..jobs {
-        let run = through_services(&mut client, &bytes, &gripper);
+        let run = through_services(&mut client, &store, &bytes, &gripper);
         svc.push(run.total);
         let l = in_process(&bytes, &gripper, &work);
         local.push(l.total);
@@ -371,7 +391,6 @@ fn main() {
 
     // Where the restarted path-search spends time before its first answer: loading the
     // artifact from the job store and building the goal-tree cache.
-    let store = JobStore::open(&work.join("data")).expect("job store");
     let mut loads = Vec::new();
     for _ in 0..5 {
         let t = Instant::now();
@@ -412,9 +431,9 @@ fn main() {
     let mut client = bc.client();
     // The same job with a 50 ms heartbeat: the services' worker threads finish between
     // two wake-ups of their loop, so the heartbeat period shows up in the job time.
-    let _ = through_services(&mut client, &bytes, &gripper);
+    let _ = through_services(&mut client, &store, &bytes, &gripper);
     let svc_fast: Vec<Duration> = (0..jobs)
-        .map(|_| through_services(&mut client, &bytes, &gripper).total)
+        .map(|_| through_services(&mut client, &store, &bytes, &gripper).total)
         .collect();
     let ps_fast = restart_path_search(&mut client, req, kills);
     let gb_fast = restart_graph_build(&client, kills);
@@ -529,7 +548,7 @@ fn main() {
     );
     println!(
         "\nin-process split (medians): parse + prepare + enumerate {:.1} ms, filter + build {:.1} ms; \
-         saving the artifact as graph-build does before `Ready` (not in the in-process time): {:.1} ms",
+         saving the artifact (graph-build does it after publishing; in neither time): {:.1} ms",
         median_ms(&enum_t),
         median_ms(&build_t),
         median_ms(&save_t)
@@ -542,6 +561,10 @@ fn main() {
         println!("- {p}: {:.1}", t.as_secs_f64() * 1e3);
     }
     println!("- graph received: {:.1}", run.total.as_secs_f64() * 1e3);
+    println!(
+        "- shard files and artifact stored (after the graph went out; not in the job time): {:.1}",
+        run.persisted.as_secs_f64() * 1e3
+    );
 
     println!("\n## 3. Restart after SIGKILL until it answers again ({kills} kills each, ms)\n");
     println!("| service, cell timings | until | min | median | max | goal < 200 ms |");
