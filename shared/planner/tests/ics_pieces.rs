@@ -334,7 +334,6 @@ fn ics_vertical_critical_set_when_b_is_zero() {
         side: ChainSide::Upper,
         piece: 0,
         amplitude: 2.0,
-        beta: 0.3,
         beta_cos: 0.3f64.cos(),
         beta_sin: 0.3f64.sin(),
         b: 0.0,

@@ -51,6 +51,18 @@ struct Scratch {
     tri_kept: Vec<u32>,
     thr_kept: Vec<[f64; 3]>,
     pairs: Vec<(u32, u32)>,
+    hits: Vec<Hit>,
+}
+
+/// A dominance pair: the grasp at position `pos` of the point layer, shifted by
+/// Δ = (dq, dr) relative to grasp `h`, lies in the ICS of `h`. It stands for the edges
+/// (g, σ) → (h, σ − Δ) of every σ that fits both on the plate.
+#[derive(Debug, Clone, Copy)]
+struct Hit {
+    h: u32,
+    dq: i32,
+    dr: i32,
+    pos: u32,
 }
 
 /// What the edges of one point layer need.
@@ -72,14 +84,7 @@ struct GraphInput<'a> {
 /// thresholds the grasps of the family at their prototype placement, and every
 /// dominance pair ((g, Δ), g′) stands for the block of node pairs (σ, σ − Δ) that fit
 /// the plate: the dominance works on O(grasps·K²) items whatever the number of nodes.
-fn layer_family_edges(
-    input: &GraphInput<'_>,
-    a: &Layer,
-    base: &[u32],
-    family: &[&Layer],
-    sc: &mut Scratch,
-    out: &mut Vec<(u32, u32)>,
-) {
+fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &[&Layer], sc: &mut Scratch) {
     let GraphInput {
         grasps,
         regions,
@@ -129,7 +134,10 @@ fn layer_family_edges(
         }
         let gr = &grasps[g as usize];
         for dr in -(k - 1)..k {
-            for dq in -(k - 1)..k {
+            let Some((q0, q1)) = shift_window(gr.x, gr.y + dr as f64, &normals, lo, k) else {
+                continue;
+            };
+            for dq in q0..=q1 {
                 let (x, y) = (gr.x + dq as f64, gr.y + dr as f64);
                 let p = normals.map(|nr| x * nr[0] + y * nr[1]);
                 if (0..3).all(|i| p[i] >= lo[i]) {
@@ -153,37 +161,119 @@ fn layer_family_edges(
     }
     sc.pairs.clear();
     dominance_pairs(&sc.points, &sc.thr_kept, &mut sc.pairs);
-    // σ valid for g: [0, K−1−W_g]; σ − Δ valid for h: [Δ, K−1−W_h+Δ].
-    let block = |(p, t): (u32, u32)| {
+    for &(p, t) in &sc.pairs {
         let (pos, dq, dr) = sc.keys[p as usize];
-        let g = a.grasps[pos as usize];
-        let h = sc.tri_kept[t as usize];
-        let (wg, hg) = grasps[g as usize].extent();
-        let (wh, hh) = grasps[h as usize].extent();
-        let (wg, hg, wh, hh) = (wg as i64, hg as i64, wh as i64, hh as i64);
-        let q = (dq.max(0), (k - 1 - wg).min(k - 1 - wh + dq));
-        let r = (dr.max(0), (k - 1 - hg).min(k - 1 - hh + dr));
-        (pos, g, h, dq, dr, wg, wh, q, r)
-    };
-    let total: i64 = sc
-        .pairs
-        .iter()
-        .map(|&pt| {
-            let (.., q, r) = block(pt);
-            (q.1 - q.0 + 1).max(0) * (r.1 - r.0 + 1).max(0)
-        })
-        .sum();
-    out.reserve(total.max(0) as usize);
-    for &pt in &sc.pairs {
-        let (pos, g, h, dq, dr, wg, wh, (q0, q1), (r0, r1)) = block(pt);
-        if g == h && dq == 0 && dr == 0 {
+        sc.hits.push(Hit {
+            h: sc.tri_kept[t as usize],
+            dq: dq as i32,
+            dr: dr as i32,
+            pos,
+        });
+    }
+}
+
+/// The shifts Δq that can put the point of (x + Δq, y) above `lo` in every coordinate: a
+/// window one wider on each side than the real one (the points are then tested
+/// exactly), within [−(K−1), K−1]; `None` when no shift can.
+fn shift_window(
+    x: f64,
+    y: f64,
+    normals: &[[f64; 2]; 3],
+    lo: [f64; 3],
+    k: i64,
+) -> Option<(i64, i64)> {
+    let (mut q0, mut q1) = (-(k - 1) as f64, (k - 1) as f64);
+    for (nr, lo) in normals.iter().zip(lo) {
+        // (x + Δq) n0 + y n1 ≥ lo ⇔ Δq n0 ≥ lo − x n0 − y n1.
+        let c = lo - x * nr[0] - y * nr[1];
+        if nr[0].abs() < 1e-6 {
+            // Δq moves the point by at most (K−1)|n0| here: bound nothing (a division
+            // would amplify rounding), unless no shift can reach lo.
+            if c > (k - 1) as f64 * nr[0].abs() + 1e-9 {
+                return None;
+            }
+        } else if nr[0] > 0.0 {
+            q0 = q0.max((c / nr[0]).floor() - 1.0);
+        } else {
+            q1 = q1.min((c / nr[0]).ceil() + 1.0);
+        }
+    }
+    (q0 <= q1).then_some((q0 as i64, q1 as i64))
+}
+
+/// The block of a hit: the point grasp, the local index of its node at σ = (0, 0) and its
+/// row stride, the target grasp's node at σ − Δ = (0, 0) and stride, and the σ ranges
+/// (σq in `q`, σr in `r`) for which both nodes fit the plate. `None` for the self-loop.
+fn hit_block(input: &GraphInput<'_>, a: &Layer, base: &[u32], hit: &Hit) -> Option<Block> {
+    let (grasps, nodes) = (input.grasps, input.nodes);
+    let k = nodes.k as i64;
+    let g = a.grasps[hit.pos as usize];
+    let (dq, dr) = (hit.dq as i64, hit.dr as i64);
+    if g == hit.h && dq == 0 && dr == 0 {
+        return None;
+    }
+    let (wg, hg) = grasps[g as usize].extent();
+    let (wh, hh) = grasps[hit.h as usize].extent();
+    let (wg, hg, wh, hh) = (wg as i64, hg as i64, wh as i64, hh as i64);
+    // σ valid for g: [0, K−1−W_g]; σ − Δ valid for h: [Δ, K−1−W_h+Δ].
+    Some(Block {
+        source0: base[hit.pos as usize] as i64,
+        source_stride: k - wg,
+        target0: nodes.first[hit.h as usize] as i64 - dr * (k - wh) - dq,
+        target_stride: k - wh,
+        q: (dq.max(0), (k - 1 - wg).min(k - 1 - wh + dq)),
+        r: (dr.max(0), (k - 1 - hg).min(k - 1 - hh + dr)),
+    })
+}
+
+/// See [`hit_block`]: source (σ) = `source0 + σr·source_stride + σq`, target likewise.
+#[derive(Debug, Clone, Copy)]
+struct Block {
+    source0: i64,
+    source_stride: i64,
+    target0: i64,
+    target_stride: i64,
+    q: (i64, i64),
+    r: (i64, i64),
+}
+
+/// Calls `run(first, end)` for each plate row of each hit's block: the local sources
+/// `first..end` (consecutive) each get one edge.
+fn for_each_block_row(
+    input: &GraphInput<'_>,
+    a: &Layer,
+    base: &[u32],
+    hits: &[Hit],
+    mut run: impl FnMut(usize, usize),
+) {
+    for b in hits.iter().filter_map(|h| hit_block(input, a, base, h)) {
+        if b.q.0 > b.q.1 {
             continue;
         }
-        for sr in r0..=r1 {
-            for sq in q0..=q1 {
-                let s = base[pos as usize] + (sr * (k - wg) + sq) as u32;
-                let t = nodes.at(h, wh as u32, (sq - dq) as u32, (sr - dr) as u32);
-                out.push((s, t));
+        for sr in b.r.0..=b.r.1 {
+            let s = b.source0 + sr * b.source_stride;
+            run((s + b.q.0) as usize, (s + b.q.1 + 1) as usize);
+        }
+    }
+}
+
+/// Calls `edge(local source, target)` for every edge of the hits. Sorted by
+/// (h, −Δr, −Δq), the hits give every source its targets in increasing order: node
+/// (h, σ − Δ) is `first[h] + (σr − Δr)(K − W_h) + σq − Δq`, and two hits never give the
+/// same edge (h and Δ determine the target of a source).
+fn for_each_edge(
+    input: &GraphInput<'_>,
+    a: &Layer,
+    base: &[u32],
+    hits: &[Hit],
+    mut edge: impl FnMut(usize, u32),
+) {
+    for b in hits.iter().filter_map(|h| hit_block(input, a, base, h)) {
+        for sr in b.r.0..=b.r.1 {
+            let s = b.source0 + sr * b.source_stride;
+            let t = b.target0 + sr * b.target_stride;
+            for sq in b.q.0..=b.q.1 {
+                edge((s + sq) as usize, (t + sq) as u32);
             }
         }
     }
@@ -202,11 +292,39 @@ fn layer_rows(
         base.push(sources.len() as u32);
         sources.extend(input.nodes.of_grasp(g));
     }
-    let mut out = Vec::new();
+    sc.hits.clear();
     for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
-        layer_family_edges(input, a, &base, fam, sc, &mut out);
+        layer_family_edges(input, a, fam, sc);
     }
-    RowBlock::from_local_edges(sources, &out)
+    sc.hits.sort_unstable_by_key(|h| (h.h, -h.dr, -h.dq));
+    // Row lengths first: a hit adds one edge to each source of its block, a run of
+    // consecutive local indices per plate row, so a difference array counts them in
+    // O(rows of the block). Then the rows are written in place.
+    let n = sources.len();
+    let mut diff = vec![0i64; n + 1];
+    for_each_block_row(input, a, &base, &sc.hits, |s0, s1| {
+        diff[s0] += 1;
+        diff[s1] -= 1;
+    });
+    let mut offsets = Vec::with_capacity(n + 1);
+    offsets.push(0u32);
+    let (mut len, mut total) = (0i64, 0i64);
+    for d in &diff[..n] {
+        len += d;
+        total += len;
+        offsets.push(total as u32);
+    }
+    let mut next = offsets.clone();
+    let mut targets = vec![0u32; offsets[sources.len()] as usize];
+    for_each_edge(input, a, &base, &sc.hits, |s, t| {
+        targets[next[s] as usize] = t;
+        next[s] += 1;
+    });
+    RowBlock {
+        sources,
+        offsets,
+        targets,
+    }
 }
 
 /// Layers grouped by bottom and face triple (each group shares its edge normals).

@@ -186,54 +186,59 @@ impl Csr {
     /// ```
     pub fn from_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
         const NONE: (u32, u32) = (u32::MAX, 0);
+        blocks.par_iter().try_for_each(|b| b.check(nodes))?;
         let n = nodes as usize;
         let mut row_of = vec![NONE; n];
-        let mut total = 0usize;
         for (b, block) in blocks.iter().enumerate() {
-            if block.offsets.len() != block.sources.len() + 1
-                || block.offsets.last().copied().unwrap_or(0) as usize != block.targets.len()
-            {
-                return Err(CsrError::Malformed {
-                    reason: "a row block's offsets do not match its rows",
-                });
-            }
             for (i, &s) in block.sources.iter().enumerate() {
-                let row = block.row(i);
-                if row.windows(2).any(|w| w[0] >= w[1]) {
-                    return Err(CsrError::Malformed {
-                        reason: "a row block's row is not sorted and distinct",
-                    });
-                }
-                // Sorted: the last target is the largest.
-                let last = row.last().copied().unwrap_or(0);
-                if s >= nodes || last >= nodes {
-                    return Err(CsrError::NodeOutOfRange {
-                        from: s,
-                        to: last,
-                        nodes,
-                    });
-                }
                 if row_of[s as usize] != NONE {
                     return Err(CsrError::Malformed {
                         reason: "a node is the source of two row blocks",
                     });
                 }
                 row_of[s as usize] = (b as u32, i as u32);
-                total += row.len();
             }
         }
-        if total > u32::MAX as usize {
-            return Err(CsrError::TooManyEdges);
-        }
+        let row = |&(b, i): &(u32, u32)| {
+            if b == u32::MAX {
+                &[][..]
+            } else {
+                blocks[b as usize].row(i as usize)
+            }
+        };
         let mut offsets = Vec::with_capacity(n + 1);
         offsets.push(0u32);
-        let mut targets = Vec::with_capacity(total);
-        for &(b, i) in &row_of {
-            if b != u32::MAX {
-                targets.extend_from_slice(blocks[b as usize].row(i as usize));
+        let mut total = 0usize;
+        for r in &row_of {
+            total += row(r).len();
+            if total > u32::MAX as usize {
+                return Err(CsrError::TooManyEdges);
             }
-            offsets.push(targets.len() as u32);
+            offsets.push(total as u32);
         }
+        // Copy the rows in parallel: node ranges of ~64 K targets, each its own slice.
+        let mut targets = vec![0u32; total];
+        let mut pieces: Vec<(std::ops::Range<usize>, &mut [u32])> = Vec::new();
+        let mut rest: &mut [u32] = &mut targets;
+        let mut u0 = 0usize;
+        while u0 < n {
+            let mut u1 = u0 + 1;
+            while u1 < n && (offsets[u1] - offsets[u0]) < (1 << 16) {
+                u1 += 1;
+            }
+            let (piece, tail) = rest.split_at_mut((offsets[u1] - offsets[u0]) as usize);
+            pieces.push((u0..u1, piece));
+            rest = tail;
+            u0 = u1;
+        }
+        pieces.into_par_iter().for_each(|(nodes, piece)| {
+            let mut at = 0;
+            for r in &row_of[nodes] {
+                let src = row(r);
+                piece[at..at + src.len()].copy_from_slice(src);
+                at += src.len();
+            }
+        });
         Ok(Self { offsets, targets })
     }
 

@@ -27,7 +27,7 @@ use std::time::{Duration, Instant};
 pub struct BuildTimes {
     /// δ* of every grasp.
     pub ics: Duration,
-    /// Node layout and layers.
+    /// Node layout and layers (laid out while the regions are computed).
     pub nodes: Duration,
     /// Dominance and CSR.
     pub edges: Duration,
@@ -55,16 +55,22 @@ impl ManipulationGraph {
         grasps: Vec<Grasp>,
         gripper: &Gripper,
     ) -> Result<Self, CsrError> {
-        let t = Instant::now();
         let step = gripper.step();
-        let regions: Vec<Ics> = grasps
-            .par_iter()
-            .map(|g| crate::ics::compute(&nodes::ics_input(prep, g, step)))
-            .collect();
-        let t_ics = t.elapsed();
-        let t = Instant::now();
-        let nodes = NodeSet::new(&grasps, gripper.grid);
-        let t_nodes = t.elapsed();
+        // The node layout does not need the regions: lay it out while they are computed.
+        let ((regions, t_ics), (nodes, t_nodes)) = rayon::join(
+            || {
+                let t = Instant::now();
+                let regions: Vec<Ics> = grasps
+                    .par_iter()
+                    .map(|g| crate::ics::compute(&nodes::ics_input(prep, g, step)))
+                    .collect();
+                (regions, t.elapsed())
+            },
+            || {
+                let t = Instant::now();
+                (NodeSet::new(&grasps, gripper.grid), t.elapsed())
+            },
+        );
         let t = Instant::now();
         let edges = build::build_edges(&grasps, &regions, &nodes)?;
         let times = BuildTimes {

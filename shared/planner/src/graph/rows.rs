@@ -1,9 +1,11 @@
 //! Successor lists built by one worker for its own source nodes.
 //!
 //! Each layer's edges have sources among that layer's nodes only, so a worker can sort
-//! its edges into rows locally (a counting sort over the layer's nodes, cache-sized)
+//! its edges into rows locally (cache-sized)
 //! and [`super::csr::Csr::from_row_blocks`] only has to concatenate the rows: no global
 //! pass over the edge list, no global sort.
+
+use super::csr::CsrError;
 
 /// The rows of the source nodes `sources`: row i (of node `sources[i]`) is
 /// `targets[offsets[i]..offsets[i + 1]]`, sorted increasingly and without repeats.
@@ -64,6 +66,42 @@ impl RowBlock {
             offsets,
             targets: raw,
         }
+    }
+
+    /// Whether the block is well formed for a graph of `nodes` nodes: offsets matching the
+    /// rows, every row sorted and distinct, every node id below `nodes`.
+    ///
+    /// # Errors
+    ///
+    /// [`CsrError::NodeOutOfRange`] for the first edge leaving the graph,
+    /// [`CsrError::Malformed`] for the other violations.
+    pub fn check(&self, nodes: u32) -> Result<(), CsrError> {
+        if self.offsets.len() != self.sources.len() + 1
+            || self.offsets.windows(2).any(|w| w[0] > w[1])
+            || self.offsets.last().copied().unwrap_or(0) as usize != self.targets.len()
+        {
+            return Err(CsrError::Malformed {
+                reason: "a row block's offsets do not match its rows",
+            });
+        }
+        for (i, &s) in self.sources.iter().enumerate() {
+            let row = self.row(i);
+            if row.windows(2).any(|w| w[0] >= w[1]) {
+                return Err(CsrError::Malformed {
+                    reason: "a row block's row is not sorted and distinct",
+                });
+            }
+            // Sorted: the last target is the largest.
+            let last = row.last().copied().unwrap_or(0);
+            if s >= nodes || last >= nodes {
+                return Err(CsrError::NodeOutOfRange {
+                    from: s,
+                    to: last,
+                    nodes,
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Row `i` (of node `sources[i]`).

@@ -36,8 +36,10 @@ pub const PARALLEL_EPS: f64 = 1e-9;
 pub struct PairTerms {
     /// A_ij = |p_i − p_j|.
     pub amplitude: f64,
-    /// β_ij = α_j − atan2(r_i − r_j, q_i − q_j).
-    pub beta: f64,
+    /// cos β_ij, β_ij = α_j − atan2(r_i − r_j, q_i − q_j).
+    pub beta_cos: f64,
+    /// sin β_ij.
+    pub beta_sin: f64,
     /// cos Δ, Δ = α_j − α_i.
     pub cos: f64,
     /// sin Δ.
@@ -51,12 +53,23 @@ pub struct PairTerms {
 impl PairTerms {
     /// The terms of the ordered pair (i, j) of contact lines.
     pub fn new(li: &PinLine, lj: &PinLine) -> PairTerms {
-        let (sin, cos) = (lj.alpha - li.alpha).sin_cos();
+        // Δ = α_j − α_i and β = α_j − γ from the unit vectors: no trigonometry.
+        let (ci, si, cj, sj) = (li.cos_alpha, li.sin_alpha, lj.cos_alpha, lj.sin_alpha);
+        let cos = ci * cj + si * sj;
+        let sin = sj * ci - cj * si;
         let dq = li.q - lj.q;
         let dr = li.r - lj.r;
+        let amplitude = (dq * dq + dr * dr).sqrt();
+        // γ = atan2(dr, dq) (0 for coincident pins, as atan2(0, 0)).
+        let (cg, sg) = if amplitude > 0.0 {
+            (dq / amplitude, dr / amplitude)
+        } else {
+            (1.0, 0.0)
+        };
         PairTerms {
-            amplitude: dq.hypot(dr),
-            beta: lj.alpha - dr.atan2(dq),
+            amplitude,
+            beta_cos: cj * cg + sj * sg,
+            beta_sin: sj * cg - cj * sg,
             cos,
             sin,
             b0: lj.d - li.d * cos,
@@ -71,7 +84,8 @@ impl PairTerms {
 
     /// η_ij(δ, θ): the parameter on L_i of the vertex L_i ∩ L_j.
     pub fn vertex_eta(&self, theta: f64, delta: f64) -> f64 {
-        -(self.amplitude * (theta + self.beta).cos() + self.b0 * delta + self.c0) / self.sin
+        let cos = cos_plus(theta, self.beta_cos, self.beta_sin);
+        -(self.amplitude * cos + self.b0 * delta + self.c0) / self.sin
     }
 }
 
@@ -89,9 +103,7 @@ pub struct CriticalSinusoid {
     pub piece: usize,
     /// A_ij.
     pub amplitude: f64,
-    /// β_ij.
-    pub beta: f64,
-    /// cos β_ij (computed once per pair).
+    /// cos β_ij.
     pub beta_cos: f64,
     /// sin β_ij.
     pub beta_sin: f64,
@@ -112,7 +124,7 @@ pub struct CriticalSinusoid {
 impl CriticalSinusoid {
     /// A_ij cos(θ + β_ij) + B_ij δ + C_ij = C_j at the segment endpoint.
     pub fn value(&self, theta: f64, delta: f64) -> f64 {
-        self.amplitude * (theta + self.beta).cos() + self.b * delta + self.c
+        self.amplitude * cos_plus(theta, self.beta_cos, self.beta_sin) + self.b * delta + self.c
     }
 
     /// The critical δ at θ, −(A_ij cos(θ + β_ij) + C_ij)/B_ij, or `None` when B_ij = 0
@@ -121,7 +133,7 @@ impl CriticalSinusoid {
         if self.b == 0.0 {
             return None;
         }
-        let d = -(self.amplitude * (theta + self.beta).cos() + self.c) / self.b;
+        let d = -(self.amplitude * cos_plus(theta, self.beta_cos, self.beta_sin) + self.c) / self.b;
         d.is_finite().then_some(d)
     }
 
@@ -133,7 +145,7 @@ impl CriticalSinusoid {
         } else {
             self.const_a
         };
-        solve_cos(self.amplitude, self.beta, -k)
+        solve_cos_dir(self.amplitude, [self.beta_cos, self.beta_sin], -k).map(dir_angle)
     }
 }
 
@@ -154,7 +166,6 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Cri
             if t.parallel() {
                 continue;
             }
-            let (beta_sin, beta_cos) = t.beta.sin_cos();
             for side in [ChainSide::Lower, ChainSide::Upper] {
                 for (piece, p) in chains[i].chain(side).iter().enumerate() {
                     out.push(CriticalSinusoid {
@@ -163,9 +174,8 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Cri
                         side,
                         piece,
                         amplitude: t.amplitude,
-                        beta: t.beta,
-                        beta_cos,
-                        beta_sin,
+                        beta_cos: t.beta_cos,
+                        beta_sin: t.beta_sin,
                         b: t.b0 + p.f * t.sin,
                         c: t.c0 + p.g * t.sin,
                         delta_a: p.delta_a,
@@ -181,8 +191,9 @@ pub fn critical_sinusoids(lines: &[PinLine; 3], chains: &[FaceChains; 3]) -> Cri
 }
 
 /// The solutions of `amp`·cos(θ + φ) = `rhs` as unit vectors (cos θ, sin θ), given
-/// (cos φ, sin φ): the same roots as [`solve_cos`] without evaluating an angle, so that a
-/// candidate can be tested (and usually rejected) before its θ is needed.
+/// (cos φ, sin φ): none if |rhs| > amp, one double root when |rhs| = amp. No angle is
+/// evaluated, so that a candidate can be tested (and usually rejected) before its θ is
+/// needed ([`dir_angle`] gives θ ∈ (−π, π]).
 pub fn solve_cos_dir(amp: f64, phase: [f64; 2], rhs: f64) -> impl Iterator<Item = [f64; 2]> {
     let mut out = [None, None];
     if amp > 0.0 && rhs.is_finite() && rhs.abs() <= amp {
@@ -202,15 +213,8 @@ pub fn dir_angle(dir: [f64; 2]) -> f64 {
     super::sinusoid::wrap_angle(dir[1].atan2(dir[0]))
 }
 
-/// Solutions θ ∈ (−π, π] of `amp`·cos(θ + `phase`) = `rhs` (none if |rhs| > amp; one
-/// double root when |rhs| = amp).
-pub fn solve_cos(amp: f64, phase: f64, rhs: f64) -> impl Iterator<Item = f64> {
-    let mut out = [None, None];
-    if amp > 0.0 && rhs.is_finite() && rhs.abs() <= amp {
-        let w = (rhs / amp).clamp(-1.0, 1.0).acos();
-        let a = super::sinusoid::wrap_angle(w - phase);
-        let b = super::sinusoid::wrap_angle(-w - phase);
-        out = [Some(a), (a != b).then_some(b)];
-    }
-    out.into_iter().flatten()
+/// cos(θ + β) from cos β and sin β.
+fn cos_plus(theta: f64, cos_b: f64, sin_b: f64) -> f64 {
+    let (s, c) = theta.sin_cos();
+    c * cos_b - s * sin_b
 }

@@ -24,6 +24,10 @@ pub struct PinLine {
     pub r: f64,
     /// α_i = atan2(b_i, a_i) (0 for a horizontal face).
     pub alpha: f64,
+    /// cos α_i = a_i d_i (kept so that no sine or cosine of α_i is ever evaluated).
+    pub cos_alpha: f64,
+    /// sin α_i = b_i d_i.
+    pub sin_alpha: f64,
     /// d_i = 1/|(a_i, b_i)| (0 for a horizontal face, which has no line).
     pub d: f64,
     /// e_i = d_i (c_i + h_i) (0 for a horizontal face).
@@ -47,6 +51,8 @@ impl PinLine {
                 q,
                 r,
                 alpha: 0.0,
+                cos_alpha: 1.0,
+                sin_alpha: 0.0,
                 d: 0.0,
                 e: 0.0,
                 level,
@@ -58,6 +64,8 @@ impl PinLine {
             q,
             r,
             alpha: f.b.atan2(f.a),
+            cos_alpha: f.a * d,
+            sin_alpha: f.b * d,
             d,
             e: d * level,
             level,
@@ -111,7 +119,7 @@ impl PinLine {
     /// The object-frame point (u, v) of the pin when it sits at parameter η of L_i(δ, θ):
     /// (d_i δ − e_i)(cos α_i, sin α_i) − η(−sin α_i, cos α_i), independent of θ.
     pub fn object_point(&self, delta: f64, eta: f64) -> [f64; 2] {
-        let (s, c) = self.alpha.sin_cos();
+        let (s, c) = (self.sin_alpha, self.cos_alpha);
         let off = self.d * delta - self.e;
         [off * c + eta * s, off * s - eta * c]
     }
@@ -123,22 +131,9 @@ impl PinLine {
         if self.horizontal {
             return [0.0, self.level];
         }
-        let (s, c) = self.alpha.sin_cos();
-        self.eta_delta_sc(uv, s, c)
-    }
-
-    fn eta_delta_sc(&self, uv: [f64; 2], s: f64, c: f64) -> [f64; 2] {
+        let (s, c) = (self.sin_alpha, self.cos_alpha);
         let eta = uv[0] * s - uv[1] * c;
         let delta = (uv[0] * c + uv[1] * s + self.e) / self.d;
         [eta, delta]
-    }
-
-    /// [`PinLine::eta_delta`] of every point of a polygon (one sin/cos for all of them).
-    pub fn eta_delta_all(&self, uvs: &[[f64; 2]]) -> Vec<[f64; 2]> {
-        if self.horizontal {
-            return vec![[0.0, self.level]; uvs.len()];
-        }
-        let (s, c) = self.alpha.sin_cos();
-        uvs.iter().map(|&uv| self.eta_delta_sc(uv, s, c)).collect()
     }
 }
