@@ -7,6 +7,7 @@
 //! (x, y)·N_i and each triangle to its thresholds y_i: inside ⇔ dominance.
 
 use super::csr::{Csr, CsrError};
+use super::hits::{Hit, rows_from_hits};
 use super::nodes::{Layer, NodeSet, node_pose};
 use super::rows::RowBlock;
 use crate::dominance::dominance_pairs;
@@ -54,17 +55,6 @@ struct Scratch {
     hits: Vec<Hit>,
 }
 
-/// A dominance pair: the grasp at position `pos` of the point layer, shifted by
-/// Δ = (dq, dr) relative to grasp `h`, lies in the ICS of `h`. It stands for the edges
-/// (g, σ) → (h, σ − Δ) of every σ that fits both on the plate.
-#[derive(Debug, Clone, Copy)]
-struct Hit {
-    h: u32,
-    dq: i32,
-    dr: i32,
-    pos: u32,
-}
-
 /// What the edges of one point layer need.
 struct GraphInput<'a> {
     grasps: &'a [Grasp],
@@ -75,8 +65,7 @@ struct GraphInput<'a> {
 
 /// Edges from the points of layer `a` to the triangles of the layers `family` (layers
 /// of one bottom and one face triple: their edge normals are the same), appended to
-/// `out` as (local source, target): one dominance problem for the whole family. The
-/// local index of node (a.grasps[p], σ) is `base[p]` + its index among the grasp's nodes.
+/// `sc.hits` as dominance pairs: one dominance problem for the whole family.
 ///
 /// Shifting both nodes by the same vector changes neither side of the test, so whether
 /// s = (g, σ) lies in the ICS of s′ = (g′, σ′) depends only on Δ = σ − σ′. The points
@@ -201,84 +190,6 @@ fn shift_window(
     (q0 <= q1).then_some((q0 as i64, q1 as i64))
 }
 
-/// The block of a hit: the point grasp, the local index of its node at σ = (0, 0) and its
-/// row stride, the target grasp's node at σ − Δ = (0, 0) and stride, and the σ ranges
-/// (σq in `q`, σr in `r`) for which both nodes fit the plate. `None` for the self-loop.
-fn hit_block(input: &GraphInput<'_>, a: &Layer, base: &[u32], hit: &Hit) -> Option<Block> {
-    let (grasps, nodes) = (input.grasps, input.nodes);
-    let k = nodes.k as i64;
-    let g = a.grasps[hit.pos as usize];
-    let (dq, dr) = (hit.dq as i64, hit.dr as i64);
-    if g == hit.h && dq == 0 && dr == 0 {
-        return None;
-    }
-    let (wg, hg) = grasps[g as usize].extent();
-    let (wh, hh) = grasps[hit.h as usize].extent();
-    let (wg, hg, wh, hh) = (wg as i64, hg as i64, wh as i64, hh as i64);
-    // σ valid for g: [0, K−1−W_g]; σ − Δ valid for h: [Δ, K−1−W_h+Δ].
-    Some(Block {
-        source0: base[hit.pos as usize] as i64,
-        source_stride: k - wg,
-        target0: nodes.first[hit.h as usize] as i64 - dr * (k - wh) - dq,
-        target_stride: k - wh,
-        q: (dq.max(0), (k - 1 - wg).min(k - 1 - wh + dq)),
-        r: (dr.max(0), (k - 1 - hg).min(k - 1 - hh + dr)),
-    })
-}
-
-/// See [`hit_block`]: source (σ) = `source0 + σr·source_stride + σq`, target likewise.
-#[derive(Debug, Clone, Copy)]
-struct Block {
-    source0: i64,
-    source_stride: i64,
-    target0: i64,
-    target_stride: i64,
-    q: (i64, i64),
-    r: (i64, i64),
-}
-
-/// Calls `run(first, end)` for each plate row of each hit's block: the local sources
-/// `first..end` (consecutive) each get one edge.
-fn for_each_block_row(
-    input: &GraphInput<'_>,
-    a: &Layer,
-    base: &[u32],
-    hits: &[Hit],
-    mut run: impl FnMut(usize, usize),
-) {
-    for b in hits.iter().filter_map(|h| hit_block(input, a, base, h)) {
-        if b.q.0 > b.q.1 {
-            continue;
-        }
-        for sr in b.r.0..=b.r.1 {
-            let s = b.source0 + sr * b.source_stride;
-            run((s + b.q.0) as usize, (s + b.q.1 + 1) as usize);
-        }
-    }
-}
-
-/// Calls `edge(local source, target)` for every edge of the hits. Sorted by
-/// (h, −Δr, −Δq), the hits give every source its targets in increasing order: node
-/// (h, σ − Δ) is `first[h] + (σr − Δr)(K − W_h) + σq − Δq`, and two hits never give the
-/// same edge (h and Δ determine the target of a source).
-fn for_each_edge(
-    input: &GraphInput<'_>,
-    a: &Layer,
-    base: &[u32],
-    hits: &[Hit],
-    mut edge: impl FnMut(usize, u32),
-) {
-    for b in hits.iter().filter_map(|h| hit_block(input, a, base, h)) {
-        for sr in b.r.0..=b.r.1 {
-            let s = b.source0 + sr * b.source_stride;
-            let t = b.target0 + sr * b.target_stride;
-            for sq in b.q.0..=b.q.1 {
-                edge((s + sq) as usize, (t + sq) as u32);
-            }
-        }
-    }
-}
-
 /// The rows of every node of layer `a`: its edges to the layers of its bottom.
 fn layer_rows(
     input: &GraphInput<'_>,
@@ -296,35 +207,7 @@ fn layer_rows(
     for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
         layer_family_edges(input, a, fam, sc);
     }
-    sc.hits.sort_unstable_by_key(|h| (h.h, -h.dr, -h.dq));
-    // Row lengths first: a hit adds one edge to each source of its block, a run of
-    // consecutive local indices per plate row, so a difference array counts them in
-    // O(rows of the block). Then the rows are written in place.
-    let n = sources.len();
-    let mut diff = vec![0i64; n + 1];
-    for_each_block_row(input, a, &base, &sc.hits, |s0, s1| {
-        diff[s0] += 1;
-        diff[s1] -= 1;
-    });
-    let mut offsets = Vec::with_capacity(n + 1);
-    offsets.push(0u32);
-    let (mut len, mut total) = (0i64, 0i64);
-    for d in &diff[..n] {
-        len += d;
-        total += len;
-        offsets.push(total as u32);
-    }
-    let mut next = offsets.clone();
-    let mut targets = vec![0u32; offsets[sources.len()] as usize];
-    for_each_edge(input, a, &base, &sc.hits, |s, t| {
-        targets[next[s] as usize] = t;
-        next[s] += 1;
-    });
-    RowBlock {
-        sources,
-        offsets,
-        targets,
-    }
+    rows_from_hits(input.grasps, input.nodes, a, sources, &base, &mut sc.hits)
 }
 
 /// Layers grouped by bottom and face triple (each group shares its edge normals).

@@ -3,12 +3,14 @@
 //! swapping the pins and closing to δ′0 moves the part from s to s′.
 //!
 //! - [`nodes`]: node layout and layers, ICS of every grasp.
-//! - [`build`]: edges by 3-D dominance, and the brute-force reference.
+//! - [`build`]: edges by 3-D dominance, and the brute-force reference; `hits`: the
+//!   edge blocks of the dominance pairs, written as rows.
 //! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from.
 //! - [`persist`]: the versioned artifact.
 
 pub mod build;
 pub mod csr;
+mod hits;
 pub mod nodes;
 pub mod persist;
 pub mod rows;

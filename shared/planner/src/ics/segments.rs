@@ -93,7 +93,8 @@ impl FaceChains {
                 delta_max: f64::NEG_INFINITY,
             };
         }
-        let pts: Vec<[f64; 2]> = face.polygon.iter().map(|&p| line.eta_delta(p)).collect();
+        let pts: smallvec::SmallVec<[[f64; 2]; 8]> =
+            face.polygon.iter().map(|&p| line.eta_delta(p)).collect();
         let (mut kmin, mut kmax) = (0, 0);
         for (k, p) in pts.iter().enumerate() {
             if p[1] < pts[kmin][1] {
