@@ -17,13 +17,12 @@ use common::{median_time, ms, part};
 use criterion::{Criterion, criterion_group};
 use pingrip_geometry::Part;
 use pingrip_planner::graph::build::{build_edges, build_edges_brute};
-use pingrip_planner::graph::nodes::{NodeSet, ics_input};
+use pingrip_planner::graph::nodes::{self, NodeSet};
 use pingrip_planner::graph::{ManipulationGraph, persist};
 use pingrip_planner::grasp::Grasp;
 use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::ics::{self, Ics};
+use pingrip_planner::ics::Ics;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
-use rayon::prelude::*;
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -78,10 +77,7 @@ fn cases() -> Vec<Case> {
 
 fn regions(c: &Case) -> Vec<Ics> {
     let step = c.gripper.step();
-    c.grasps
-        .par_iter()
-        .map(|g| ics::compute(&ics_input(&c.prep, g, step)))
-        .collect()
+    nodes::regions(&c.prep, &c.grasps, step)
 }
 
 fn build(c: &Case) -> ManipulationGraph {

@@ -21,7 +21,6 @@ use crate::ics::Ics;
 use crate::prepared::PreparedPart;
 use csr::{Csr, CsrError};
 use nodes::NodeSet;
-use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
 /// How long each phase of a build took.
@@ -62,10 +61,7 @@ impl ManipulationGraph {
         let ((regions, t_ics), (nodes, t_nodes)) = rayon::join(
             || {
                 let t = Instant::now();
-                let regions: Vec<Ics> = grasps
-                    .par_iter()
-                    .map(|g| crate::ics::compute(&nodes::ics_input(prep, g, step)))
-                    .collect();
+                let regions = nodes::regions(prep, &grasps, step);
                 (regions, t.elapsed())
             },
             || {

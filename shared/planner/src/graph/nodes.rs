@@ -2,8 +2,9 @@
 //! layers (one per bottom and prototype: a layer shares one orientation θ).
 
 use crate::grasp::Grasp;
-use crate::ics::{self, IcsInput};
+use crate::ics::{self, Ics, IcsInput};
 use crate::prepared::PreparedPart;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A layer key: bottom and prototype.
@@ -122,28 +123,59 @@ pub fn node_pose(grasps: &[Grasp], node: &Node) -> [f64; 3] {
 
 /// The ICS input of a grasp (its pins at the prototype placement).
 pub fn ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64) -> IcsInput {
+    let empty = || ics::PinFace {
+        a: 0.0,
+        b: 0.0,
+        c: 0.0,
+        polygon: Vec::new(),
+    };
+    let mut input = IcsInput {
+        pins: [[0.0; 2]; 3],
+        heights: [0.0; 3],
+        faces: [empty(), empty(), empty()],
+        mu: [0.0; 3],
+        theta0: 0.0,
+        x0: 0.0,
+        y0: 0.0,
+        delta0: 0.0,
+    };
+    fill_ics_input(prep, grasp, step, &mut input);
+    input
+}
+
+/// [`ics_input`] written over `input`, reusing its polygon buffers.
+pub fn fill_ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64, input: &mut IcsInput) {
     let bottom = &prep.bottoms[grasp.bottom as usize];
-    let faces = grasp.pins.map(|p| {
+    for (face, p) in input.faces.iter_mut().zip(&grasp.pins) {
         let f = bottom
             .pin_faces
             .iter()
             .find(|f| f.face as u32 == p.face)
             .expect("a grasp's faces are pin faces of its bottom");
-        ics::PinFace {
-            a: f.a,
-            b: f.b,
-            c: f.c,
-            polygon: f.polygon.pts.clone(),
-        }
-    });
-    IcsInput {
-        pins: grasp.pins.map(|p| [p.q as f64, p.r as f64]),
-        heights: grasp.pins.map(|p| p.h as f64 * step),
-        faces,
-        mu: grasp.mu,
-        theta0: grasp.theta,
-        x0: grasp.x,
-        y0: grasp.y,
-        delta0: grasp.delta,
+        (face.a, face.b, face.c) = (f.a, f.b, f.c);
+        face.polygon.clear();
+        face.polygon.extend_from_slice(&f.polygon.pts);
     }
+    input.pins = grasp.pins.map(|p| [p.q as f64, p.r as f64]);
+    input.heights = grasp.pins.map(|p| p.h as f64 * step);
+    input.mu = grasp.mu;
+    input.theta0 = grasp.theta;
+    input.x0 = grasp.x;
+    input.y0 = grasp.y;
+    input.delta0 = grasp.delta;
+}
+
+/// The maximal ICS of every grasp, in parallel (each worker reuses one input buffer).
+pub fn regions(prep: &PreparedPart, grasps: &[Grasp], step: f64) -> Vec<Ics> {
+    grasps
+        .par_iter()
+        .map_init(
+            || None::<IcsInput>,
+            |buf, g| {
+                let input = buf.get_or_insert_with(|| ics_input(prep, g, step));
+                fill_ics_input(prep, g, step, input);
+                ics::compute(input)
+            },
+        )
+        .collect()
 }
