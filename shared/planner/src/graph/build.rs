@@ -251,7 +251,7 @@ pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result
         .par_iter()
         .map_init(Scratch::default, |sc, a| layer_rows(&input, &fams, a, sc))
         .collect();
-    Csr::from_row_blocks(nodes.nodes.len() as u32, &blocks)
+    Csr::from_own_row_blocks(nodes.nodes.len() as u32, &blocks)
 }
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with

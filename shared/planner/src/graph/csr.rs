@@ -185,8 +185,23 @@ impl Csr {
     /// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
     /// ```
     pub fn from_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
-        const NONE: (u32, u32) = (u32::MAX, 0);
         blocks.par_iter().try_for_each(|b| b.check(nodes))?;
+        Self::concat_row_blocks(nodes, blocks)
+    }
+
+    /// [`Csr::from_row_blocks`] for blocks the planner built itself and knows canonical
+    /// (checked in debug builds, so in the tests, which compare them with the brute
+    /// force): skips a pass over every edge.
+    pub(crate) fn from_own_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
+        if cfg!(debug_assertions) {
+            blocks.par_iter().try_for_each(|b| b.check(nodes))?;
+        }
+        Self::concat_row_blocks(nodes, blocks)
+    }
+
+    /// The rows of checked blocks, in node order. Nodes in no block get none.
+    fn concat_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
+        const NONE: (u32, u32) = (u32::MAX, 0);
         let n = nodes as usize;
         let mut row_of = vec![NONE; n];
         for (b, block) in blocks.iter().enumerate() {

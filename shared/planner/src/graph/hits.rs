@@ -43,12 +43,17 @@ pub(super) fn rows_from_hits(
         a,
         base,
     };
+    let blocks: Vec<Block> = hits
+        .iter()
+        .filter_map(|h| hit_block(&ctx, h))
+        .filter(|b| b.q.0 <= b.q.1 && b.r.0 <= b.r.1)
+        .collect();
     // Row lengths first: a hit adds one edge to each source of its block, a run of
     // consecutive local indices per plate row, so a difference array counts them in
     // O(rows of the block). Then the rows are written in place.
     let n = sources.len();
     let mut diff = vec![0i64; n + 1];
-    for_each_block_row(&ctx, hits, |s0, s1| {
+    for_each_block_row(&blocks, |s0, s1| {
         diff[s0] += 1;
         diff[s1] -= 1;
     });
@@ -62,7 +67,7 @@ pub(super) fn rows_from_hits(
     }
     let mut next = offsets.clone();
     let mut targets = vec![0u32; offsets[sources.len()] as usize];
-    for_each_edge(&ctx, hits, |s, t| {
+    for_each_edge(&blocks, |s, t| {
         targets[next[s] as usize] = t;
         next[s] += 1;
     });
@@ -114,13 +119,10 @@ struct Block {
     r: (i64, i64),
 }
 
-/// Calls `run(first, end)` for each plate row of each hit's block: the local sources
+/// Calls `run(first, end)` for each plate row of each (non-empty) block: the local sources
 /// `first..end` (consecutive) each get one edge.
-fn for_each_block_row(ctx: &Ctx<'_>, hits: &[Hit], mut run: impl FnMut(usize, usize)) {
-    for b in hits.iter().filter_map(|h| hit_block(ctx, h)) {
-        if b.q.0 > b.q.1 {
-            continue;
-        }
+fn for_each_block_row(blocks: &[Block], mut run: impl FnMut(usize, usize)) {
+    for b in blocks {
         for sr in b.r.0..=b.r.1 {
             let s = b.source0 + sr * b.source_stride;
             run((s + b.q.0) as usize, (s + b.q.1 + 1) as usize);
@@ -128,12 +130,12 @@ fn for_each_block_row(ctx: &Ctx<'_>, hits: &[Hit], mut run: impl FnMut(usize, us
     }
 }
 
-/// Calls `edge(local source, target)` for every edge of the hits. Sorted by
-/// (h, −Δr, −Δq), the hits give every source its targets in increasing order: node
+/// Calls `edge(local source, target)` for every edge of the blocks. From hits sorted by
+/// (h, −Δr, −Δq), the blocks give every source its targets in increasing order: node
 /// (h, σ − Δ) is `first[h] + (σr − Δr)(K − W_h) + σq − Δq`, and two hits never give the
 /// same edge (h and Δ determine the target of a source).
-fn for_each_edge(ctx: &Ctx<'_>, hits: &[Hit], mut edge: impl FnMut(usize, u32)) {
-    for b in hits.iter().filter_map(|h| hit_block(ctx, h)) {
+fn for_each_edge(blocks: &[Block], mut edge: impl FnMut(usize, u32)) {
+    for b in blocks {
         for sr in b.r.0..=b.r.1 {
             let s = b.source0 + sr * b.source_stride;
             let t = b.target0 + sr * b.target_stride;
