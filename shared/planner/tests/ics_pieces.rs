@@ -287,7 +287,7 @@ fn assert_finite(r: &ics::Ics) {
         r.sinusoid.alpha,
     ];
     for l in &r.lines {
-        v.extend([l.alpha, l.d, l.e, l.level]);
+        v.extend([l.alpha(), l.d, l.e, l.level]);
     }
     for t in [-3.0, 0.0, 1.0, 3.0] {
         v.extend(r.edge_normals(t).iter().flatten());
@@ -366,7 +366,7 @@ fn ics_b_zero_faces_match_the_twin() {
         let t = PairTerms::new(&li, &lj);
         // B = d_j − d_i cos Δ + f sin Δ = 0.
         let f = -t.b0 / t.sin;
-        let (sa, ca) = li.alpha.sin_cos();
+        let (sa, ca) = li.alpha().sin_cos();
         // Object-frame direction of increasing δ along η = f δ + g, and the η direction.
         let u1 = [li.d * ca + f * sa, li.d * sa - f * ca];
         let u1n = u1[0].hypot(u1[1]);

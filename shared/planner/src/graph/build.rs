@@ -197,17 +197,16 @@ fn layer_rows(
     a: &Layer,
     sc: &mut Scratch,
 ) -> RowBlock {
-    let mut sources = Vec::new();
-    let mut base = Vec::with_capacity(a.grasps.len());
-    for &g in &a.grasps {
-        base.push(sources.len() as u32);
-        sources.extend(input.nodes.of_grasp(g));
-    }
+    let sources: Vec<u32> = a
+        .grasps
+        .iter()
+        .flat_map(|&g| input.nodes.of_grasp(g))
+        .collect();
     sc.hits.clear();
     for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
         layer_family_edges(input, a, fam, sc);
     }
-    rows_from_hits(input.grasps, input.nodes, a, sources, &base, &mut sc.hits)
+    rows_from_hits(input.grasps, input.nodes, a, sources, &mut sc.hits)
 }
 
 /// Layers grouped by bottom and face triple (each group shares its edge normals).

@@ -21,7 +21,7 @@ use pingrip_geometry::Part;
 use std::path::Path;
 
 /// Bumped whenever the planner's output for the same inputs may change.
-pub const ALGORITHM_VERSION: u32 = 3;
+pub const ALGORITHM_VERSION: u32 = 4;
 
 /// The key of a part + gripper (+ `--paper`) graph.
 pub fn artifact_key(part: &Part, gripper: &Gripper, paper: bool) -> ArtifactKey {

@@ -22,9 +22,8 @@ pub struct PinLine {
     pub q: f64,
     /// Pin position r_i.
     pub r: f64,
-    /// α_i = atan2(b_i, a_i) (0 for a horizontal face).
-    pub alpha: f64,
-    /// cos α_i = a_i d_i (kept so that no sine or cosine of α_i is ever evaluated).
+    /// cos α_i = a_i d_i, α_i = atan2(b_i, a_i) (α_i = 0 for a horizontal face). The
+    /// angle itself is never needed: [`PinLine::alpha`] gives it.
     pub cos_alpha: f64,
     /// sin α_i = b_i d_i.
     pub sin_alpha: f64,
@@ -43,14 +42,14 @@ impl PinLine {
     /// The constants of pin `i` of `input`.
     pub fn new(input: &IcsInput, i: usize) -> PinLine {
         let f = &input.faces[i];
-        let grad = f.a.hypot(f.b);
+        // |(a, b)| (face gradients are O(1): no overflow for `hypot` to guard against).
+        let grad = (f.a * f.a + f.b * f.b).sqrt();
         let level = f.c + input.heights[i];
         let [q, r] = input.pins[i];
         if grad.is_nan() || grad <= HORIZONTAL_EPS {
             return PinLine {
                 q,
                 r,
-                alpha: 0.0,
                 cos_alpha: 1.0,
                 sin_alpha: 0.0,
                 d: 0.0,
@@ -63,7 +62,6 @@ impl PinLine {
         PinLine {
             q,
             r,
-            alpha: f.b.atan2(f.a),
             cos_alpha: f.a * d,
             sin_alpha: f.b * d,
             d,
@@ -71,6 +69,11 @@ impl PinLine {
             level,
             horizontal: false,
         }
+    }
+
+    /// α_i = atan2(b_i, a_i), the direction of the face gradient (0 for a horizontal face).
+    pub fn alpha(&self) -> f64 {
+        self.sin_alpha.atan2(self.cos_alpha)
     }
 
     /// The constants of the three pins.
@@ -84,8 +87,12 @@ impl PinLine {
         if self.horizontal {
             return [0.0, 0.0];
         }
-        let (s, c) = (theta + self.alpha).sin_cos();
-        [c, s]
+        let (s, c) = theta.sin_cos();
+        // Rot(θ)(cos α, sin α).
+        [
+            c * self.cos_alpha - s * self.sin_alpha,
+            s * self.cos_alpha + c * self.sin_alpha,
+        ]
     }
 
     /// y_i(θ, δ) = (q_i, r_i)·N_i + e_i − d_i δ, so that C_i ≥ 0 ⇔ (x, y)·N_i ≥ y_i.

@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 pub use delta_star::{Critical, CriticalKind};
 pub use input::{IcsInput, InputError, PinFace};
 pub use line::PinLine;
-pub use segments::{ChainPiece, ChainSide, FaceChains};
+pub use segments::{Chain, ChainPiece, ChainSide, FaceChains};
 pub use sinusoid::{OrientationRange, Sinusoid};
 
 /// Slack of [`Ics::contains_pose`] on each C_i (grid units).

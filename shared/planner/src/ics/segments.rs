@@ -66,14 +66,18 @@ impl ChainPiece {
     }
 }
 
+/// The pieces of one chain, inline up to four (a triangle's chains have one or two):
+/// a region allocates nothing for its chains.
+pub type Chain = smallvec::SmallVec<[ChainPiece; 4]>;
+
 /// The two chains of one face: E_i(δ, θ) = {η : η'(δ) ≤ η ≤ η''(δ)} for
 /// δ ∈ [`delta_min`](Self::delta_min), [`delta_max`](Self::delta_max), empty outside.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FaceChains {
     /// Pieces of η'(δ), increasing δ.
-    pub lower: Vec<ChainPiece>,
+    pub lower: Chain,
     /// Pieces of η''(δ), increasing δ.
-    pub upper: Vec<ChainPiece>,
+    pub upper: Chain,
     /// The lowest δ at which the pin touches the face.
     pub delta_min: f64,
     /// The highest δ at which the pin touches the face.
@@ -87,8 +91,8 @@ impl FaceChains {
         let n = face.polygon.len();
         if line.horizontal || n < 3 {
             return FaceChains {
-                lower: Vec::new(),
-                upper: Vec::new(),
+                lower: Chain::new(),
+                upper: Chain::new(),
                 delta_min: f64::INFINITY,
                 delta_max: f64::NEG_INFINITY,
             };
@@ -105,7 +109,7 @@ impl FaceChains {
             }
         }
         let walk = |step: usize| {
-            let mut pieces = Vec::new();
+            let mut pieces = Chain::new();
             let mut k = kmin;
             while k != kmax {
                 let next = (k + step) % n;

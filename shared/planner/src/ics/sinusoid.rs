@@ -81,7 +81,7 @@ impl Sinusoid {
             s += w * (-f.b * q + f.a * r);
             b += w * (f.c + input.heights[i]);
         }
-        let amplitude = c.hypot(s);
+        let amplitude = (c * c + s * s).sqrt();
         let alpha = s.atan2(c);
         Sinusoid {
             amplitude,
