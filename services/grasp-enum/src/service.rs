@@ -192,6 +192,10 @@ impl Handler for GraspEnum {
             // Validate, start enumerating, then store: the enumeration (on the worker)
             // overlaps the store writes, and `Accepted` still goes out only once the job
             // is stored (what the client relies on to survive restarts).
+            #[allow(
+                clippy::result_large_err,
+                reason = "the wire record is sent as is; one per rejected job"
+            )]
             let result = self.validate(&header, sample.payload()).and_then(|stored| {
                 // A repeated submission of a job this shard already holds.
                 if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
