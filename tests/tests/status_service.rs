@@ -83,7 +83,10 @@ fn unknown_schema_version_gets_a_clear_error_reply() {
         WireError::Remote { code, message } => {
             assert_eq!(code, ErrorCode::SchemaMismatch);
             assert!(
-                message.contains("schema version 8 is not supported"),
+                message.contains(&format!(
+                    "schema version {} is not supported",
+                    SCHEMA_VERSION + 7
+                )),
                 "{message}"
             );
         }

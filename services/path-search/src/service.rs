@@ -148,21 +148,23 @@ impl PathSearch {
         }
     }
 
-    /// Streams a plan (or the error) back.
+    /// Streams a plan (or the error) back: each reply slice is loaned and the wire steps
+    /// written straight into it (no intermediate vector).
     fn reply(&self, active: &Active, started: Instant, result: Result<Plan, QueryError>) {
         let req = *active.payload();
         let job = req.graph_id;
-        let steps: Vec<PlanStep> = match result.and_then(|plan| {
-            plan.steps
-                .iter()
-                .map(crate::steps::to_wire)
-                .collect::<Option<Vec<_>>>()
-                .ok_or((
+        let result = result.and_then(|plan| {
+            if plan.steps.iter().all(crate::steps::fits_wire) {
+                Ok(plan)
+            } else {
+                Err((
                     ErrorCode::Internal,
                     "a plan step does not fit the wire format".into(),
                 ))
-        }) {
-            Ok(s) => s,
+            }
+        });
+        let plan = match result {
+            Ok(p) => p,
             Err((code, msg)) => {
                 warn!(job, from = req.from_node, to = req.to_node, error = %msg, "plan request refused");
                 reply_error(active, job, code, &msg);
@@ -170,15 +172,17 @@ impl PathSearch {
                 return;
             }
         };
+        let steps = &plan.steps;
         let total = steps.len().div_ceil(STEPS_PER_REPLY).max(1) as u32;
         for seq in 0..total {
             let lo = (seq as usize * STEPS_PER_REPLY).min(steps.len());
             let chunk = &steps[lo..(lo + STEPS_PER_REPLY).min(steps.len())];
             let sent = active.loan_slice_uninit(chunk.len()).map(|mut r| {
-                let mut header = ReplyHeader::ok(MessageKind::PlanReply, job);
-                header.wire = header.wire.with_seq(seq, total);
-                *r.user_header_mut() = header;
-                r.write_from_fn(|i| chunk[i]).send()
+                // The loan wrote `ReplyHeader::default()` (no error): set the stream header.
+                r.user_header_mut().wire =
+                    WireHeader::new(MessageKind::PlanReply, job).with_seq(seq, total);
+                r.write_from_fn(|i| crate::steps::to_wire(&chunk[i]).unwrap_or_default())
+                    .send()
             });
             match sent {
                 Ok(Ok(())) => {}
@@ -187,7 +191,7 @@ impl PathSearch {
             }
         }
         self.notify();
-        info!(
+        debug!(
             job,
             from = req.from_node,
             to = req.to_node,

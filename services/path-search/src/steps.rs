@@ -2,6 +2,13 @@
 use pingrip_planner::plan::{PinCommand, PlanStep as Step};
 use pingrip_wire::{MAX_STEP_PINS, PinRef, PinSetting, PlanStep, Pose2};
 
+/// Whether [`to_wire`] takes `s` (checked before a reply slice is loaned).
+pub fn fits_wire(s: &Step) -> bool {
+    s.retract.len() <= MAX_STEP_PINS
+        && s.set.len() <= MAX_STEP_PINS
+        && s.set.iter().all(|p| p.h >= 0)
+}
+
 /// The wire form of a planner step; `None` when it retracts more pins than a wire step
 /// holds or a pin extension is negative (the planner never produces either).
 pub fn to_wire(s: &Step) -> Option<PlanStep> {

@@ -18,7 +18,7 @@ mod demo;
 mod error;
 
 pub use cell::{Cell, CellOptions, exe_dir};
-pub use client::{Client, JobResult, JobSpec, Progress, RESUBMIT_AFTER, new_job_id};
+pub use client::{Client, JobResult, JobSpec, NOTIFY_AFTER, Progress, RESUBMIT_AFTER, new_job_id};
 pub use demo::{
     DemoOptions, DemoReport, TETRAHEDRON, binaries_present, demo, farthest_from, pick_endpoints,
     wait_running,

@@ -4,8 +4,10 @@ use iceoryx2::prelude::ZeroCopySend;
 
 use crate::grasp::Pose2;
 
-/// Maximum pins one step retracts or sets.
-pub const MAX_STEP_PINS: usize = 8;
+/// Maximum pins one step retracts or sets (a grasp has 3 pins; one spare). Schema 2
+/// cut this from 8: a step is 144 bytes instead of 240, and a plan reply is written
+/// into and read from shared memory once per query.
+pub const MAX_STEP_PINS: usize = 4;
 
 /// A plan query between two nodes of a built graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ZeroCopySend)]

@@ -7,7 +7,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 1);
+    assert_eq!(SCHEMA_VERSION, 2);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -68,7 +68,7 @@ fn schema_is_pinned() {
         ("GraspRecord", 168, 8),
         ("GraphNode", 16, 4),
         ("PlanRequest", 24, 8),
-        ("PlanStep", 240, 8),
+        ("PlanStep", 144, 8),
         ("GripperState", 80, 8),
         ("ChildStatus", 88, 8),
         ("StatusQuery", 48, 8),
@@ -115,10 +115,10 @@ fn unknown_schema_version_is_rejected_with_a_clear_error() {
             expected: SCHEMA_VERSION
         }
     );
-    assert!(
-        err.to_string()
-            .contains("schema version 2 is not supported")
-    );
+    assert!(err.to_string().contains(&format!(
+        "schema version {} is not supported",
+        SCHEMA_VERSION + 1
+    )));
 }
 
 #[test]

@@ -25,6 +25,8 @@ use crate::error::{ClientError, ClientResult};
 
 mod requests;
 
+pub use requests::NOTIFY_AFTER;
+
 /// A job's progress, as reported to [`Client::wait_graph`]'s callback.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {

@@ -4,6 +4,11 @@
 #[allow(clippy::wildcard_imports)] // the parent module's ports and wire types
 use super::*;
 
+/// How long [`Client::plan`] polls for an answer from a spinning replica before it
+/// notifies `pingrip/plan` to wake a blocked one (a replica within its spin budget
+/// answers in 5–15 µs).
+pub const NOTIFY_AFTER: Duration = Duration::from_micros(20);
+
 impl Client {
     /// A plan from node `from` to node `to` of graph `graph` (fewest steps, or
     /// `fastest`: least actuation time). Retries when the answering replicas vanish
@@ -48,30 +53,62 @@ impl Client {
                 .write_payload(req)
                 .send()
                 .map_err(iox_err("send a plan request"))?;
-            let _ = self.plan_notify.notify();
-            let mut streams: HashMap<u128, BTreeMap<u32, (ReplyHeader, Vec<PlanStep>)>> =
-                HashMap::new();
+            // A replica inside its spin budget answers in a few µs without a wake-up:
+            // notify (a syscall, and a preemption point on a loaded machine) only when
+            // no answer came within `NOTIFY_AFTER`, or at once when this client does
+            // not spin that long itself.
+            let sent = Instant::now();
+            let mut notified = self.spin_budget < 2 * NOTIFY_AFTER;
+            if notified {
+                let _ = self.plan_notify.notify();
+            }
+            let plan_notify = &self.plan_notify;
+            // Streams of more than one reply slice, per answering replica (rare: a plan
+            // longer than `STEPS_PER_REPLY` steps); a one-slice reply is returned as is.
+            let mut streams: Vec<(u128, BTreeMap<u32, Vec<PlanStep>>)> = Vec::new();
+            let mut polls: u32 = 0;
+            let spin_budget = self.spin_budget;
             let result = pingrip_runtime::spin_then_wait(
                 self.spin_budget,
                 timeout.saturating_sub(start.elapsed()),
                 Some(&self.plan_wake),
                 || -> ClientResult<Option<Option<ClientResult<Vec<PlanStep>>>>> {
+                    if !notified && sent.elapsed() >= NOTIFY_AFTER {
+                        notified = true;
+                        let _ = plan_notify.notify();
+                    }
                     while let Some(resp) =
                         pending.receive().map_err(iox_err("receive a plan reply"))?
                     {
-                        let h = *resp.user_header();
+                        let h = resp.user_header();
                         if let Err(e) = h.check(MessageKind::PlanReply) {
                             return Ok(Some(Some(Err(ClientError::from_wire("path-search", e)))));
                         }
-                        let s = streams.entry(resp.origin().value()).or_default();
-                        s.insert(h.wire.seq, (h, resp.payload().to_vec()));
-                        let total = h.wire.total;
+                        let (seq, total) = (h.wire.seq, h.wire.total);
+                        if total == 1 && seq == 0 {
+                            return Ok(Some(Some(Ok(resp.payload().to_vec()))));
+                        }
+                        let origin = resp.origin().value();
+                        let i = match streams.iter().position(|(o, _)| *o == origin) {
+                            Some(i) => i,
+                            None => {
+                                streams.push((origin, BTreeMap::new()));
+                                streams.len() - 1
+                            }
+                        };
+                        let s = &mut streams[i].1;
+                        s.insert(seq, resp.payload().to_vec());
                         if s.len() as u32 == total && s.keys().copied().eq(0..total) {
-                            let steps = s.values().flat_map(|(_, v)| v.iter().copied()).collect();
+                            let steps = std::mem::take(s).into_values().flatten().collect();
                             return Ok(Some(Some(Ok(steps))));
                         }
                     }
-                    if pending.number_of_server_connections() == 0 || !pending.is_connected() {
+                    // Whether the replicas are still there: not on every spin (it reads
+                    // the service's connection state), but on every poll once blocking.
+                    polls = polls.wrapping_add(1);
+                    if (polls.is_multiple_of(64) || start.elapsed() >= spin_budget)
+                        && (pending.number_of_server_connections() == 0 || !pending.is_connected())
+                    {
                         return Ok(Some(None));
                     }
                     Ok(None)
