@@ -42,6 +42,46 @@ impl TopRange {
     }
 }
 
+/// What the edges need of one region grasp of a family, packed: its range test at δ* and
+/// its threshold constants, y_i = q_i N_i,x + r_i N_i,y + c_i with c_i = e_i − d_i δ*
+/// (c_i = level_i − δ* and N_i = 0 for a horizontal face, as in `Ics::thresholds`).
+#[derive(Debug, Clone, Copy)]
+struct RegionItem {
+    grasp: u32,
+    top: TopRange,
+    q: [f64; 3],
+    r: [f64; 3],
+    c: [f64; 3],
+}
+
+impl RegionItem {
+    fn new(grasp: u32, r: &Ics) -> RegionItem {
+        let l = &r.lines;
+        RegionItem {
+            grasp,
+            top: TopRange::new(r),
+            q: l.map(|l| l.q),
+            r: l.map(|l| l.r),
+            c: l.map(|l| {
+                if l.horizontal {
+                    l.level - r.delta_star
+                } else {
+                    l.e - l.d * r.delta_star
+                }
+            }),
+        }
+    }
+}
+
+/// The layers of one bottom and face triple (their edge normals are the same) and their
+/// region grasps that have nodes.
+#[derive(Debug)]
+struct Family<'a> {
+    bottom: u32,
+    layers: Vec<&'a Layer>,
+    items: Vec<RegionItem>,
+}
+
 /// Buffers one worker reuses for every (point layer, family) problem.
 #[derive(Debug, Default)]
 struct Scratch {
@@ -59,7 +99,6 @@ struct Scratch {
 struct GraphInput<'a> {
     grasps: &'a [Grasp],
     regions: &'a [Ics],
-    tops: &'a [TopRange],
     nodes: &'a NodeSet,
 }
 
@@ -73,11 +112,10 @@ struct GraphInput<'a> {
 /// thresholds the grasps of the family at their prototype placement, and every
 /// dominance pair ((g, Δ), g′) stands for the block of node pairs (σ, σ − Δ) that fit
 /// the plate: the dominance works on O(grasps·K²) items whatever the number of nodes.
-fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &[&Layer], sc: &mut Scratch) {
+fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &Family<'_>, sc: &mut Scratch) {
     let GraphInput {
         grasps,
         regions,
-        tops,
         nodes,
     } = *input;
     let theta = grasps[a.grasps[0] as usize].theta;
@@ -85,27 +123,16 @@ fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &[&Layer], sc: 
         let (s, c) = theta.sin_cos();
         [c, s]
     };
-    let normals = regions[family[0].grasps[0] as usize].edge_normals(theta);
+    let normals = regions[family.layers[0].grasps[0] as usize].edge_normals(theta);
     let k = nodes.k as i64;
     sc.tri_grasps.clear();
     sc.thresholds.clear();
-    for &g in family.iter().flat_map(|b| b.grasps.iter()) {
-        let r = &regions[g as usize];
-        if nodes.of_grasp(g).is_empty() || !tops[g as usize].contains(dir) {
-            continue;
-        }
-        // y_i = (q_i, r_i)·N_i + e_i − d_i δ* with the family's common normals (the
-        // same value as `Ics::thresholds`, without recomputing the trigonometry).
+    for item in family.items.iter().filter(|it| it.top.contains(dir)) {
+        // The same value as `Ics::thresholds`, with the family's common normals.
         let y: [f64; 3] = std::array::from_fn(|i| {
-            let l = &r.lines[i];
-            let y = if l.horizontal {
-                l.level - r.delta_star
-            } else {
-                l.q * normals[i][0] + l.r * normals[i][1] + l.e - l.d * r.delta_star
-            };
-            y - POSE_EPS
+            item.q[i] * normals[i][0] + item.r[i] * normals[i][1] + item.c[i] - POSE_EPS
         });
-        sc.tri_grasps.push(g);
+        sc.tri_grasps.push(item.grasp);
         sc.thresholds.push(y);
     }
     if sc.thresholds.is_empty() {
@@ -193,7 +220,7 @@ fn shift_window(
 /// The rows of every node of layer `a`: its edges to the layers of its bottom.
 fn layer_rows(
     input: &GraphInput<'_>,
-    fams: &[(u32, Vec<&Layer>)],
+    fams: &[Family<'_>],
     a: &Layer,
     sc: &mut Scratch,
 ) -> RowBlock {
@@ -203,17 +230,14 @@ fn layer_rows(
         .flat_map(|&g| input.nodes.of_grasp(g))
         .collect();
     sc.hits.clear();
-    for (_, fam) in fams.iter().filter(|(b, _)| *b == a.bottom) {
+    for fam in fams.iter().filter(|f| f.bottom == a.bottom) {
         layer_family_edges(input, a, fam, sc);
     }
     rows_from_hits(input.grasps, input.nodes, a, sources, &mut sc.hits)
 }
 
-/// Layers grouped by bottom and face triple (each group shares its edge normals).
-/// A family key: bottom and face triple.
-type FamilyKey = (u32, [u32; 3]);
-
-fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer>)> {
+/// Layers grouped by bottom and face triple, with their region grasps.
+fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Family<'a>> {
     let mut keyed: Vec<((u32, [u32; 3]), &Layer)> = nodes
         .layers
         .iter()
@@ -225,24 +249,36 @@ fn families<'a>(grasps: &[Grasp], nodes: &'a NodeSet) -> Vec<(u32, Vec<&'a Layer
         })
         .collect();
     keyed.sort_by_key(|(k, l)| (*k, l.grasps[0]));
-    let mut out: Vec<(FamilyKey, Vec<&Layer>)> = Vec::new();
+    let mut out: Vec<((u32, [u32; 3]), Vec<&Layer>)> = Vec::new();
     for (k, l) in keyed {
         match out.last_mut() {
             Some((lk, v)) if *lk == k => v.push(l),
             _ => out.push((k, vec![l])),
         }
     }
-    out.into_iter().map(|((b, _), v)| (b, v)).collect()
+    out.into_iter()
+        .map(|((bottom, _), layers)| {
+            let items = layers
+                .iter()
+                .flat_map(|l| l.grasps.iter())
+                .filter(|&&g| !nodes.of_grasp(g).is_empty())
+                .map(|&g| RegionItem::new(g, &regions[g as usize]))
+                .collect();
+            Family {
+                bottom,
+                layers,
+                items,
+            }
+        })
+        .collect()
 }
 
 /// Every edge of the graph, in parallel over point layers; deterministic CSR.
 pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
-    let fams = families(grasps, nodes);
-    let tops: Vec<TopRange> = regions.iter().map(TopRange::new).collect();
+    let fams = families(grasps, regions, nodes);
     let input = GraphInput {
         grasps,
         regions,
-        tops: &tops,
         nodes,
     };
     let blocks: Vec<RowBlock> = nodes
