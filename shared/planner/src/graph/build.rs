@@ -236,9 +236,12 @@ fn layer_rows(
     rows_from_hits(input.grasps, input.nodes, a, sources, &mut sc.hits)
 }
 
+/// A family key: bottom and face triple.
+type FamilyKey = (u32, [u32; 3]);
+
 /// Layers grouped by bottom and face triple, with their region grasps.
 fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Family<'a>> {
-    let mut keyed: Vec<((u32, [u32; 3]), &Layer)> = nodes
+    let mut keyed: Vec<(FamilyKey, &Layer)> = nodes
         .layers
         .iter()
         .map(|l| {
@@ -249,7 +252,7 @@ fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Fa
         })
         .collect();
     keyed.sort_by_key(|(k, l)| (*k, l.grasps[0]));
-    let mut out: Vec<((u32, [u32; 3]), Vec<&Layer>)> = Vec::new();
+    let mut out: Vec<(FamilyKey, Vec<&Layer>)> = Vec::new();
     for (k, l) in keyed {
         match out.last_mut() {
             Some((lk, v)) if *lk == k => v.push(l),

@@ -2,10 +2,11 @@
 //! keyed by the part, the gripper and the algorithm version. A stale or corrupt file
 //! is reported as such and the caller rebuilds: it is never trusted.
 //!
-//! Sections: `grasps` and `regions` (the graph's grasps and their maximal ICS, postcard),
-//! `offsets` and `targets` (the CSR). Nodes and layers are re-derived from the grasps
-//! (deterministic); the loaded CSR is checked against the node count and the regions
-//! against the grasps.
+//! Sections: `grasps` (the graph's grasps, postcard), `offsets` and `targets` (the CSR).
+//! Nodes, layers and the regions (maximal ICS) are re-derived from the grasps: both are
+//! deterministic, and computing the regions again (≈ 7 ms for 6 600 grasps) is faster
+//! than decoding them (they are most of the bytes). The loaded CSR is checked against
+//! the node count.
 
 use super::ManipulationGraph;
 use super::csr::Csr;
@@ -15,13 +16,12 @@ use crate::artifact::{
 };
 use crate::grasp::Grasp;
 use crate::gripper::Gripper;
-use crate::ics::Ics;
 use crate::prepared::PreparedPart;
 use pingrip_geometry::Part;
 use std::path::Path;
 
 /// Bumped whenever the planner's output for the same inputs may change.
-pub const ALGORITHM_VERSION: u32 = 4;
+pub const ALGORITHM_VERSION: u32 = 5;
 
 /// The key of a part + gripper (+ `--paper`) graph.
 pub fn artifact_key(part: &Part, gripper: &Gripper, paper: bool) -> ArtifactKey {
@@ -56,14 +56,12 @@ pub fn save(
         })
     };
     let grasps = encode("grasps", postcard::to_stdvec(&graph.grasps))?;
-    let regions = encode("regions", postcard::to_stdvec(&graph.regions))?;
     let (offsets, targets) = graph.edges.as_parts();
     write_artifact(
         path,
         key,
         &[
             ("grasps", &grasps),
-            ("regions", &regions),
             ("offsets", &u32s_to_bytes(offsets)),
             ("targets", &u32s_to_bytes(targets)),
         ],
@@ -85,9 +83,7 @@ pub fn load(
     let grasps_bytes = file.read_bytes("grasps")?;
     let grasps: Vec<Grasp> =
         postcard::from_bytes(&grasps_bytes).map_err(|e| corrupt(format!("grasps ({e})")))?;
-    let regions_bytes = file.read_bytes("regions")?;
-    let regions: Vec<Ics> =
-        postcard::from_bytes(&regions_bytes).map_err(|e| corrupt(format!("regions ({e})")))?;
+
     let offsets = file.read_u32s("offsets")?;
     let targets = file.read_u32s("targets")?;
     let edges = Csr::from_parts(offsets, targets).map_err(|e| ArtifactError::Corrupt {
@@ -105,14 +101,7 @@ pub fn load(
             section: "grasps/offsets (do not match the part)".into(),
         });
     }
-    if regions.len() != grasps.len()
-        || regions
-            .iter()
-            .zip(&grasps)
-            .any(|(r, g)| (r.delta0 - g.delta).abs() > 1e-9 || r.delta_star < r.delta0)
-    {
-        return Err(corrupt("regions (do not match the grasps)".into()));
-    }
+    let regions = super::nodes::regions(prep, &grasps, gripper.step());
     Ok(ManipulationGraph {
         grasps,
         regions,

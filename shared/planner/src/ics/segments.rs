@@ -66,9 +66,9 @@ impl ChainPiece {
     }
 }
 
-/// The pieces of one chain, inline up to four (a triangle's chains have one or two):
+/// The pieces of one chain, inline up to two (a triangle's chains have one or two):
 /// a region allocates nothing for its chains.
-pub type Chain = smallvec::SmallVec<[ChainPiece; 4]>;
+pub type Chain = smallvec::SmallVec<[ChainPiece; 2]>;
 
 /// The two chains of one face: E_i(δ, θ) = {η : η'(δ) ≤ η ≤ η''(δ)} for
 /// δ ∈ [`delta_min`](Self::delta_min), [`delta_max`](Self::delta_max), empty outside.
