@@ -59,6 +59,17 @@ fn artifact_round_trips_and_refuses_damage() {
         false,
     );
     assert!(load(&path, &other, &prep, &g).is_err());
+    // Intact and with the right key, but read against another part: its grasps name
+    // faces that part does not have (or not as pin faces of that bottom). The regions are
+    // computed from those faces on load, so this must be an error, not a panic.
+    let block = common::load("chamfered_block.obj");
+    let block_prep = PreparedPart::new(&block, &g);
+    let refused = load(&path, &key, &block_prep, &g);
+    assert!(
+        matches!(&refused, Err(e) if e.to_string().contains("do not match the part")),
+        "{:?}",
+        refused.map(|m| m.num_nodes())
+    );
     // Corrupt: one flipped byte in the middle.
     let mut bytes = std::fs::read(&path).expect("reads");
     let mid = bytes.len() / 2;

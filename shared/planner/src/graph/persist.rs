@@ -83,25 +83,33 @@ pub fn load(
     let grasps_bytes = file.read_bytes("grasps")?;
     let grasps: Vec<Grasp> =
         postcard::from_bytes(&grasps_bytes).map_err(|e| corrupt(format!("grasps ({e})")))?;
-
-    let offsets = file.read_u32s("offsets")?;
-    let targets = file.read_u32s("targets")?;
-    let edges = Csr::from_parts(offsets, targets).map_err(|e| ArtifactError::Corrupt {
-        path: path.to_path_buf(),
-        section: format!("offsets/targets ({e})"),
-    })?;
-    let nodes = NodeSet::new(&grasps, gripper.grid);
-    if edges.num_nodes() as usize != nodes.nodes.len()
-        || grasps
-            .iter()
-            .any(|g| prep.bottoms.get(g.bottom as usize).is_none())
-    {
-        return Err(ArtifactError::Corrupt {
-            path: path.to_path_buf(),
-            section: "grasps/offsets (do not match the part)".into(),
-        });
+    // The regions are computed from the grasps' faces: every face must be a pin face of
+    // the grasp's bottom on this part (a valid checksum does not make a file sensible).
+    let fits = |g: &Grasp| {
+        prep.bottoms.get(g.bottom as usize).is_some_and(|b| {
+            g.pins
+                .iter()
+                .all(|p| b.pin_faces.iter().any(|f| f.face as u32 == p.face))
+        })
+    };
+    if !grasps.iter().all(fits) {
+        return Err(corrupt("grasps (do not match the part)".into()));
     }
-    let regions = super::nodes::regions(prep, &grasps, gripper.step());
+    // The regions (parallel) while the CSR is read and checked and the nodes laid out.
+    let (regions, rest) = rayon::join(
+        || super::nodes::regions(prep, &grasps, gripper.step()),
+        || -> Result<(Csr, NodeSet), ArtifactError> {
+            let offsets = file.read_u32s("offsets")?;
+            let targets = file.read_u32s("targets")?;
+            let edges = Csr::from_parts(offsets, targets)
+                .map_err(|e| corrupt(format!("offsets/targets ({e})")))?;
+            Ok((edges, NodeSet::new(&grasps, gripper.grid)))
+        },
+    );
+    let (edges, nodes) = rest?;
+    if edges.num_nodes() as usize != nodes.nodes.len() {
+        return Err(corrupt("offsets (do not match the grasps)".into()));
+    }
     Ok(ManipulationGraph {
         grasps,
         regions,
