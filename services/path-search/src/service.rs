@@ -2,6 +2,7 @@
 //! is loading wait (parked) and are answered when it is in.
 use std::time::Instant;
 
+use iceoryx2::port::ReceiveError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
 use iceoryx2::prelude::AllocationStrategy;
@@ -86,6 +87,16 @@ impl Handler for PathSearch {
             let active = match self.server.receive() {
                 Ok(Some(a)) => a,
                 Ok(None) => break,
+                // Requests parked while their graph loads stay borrowed; a client with
+                // more in flight than the service's active-request limit is read again
+                // once they are answered. Expected, and polled every spin: no error log.
+                Err(ReceiveError::ExceedsMaxBorrows) => {
+                    debug!(
+                        parked = self.parked.len(),
+                        "request limit reached while parked"
+                    );
+                    break;
+                }
                 Err(e) => {
                     error!(error = ?e, "receiving a plan request failed");
                     break;
