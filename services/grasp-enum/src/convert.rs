@@ -182,30 +182,7 @@ mod tests {
 
     #[test]
     fn feasible_grasp_round_trips_bit_exactly() {
-        let g = Grasp {
-            bottom: 2,
-            quadruple: 9,
-            pins: [Pin {
-                q: 1,
-                r: 2,
-                h: 3,
-                face: 4,
-                centre: [0.1, 0.2, 1.0 / 3.0],
-                contact: [5.5, -1e-300, 7.0],
-            }; 3],
-            mu: [0.3, 0.3, 0.4],
-            theta: std::f64::consts::PI,
-            x: 1.25,
-            y: -0.5,
-            delta: 2.0 / 7.0,
-            cop: [0.01, 0.02],
-            feasibility: Feasibility {
-                feasible: true,
-                reason: None,
-                height_offset: 2,
-                jaw_mm: 33.3,
-            },
-        };
+        let g = sample();
         assert_eq!(from_detail(&to_detail(&g)), g);
         let p = params_from_gripper(&Gripper::default());
         assert_eq!(gripper_from_params(&p, 20.0, 10.0), Gripper::default());

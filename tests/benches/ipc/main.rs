@@ -31,7 +31,7 @@ use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use pingrip_runtime::{catalog, create_node};
 use pingrip_tests::harness::TestDomain;
 use pingrip_wire::services as names;
-use pingrip_wire::{ChildState, PartFormat, PlanRequest, PlanStep};
+use pingrip_wire::{PartFormat, PlanRequest, PlanStep};
 
 const PART: &str = "tetrahedron.obj";
 /// Spin budget of path-search, as in `deploy/pingrip.toml`.
@@ -66,6 +66,7 @@ fn part_bytes() -> Vec<u8> {
 }
 
 mod cell;
+mod restart;
 mod stats;
 
 use cell::*;
@@ -172,86 +173,7 @@ fn through_services(
     }
 }
 
-fn child_row(client: &Client, name: &str) -> Option<pingrip_wire::ChildStatus> {
-    client
-        .status(Duration::from_millis(500))
-        .ok()?
-        .into_iter()
-        .find(|r| r.name == name && r.instance == 0)
-}
-
-fn sigkill(pid: u32) {
-    // SAFETY: kill(2) on a single pid; no memory involved.
-    #[allow(unsafe_code, reason = "kill(2) needs libc")]
-    unsafe {
-        libc::kill(pid as i32, libc::SIGKILL);
-    }
-}
-
-/// `kills` × SIGKILL path-search/0, each timed until a plan query sent right after the
-/// kill returns: `Client::plan` notices that the killed server is gone (once its node is
-/// reaped) and asks again every 20 ms until the restarted replica answers.
-fn restart_path_search(client: &mut Client, req: PlanRequest, kills: usize) -> Vec<Duration> {
-    let mut times = Vec::new();
-    for _ in 0..kills {
-        client
-            .plan(
-                req.graph_id,
-                req.from_node,
-                req.to_node,
-                false,
-                Duration::from_secs(30),
-            )
-            .expect("a plan before the kill");
-        let row = wait_row_running(client, "path-search", 0);
-        let t = Instant::now();
-        sigkill(row.pid);
-        client
-            .plan(
-                req.graph_id,
-                req.from_node,
-                req.to_node,
-                false,
-                Duration::from_secs(60),
-            )
-            .expect("a plan after the restart");
-        times.push(t.elapsed());
-    }
-    times
-}
-
-fn wait_row_running(client: &Client, name: &str, not_pid: u32) -> pingrip_wire::ChildStatus {
-    let start = Instant::now();
-    loop {
-        if let Some(r) = child_row(client, name)
-            && r.state == ChildState::Running
-            && r.pid != 0
-            && r.pid != not_pid
-        {
-            return r;
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(30),
-            "{name} not running again within 30 s"
-        );
-        std::thread::sleep(Duration::from_millis(1));
-    }
-}
-
-/// `kills` × SIGKILL graph-build/0, each timed until the supervisor reports a new
-/// process running (its first heartbeat); graph-build has no query of its own.
-fn restart_graph_build(client: &Client, kills: usize) -> Vec<Duration> {
-    let mut times = Vec::new();
-    for _ in 0..kills {
-        let row = wait_row_running(client, "graph-build", 0);
-        std::thread::sleep(Duration::from_millis(50));
-        let t = Instant::now();
-        sigkill(row.pid);
-        wait_row_running(client, "graph-build", row.pid);
-        times.push(t.elapsed());
-    }
-    times
-}
+use restart::{restart_graph_build, restart_path_search};
 
 fn main() {
     let bin = bin_dir();
