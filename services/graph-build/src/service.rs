@@ -259,7 +259,7 @@ impl Handler for GraphBuild {
             let store = self.store.clone();
             if let Err(e) = self
                 .saver
-                .start("save", move || (job, save_graph(&store, job, &graph, &key)))
+                .start_background("save", move || (job, save_graph(&store, job, &graph, &key)))
             {
                 self.store.clear_built(job);
                 error!(job, error = %e, "cannot start the artifact writer");

@@ -254,7 +254,7 @@ impl Handler for GraspEnum {
         {
             work = Work::Busy;
             let (store, shard) = (self.store.clone(), self.shard);
-            if let Err(e) = self.persist.start("store-shard", move || {
+            if let Err(e) = self.persist.start_background("store-shard", move || {
                 (job, persist_shard(&store, job, shard, shards, &grasps))
             }) {
                 error!(job, error = %e, "cannot start the shard writer; the shard stays pending");

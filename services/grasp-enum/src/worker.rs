@@ -68,6 +68,25 @@ impl<T: Send + 'static> Worker<T> {
         name: &str,
         f: impl FnOnce() -> T + Send + 'static,
     ) -> std::io::Result<()> {
+        self.spawn(name, false, f)
+    }
+
+    /// [`Worker::start`] at background priority ([`pingrip_runtime::lower_this_thread`]):
+    /// for persistence that runs beside a job's critical path (shard files, artifacts).
+    pub fn start_background(
+        &mut self,
+        name: &str,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> std::io::Result<()> {
+        self.spawn(name, true, f)
+    }
+
+    fn spawn(
+        &mut self,
+        name: &str,
+        background: bool,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> std::io::Result<()> {
         let span = tracing::Span::current();
         let slot = Arc::clone(&self.slot);
         let waker = self.waker.clone();
@@ -75,6 +94,9 @@ impl<T: Send + 'static> Worker<T> {
             std::thread::Builder::new()
                 .name(name.into())
                 .spawn(move || {
+                    if background {
+                        pingrip_runtime::lower_this_thread();
+                    }
                     let result = {
                         let _entered = span.enter();
                         std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))

@@ -36,6 +36,7 @@ mod config;
 mod error;
 mod iox;
 mod logging;
+mod priority;
 mod service;
 mod shutdown;
 mod spin;
@@ -45,6 +46,7 @@ pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
+pub use priority::lower_this_thread;
 pub use service::{
     Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
 };
