@@ -300,16 +300,7 @@ fn report_sizes() {
 criterion_group!(benches, bench_graph);
 
 fn main() {
-    let flag = |v: &str| std::env::var(v).map_or(true, |s| s != "0");
-    let listing = std::env::args().any(|a| a == "--test" || a == "--list");
-    // `cargo bench` passes `--bench`; `cargo test --benches` does not (criterion then runs
-    // each case once), and the slow tables are skipped.
-    let benching = std::env::args().any(|a| a == "--bench");
-    if flag("PINGRIP_BENCH_CRITERION") || listing {
-        benches();
-        Criterion::default().configure_from_args().final_summary();
-    }
-    if listing || !benching || !flag("PINGRIP_BENCH_REPORT") {
+    if !common::criterion_then_report(benches) {
         return;
     }
     let cases = cases();

@@ -1,5 +1,5 @@
-//! Helpers shared by the planner's benches: the bundled parts and the median timer of
-//! the markdown reports.
+//! Helpers shared by the planner's benches: the bundled parts, the median timer of
+//! the markdown reports and the criterion-then-report `main` logic.
 #![allow(dead_code)] // each bench uses a subset
 
 use pingrip_geometry::Part;
@@ -32,4 +32,21 @@ pub fn median_time<T>(budget: Duration, max_reps: usize, mut f: impl FnMut() -> 
 /// Milliseconds with two decimals.
 pub fn ms(d: Duration) -> String {
     format!("{:.2}", d.as_secs_f64() * 1e3)
+}
+
+/// Runs the criterion groups (unless `PINGRIP_BENCH_CRITERION=0`) and tells whether the
+/// markdown report should follow: only under `cargo bench` (which passes `--bench`; under
+/// `cargo test --benches` criterion runs each case once and the slow tables are skipped),
+/// not when listing, and not with `PINGRIP_BENCH_REPORT=0`.
+pub fn criterion_then_report(benches: fn()) -> bool {
+    let flag = |v: &str| std::env::var(v).map_or(true, |s| s != "0");
+    let listing = std::env::args().any(|a| a == "--test" || a == "--list");
+    let benching = std::env::args().any(|a| a == "--bench");
+    if flag("PINGRIP_BENCH_CRITERION") || listing {
+        benches();
+        criterion::Criterion::default()
+            .configure_from_args()
+            .final_summary();
+    }
+    benching && !listing && flag("PINGRIP_BENCH_REPORT")
 }
