@@ -57,6 +57,9 @@ pub struct GraspEnumConfig {
     pub jaw_speed: f64,
     /// Pin speed of the cell (mm/s), recorded with the job.
     pub pin_speed: f64,
+    /// Enumeration threads of this instance; 0: the machine's cores shared evenly among
+    /// the instances ([`GraspEnumConfig::enumeration_threads`]).
+    pub threads: usize,
 }
 
 impl GraspEnumConfig {
@@ -70,7 +73,19 @@ impl GraspEnumConfig {
             max_part_bytes: 16 << 20,
             jaw_speed: g.jaw_speed,
             pin_speed: g.pin_speed,
+            threads: 0,
         }
+    }
+
+    /// The enumeration threads: `threads`, or for 0 the available cores divided by the
+    /// instance count (at least one). N instances on one machine then use its cores
+    /// once, instead of N thread pools of every core competing for them.
+    pub fn enumeration_threads(&self) -> usize {
+        if self.threads > 0 {
+            return self.threads;
+        }
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        (cores / self.service.instance_count.max(1) as usize).max(1)
     }
 }
 
@@ -94,6 +109,9 @@ pub struct Cli {
     /// Pin speed of the cell (mm/s).
     #[arg(long, default_value_t = 10.0)]
     pin_speed: f64,
+    /// Enumeration threads; 0 shares the machine's cores evenly among the instances.
+    #[arg(long, env = "PINGRIP_GRASP_THREADS", default_value_t = 0)]
+    threads: usize,
 }
 
 impl From<Cli> for GraspEnumConfig {
@@ -105,6 +123,7 @@ impl From<Cli> for GraspEnumConfig {
             max_part_bytes: c.max_part_bytes,
             jaw_speed: c.jaw_speed,
             pin_speed: c.pin_speed,
+            threads: c.threads,
         }
     }
 }

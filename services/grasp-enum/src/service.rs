@@ -43,6 +43,8 @@ pub struct GraspEnum {
     persist: Worker<(u64, Result<(), String>)>,
     /// Published shards waiting for `persist`.
     to_persist: VecDeque<(u64, u32, Vec<Grasp>)>,
+    /// The enumeration's threads ([`GraspEnumConfig::enumeration_threads`]).
+    pool: std::sync::Arc<rayon::ThreadPool>,
     hook: Hook,
 }
 
@@ -63,6 +65,7 @@ struct Computed {
 /// critical path; until then `pending-<i>` keeps the shard owed.
 fn compute_shard(
     store: &JobStore,
+    pool: &rayon::ThreadPool,
     job: u64,
     shard: u32,
     accepted: Option<StoredJob>,
@@ -91,7 +94,7 @@ fn compute_shard(
         pruning: Pruning::ProjectionShell,
         shard: Some((shard, shards)),
     };
-    let set = enumerate(&prep, &stored.meta.gripper, &opts, false, None);
+    let set = pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts, false, None));
     debug!(
         job,
         grasps = set.grasps.len(),
@@ -152,7 +155,15 @@ impl Handler for GraspEnum {
         if !queue.is_empty() {
             info!(jobs = ?queue, "resuming unfinished jobs of this shard");
         }
+        let threads = cfg.enumeration_threads();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("enumerate-{i}"))
+            .build()
+            .map_err(|e| format!("cannot start {threads} enumeration threads: {e}"))?;
+        debug!(threads, "enumeration threads");
         Ok(Self {
+            pool: std::sync::Arc::new(pool),
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
                 &config.name,
@@ -298,10 +309,10 @@ impl GraspEnum {
         let Some((job, accepted)) = self.queue.pop_front() else {
             return;
         };
-        let (store, shard) = (self.store.clone(), self.shard);
+        let (store, shard, pool) = (self.store.clone(), self.shard, self.pool.clone());
         self.current = Some(job);
         if let Err(e) = self.worker.start("enumerate", move || {
-            compute_shard(&store, job, shard, accepted)
+            compute_shard(&store, &pool, job, shard, accepted)
         }) {
             self.current = None;
             self.shard_failed(job, &format!("cannot start the worker: {e}"));
