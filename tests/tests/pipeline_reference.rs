@@ -1,7 +1,7 @@
 //! The whole pipeline through the supervisor (real service binaries: 2 grasp-enum
 //! shards, graph-build, 2 path-search replicas, actuator) gives exactly the grasp set,
 //! graph and plans of the in-process planner, for the tetrahedron and poly10 at K = 4,
-//! and executes the plan.
+//! and executes the plan; a client without grasp batches gets the same graph.
 mod pipeline_support;
 
 use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job};
@@ -21,6 +21,25 @@ fn pipeline_matches_the_in_process_planner() {
         );
         let got = run_job(&mut client, name, &bytes, &g);
         want.assert_matches(&got);
+        if name == "tetrahedron.obj" {
+            // A client that leaves the grasp batches to graph-build (the demo, the CLI)
+            // gets the same graph and the shards' grasp count, and no grasp records.
+            let mut lean = cell.client_without_grasps();
+            let r = run_job(&mut lean, name, &bytes, &g);
+            assert!(r.grasps.is_empty() && !r.grasps_complete);
+            assert_eq!(
+                r.grasp_count,
+                want.grasps.len() as u64,
+                "reported grasp count"
+            );
+            let (o, t) = want.graph.edges.as_parts();
+            assert_eq!(
+                (r.offsets.as_slice(), r.targets.as_slice()),
+                (o, t),
+                "graph"
+            );
+            assert_eq!(r.nodes, want.nodes(), "graph nodes");
+        }
         let (from, goal) = want.endpoints();
         for fastest in [false, true] {
             let steps = client

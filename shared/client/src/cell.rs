@@ -117,3 +117,16 @@ pub fn exe_dir() -> PathBuf {
         .and_then(|p| p.parent().map(Path::to_path_buf))
         .unwrap_or_else(|| PathBuf::from("."))
 }
+
+/// Where a throwaway cell keeps its job store: `/dev/shm` (RAM, as the deployed cell's
+/// `/run/pingrip`) when it exists, else the temporary directory. The store only has to
+/// outlive the services' processes, and on disk its writes cost CPU that a 2-core cell
+/// takes from the job itself.
+pub fn scratch_root() -> PathBuf {
+    let shm = Path::new("/dev/shm");
+    if shm.is_dir() {
+        shm.to_path_buf()
+    } else {
+        std::env::temp_dir()
+    }
+}

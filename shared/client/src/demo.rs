@@ -6,8 +6,8 @@ use std::time::{Duration, Instant};
 use pingrip_planner::Gripper;
 use pingrip_wire::PartFormat;
 
-use crate::cell::{Cell, CellOptions, exe_dir};
-use crate::client::{Client, JobSpec};
+use crate::cell::{Cell, CellOptions, exe_dir, scratch_root};
+use crate::client::{Client, ConnectOptions, JobSpec};
 use crate::error::{ClientError, ClientResult};
 
 /// The bundled demo part.
@@ -19,6 +19,7 @@ pub struct DemoOptions {
     /// Directory with `pingrip-supervisor` and the service binaries.
     pub bin_dir: PathBuf,
     /// Scratch directory (cell config, job store, iceoryx2 root); removed afterwards.
+    /// Default: under [`scratch_root`] (RAM where there is `/dev/shm`).
     pub work_dir: PathBuf,
     /// The gripper (the demo default is the default cell with a 4×4 grid, fast).
     pub gripper: Gripper,
@@ -32,7 +33,7 @@ impl Default for DemoOptions {
     fn default() -> Self {
         Self {
             bin_dir: exe_dir(),
-            work_dir: std::env::temp_dir().join(format!("pingrip-demo-{}", std::process::id())),
+            work_dir: scratch_root().join(format!("pingrip-demo-{}", std::process::id())),
             gripper: Gripper {
                 grid: 4,
                 ..Gripper::default()
@@ -186,7 +187,12 @@ pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
         env: Vec::new(),
         log: Some("warn".into()),
     })?;
-    let mut client = Client::connect(&cell.iox)?;
+    let mut client = Client::connect_with(
+        &cell.iox,
+        ConnectOptions {
+            grasp_details: false,
+        },
+    )?;
     wait_running(&client, 6, Duration::from_secs(30))?;
     phase("cell started", t, &mut report);
 
@@ -203,7 +209,7 @@ pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
     let t = Instant::now();
     let result = client.wait_graph(job, Duration::from_secs(60), |_| {})?;
     phase("grasps + graph", t, &mut report);
-    report.grasps = result.grasps.len();
+    report.grasps = result.grasp_count as usize;
     report.graph = (result.nodes.len(), result.targets.len());
     let (from, to, _) = pick_endpoints(&result.offsets, &result.targets, 32).ok_or_else(|| {
         ClientError::BadReply {

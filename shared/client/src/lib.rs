@@ -17,8 +17,10 @@ mod client;
 mod demo;
 mod error;
 
-pub use cell::{Cell, CellOptions, exe_dir};
-pub use client::{Client, JobResult, JobSpec, NOTIFY_AFTER, Progress, RESUBMIT_AFTER, new_job_id};
+pub use cell::{Cell, CellOptions, exe_dir, scratch_root};
+pub use client::{
+    Client, ConnectOptions, JobResult, JobSpec, NOTIFY_AFTER, Progress, RESUBMIT_AFTER, new_job_id,
+};
 pub use demo::{
     DemoOptions, DemoReport, TETRAHEDRON, binaries_present, demo, farthest_from, pick_endpoints,
     wait_running,

@@ -205,6 +205,17 @@ impl TestCell {
         Client::connect(&self.domain.config).expect("connect a client")
     }
 
+    /// A client that receives graphs but not grasp batches (as the demo and the CLI).
+    pub fn client_without_grasps(&self) -> Client {
+        Client::connect_with(
+            &self.domain.config,
+            pingrip_client::ConnectOptions {
+                grasp_details: false,
+            },
+        )
+        .expect("connect a client")
+    }
+
     /// The supervisor's table.
     pub fn status(&self) -> Vec<ChildStatus> {
         poll_until(DEADLINE, "a status answer", || status(&self.domain.config))
@@ -342,6 +353,11 @@ impl Reference {
     pub fn assert_matches(&self, r: &JobResult) {
         assert!(r.grasps_complete, "every grasp batch arrived");
         assert_eq!(r.grasps.len(), self.grasps.len(), "grasp count");
+        assert_eq!(
+            r.grasp_count,
+            self.grasps.len() as u64,
+            "grasp count the shards reported"
+        );
         assert!(
             r.grasps == self.grasps,
             "grasp records differ from the in-process planner"

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use pingrip_client::{Client, DemoOptions, JobSpec, exe_dir};
+use pingrip_client::{Client, ConnectOptions, DemoOptions, JobSpec, exe_dir};
 use pingrip_supervisor::{CellConfig, query_cell_status};
 use pingrip_wire::PartFormat;
 
@@ -36,8 +36,14 @@ fn connect(arg: &CellConfigArg) -> anyhow::Result<Client> {
         .iceoryx_settings()
         .to_config()
         .map_err(|e| anyhow::anyhow!("{e}"))?;
-    Client::connect(&iox)
-        .map_err(|e| anyhow::anyhow!("connecting to the cell of {}: {e}", cell.path.display()))
+    // No command here shows single grasps: the batches stay with graph-build.
+    Client::connect_with(
+        &iox,
+        ConnectOptions {
+            grasp_details: false,
+        },
+    )
+    .map_err(|e| anyhow::anyhow!("connecting to the cell of {}: {e}", cell.path.display()))
 }
 
 /// `pingrip up`: the supervisor in the foreground (this process becomes it).
@@ -115,7 +121,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     writeln!(
         out,
         "job {job}: {} grasps, graph of {} nodes and {} edges ({:.1} ms)",
-        result.grasps.len(),
+        result.grasp_count,
         result.nodes.len(),
         result.targets.len(),
         t.elapsed().as_secs_f64() * 1e3

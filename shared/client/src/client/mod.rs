@@ -51,8 +51,11 @@ pub struct JobResult {
     pub job: u64,
     /// Every grasp the shards published, in the unsharded order.
     pub grasps: Vec<GraspDetail>,
-    /// Whether every batch of every shard arrived (else `grasps` is partial).
+    /// Whether every batch of every shard arrived (else `grasps` is partial; always
+    /// false for a client connected without [`ConnectOptions::grasp_details`]).
     pub grasps_complete: bool,
+    /// Number of grasps the shards reported (their `ShardDone` events), received or not.
+    pub grasp_count: u64,
     /// CSR offsets (`nodes + 1`).
     pub offsets: Vec<u32>,
     /// CSR targets.
@@ -72,6 +75,23 @@ pub struct JobSpec<'a> {
     pub format: PartFormat,
     /// The gripper to plan for.
     pub gripper: &'a Gripper,
+}
+
+/// What a [`Client`] subscribes to besides job events, graphs, plans and execution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ConnectOptions {
+    /// Receive every grasp batch of a job ([`JobResult::grasps`]). The batches of the
+    /// tetrahedron are ≈ 2 MB: a client that only needs the graph (the demo, plan
+    /// and execute) leaves them to graph-build and spares the cell the copy.
+    pub grasp_details: bool,
+}
+
+impl Default for ConnectOptions {
+    fn default() -> Self {
+        Self {
+            grasp_details: true,
+        }
+    }
 }
 
 #[derive(Debug, Default)]
@@ -94,8 +114,8 @@ pub struct Client {
     jobs_wake: Notifier<Ipc>,
     events: Subscriber<Ipc, JobEvent, ()>,
     events_wake: Listener<Ipc>,
-    details: Subscriber<Ipc, [GraspDetail], WireHeader>,
-    details_wake: Listener<Ipc>,
+    /// `None` without [`ConnectOptions::grasp_details`].
+    details: Option<(Subscriber<Ipc, [GraspDetail], WireHeader>, Listener<Ipc>)>,
     graph: Subscriber<Ipc, [u32], WireHeader>,
     graph_nodes: Subscriber<Ipc, [GraphNode], WireHeader>,
     other_wakes: Vec<Listener<Ipc>>,
@@ -147,6 +167,11 @@ impl Client {
     /// Connects to the cell of the iceoryx2 domain `cfg` (the cell's
     /// `iceoryx_settings().to_config()`).
     pub fn connect(cfg: &Config) -> ClientResult<Self> {
+        Self::connect_with(cfg, ConnectOptions::default())
+    }
+
+    /// [`Client::connect`] with `opts`.
+    pub fn connect_with(cfg: &Config, opts: ConnectOptions) -> ClientResult<Self> {
         static N: AtomicU64 = AtomicU64::new(0);
         let node = create_node(
             &format!(
@@ -167,11 +192,16 @@ impl Client {
             .buffer_size(ports::JOB_EVENTS_BUFFER)
             .create()
             .map_err(iox_err("create job-events subscriber"))?;
-        let details = ports::grasp_details(&node)?
-            .subscriber_builder()
-            .buffer_size(ports::GRASP_DETAILS_BUFFER)
-            .create()
-            .map_err(iox_err("create grasp-details subscriber"))?;
+        let details = if opts.grasp_details {
+            let sub = ports::grasp_details(&node)?
+                .subscriber_builder()
+                .buffer_size(ports::GRASP_DETAILS_BUFFER)
+                .create()
+                .map_err(iox_err("create grasp-details subscriber"))?;
+            Some((sub, listener(&node, GRASP_DETAILS)?))
+        } else {
+            None
+        };
         let graph = catalog::graph(&node)?
             .subscriber_builder()
             .create()
@@ -199,7 +229,6 @@ impl Client {
             cfg: cfg.clone(),
             jobs_wake: notifier(&node, names::JOBS)?,
             events_wake: listener(&node, JOB_EVENTS)?,
-            details_wake: listener(&node, GRASP_DETAILS)?,
             plan_notify: notifier(&node, names::PLAN)?,
             plan_wake: listener(&node, names::PLAN)?,
             exec_notify: notifier(&node, names::EXECUTE)?,
@@ -323,13 +352,15 @@ impl Client {
         }
     }
 
-    /// Blocks until any job service (events, grasp batches, graph) is notified, at most
-    /// 5 ms. Waking on the batches too keeps this subscriber's queue drained, so a
-    /// shard never waits on the client's backpressure.
+    /// Blocks until any job service (events, grasp batches if received, graph) is
+    /// notified, at most 5 ms. Waking on the batches too keeps this subscriber's queue
+    /// drained, so a shard never waits on the client's backpressure.
     fn wait_job_traffic(&self) {
         let mut all = Vec::with_capacity(2 + self.other_wakes.len());
         all.push(&self.events_wake);
-        all.push(&self.details_wake);
+        if let Some((_, l)) = &self.details {
+            all.push(l);
+        }
         all.extend(self.other_wakes.iter());
         pingrip_runtime::wait_any(&all, Duration::from_millis(5));
     }
@@ -337,7 +368,9 @@ impl Client {
     /// Receives everything pending on the job services.
     fn pump(&mut self) {
         drain(&self.events_wake);
-        drain(&self.details_wake);
+        if let Some((_, l)) = &self.details {
+            drain(l);
+        }
         for l in &self.other_wakes {
             drain(l);
         }
@@ -347,7 +380,7 @@ impl Client {
                 c.events.push(e);
             }
         }
-        while let Ok(Some(s)) = self.details.receive() {
+        while let Some(Ok(Some(s))) = self.details.as_ref().map(|(d, _)| d.receive()) {
             let h = *s.user_header();
             if h.check(MessageKind::GraspBatch).is_err() {
                 continue;
@@ -449,12 +482,19 @@ fn assemble(job: u64, c: Collected) -> JobResult {
                 .get(&s)
                 .is_some_and(|t| (0..*t).all(|q| c.batches.contains_key(&(s, q))))
         });
+    let mut done = BTreeMap::new();
+    for e in &c.events {
+        if matches!(e.check(), Ok(JobPhase::ShardDone)) {
+            done.insert(e.wire.shard, u64::from(e.count));
+        }
+    }
     let mut grasps: Vec<GraspDetail> = c.batches.into_values().flatten().collect();
     grasps.sort_by_key(|g| g.quadruple);
     JobResult {
         job,
         grasps,
         grasps_complete: complete,
+        grasp_count: done.values().sum(),
         offsets: c.offsets.unwrap_or_default(),
         targets: c.targets.unwrap_or_default(),
         nodes: c.nodes.unwrap_or_default(),
