@@ -80,12 +80,10 @@ fn build_graph(store: &JobStore, job: u64, shards: Option<JobShards>) -> Result<
         });
     };
     // Batches hold only feasible grasps already; shards read from the store hold all.
-    let feasible = merge_shards(
-        shards
-            .take()
-            .into_iter()
-            .map(|s| s.into_iter().filter(|g| g.feasibility.feasible).collect()),
-    );
+    let feasible = merge_shards(shards.take().into_iter().map(|mut s| {
+        s.retain(|g| g.feasibility.feasible);
+        s
+    }));
     let prep = PreparedPart::new(&stored.part, gripper);
     let merged_us = started.elapsed().as_micros() as u64;
     let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;

@@ -96,8 +96,9 @@ pub fn params_from_gripper(g: &Gripper) -> GripperParams {
 }
 
 /// Merges shards into the unsharded order: a stable sort on the quadruple index. Shards
-/// already in quadruple order (as the enumeration emits them) are merged in one pass; a
-/// quadruple belongs to one shard, so ties keep their order either way.
+/// already in quadruple order (as the enumeration emits them) are merged run by run (the
+/// grasps of one quadruple are contiguous: one copy per run, not a comparison per
+/// grasp); a quadruple belongs to one shard, so ties keep their order either way.
 pub fn merge_shards(shards: impl IntoIterator<Item = Vec<Grasp>>) -> Vec<Grasp> {
     let shards: Vec<Vec<Grasp>> = shards.into_iter().collect();
     let sorted = shards
@@ -108,23 +109,30 @@ pub fn merge_shards(shards: impl IntoIterator<Item = Vec<Grasp>>) -> Vec<Grasp> 
         all.sort_by_key(|g| g.quadruple);
         return all;
     }
+    if shards.len() == 1 {
+        return shards.into_iter().next().unwrap_or_default();
+    }
     let mut all = Vec::with_capacity(shards.iter().map(Vec::len).sum());
-    let mut heads: Vec<std::iter::Peekable<std::vec::IntoIter<Grasp>>> = shards
-        .into_iter()
-        .map(|s| s.into_iter().peekable())
-        .collect();
+    let mut at = vec![0usize; shards.len()];
     loop {
-        // The first head with the smallest quadruple (earlier shards first on ties).
+        // The first shard whose next grasp has the smallest quadruple (earlier shards
+        // first on ties).
         let mut best: Option<(usize, u32)> = None;
-        for (i, h) in heads.iter_mut().enumerate() {
-            if let Some(g) = h.peek()
+        for (i, s) in shards.iter().enumerate() {
+            if let Some(g) = s.get(at[i])
                 && best.is_none_or(|(_, q)| g.quadruple < q)
             {
                 best = Some((i, g.quadruple));
             }
         }
-        let Some((i, _)) = best else { break };
-        all.extend(heads[i].next());
+        let Some((i, q)) = best else { break };
+        let run = &shards[i][at[i]..];
+        let len = run
+            .iter()
+            .position(|g| g.quadruple != q)
+            .unwrap_or(run.len());
+        all.extend_from_slice(&run[..len]);
+        at[i] += len;
     }
     all
 }
@@ -151,6 +159,36 @@ mod tests {
         want.sort_by_key(|g| g.quadruple);
         assert_eq!(merge_shards([a, c]), want);
         assert_eq!(merge_shards(Vec::<Vec<Grasp>>::new()), Vec::<Grasp>::new());
+    }
+
+    #[test]
+    fn run_merge_of_random_quadruple_shards_is_the_stable_sort() {
+        // Quadruple q goes to shard q % n, with a random run length (0 included); each
+        // grasp carries its position in the unsharded order, so order is checked too.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = |m: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % m
+        };
+        for _ in 0..2000 {
+            let n = 1 + next(4) as usize;
+            let mut shards = vec![Vec::new(); n];
+            let mut want = Vec::new();
+            for q in 0..next(12) as u32 {
+                for _ in 0..next(5) {
+                    let g = Grasp {
+                        quadruple: q,
+                        x: want.len() as f64,
+                        ..sample()
+                    };
+                    want.push(g.clone());
+                    shards[q as usize % n].push(g);
+                }
+            }
+            assert_eq!(merge_shards(shards), want);
+        }
     }
 
     fn sample() -> Grasp {

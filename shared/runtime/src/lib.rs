@@ -36,6 +36,7 @@ mod config;
 mod error;
 mod iox;
 mod logging;
+mod memory;
 mod priority;
 mod service;
 mod shutdown;
@@ -46,6 +47,7 @@ pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
+pub use memory::keep_freed_memory;
 pub use priority::lower_this_thread;
 pub use service::{
     Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
