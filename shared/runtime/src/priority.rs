@@ -1,16 +1,47 @@
 //! Background threads that must not compete with a job's critical path.
 
-/// The nice value of [`lower_this_thread`]: CFS then gives a runnable thread of nice 0
-/// about nine times its share, so persistence work runs in the gaps of a busy core.
+/// The nice value [`lower_this_thread`] falls back to where `SCHED_IDLE` is refused:
+/// CFS then gives a runnable thread of nice 0 about nine times its share.
 pub const BACKGROUND_NICE: i32 = 10;
 
-/// Lowers the calling thread's scheduling priority to [`BACKGROUND_NICE`] (Linux: the nice
-/// value is per thread under NPTL, see setpriority(2)). Only ever lowers it; a failure is
-/// ignored (the work still runs, at normal priority).
+/// Moves the calling thread to the `SCHED_IDLE` policy (sched(7): it runs when no
+/// normal thread wants the core, with a weight of 3 against 1024 when it must share),
+/// or, where that is refused, to [`BACKGROUND_NICE`]. Persistence threads (shard files,
+/// artifacts) use it: on a 2-core cell they would otherwise take a core from the
+/// job that follows them. Policy and nice value are per thread under NPTL. Only ever
+/// lowers the priority; a failure leaves the thread as it was (the work still runs).
 pub fn lower_this_thread() {
-    // SAFETY: setpriority(2) on the calling thread (who = 0); no memory is involved.
-    #[allow(unsafe_code, reason = "setpriority needs libc")]
+    let param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: sched_setscheduler(2) and setpriority(2) on the calling thread (pid 0);
+    // `param` outlives the call.
+    #[allow(unsafe_code, reason = "sched_setscheduler/setpriority need libc")]
     unsafe {
-        libc::setpriority(libc::PRIO_PROCESS, 0, BACKGROUND_NICE);
+        if libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) != 0 {
+            libc::setpriority(libc::PRIO_PROCESS, 0, BACKGROUND_NICE);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lowered_thread_runs_under_sched_idle_and_others_do_not() {
+        let policy = std::thread::spawn(|| {
+            lower_this_thread();
+            // SAFETY: sched_getscheduler(2) of the calling thread.
+            #[allow(unsafe_code, reason = "sched_getscheduler needs libc")]
+            unsafe {
+                libc::sched_getscheduler(0)
+            }
+        })
+        .join()
+        .expect("thread");
+        assert_eq!(policy, libc::SCHED_IDLE);
+        // SAFETY: as above, on this (untouched) test thread.
+        #[allow(unsafe_code, reason = "sched_getscheduler needs libc")]
+        let mine = unsafe { libc::sched_getscheduler(0) };
+        assert_eq!(mine, libc::SCHED_OTHER);
     }
 }
