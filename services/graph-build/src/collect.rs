@@ -8,7 +8,9 @@ use pingrip_planner::Grasp;
 struct Shard {
     batches: BTreeMap<u32, Vec<Grasp>>,
     total: Option<u32>,
-    complete: Option<Vec<Grasp>>,
+    /// The shard's grasps in pieces (its batches in order, or one piece from the
+    /// store): they are joined once, by the merge of every shard.
+    complete: Option<Vec<Vec<Grasp>>>,
 }
 
 /// What a batch did to its job.
@@ -59,11 +61,7 @@ impl JobShards {
         }
         if let Some(t) = s.total {
             if s.batches.len() as u32 == t && s.batches.keys().copied().eq(0..t) {
-                let all = std::mem::take(&mut s.batches)
-                    .into_values()
-                    .flatten()
-                    .collect();
-                s.complete = Some(all);
+                s.complete = Some(std::mem::take(&mut s.batches).into_values().collect());
             } else if last {
                 return Added::Gap;
             }
@@ -75,7 +73,7 @@ impl JobShards {
     pub fn set_complete(&mut self, shard: u32, grasps: Vec<Grasp>) {
         let s = self.shards.entry(shard).or_default();
         s.batches.clear();
-        s.complete = Some(grasps);
+        s.complete = Some(vec![grasps]);
     }
 
     /// Whether `shard` is complete.
@@ -98,8 +96,8 @@ impl JobShards {
         self.complete() == self.shard_count
     }
 
-    /// The complete shards, in shard order.
-    pub fn take(self) -> Vec<Vec<Grasp>> {
+    /// The complete shards in shard order, each in its pieces.
+    pub fn take(self) -> Vec<Vec<Vec<Grasp>>> {
         self.shards
             .into_values()
             .filter_map(|s| s.complete)

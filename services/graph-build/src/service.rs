@@ -6,7 +6,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::convert::{from_detail, merge_shards};
+use pingrip_grasp_enum::convert::{from_detail, merge_shard_pieces};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::{self, JobEventSender};
 use pingrip_grasp_enum::store::JobStore;
@@ -80,10 +80,11 @@ fn build_graph(store: &JobStore, job: u64, shards: Option<JobShards>) -> Result<
         });
     };
     // Batches hold only feasible grasps already; shards read from the store hold all.
-    let feasible = merge_shards(shards.take().into_iter().map(|mut s| {
-        s.retain(|g| g.feasibility.feasible);
-        s
-    }));
+    let mut pieces = shards.take();
+    for p in pieces.iter_mut().flatten() {
+        p.retain(|g| g.feasibility.feasible);
+    }
+    let feasible = merge_shard_pieces(pieces);
     let prep = PreparedPart::new(&stored.part, gripper);
     let merged_us = started.elapsed().as_micros() as u64;
     let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;
