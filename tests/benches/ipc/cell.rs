@@ -102,7 +102,14 @@ pub(crate) fn start_cell(
 }
 
 impl BenchCell {
+    /// A client as the demo connects it: the graph, not the grasp batches.
     pub(crate) fn client(&self) -> Client {
-        Client::connect(&self.cell.iox).expect("connect a client")
+        Client::connect_with(
+            &self.cell.iox,
+            pingrip_client::ConnectOptions {
+                grasp_details: false,
+            },
+        )
+        .expect("connect a client")
     }
 }

@@ -30,6 +30,7 @@ use pingrip_planner::search::TreeCache;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use pingrip_runtime::{catalog, create_node};
 use pingrip_tests::harness::TestDomain;
+use pingrip_wire::pipeline::JobPhase;
 use pingrip_wire::services as names;
 use pingrip_wire::{PartFormat, PlanRequest, PlanStep};
 
@@ -75,6 +76,8 @@ use stats::*;
 /// The in-process planner on the demo's part and gripper.
 struct Local {
     graph: ManipulationGraph,
+    /// Grasps enumerated (feasible or not).
+    grasps: usize,
     total: Duration,
     enumerate: Duration,
     build: Duration,
@@ -93,6 +96,7 @@ fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Local {
     };
     let set = enumerate(&prep, gripper, &opts, false, None);
     let enumerate = t.elapsed();
+    let grasps = set.grasps.len();
     let t_build = Instant::now();
     let feasible = set
         .grasps
@@ -106,6 +110,7 @@ fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Local {
     persist::save(&graph, &scratch.join("graph.artifact"), &key).expect("save the artifact");
     Local {
         graph,
+        grasps,
         total,
         enumerate,
         build,
@@ -116,15 +121,38 @@ fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Local {
 /// One job through the cell: (job, graph CSR, total time, time to "accepted", phase times).
 struct JobRun {
     job: u64,
+    /// Grasps the shards reported.
+    grasps: u64,
     offsets: Vec<u32>,
     targets: Vec<u32>,
     total: Duration,
     accepted: Duration,
-    phases: Vec<(String, Duration)>,
+    phases: Vec<(JobPhase, u32, Duration)>,
     /// Until the job store records the graph as published and saved (after the graph
     /// was received: the services persist off the critical path). Not in `total`; the
     /// bench waits for it so that the in-process run that follows has the cores.
     persisted: Duration,
+}
+
+impl JobRun {
+    /// Accepted, last `ShardDone`, `Building`, `Ready`, graph received (since submit).
+    fn milestones(&self) -> [Duration; 5] {
+        let last = |phase: JobPhase| {
+            self.phases
+                .iter()
+                .filter(|(p, _, _)| *p == phase)
+                .map(|(_, _, t)| *t)
+                .max()
+                .unwrap_or_default()
+        };
+        [
+            self.accepted,
+            last(JobPhase::ShardDone),
+            last(JobPhase::Building),
+            last(JobPhase::Ready),
+            self.total,
+        ]
+    }
 }
 
 fn through_services(
@@ -147,10 +175,7 @@ fn through_services(
     let mut phases = Vec::new();
     let result = client
         .wait_graph(job, Duration::from_secs(120), |p| {
-            phases.push((
-                format!("{:?} shard {}", p.phase, p.shard),
-                accepted + p.elapsed,
-            ))
+            phases.push((p.phase, p.shard, accepted + p.elapsed))
         })
         .expect("the graph");
     let total = t.elapsed();
@@ -164,6 +189,7 @@ fn through_services(
     }
     JobRun {
         job,
+        grasps: result.grasp_count,
         offsets: result.offsets,
         targets: result.targets,
         total,
@@ -190,11 +216,15 @@ fn main() {
     let queries = env_usize("PINGRIP_BENCH_QUERIES", 20_000).max(1);
     let jobs = env_usize("PINGRIP_BENCH_JOBS", 5).max(1);
     let kills = env_usize("PINGRIP_BENCH_KILLS", 10).max(1);
-    let work = PathBuf::from(format!("/tmp/pgt/bench-ipc-{}", std::process::id()));
+    // The job store in RAM, as deployed (`/run/pingrip`, see deploy/).
+    let work = pingrip_client::scratch_root().join(format!("pgt-bench-ipc-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&work);
     std::fs::create_dir_all(&work).expect("bench work dir");
     let bytes = part_bytes();
     let gripper = gripper4();
+    // The in-process planner runs job after job in this process, as the services do:
+    // both with the services' allocator setting.
+    pingrip_runtime::keep_freed_memory();
     let start_load = load_avg();
     println!("# pingrip IPC bench (issue 4)\n");
     println!("binaries: {}", bin.display());
@@ -208,19 +238,23 @@ fn main() {
     let mut local = Vec::new();
     let mut last_run = None;
     let mut graph = None;
+    let mut grasps = 0;
     // One warm-up of each (page cache, lazy statics), then alternate.
     let _ = through_services(&mut client, &store, &bytes, &gripper);
     let _ = in_process(&bytes, &gripper, &work);
     let (mut enum_t, mut build_t, mut save_t) = (Vec::new(), Vec::new(), Vec::new());
+    let mut marks = Vec::new();
     for _ in 0..jobs {
         let run = through_services(&mut client, &store, &bytes, &gripper);
         svc.push(run.total);
+        marks.push(run.milestones());
         let l = in_process(&bytes, &gripper, &work);
         local.push(l.total);
         enum_t.push(l.enumerate);
         build_t.push(l.build);
         save_t.push(l.save);
         graph = Some(l.graph);
+        grasps = l.grasps;
         last_run = Some(run);
     }
     let run = last_run.expect("at least one job");
@@ -231,6 +265,7 @@ fn main() {
         (o, t),
         "the cell's graph is the in-process graph"
     );
+    assert_eq!(run.grasps, grasps as u64, "the shards' grasp count");
     let (from, to, hops) = pick_endpoints(o, t, 32).expect("a non-empty graph");
     let req = PlanRequest {
         graph_id: run.job,
@@ -475,12 +510,30 @@ fn main() {
         median_ms(&build_t),
         median_ms(&save_t)
     );
+    let med = |i: usize| {
+        median_ms(
+            &marks
+                .iter()
+                .map(|m: &[Duration; 5]| m[i])
+                .collect::<Vec<_>>(),
+        )
+    };
+    println!(
+        "\nmedian timeline over the {} runs (ms since submit): accepted {:.1}, every shard \
+         done {:.1}, graph-build building {:.1}, graph ready {:.1}, graph received {:.1}",
+        marks.len(),
+        med(0),
+        med(1),
+        med(2),
+        med(3),
+        med(4)
+    );
     println!(
         "\nlast run's timeline (ms since submit): accepted {:.1}",
         run.accepted.as_secs_f64() * 1e3
     );
-    for (p, t) in &run.phases {
-        println!("- {p}: {:.1}", t.as_secs_f64() * 1e3);
+    for (p, shard, t) in &run.phases {
+        println!("- {p:?} shard {shard}: {:.1}", t.as_secs_f64() * 1e3);
     }
     println!("- graph received: {:.1}", run.total.as_secs_f64() * 1e3);
     println!(
