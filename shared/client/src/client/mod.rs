@@ -105,6 +105,8 @@ struct Collected {
     nodes: Option<Vec<GraphNode>>,
 }
 
+type DetailsSubscriber = Subscriber<Ipc, [GraspDetail], WireHeader>;
+
 /// A connection to a cell's services. Not `Send` (iceoryx2 ports).
 #[derive(Debug)]
 pub struct Client {
@@ -115,7 +117,7 @@ pub struct Client {
     events: Subscriber<Ipc, JobEvent, ()>,
     events_wake: Listener<Ipc>,
     /// `None` without [`ConnectOptions::grasp_details`].
-    details: Option<(Subscriber<Ipc, [GraspDetail], WireHeader>, Listener<Ipc>)>,
+    details: Option<(DetailsSubscriber, Listener<Ipc>)>,
     graph: Subscriber<Ipc, [u32], WireHeader>,
     graph_nodes: Subscriber<Ipc, [GraphNode], WireHeader>,
     other_wakes: Vec<Listener<Ipc>>,
