@@ -68,5 +68,6 @@ pub fn main() -> ExitCode {
         service: cli.service.into(),
         common: cli.common,
     };
+    pingrip_runtime::keep_freed_memory();
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }

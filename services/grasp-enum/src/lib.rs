@@ -136,5 +136,6 @@ pub fn run(config: &GraspEnumConfig, shutdown: &Shutdown) -> Result<StopReason, 
 /// The whole `main` of `pingrip-grasp-enum`.
 pub fn main() -> ExitCode {
     let config: GraspEnumConfig = Cli::parse().into();
+    pingrip_runtime::keep_freed_memory();
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }

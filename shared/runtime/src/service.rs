@@ -355,11 +355,9 @@ pub fn service_main<H: Handler>() -> ExitCode {
     serve(|shutdown| run::<H>(&config, shutdown))
 }
 
-/// The tail of every service `main`: allocator settings ([`crate::keep_freed_memory`]),
-/// tracing, signal-driven [`Shutdown`], `run`, and the
+/// The tail of every service `main`: tracing, signal-driven [`Shutdown`], `run`, and the
 /// exit status (the error logged).
 pub fn serve(run: impl FnOnce(&Shutdown) -> Result<StopReason, RuntimeError>) -> ExitCode {
-    crate::keep_freed_memory();
     crate::init_tracing();
     let shutdown = Shutdown::with_signals();
     match run(&shutdown) {
