@@ -139,3 +139,23 @@ pub fn main() -> ExitCode {
     pingrip_runtime::keep_freed_memory();
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn instances_share_the_cores_and_an_explicit_count_wins() {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let mut service = ServiceConfig::new("grasp-enum");
+        service.instance_count = 2;
+        let mut cfg = GraspEnumConfig::new(service, "/nonexistent");
+        assert_eq!(cfg.enumeration_threads(), (cores / 2).max(1));
+        cfg.service.instance_count = 64;
+        assert_eq!(cfg.enumeration_threads(), 1, "never zero threads");
+        cfg.service.instance_count = 1;
+        assert_eq!(cfg.enumeration_threads(), cores);
+        cfg.threads = 3;
+        assert_eq!(cfg.enumeration_threads(), 3);
+    }
+}
