@@ -26,29 +26,22 @@ fn sigkill(pid: u32) {
 /// kill returns: `Client::plan` notices that the killed server is gone (once its node is
 /// reaped) and asks again every 20 ms until the restarted replica answers.
 pub fn restart_path_search(client: &mut Client, req: PlanRequest, kills: usize) -> Vec<Duration> {
+    let plan = |client: &mut Client, timeout_s: u64| {
+        client.plan(
+            req.graph_id,
+            req.from_node,
+            req.to_node,
+            false,
+            Duration::from_secs(timeout_s),
+        )
+    };
     let mut times = Vec::new();
     for _ in 0..kills {
-        client
-            .plan(
-                req.graph_id,
-                req.from_node,
-                req.to_node,
-                false,
-                Duration::from_secs(30),
-            )
-            .expect("a plan before the kill");
+        plan(client, 30).expect("a plan before the kill");
         let row = wait_row_running(client, "path-search", 0);
         let t = Instant::now();
         sigkill(row.pid);
-        client
-            .plan(
-                req.graph_id,
-                req.from_node,
-                req.to_node,
-                false,
-                Duration::from_secs(60),
-            )
-            .expect("a plan after the restart");
+        plan(client, 60).expect("a plan after the restart");
         times.push(t.elapsed());
     }
     times
