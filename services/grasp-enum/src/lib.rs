@@ -29,6 +29,7 @@
 pub mod args;
 pub mod convert;
 pub mod hook;
+pub mod merge;
 pub mod ports;
 mod service;
 pub mod store;
