@@ -1,7 +1,11 @@
 //! Collecting the shards of a job, deduplicated by (shard, seq).
 use std::collections::BTreeMap;
 
+use std::sync::Arc;
+
 use pingrip_planner::Grasp;
+
+use crate::early::Pieces;
 
 /// One shard being collected.
 #[derive(Debug, Default)]
@@ -9,8 +13,9 @@ struct Shard {
     batches: BTreeMap<u32, Vec<Grasp>>,
     total: Option<u32>,
     /// The shard's grasps in pieces (its batches in order, or one piece from the
-    /// store): they are joined once, by the merge of every shard.
-    complete: Option<Vec<Vec<Grasp>>>,
+    /// store): they are joined once, by the merge of every shard. Shared with the
+    /// regions computed while the other shards arrive.
+    complete: Option<Pieces>,
 }
 
 /// What a batch did to its job.
@@ -61,7 +66,9 @@ impl JobShards {
         }
         if let Some(t) = s.total {
             if s.batches.len() as u32 == t && s.batches.keys().copied().eq(0..t) {
-                s.complete = Some(std::mem::take(&mut s.batches).into_values().collect());
+                s.complete = Some(Arc::new(
+                    std::mem::take(&mut s.batches).into_values().collect(),
+                ));
             } else if last {
                 return Added::Gap;
             }
@@ -69,11 +76,18 @@ impl JobShards {
         Added::New
     }
 
-    /// Sets a whole shard (read from the store).
-    pub fn set_complete(&mut self, shard: u32, grasps: Vec<Grasp>) {
+    /// Sets a whole shard (read from the store). Only its feasible grasps are kept:
+    /// the batches carry only those, and only those enter the graph.
+    pub fn set_complete(&mut self, shard: u32, mut grasps: Vec<Grasp>) {
+        grasps.retain(|g| g.feasibility.feasible);
         let s = self.shards.entry(shard).or_default();
         s.batches.clear();
-        s.complete = Some(vec![grasps]);
+        s.complete = Some(Arc::new(vec![grasps]));
+    }
+
+    /// The pieces of `shard`, once it is complete.
+    pub fn pieces(&self, shard: u32) -> Option<Pieces> {
+        self.shards.get(&shard)?.complete.clone()
     }
 
     /// Whether `shard` is complete.
@@ -97,10 +111,10 @@ impl JobShards {
     }
 
     /// The complete shards in shard order, each in its pieces.
-    pub fn take(self) -> Vec<Vec<Vec<Grasp>>> {
+    pub fn take(self) -> Vec<(u32, Pieces)> {
         self.shards
-            .into_values()
-            .filter_map(|s| s.complete)
+            .into_iter()
+            .filter_map(|(i, s)| Some((i, s.complete?)))
             .collect()
     }
 }
@@ -119,7 +133,19 @@ mod tests {
         assert_eq!(j.add(0, 0, 2, false, vec![]), Added::Duplicate);
         assert_eq!(j.add(1, 1, 2, true, vec![]), Added::Gap);
         assert!(!j.done());
-        j.set_complete(1, vec![]);
+        // A wire record with `feasible` 0.
+        let infeasible = pingrip_grasp_enum::convert::from_detail(
+            &pingrip_wire::pipeline::GraspDetail::default(),
+        );
+        assert!(!infeasible.feasibility.feasible);
+        j.set_complete(1, vec![infeasible]);
         assert!(j.done());
+        assert_eq!(
+            j.pieces(1).map(|p| p.iter().map(Vec::len).sum()),
+            Some(0usize),
+            "feasible only"
+        );
+        let taken: Vec<u32> = j.take().into_iter().map(|(s, _)| s).collect();
+        assert_eq!(taken, [0, 1]);
     }
 }
