@@ -41,8 +41,12 @@ impl Handler for PathSearch {
         let cfg: PathSearchConfig = pingrip_grasp_enum::args::take()?;
         let server = catalog::plan(setup.node())?
             .server_builder()
+            // Replies are slices of at most STEPS_PER_REPLY steps: one static segment.
+            // A growable one (PowerOfTwo) made iceoryx2 walk the used-chunk lists of
+            // all its possible segments at every request's end (perf: ≈ 15 % of a
+            // replica's time under load).
             .initial_max_slice_len(STEPS_PER_REPLY)
-            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .allocation_strategy(AllocationStrategy::Static)
             .create()
             .map_err(iox_err("create plan server"))?;
         setup.wake_on(names::PLAN)?;
