@@ -67,10 +67,12 @@ fn part_bytes() -> Vec<u8> {
 }
 
 mod cell;
+mod floor;
 mod restart;
 mod stats;
 
 use cell::*;
+use floor::*;
 use stats::*;
 
 /// The in-process planner on the demo's part and gripper.
@@ -339,6 +341,11 @@ fn main() {
     bc.cell.stop();
     drop(bc);
 
+    // What the machine allows, with no cell running: the bare round trip and the gaps
+    // of a busy core.
+    let bare = bare_round_trips(&want, queries);
+    let gaps = core_gaps(1.0);
+
     // One replica: the same queries, then the restarts (a single replica is the one that
     // must come back), with the deploy timings and the test-cell timings.
     let bc = start_cell(&bin, &work, DEPLOY, 1, "bench-ipc-deploy1");
@@ -448,6 +455,20 @@ fn main() {
         "one `notify()` on `pingrip/plan` (part of every query)",
         notify_ns,
         0,
+    );
+    row(
+        "floor: bare iceoryx2 round trip of `pingrip/plan`, same reply, two threads polling",
+        bare,
+        0,
+    );
+    println!(
+        "\nfloor: a busy core here loses {:.0} µs (median) about {:.0} times a second (timer \
+         and host interrupts); a query of t µs with both ends spinning is hit with a \
+         probability of ≈ 2·t·{:.0}/s, so the p99 takes one such gap from t ≈ {:.1} µs on",
+        gaps.median_us,
+        gaps.per_second,
+        gaps.per_second,
+        0.01 / (2.0 * gaps.per_second) * 1e6,
     );
     println!();
     for (name, s) in [("1 replica", ipc1), ("2 replicas", ipc2)] {
