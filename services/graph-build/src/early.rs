@@ -237,23 +237,20 @@ mod tests {
             .num_threads(1)
             .build()
             .expect("pool");
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = |m: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % m
-        };
+        // Piece lengths, cycled from a different start in each round (0: an empty piece).
+        let lens = [0usize, 1, 37, 128, 299, 5, 64];
         for round in 0..6 {
-            // Each shard cut into random pieces (empty ones included), added in a
-            // random order, some with the background thread, some only at the end.
+            // Each shard cut into pieces, shards added in a rotated order, some with the
+            // background thread, the rest only at the end.
+            let mut k = round;
             let pieces: Vec<Pieces> = all
                 .iter()
                 .map(|s| {
                     let mut rest = s.as_slice();
                     let mut out = Vec::new();
                     while !rest.is_empty() {
-                        let (a, b) = rest.split_at((next(300) as usize).min(rest.len()));
+                        k += 1;
+                        let (a, b) = rest.split_at(lens[k % lens.len()].min(rest.len()));
                         out.push(a.to_vec());
                         rest = b;
                     }
@@ -264,7 +261,7 @@ mod tests {
             let mut order: Vec<u32> = (0..shards).collect();
             order.rotate_left(round % shards as usize);
             for &s in order.iter().take(2) {
-                let bg = (next(2) == 0).then_some(&pool);
+                let bg = ((s as usize + round) % 2 == 0).then_some(&pool);
                 r.add_shard(s, Arc::clone(&pieces[s as usize]), bg);
             }
             for (s, p) in pieces.iter().enumerate() {
