@@ -1,11 +1,7 @@
 //! Collecting the shards of a job, deduplicated by (shard, seq).
 use std::collections::BTreeMap;
 
-use std::sync::Arc;
-
 use pingrip_planner::Grasp;
-
-use crate::early::Pieces;
 
 /// One shard being collected.
 #[derive(Debug, Default)]
@@ -13,9 +9,8 @@ struct Shard {
     batches: BTreeMap<u32, Vec<Grasp>>,
     total: Option<u32>,
     /// The shard's grasps in pieces (its batches in order, or one piece from the
-    /// store): they are joined once, by the merge of every shard. Shared with the
-    /// regions computed while the other shards arrive.
-    complete: Option<Pieces>,
+    /// store): they are joined once, by the merge of every shard.
+    complete: Option<Vec<Vec<Grasp>>>,
 }
 
 /// What a batch did to its job.
@@ -66,9 +61,7 @@ impl JobShards {
         }
         if let Some(t) = s.total {
             if s.batches.len() as u32 == t && s.batches.keys().copied().eq(0..t) {
-                s.complete = Some(Arc::new(
-                    std::mem::take(&mut s.batches).into_values().collect(),
-                ));
+                s.complete = Some(std::mem::take(&mut s.batches).into_values().collect());
             } else if last {
                 return Added::Gap;
             }
@@ -76,18 +69,11 @@ impl JobShards {
         Added::New
     }
 
-    /// Sets a whole shard (read from the store). Only its feasible grasps are kept:
-    /// the batches carry only those, and only those enter the graph.
-    pub fn set_complete(&mut self, shard: u32, mut grasps: Vec<Grasp>) {
-        grasps.retain(|g| g.feasibility.feasible);
+    /// Sets a whole shard (read from the store).
+    pub fn set_complete(&mut self, shard: u32, grasps: Vec<Grasp>) {
         let s = self.shards.entry(shard).or_default();
         s.batches.clear();
-        s.complete = Some(Arc::new(vec![grasps]));
-    }
-
-    /// The pieces of `shard`, once it is complete.
-    pub fn pieces(&self, shard: u32) -> Option<Pieces> {
-        self.shards.get(&shard)?.complete.clone()
+        s.complete = Some(vec![grasps]);
     }
 
     /// Whether `shard` is complete.
@@ -111,10 +97,10 @@ impl JobShards {
     }
 
     /// The complete shards in shard order, each in its pieces.
-    pub fn take(self) -> Vec<(u32, Pieces)> {
+    pub fn take(self) -> Vec<Vec<Vec<Grasp>>> {
         self.shards
-            .into_iter()
-            .filter_map(|(i, s)| Some((i, s.complete?)))
+            .into_values()
+            .filter_map(|s| s.complete)
             .collect()
     }
 }
@@ -133,19 +119,7 @@ mod tests {
         assert_eq!(j.add(0, 0, 2, false, vec![]), Added::Duplicate);
         assert_eq!(j.add(1, 1, 2, true, vec![]), Added::Gap);
         assert!(!j.done());
-        // A wire record with `feasible` 0.
-        let infeasible = pingrip_grasp_enum::convert::from_detail(
-            &pingrip_wire::pipeline::GraspDetail::default(),
-        );
-        assert!(!infeasible.feasibility.feasible);
-        j.set_complete(1, vec![infeasible]);
+        j.set_complete(1, vec![]);
         assert!(j.done());
-        assert_eq!(
-            j.pieces(1).map(|p| p.iter().map(Vec::len).sum()),
-            Some(0usize),
-            "feasible only"
-        );
-        let taken: Vec<u32> = j.take().into_iter().map(|(s, _)| s).collect();
-        assert_eq!(taken, [0, 1]);
     }
 }

@@ -1,8 +1,7 @@
 //! graph-build service: collects every shard of a job from `pingrip/grasp-details`
 //! (deduplicated by job, shard and seq, so a restarted grasp-enum republishing a shard
 //! changes nothing), merges them into the unsharded order, computes the ICS/δ* of every
-//! feasible grasp (from the first complete shard on, while the others still run:
-//! [`early`]) and the dominance graph, marks the job `built` and publishes the
+//! feasible grasp and the dominance graph, marks the job `built` and publishes the
 //! graph: CSR offsets and targets on `pingrip/graph`, node records on
 //! `pingrip/graph-nodes`, then the `pingrip/graph-ready` event and a `Ready`
 //! [`JobEvent`](pingrip_wire::pipeline::JobEvent). Only then does a second thread save
@@ -25,7 +24,6 @@
 #![warn(missing_docs)]
 
 pub mod collect;
-pub mod early;
 mod service;
 
 use std::process::ExitCode;

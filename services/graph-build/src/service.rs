@@ -6,14 +6,14 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::convert::from_detail;
+use pingrip_grasp_enum::convert::{from_detail, merge_shard_pieces};
 use pingrip_grasp_enum::hook::Hook;
-use pingrip_grasp_enum::merge::{gather, merge_runs, merge_shard_pieces};
 use pingrip_grasp_enum::ports::{self, JobEventSender};
 use pingrip_grasp_enum::store::JobStore;
 use pingrip_grasp_enum::worker::{Worker, unwoken};
-use pingrip_planner::graph::nodes::{NodeSet, regions_by};
-use pingrip_planner::graph::{BuildTimes, ManipulationGraph, persist};
+use pingrip_planner::PreparedPart;
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::graph::persist;
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
@@ -22,7 +22,6 @@ use tracing::{debug, error, info, warn};
 
 use crate::GraphBuildConfig;
 use crate::collect::{Added, JobShards};
-use crate::early::JobRegions;
 
 /// The graph-build service (see the crate docs).
 #[derive(Debug)]
@@ -36,10 +35,6 @@ pub struct GraphBuild {
     ready: Notifier<Ipc>,
     events: JobEventSender,
     jobs: BTreeMap<u64, (JobShards, Instant)>,
-    /// Regions of the jobs being collected, computed as their shards come in.
-    regions: BTreeMap<u64, JobRegions>,
-    /// The one thread that computes them before a job's last shard is in.
-    early: std::sync::Arc<rayon::ThreadPool>,
     /// Last sweep of the store for shards whose batches did not all arrive.
     swept: Instant,
     /// Jobs whose graph is published: their batches are ignored.
@@ -71,98 +66,38 @@ struct Built {
 }
 
 /// Builds the graph of `job` from its shards and marks it built, or (no shards: built
-/// before a restart) loads the artifact; runs on the worker thread. `regions` holds the
-/// regions computed while the shards arrived ([`crate::early`]): the rest is computed
-/// here as the merged regions are written, beside the merge and the node layout. The
-/// artifact is saved after
-/// publishing ([`save_graph`]), off the job's critical path.
-fn build_graph(
-    store: &JobStore,
-    job: u64,
-    shards: Option<JobShards>,
-    regions: Option<JobRegions>,
-) -> Result<Built, String> {
+/// before a restart) loads the artifact; runs on the worker thread. The artifact is
+/// saved after publishing ([`save_graph`]), off the job's critical path.
+fn build_graph(store: &JobStore, job: u64, shards: Option<JobShards>) -> Result<Built, String> {
     let started = Instant::now();
+    let stored = store.read_job(job).map_err(|e| e.to_string())?;
+    let gripper = &stored.meta.gripper;
     let Some(shards) = shards else {
-        let stored = store.read_job(job).map_err(|e| e.to_string())?;
         return Ok(Built {
             graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
             unsaved: None,
             started,
         });
     };
-    let regions = regions.unwrap_or_else(|| JobRegions::new(store.clone(), job));
-    let shards = shards.take();
-    for (s, pieces) in &shards {
-        regions.add_shard(*s, pieces.clone(), None);
+    // Batches hold only feasible grasps already; shards read from the store hold all.
+    let mut pieces = shards.take();
+    for p in pieces.iter_mut().flatten() {
+        p.retain(|g| g.feasibility.feasible);
     }
-    let prepared = regions.prepared()?;
-    let (part, gripper) = (&prepared.stored.part, &prepared.stored.meta.gripper);
-    let refs: Vec<&[Vec<pingrip_planner::Grasp>]> =
-        shards.iter().map(|(_, p)| p.as_slice()).collect();
-    let graph = match merge_runs(&refs) {
-        Some(runs) => {
-            let mut early = regions.take()?;
-            // Per shard (in `shards` order) and piece: the regions computed early.
-            let early: Vec<Vec<Option<Vec<pingrip_planner::ics::Ics>>>> = shards
-                .iter()
-                .map(|(s, _)| early.remove(s).unwrap_or_default())
-                .collect();
-            let order: Vec<(usize, usize, usize)> = runs
-                .iter()
-                .flat_map(|r| (r.from..r.from + r.len).map(move |i| (r.shard, r.piece, i)))
-                .collect();
-            let ((computed, t_ics), (grasps, nodes, t_nodes)) = rayon::join(
-                || {
-                    let t = Instant::now();
-                    let r = regions_by(
-                        &prepared.prep,
-                        order.len(),
-                        gripper.step(),
-                        |i| {
-                            let (s, p, k) = order[i];
-                            &refs[s][p][k]
-                        },
-                        |i| {
-                            let (s, p, k) = order[i];
-                            early[s][p].as_ref().map(|v| &v[k])
-                        },
-                    );
-                    (r, t.elapsed())
-                },
-                || {
-                    let t = Instant::now();
-                    let grasps = gather(&runs, &refs);
-                    let nodes = NodeSet::new(&grasps, gripper.grid);
-                    (grasps, nodes, t.elapsed())
-                },
-            );
-            let times = BuildTimes {
-                ics: t_ics,
-                nodes: t_nodes,
-                edges: Duration::ZERO,
-            };
-            ManipulationGraph::from_regions(grasps, computed, nodes, times)
-        }
-        // Shards out of quadruple order (not what grasp-enum writes): sort, then build.
-        None => {
-            let pieces = shards.iter().map(|(_, p)| p.as_ref().clone()).collect();
-            ManipulationGraph::build(&prepared.prep, merge_shard_pieces(pieces), gripper)
-        }
-    }
-    .map_err(|e| e.to_string())?;
+    let feasible = merge_shard_pieces(pieces);
+    let prep = PreparedPart::new(&stored.part, gripper);
+    let merged_us = started.elapsed().as_micros() as u64;
+    let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;
     store.mark_built(job).map_err(|e| e.to_string())?;
     debug!(
         job,
-        ics_us = graph.times.ics.as_micros() as u64,
-        merge_nodes_us = graph.times.nodes.as_micros() as u64,
-        edges_us = graph.times.edges.as_micros() as u64,
+        merged_us,
         us = started.elapsed().as_micros() as u64,
         "graph built"
     );
     Ok(Built {
         graph,
-        unsaved: Some(persist::artifact_key(part, gripper, false)),
+        unsaved: Some(persist::artifact_key(&stored.part, gripper, false)),
         started,
     })
 }
@@ -218,11 +153,6 @@ impl Handler for GraphBuild {
             .create()
             .map_err(iox_err("create graph-nodes publisher"))?;
         setup.wake_on(GRASP_DETAILS)?;
-        let early = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .thread_name(|_| "early-regions".into())
-            .build()
-            .map_err(|e| format!("cannot start the early-regions thread: {e}"))?;
         let config = setup.config();
         let mut me = Self {
             graph_wake: setup.notifier(names::GRAPH)?,
@@ -239,8 +169,6 @@ impl Handler for GraphBuild {
             graph,
             nodes,
             jobs: BTreeMap::new(),
-            regions: BTreeMap::new(),
-            early: std::sync::Arc::new(early),
             finished: BTreeSet::new(),
             due: BTreeSet::new(),
             building: None,
@@ -349,11 +277,10 @@ impl Handler for GraphBuild {
                 self.events.send(ev);
             }
             let store = self.store.clone();
-            let regions = self.regions.remove(&job);
             self.building = Some(job);
             if let Err(e) = self
                 .worker
-                .start("build", move || build_graph(&store, job, shards, regions))
+                .start("build", move || build_graph(&store, job, shards))
             {
                 self.building = None;
                 self.failed(job, &format!("cannot start the worker: {e}"));
@@ -514,13 +441,6 @@ impl GraphBuild {
             ev.count = shards.complete();
             ev.total = shards.shard_count;
             self.events.send(ev);
-            // Its regions can be computed now, while the other shards still run.
-            if let Some(pieces) = shards.pieces(h.shard) {
-                self.regions
-                    .entry(job)
-                    .or_insert_with(|| JobRegions::new(self.store.clone(), job))
-                    .add_shard(h.shard, pieces, Some(&self.early));
-            }
         }
         if shards.done() {
             self.due.insert(job);
@@ -533,7 +453,6 @@ impl GraphBuild {
         ev.error = ErrorResponse::new(ErrorCode::Internal, e);
         self.events.send(ev);
         self.jobs.remove(&job);
-        self.regions.remove(&job);
         self.finished.insert(job);
     }
 

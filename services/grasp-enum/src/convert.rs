@@ -95,12 +95,138 @@ pub fn params_from_gripper(g: &Gripper) -> GripperParams {
     }
 }
 
+/// Merges shards into the unsharded order: a stable sort on the quadruple index (see
+/// [`merge_shard_pieces`]).
+pub fn merge_shards(shards: impl IntoIterator<Item = Vec<Grasp>>) -> Vec<Grasp> {
+    merge_shard_pieces(shards.into_iter().map(|s| vec![s]).collect())
+}
+
+/// [`merge_shards`] for shards held in pieces (their batches, in order): the grasps are
+/// copied once, into the merged list, without first joining each shard's pieces.
+///
+/// A stable sort on the quadruple index. Shards already in quadruple order (as the
+/// enumeration emits them) are merged run by run: the grasps of one quadruple are
+/// contiguous, so a run is one copy, not a comparison per grasp. A quadruple belongs to
+/// one shard, so ties keep their order either way.
+pub fn merge_shard_pieces(shards: Vec<Vec<Vec<Grasp>>>) -> Vec<Grasp> {
+    let shards: Vec<Vec<Vec<Grasp>>> = shards
+        .into_iter()
+        .map(|s| s.into_iter().filter(|p| !p.is_empty()).collect())
+        .collect();
+    let sorted = shards.iter().all(|s| {
+        let mut last = 0;
+        s.iter().flatten().all(|g| {
+            let ok = g.quadruple >= last;
+            last = g.quadruple;
+            ok
+        })
+    });
+    if !sorted {
+        let mut all: Vec<Grasp> = shards.into_iter().flatten().flatten().collect();
+        all.sort_by_key(|g| g.quadruple);
+        return all;
+    }
+    let mut all = Vec::with_capacity(shards.iter().flatten().map(Vec::len).sum());
+    // Per shard: (piece, index in the piece) of its next grasp.
+    let mut at = vec![(0usize, 0usize); shards.len()];
+    loop {
+        // The first shard whose next grasp has the smallest quadruple (earlier shards
+        // first on ties).
+        let mut best: Option<(usize, u32)> = None;
+        for (i, s) in shards.iter().enumerate() {
+            if let Some(g) = s.get(at[i].0).map(|p| &p[at[i].1])
+                && best.is_none_or(|(_, q)| g.quadruple < q)
+            {
+                best = Some((i, g.quadruple));
+            }
+        }
+        let Some((i, q)) = best else { break };
+        let (piece, from) = at[i];
+        let run = &shards[i][piece][from..];
+        let len = run
+            .iter()
+            .position(|g| g.quadruple != q)
+            .unwrap_or(run.len());
+        all.extend_from_slice(&run[..len]);
+        at[i] = if from + len == shards[i][piece].len() {
+            (piece + 1, 0)
+        } else {
+            (piece, from + len)
+        };
+    }
+    all
+}
+
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
 
-    /// A grasp with every field set (bit patterns that a lossy conversion would change).
-    pub(crate) fn sample() -> Grasp {
+    #[test]
+    fn merging_sorted_and_unsorted_shards_is_a_stable_sort() {
+        let g = |quadruple: u32, mu: f64| Grasp {
+            quadruple,
+            mu: [mu; 3],
+            ..sample()
+        };
+        let a = vec![g(0, 1.0), g(2, 1.0), g(2, 2.0), g(4, 1.0)];
+        let b = vec![g(1, 1.0), g(3, 1.0), g(3, 2.0), g(5, 1.0)];
+        let mut want: Vec<Grasp> = a.iter().chain(&b).cloned().collect();
+        want.sort_by_key(|g| g.quadruple);
+        assert_eq!(merge_shards([a.clone(), b.clone()]), want);
+        let mut c = b.clone();
+        c.reverse();
+        let mut want: Vec<Grasp> = a.iter().chain(&c).cloned().collect();
+        want.sort_by_key(|g| g.quadruple);
+        assert_eq!(merge_shards([a, c]), want);
+        assert_eq!(merge_shards(Vec::<Vec<Grasp>>::new()), Vec::<Grasp>::new());
+    }
+
+    #[test]
+    fn run_merge_of_random_quadruple_shards_is_the_stable_sort() {
+        // Quadruple q goes to shard q % n, with a random run length (0 included); each
+        // grasp carries its position in the unsharded order, so order is checked too.
+        // The same shards cut into random pieces (empty ones included) merge the same.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = |m: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % m
+        };
+        for _ in 0..2000 {
+            let n = 1 + next(4) as usize;
+            let mut shards = vec![Vec::new(); n];
+            let mut want = Vec::new();
+            for q in 0..next(12) as u32 {
+                for _ in 0..next(5) {
+                    let g = Grasp {
+                        quadruple: q,
+                        x: want.len() as f64,
+                        ..sample()
+                    };
+                    want.push(g.clone());
+                    shards[q as usize % n].push(g);
+                }
+            }
+            let pieces: Vec<Vec<Vec<Grasp>>> = shards
+                .iter()
+                .map(|s| {
+                    let mut rest = s.as_slice();
+                    let mut out = Vec::new();
+                    while !rest.is_empty() || next(3) == 0 {
+                        let (a, b) = rest.split_at((next(4) as usize).min(rest.len()));
+                        out.push(a.to_vec());
+                        rest = b;
+                    }
+                    out
+                })
+                .collect();
+            assert_eq!(merge_shard_pieces(pieces), want, "in pieces");
+            assert_eq!(merge_shards(shards), want);
+        }
+    }
+
+    fn sample() -> Grasp {
         Grasp {
             bottom: 2,
             quadruple: 9,

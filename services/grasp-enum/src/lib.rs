@@ -29,7 +29,6 @@
 pub mod args;
 pub mod convert;
 pub mod hook;
-pub mod merge;
 pub mod ports;
 mod service;
 pub mod store;

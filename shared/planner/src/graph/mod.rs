@@ -69,32 +69,13 @@ impl ManipulationGraph {
                 (NodeSet::new(&grasps, gripper.grid), t.elapsed())
             },
         );
+        let t = Instant::now();
+        let edges = build::build_edges(&grasps, &regions, &nodes)?;
         let times = BuildTimes {
             ics: t_ics,
             nodes: t_nodes,
-            edges: Duration::ZERO,
+            edges: t.elapsed(),
         };
-        Self::from_regions(grasps, regions, nodes, times)
-    }
-
-    /// The graph of grasps whose regions and node layout are already computed:
-    /// [`ManipulationGraph::build`]'s graph when `regions[i]` is the ICS of `grasps[i]`
-    /// and `nodes` is their [`NodeSet`]. graph-build computes the regions while the
-    /// shards of a job arrive. `times.edges` is set here.
-    pub fn from_regions(
-        grasps: Vec<Grasp>,
-        regions: Vec<Ics>,
-        nodes: NodeSet,
-        mut times: BuildTimes,
-    ) -> Result<Self, CsrError> {
-        if regions.len() != grasps.len() {
-            return Err(CsrError::Malformed {
-                reason: "one region per grasp",
-            });
-        }
-        let t = Instant::now();
-        let edges = build::build_edges(&grasps, &regions, &nodes)?;
-        times.edges = t.elapsed();
         Ok(ManipulationGraph {
             grasps,
             regions,

@@ -167,29 +167,11 @@ pub fn fill_ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64, input: &mut
 
 /// The maximal ICS of every grasp, in parallel (each worker reuses one input buffer).
 pub fn regions(prep: &PreparedPart, grasps: &[Grasp], step: f64) -> Vec<Ics> {
-    regions_by(prep, grasps.len(), step, |i| &grasps[i], |_| None)
-}
-
-/// [`regions`] of `n` grasps given by index, in parallel, written in place: the region
-/// of grasp `i` is `known(i)` when that is already computed (copied), else computed.
-/// graph-build merges the shards of a job this way, with the regions computed while
-/// the shards arrived.
-pub fn regions_by<'a>(
-    prep: &PreparedPart,
-    n: usize,
-    step: f64,
-    grasp: impl Fn(usize) -> &'a Grasp + Sync,
-    known: impl Fn(usize) -> Option<&'a Ics> + Sync,
-) -> Vec<Ics> {
-    (0..n)
-        .into_par_iter()
+    grasps
+        .par_iter()
         .map_init(
             || None::<IcsInput>,
-            |buf, i| {
-                if let Some(r) = known(i) {
-                    return r.clone();
-                }
-                let g = grasp(i);
+            |buf, g| {
                 let input = buf.get_or_insert_with(|| ics_input(prep, g, step));
                 fill_ics_input(prep, g, step, input);
                 ics::compute(input)
