@@ -10,7 +10,6 @@ use iceoryx2::prelude::*;
 use pingrip_client::{Client, new_job_id};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_graph_build::GraphBuildConfig;
-use pingrip_grasp_enum::CommonArgs;
 use pingrip_grasp_enum::convert::to_detail;
 use pingrip_grasp_enum::ports;
 use pingrip_grasp_enum::store::{JobMeta, JobStore};
@@ -32,10 +31,7 @@ fn missing_batches_are_completed_from_the_store() {
     let mut service = ServiceConfig::new("graph-build");
     service.iceoryx = domain.settings();
     service.heartbeat_period = Duration::from_millis(50);
-    let cfg = GraphBuildConfig {
-        service,
-        common: CommonArgs::new(&data),
-    };
+    let cfg = GraphBuildConfig::new(service, &data);
     let s = shutdown.clone();
     let builder = std::thread::spawn(move || pingrip_graph_build::run(&cfg, &s));
 

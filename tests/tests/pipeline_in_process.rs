@@ -8,10 +8,11 @@ use std::time::Duration;
 use pingrip_actuator::ActuatorConfig;
 use pingrip_client::Client;
 use pingrip_graph_build::GraphBuildConfig;
+use pingrip_grasp_enum::store::JobStore;
 use pingrip_grasp_enum::{CommonArgs, GraspEnumConfig};
 use pingrip_path_search::PathSearchConfig;
 use pingrip_runtime::{ServiceConfig, Shutdown, StopReason};
-use pingrip_tests::harness::TestDomain;
+use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pipeline_support::{REQUEST, gripper4, part, reference, run_job};
 
 #[test]
@@ -36,10 +37,9 @@ fn services_run_in_process_threads() {
             pingrip_grasp_enum::run(&cfg, &s)
         }));
     }
-    let gb = GraphBuildConfig {
-        service: service("graph-build", 0, 1),
-        common: CommonArgs::new(&data),
-    };
+    // One finished job kept: the second job's graph removes the first job.
+    let mut gb = GraphBuildConfig::new(service("graph-build", 0, 1), &data);
+    gb.keep_jobs = 1;
     let s = shutdown.clone();
     threads.push(std::thread::spawn(move || {
         pingrip_graph_build::run(&gb, &s)
@@ -79,6 +79,17 @@ fn services_run_in_process_threads() {
             .execute(got.job, &steps, REQUEST, |_| {})
             .expect("execute");
         assert_eq!(last.step as usize, steps.len() - 1);
+
+        let store = JobStore::open(&data).expect("the job store");
+        let second = run_job(&mut client, name, &bytes, &g);
+        assert_ne!(second.job, got.job);
+        poll_until(DEADLINE, "the first job pruned from the store", || {
+            (store.jobs() == [second.job]).then_some(())
+        });
+        let steps = client
+            .plan(second.job, from, to, false, REQUEST)
+            .expect("a plan of the job kept");
+        assert_eq!(steps, want.plan(from, to, false));
     }
 
     shutdown.request();

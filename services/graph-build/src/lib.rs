@@ -41,6 +41,25 @@ pub struct GraphBuildConfig {
     pub service: ServiceConfig,
     /// Store and test hook.
     pub common: CommonArgs,
+    /// Finished jobs kept in the store ([`JobStore::prune`] after each saved artifact;
+    /// 0 keeps every job).
+    ///
+    /// [`JobStore::prune`]: pingrip_grasp_enum::store::JobStore::prune
+    pub keep_jobs: usize,
+}
+
+/// Default of [`GraphBuildConfig::keep_jobs`].
+pub const KEEP_JOBS: usize = 32;
+
+impl GraphBuildConfig {
+    /// Defaults for `service` storing under `data_dir`.
+    pub fn new(service: ServiceConfig, data_dir: impl Into<std::path::PathBuf>) -> Self {
+        Self {
+            service,
+            common: CommonArgs::new(data_dir),
+            keep_jobs: KEEP_JOBS,
+        }
+    }
 }
 
 /// Command line of `pingrip-graph-build`.
@@ -54,6 +73,10 @@ pub struct Cli {
     service: ServiceArgs,
     #[command(flatten)]
     common: CommonArgs,
+    /// Finished jobs (graph published, every shard stored) kept in the job store; older
+    /// ones are removed after each new graph is saved. 0 keeps every job.
+    #[arg(long, env = "PINGRIP_KEEP_JOBS", default_value_t = KEEP_JOBS)]
+    keep_jobs: usize,
 }
 
 /// Runs the service until a stop.
@@ -67,6 +90,7 @@ pub fn main() -> ExitCode {
     let config = GraphBuildConfig {
         service: cli.service.into(),
         common: cli.common,
+        keep_jobs: cli.keep_jobs,
     };
     pingrip_runtime::keep_freed_memory();
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))

@@ -27,6 +27,8 @@ use crate::collect::{Added, JobShards};
 #[derive(Debug)]
 pub struct GraphBuild {
     store: JobStore,
+    /// Finished jobs kept in the store ([`GraphBuildConfig::keep_jobs`]).
+    keep_jobs: usize,
     batches: Subscriber<Ipc, [GraspDetail], WireHeader>,
     graph: Publisher<Ipc, [u32], WireHeader>,
     graph_wake: Notifier<Ipc>,
@@ -127,6 +129,18 @@ fn save_graph(
     saved
 }
 
+/// Removes the finished jobs beyond the newest `keep` from the store; runs on the save
+/// thread after each saved artifact. A failure only costs space: logged, not fatal.
+fn prune_jobs(store: &JobStore, keep: usize) {
+    match store.prune(keep) {
+        Ok(removed) if !removed.is_empty() => {
+            debug!(jobs = ?removed, keep, "finished jobs removed from the store");
+        }
+        Ok(_) => {}
+        Err(e) => warn!(error = %e, "pruning the job store failed"),
+    }
+}
+
 /// How often, and after how long without completion, a job's missing shards are looked
 /// up in the store.
 const SWEEP_PERIOD: Duration = Duration::from_secs(1);
@@ -165,6 +179,7 @@ impl Handler for GraphBuild {
                 config.instance,
             ),
             store,
+            keep_jobs: cfg.keep_jobs,
             batches,
             graph,
             nodes,
@@ -255,11 +270,14 @@ impl Handler for GraphBuild {
             && let Some((job, graph, key)) = self.to_save.pop_front()
         {
             work = Work::Busy;
-            let store = self.store.clone();
-            if let Err(e) = self
-                .saver
-                .start_background("save", move || (job, save_graph(&store, job, &graph, &key)))
-            {
+            let (store, keep) = (self.store.clone(), self.keep_jobs);
+            if let Err(e) = self.saver.start_background("save", move || {
+                let saved = save_graph(&store, job, &graph, &key);
+                if saved.is_ok() {
+                    prune_jobs(&store, keep);
+                }
+                (job, saved)
+            }) {
                 self.store.clear_built(job);
                 error!(job, error = %e, "cannot start the artifact writer");
             }
