@@ -413,7 +413,7 @@ mod tests {
             [
                 ("grasp-enum".to_string(), 2),
                 ("graph-build".to_string(), 1),
-                ("path-search".to_string(), 2),
+                ("path-search".to_string(), 1),
                 ("actuator".to_string(), 1)
             ]
         );

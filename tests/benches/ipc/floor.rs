@@ -6,9 +6,11 @@
 //! - how often a busy core is taken away, and for how long: a thread reads the clock in
 //!   a loop and records every gap over 2 µs (timer and host interrupts of the VM).
 //!
-//! A query of `t` µs with both ends spinning is hit by a gap with a probability of about
-//! `2 · t · rate`, and then takes one gap longer: the p99 jumps by a gap as soon as that
-//! probability passes 1 %.
+//! A query of `t` µs with both ends spinning is hit by a gap with a probability between
+//! `t · rate` and `2 · t · rate` (each end's core is on the critical path for part of
+//! the query), and then takes one gap longer: the p99 jumps by a gap as soon as that
+//! probability passes 1 %. Measured here: at a p50 of 8 µs it has, at 6.7 µs it has not,
+//! so the probability is close to `t · rate`.
 
 #[allow(clippy::wildcard_imports)] // the bench's own imports
 use super::*;

@@ -442,12 +442,12 @@ fn main() {
         0,
     );
     row(
-        &format!("IPC, 1 path-search replica (load {load_q1})"),
+        &format!("IPC, 1 path-search replica, as deployed (load {load_q1})"),
         ipc1,
         failed1,
     );
     row(
-        &format!("IPC, 2 path-search replicas, as deployed (load {load_q2})"),
+        &format!("IPC, 2 path-search replicas (load {load_q2})"),
         ipc2,
         failed2,
     );
@@ -464,10 +464,12 @@ fn main() {
     println!(
         "\nfloor: a busy core here loses {:.0} µs (median) about {:.0} times a second (timer \
          and host interrupts); a query of t µs with both ends spinning is hit with a \
-         probability of ≈ 2·t·{:.0}/s, so the p99 takes one such gap from t ≈ {:.1} µs on",
+         probability of ≈ t·{:.0}/s (up to twice that), so the p99 takes one such gap from \
+         t ≈ {:.1} µs on (at worst {:.1} µs)",
         gaps.median_us,
         gaps.per_second,
         gaps.per_second,
+        0.01 / gaps.per_second * 1e6,
         0.01 / (2.0 * gaps.per_second) * 1e6,
     );
     println!();
