@@ -481,7 +481,9 @@ impl GraphBuild {
         graph: &ManipulationGraph,
         started: Instant,
     ) -> Result<(), String> {
+        let t = Instant::now();
         self.publish(job, graph)?;
+        let publish_us = t.elapsed().as_micros() as u64;
         self.finished.insert(job);
         let (offsets, targets) = graph.edges.as_parts();
         let mut ev = JobEvent::new(JobPhase::Ready, job);
@@ -494,6 +496,7 @@ impl GraphBuild {
             nodes = ev.count,
             edges = ev.total,
             ms = started.elapsed().as_millis() as u64,
+            publish_us,
             "graph published"
         );
         Ok(())

@@ -390,6 +390,7 @@ impl GraspEnum {
             stored,
             started,
         } = c;
+        let t = Instant::now();
         let batch = self.cfg.batch_size.max(1);
         let total = grasps.len().div_ceil(batch).max(1) as u32;
         for seq in 0..total {
@@ -429,6 +430,7 @@ impl GraspEnum {
             grasps = grasps.len(),
             batches = total,
             ms = started.elapsed().as_millis() as u64,
+            publish_us = t.elapsed().as_micros() as u64,
             "shard published"
         );
         Ok((!stored).then_some((job, shards, grasps)))
