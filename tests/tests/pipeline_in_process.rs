@@ -50,6 +50,8 @@ fn services_run_in_process_threads() {
         service: ps_service,
         common: CommonArgs::new(&data),
         max_graphs: 4,
+        // Replies of at most 4 steps: the plans below stream in several slices.
+        steps_per_reply: 4,
     };
     let s = shutdown.clone();
     threads.push(std::thread::spawn(move || {
@@ -74,6 +76,7 @@ fn services_run_in_process_threads() {
         let steps = client
             .plan(got.job, from, to, false, REQUEST)
             .expect("a plan");
+        assert!(steps.len() > 4, "a plan of several reply slices");
         assert_eq!(steps, want.plan(from, to, false));
         let last = client
             .execute(got.job, &steps, REQUEST, |_| {})

@@ -3,7 +3,8 @@
 //! artifact on first use and keeps it with a goal-tree cache, so a repeated goal is a
 //! walk down a cached tree. `fastest = 1` runs Dijkstra on the actuation time.
 //!
-//! Replies stream the steps in slices of up to [`STEPS_PER_REPLY`] (header seq/total,
+//! Replies stream the steps in slices of up to [`STEPS_PER_REPLY`] steps by default
+//! (`--steps-per-reply`; header seq/total,
 //! `LAST` on the last); an unknown graph or node, or no path, is an error reply with an
 //! empty payload. The loop polls for `spin-budget-us` after the last request before it
 //! blocks (low latency while busy, no CPU while idle).
@@ -21,7 +22,7 @@ use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopRe
 
 pub use service::PathSearch;
 
-/// Steps per reply slice.
+/// Steps per reply slice, by default.
 pub const STEPS_PER_REPLY: usize = 64;
 
 /// Configuration of a path-search replica.
@@ -33,6 +34,8 @@ pub struct PathSearchConfig {
     pub common: CommonArgs,
     /// Graphs held in memory.
     pub max_graphs: usize,
+    /// Most steps in one reply slice (longer plans stream several; at least 1).
+    pub steps_per_reply: usize,
 }
 
 /// Command line of `pingrip-path-search`.
@@ -46,6 +49,9 @@ pub struct Cli {
     /// Graphs held in memory.
     #[arg(long, default_value_t = 8)]
     max_graphs: usize,
+    /// Most plan steps in one reply slice; longer plans stream several slices.
+    #[arg(long, default_value_t = STEPS_PER_REPLY as u32, value_parser = clap::value_parser!(u32).range(1..))]
+    steps_per_reply: u32,
 }
 
 /// Runs the service until a stop.
@@ -60,6 +66,27 @@ pub fn main() -> ExitCode {
         service: cli.service.into(),
         common: cli.common,
         max_graphs: cli.max_graphs,
+        steps_per_reply: cli.steps_per_reply as usize,
     };
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ARGV0: &str = "pingrip-path-search";
+
+    #[test]
+    fn steps_per_reply_defaults_to_the_constant_and_refuses_zero() {
+        let parse = |extra: &[&str]| {
+            Cli::try_parse_from([ARGV0, "--service-name", "ps"].iter().chain(extra))
+        };
+        let cli = parse(&[]).expect("defaults");
+        assert_eq!(cli.steps_per_reply as usize, STEPS_PER_REPLY);
+        let cli = parse(&["--steps-per-reply", "4"]).expect("4 steps");
+        assert_eq!(cli.steps_per_reply, 4);
+        let err = parse(&["--steps-per-reply", "0"]).expect_err("0 steps");
+        assert!(err.to_string().contains("steps-per-reply"), "{err}");
+    }
 }

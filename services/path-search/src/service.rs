@@ -17,8 +17,8 @@ use pingrip_wire::{
 };
 use tracing::{debug, error, info, warn};
 
+use crate::PathSearchConfig;
 use crate::graphs::{self, Graphs, Loaded, QueryError};
-use crate::{PathSearchConfig, STEPS_PER_REPLY};
 
 type Active =
     iceoryx2::active_request::ActiveRequest<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
@@ -37,6 +37,8 @@ pub struct PathSearch {
     /// The wire steps of a reply slice, built here and then copied into the loan in one
     /// go ([`PathSearch::reply`]).
     wire: std::cell::RefCell<Vec<PlanStep>>,
+    /// Most steps in one reply slice ([`PathSearchConfig::steps_per_reply`]).
+    steps_per_reply: usize,
 }
 
 impl Handler for PathSearch {
@@ -44,11 +46,11 @@ impl Handler for PathSearch {
         let cfg: PathSearchConfig = pingrip_grasp_enum::args::take()?;
         let server = catalog::plan(setup.node())?
             .server_builder()
-            // Replies are slices of at most STEPS_PER_REPLY steps: one static segment.
+            // Replies are slices of at most `steps_per_reply` steps: one static segment.
             // A growable one (PowerOfTwo) made iceoryx2 walk the used-chunk lists of
             // all its possible segments at every request's end (perf: ≈ 15 % of a
             // replica's time under load).
-            .initial_max_slice_len(STEPS_PER_REPLY)
+            .initial_max_slice_len(cfg.steps_per_reply.max(1))
             .allocation_strategy(AllocationStrategy::Static)
             .create()
             .map_err(iox_err("create plan server"))?;
@@ -66,7 +68,8 @@ impl Handler for PathSearch {
                 &config.name,
                 config.instance,
             ),
-            wire: std::cell::RefCell::new(Vec::with_capacity(STEPS_PER_REPLY)),
+            wire: std::cell::RefCell::new(Vec::with_capacity(cfg.steps_per_reply.max(1))),
+            steps_per_reply: cfg.steps_per_reply.max(1),
         })
     }
 
@@ -168,7 +171,7 @@ impl PathSearch {
     }
 
     /// Streams a plan (or the error) back, one loaned slice of at most
-    /// `STEPS_PER_REPLY` steps at a time.
+    /// `steps_per_reply` steps at a time.
     ///
     /// The wire steps are built in a local buffer and copied into the loan in one go:
     /// the loan's cache lines were last read by the client on another core, and writing
@@ -197,10 +200,11 @@ impl PathSearch {
             }
         };
         let steps = &plan.steps;
-        let total = steps.len().div_ceil(STEPS_PER_REPLY).max(1) as u32;
+        let per = self.steps_per_reply;
+        let total = steps.len().div_ceil(per).max(1) as u32;
         for seq in 0..total {
-            let lo = (seq as usize * STEPS_PER_REPLY).min(steps.len());
-            let chunk = &steps[lo..(lo + STEPS_PER_REPLY).min(steps.len())];
+            let lo = (seq as usize * per).min(steps.len());
+            let chunk = &steps[lo..(lo + per).min(steps.len())];
             let mut wire = self.wire.borrow_mut();
             wire.clear();
             wire.extend(
