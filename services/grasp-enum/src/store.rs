@@ -379,48 +379,46 @@ mod tests {
         }
     }
 
+    type TestResult = Result<(), Box<dyn std::error::Error>>;
+
     /// A job published at `t` seconds, with its shards stored.
-    fn published(store: &JobStore, job: u64, t: u64) {
-        store.write_job(job, &meta(), b"v 0 0 0\n").unwrap();
-        store.mark_published(job).unwrap();
+    fn published(store: &JobStore, job: u64, t: u64) -> TestResult {
+        store.write_job(job, &meta(), b"v 0 0 0\n")?;
+        store.mark_published(job)?;
         let f = std::fs::File::options()
             .write(true)
-            .open(store.job_dir(job).join("published"))
-            .unwrap();
-        f.set_modified(SystemTime::UNIX_EPOCH + Duration::from_secs(1_000_000 + t))
-            .unwrap();
+            .open(store.job_dir(job).join("published"))?;
+        f.set_modified(SystemTime::UNIX_EPOCH + Duration::from_secs(1_000_000 + t))?;
+        Ok(())
     }
 
     #[test]
-    fn prune_keeps_the_newest_finished_jobs_and_every_unfinished_one() {
-        let dir = tempfile::tempdir().unwrap();
-        let store = JobStore::open(dir.path()).unwrap();
+    fn prune_keeps_the_newest_finished_jobs_and_every_unfinished_one() -> TestResult {
+        let dir = tempfile::tempdir()?;
+        let store = JobStore::open(dir.path())?;
         // Published out of id order: age is the publication, not the id.
         for (job, t) in [(1, 50), (2, 10), (3, 40), (4, 20), (5, 30)] {
-            published(&store, job, t);
+            published(&store, job, t)?;
         }
         // Unpublished, and published with a shard still owed: never removed.
-        store.write_job(6, &meta(), b"").unwrap();
-        published(&store, 7, 0);
-        store.mark_pending(7, 1).unwrap();
+        store.write_job(6, &meta(), b"")?;
+        published(&store, 7, 0)?;
+        store.mark_pending(7, 1)?;
         // What a crash left half deleted.
-        std::fs::create_dir_all(dir.path().join("jobs").join(format!("{TRASH}09"))).unwrap();
+        std::fs::create_dir_all(dir.path().join("jobs").join(format!("{TRASH}09")))?;
 
-        assert_eq!(store.prune(0).unwrap(), Vec::<u64>::new(), "0 keeps all");
+        assert_eq!(store.prune(0)?, Vec::<u64>::new(), "0 keeps all");
         assert_eq!(store.jobs(), [1, 2, 3, 4, 5, 6, 7]);
         assert!(!dir.path().join("jobs").join(format!("{TRASH}09")).exists());
 
-        assert_eq!(store.prune(2).unwrap(), [2, 4, 5], "oldest first");
+        assert_eq!(store.prune(2)?, [2, 4, 5], "oldest first");
         assert_eq!(store.jobs(), [1, 3, 6, 7]);
         assert!(store.is_published(1) && store.is_published(3));
-        assert_eq!(
-            store.prune(2).unwrap(),
-            Vec::<u64>::new(),
-            "nothing left to prune"
-        );
+        assert_eq!(store.prune(2)?, Vec::<u64>::new(), "nothing left to prune");
 
-        store.clear_pending(7, 1).unwrap();
-        assert_eq!(store.prune(2).unwrap(), [7], "finished now, and the oldest");
+        store.clear_pending(7, 1)?;
+        assert_eq!(store.prune(2)?, [7], "finished now, and the oldest");
         assert_eq!(store.jobs(), [1, 3, 6]);
+        Ok(())
     }
 }
