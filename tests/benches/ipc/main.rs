@@ -68,57 +68,14 @@ fn part_bytes() -> Vec<u8> {
 
 mod cell;
 mod floor;
+mod local;
 mod restart;
 mod stats;
 
 use cell::*;
 use floor::*;
+use local::*;
 use stats::*;
-
-/// The in-process planner on the demo's part and gripper.
-struct Local {
-    graph: ManipulationGraph,
-    /// Grasps enumerated (feasible or not).
-    grasps: usize,
-    total: Duration,
-    enumerate: Duration,
-    build: Duration,
-    /// Saving the artifact as graph-build does (not part of `total`).
-    save: Duration,
-}
-
-fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Local {
-    let t = Instant::now();
-    let part =
-        parse_part(PART, bytes, MeshFormat::Obj, &LoadOptions::default()).expect("parse the part");
-    let prep = PreparedPart::new(&part, gripper);
-    let opts = EnumerateOptions {
-        pruning: Pruning::ProjectionShell,
-        shard: None,
-    };
-    let set = enumerate(&prep, gripper, &opts, false, None);
-    let enumerate = t.elapsed();
-    let grasps = set.grasps.len();
-    let t_build = Instant::now();
-    let feasible = set
-        .grasps
-        .into_iter()
-        .filter(|g| g.feasibility.feasible)
-        .collect();
-    let graph = ManipulationGraph::build(&prep, feasible, gripper).expect("build the graph");
-    let (total, build) = (t.elapsed(), t_build.elapsed());
-    let t_save = Instant::now();
-    let key = persist::artifact_key(&part, gripper, false);
-    persist::save(&graph, &scratch.join("graph.artifact"), &key).expect("save the artifact");
-    Local {
-        graph,
-        grasps,
-        total,
-        enumerate,
-        build,
-        save: t_save.elapsed(),
-    }
-}
 
 /// One job through the cell: (job, graph CSR, total time, time to "accepted", phase times).
 struct JobRun {

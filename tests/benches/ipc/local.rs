@@ -1,0 +1,49 @@
+//! The demo's job in-process: the baseline the cell is measured against.
+
+#[allow(clippy::wildcard_imports)] // the bench's own imports
+use super::*;
+
+/// The in-process planner on the demo's part and gripper.
+pub(crate) struct Local {
+    pub(crate) graph: ManipulationGraph,
+    /// Grasps enumerated (feasible or not).
+    pub(crate) grasps: usize,
+    pub(crate) total: Duration,
+    pub(crate) enumerate: Duration,
+    pub(crate) build: Duration,
+    /// Saving the artifact as graph-build does (not part of `total`).
+    pub(crate) save: Duration,
+}
+
+pub(crate) fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Local {
+    let t = Instant::now();
+    let part =
+        parse_part(PART, bytes, MeshFormat::Obj, &LoadOptions::default()).expect("parse the part");
+    let prep = PreparedPart::new(&part, gripper);
+    let opts = EnumerateOptions {
+        pruning: Pruning::ProjectionShell,
+        shard: None,
+    };
+    let set = enumerate(&prep, gripper, &opts, false, None);
+    let enumerate = t.elapsed();
+    let grasps = set.grasps.len();
+    let t_build = Instant::now();
+    let feasible = set
+        .grasps
+        .into_iter()
+        .filter(|g| g.feasibility.feasible)
+        .collect();
+    let graph = ManipulationGraph::build(&prep, feasible, gripper).expect("build the graph");
+    let (total, build) = (t.elapsed(), t_build.elapsed());
+    let t_save = Instant::now();
+    let key = persist::artifact_key(&part, gripper, false);
+    persist::save(&graph, &scratch.join("graph.artifact"), &key).expect("save the artifact");
+    Local {
+        graph,
+        grasps,
+        total,
+        enumerate,
+        build,
+        save: t_save.elapsed(),
+    }
+}
