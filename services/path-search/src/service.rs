@@ -44,13 +44,14 @@ pub struct PathSearch {
 impl Handler for PathSearch {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let cfg: PathSearchConfig = pingrip_grasp_enum::args::take()?;
+        let steps_per_reply = cfg.steps_per_reply.max(1);
         let server = catalog::plan(setup.node())?
             .server_builder()
             // Replies are slices of at most `steps_per_reply` steps: one static segment.
             // A growable one (PowerOfTwo) made iceoryx2 walk the used-chunk lists of
             // all its possible segments at every request's end (perf: ≈ 15 % of a
             // replica's time under load).
-            .initial_max_slice_len(cfg.steps_per_reply.max(1))
+            .initial_max_slice_len(steps_per_reply)
             .allocation_strategy(AllocationStrategy::Static)
             .create()
             .map_err(iox_err("create plan server"))?;
@@ -68,8 +69,8 @@ impl Handler for PathSearch {
                 &config.name,
                 config.instance,
             ),
-            wire: std::cell::RefCell::new(Vec::with_capacity(cfg.steps_per_reply.max(1))),
-            steps_per_reply: cfg.steps_per_reply.max(1),
+            wire: std::cell::RefCell::new(Vec::with_capacity(steps_per_reply)),
+            steps_per_reply,
         })
     }
 
