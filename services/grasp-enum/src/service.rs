@@ -7,7 +7,7 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::grasp::enumerate::{enumerate, enumerate_here};
 use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::pipeline::{GraspDetail, JobEvent, JobPhase};
@@ -94,7 +94,13 @@ fn compute_shard(
         pruning: Pruning::ProjectionShell,
         shard: Some((shard, shards)),
     };
-    let set = pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts, false, None));
+    // One thread: enumerate on this (new) worker thread, which the scheduler places on
+    // the idlest core, rather than wake the pool's thread wherever it last ran.
+    let set = if pool.current_num_threads() == 1 {
+        enumerate_here(&prep, &stored.meta.gripper, &opts, false, None)
+    } else {
+        pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts, false, None))
+    };
     debug!(
         job,
         grasps = set.grasps.len(),

@@ -115,3 +115,32 @@ fn shards_reassemble_the_full_set() {
     merged.sort_by_key(|g| g.quadruple);
     assert_eq!(merged, full.grasps);
 }
+
+/// The single-thread enumeration (one grasp-enum shard on its core) gives the same
+/// grasps, in the same order, with the same per-bottom counts, sharded or not.
+#[test]
+fn enumeration_on_the_calling_thread_equals_the_parallel_one() {
+    use pingrip_planner::grasp::enumerate::enumerate_here;
+    for name in common::SMALL_PARTS {
+        let part = common::load(name);
+        let g = Gripper {
+            grid: 4,
+            ..Gripper::default()
+        };
+        let prep = PreparedPart::new(&part, &g);
+        for shard in [None, Some((1, 3))] {
+            let opts = EnumerateOptions {
+                pruning: Pruning::ProjectionShell,
+                shard,
+            };
+            let par = enumerate(&prep, &g, &opts, false, None);
+            let here = enumerate_here(&prep, &g, &opts, false, None);
+            assert!(!par.grasps.is_empty(), "{name} {shard:?}: grasps");
+            assert_eq!(here.grasps, par.grasps, "{name} {shard:?}: grasps");
+            assert_eq!(
+                here.per_bottom, par.per_bottom,
+                "{name} {shard:?}: per bottom"
+            );
+        }
+    }
+}

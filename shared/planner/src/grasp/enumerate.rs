@@ -39,13 +39,38 @@ pub fn quadruples(prep: &PreparedPart) -> Vec<Quadruple> {
     out
 }
 
-/// Enumerates the grasps. `progress`, when given, counts finished quadruples.
+/// Enumerates the grasps, in parallel over the quadruples on the current rayon pool.
+/// `progress`, when given, counts finished quadruples.
 pub fn enumerate(
     prep: &PreparedPart,
     gripper: &Gripper,
     opts: &EnumerateOptions,
     paper: bool,
     progress: Option<&AtomicU64>,
+) -> GraspSet {
+    enumerate_with(prep, gripper, opts, paper, progress, true)
+}
+
+/// [`enumerate`] on the calling thread alone, without handing the work to a rayon pool
+/// (a grasp-enum instance that has one core's share of the machine). The same grasps in
+/// the same order.
+pub fn enumerate_here(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    opts: &EnumerateOptions,
+    paper: bool,
+    progress: Option<&AtomicU64>,
+) -> GraspSet {
+    enumerate_with(prep, gripper, opts, paper, progress, false)
+}
+
+fn enumerate_with(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    opts: &EnumerateOptions,
+    paper: bool,
+    progress: Option<&AtomicU64>,
+    parallel: bool,
 ) -> GraspSet {
     let d = Discrete {
         k: gripper.grid,
@@ -59,33 +84,35 @@ pub fn enumerate(
         .enumerate()
         .filter(|(i, _)| opts.shard.is_none_or(|(s, n)| n == 0 || *i as u32 % n == s))
         .collect();
-    let results: Vec<_> = picked
-        .par_iter()
-        .map(|&(qi, q)| {
-            let bottom = &prep.bottoms[q.bottom as usize];
-            let r = quadruple::run(prep, qi, d, opts.pruning);
-            let grasps: Vec<Grasp> = r
-                .found
-                .iter()
-                .map(|f| {
-                    to_grasp(
-                        prep,
-                        bottom,
-                        gripper,
-                        q,
-                        qi as u32,
-                        r.mu.unwrap_or_default(),
-                        f,
-                        paper,
-                    )
-                })
-                .collect();
-            if let Some(p) = progress {
-                p.fetch_add(1, Ordering::Relaxed);
-            }
-            (q, r.candidates, r.rejections, grasps)
-        })
-        .collect();
+    let examine = |&(qi, q): &(usize, Quadruple)| {
+        let bottom = &prep.bottoms[q.bottom as usize];
+        let r = quadruple::run(prep, qi, d, opts.pruning);
+        let grasps: Vec<Grasp> = r
+            .found
+            .iter()
+            .map(|f| {
+                to_grasp(
+                    prep,
+                    bottom,
+                    gripper,
+                    q,
+                    qi as u32,
+                    r.mu.unwrap_or_default(),
+                    f,
+                    paper,
+                )
+            })
+            .collect();
+        if let Some(p) = progress {
+            p.fetch_add(1, Ordering::Relaxed);
+        }
+        (q, r.candidates, r.rejections, grasps)
+    };
+    let results: Vec<_> = if parallel {
+        picked.par_iter().map(examine).collect()
+    } else {
+        picked.iter().map(examine).collect()
+    };
     let mut per_bottom: Vec<BottomSummary> = prep
         .bottoms
         .iter()
