@@ -191,28 +191,50 @@ impl ConvexPolygon {
         cur
     }
 
-    /// Moves every edge outward by `eps` (a negative `eps` shrinks). Vertices are the
-    /// intersections of consecutive moved edge lines; parallel neighbours keep the
-    /// moved vertex.
+    /// Moves every edge outward by `eps` (a negative `eps` shrinks, exactly while no
+    /// edge vanishes). Each vertex moves by the miter `eps·(n1 + n2)/(1 + n1·n2)` of its
+    /// two edge normals, which stays well conditioned when the edges are nearly
+    /// collinear (intersecting the two moved edge lines does not: clipped polygons have
+    /// such vertices, and a lost grasp came of it). Where a growing polygon turns by
+    /// more than 90°, the corner is bevelled by a third line tangent to the `eps` circle
+    /// around the vertex, so the result holds the whole `eps`-neighbourhood and no
+    /// vertex moves by more than `√2·|eps|`.
     pub fn offset(&self, eps: f64) -> Self {
-        let hp = self.halfplanes();
-        let m = hp.len();
+        let n = self.pts.len();
+        let edges: Vec<(P2, P2)> = (0..n)
+            .filter_map(|i| {
+                let a = self.pts[i];
+                let e = sub(self.pts[(i + 1) % n], a);
+                let len = dot(e, e).sqrt();
+                (len > 0.0).then(|| (a, [e[1] / len, -e[0] / len]))
+            })
+            .collect();
+        let m = edges.len();
         if m < 3 {
             return self.clone();
         }
-        let mut out = Vec::with_capacity(m);
+        let miter = |v: P2, n1: P2, n2: P2| {
+            let k = eps / (1.0 + dot(n1, n2));
+            [v[0] + k * (n1[0] + n2[0]), v[1] + k * (n1[1] + n2[1])]
+        };
+        let mut out = Vec::with_capacity(m + 4);
         for i in 0..m {
-            let (n1, c1) = hp[(i + m - 1) % m];
-            let (n2, c2) = hp[i];
-            let (c1, c2) = (c1 + eps, c2 + eps);
-            let det = cross(n1, n2);
-            if det.abs() < 1e-15 {
+            let n1 = edges[(i + m - 1) % m].1;
+            let (v, n2) = edges[i];
+            if dot(n1, n2) >= 0.0 || eps < 0.0 {
+                out.push(miter(v, n1, n2));
                 continue;
             }
-            out.push([
-                (c1 * n2[1] - c2 * n1[1]) / det,
-                (n1[0] * c2 - n2[0] * c1) / det,
-            ]);
+            // The outward bisector; at a hairpin (n2 = −n1), the incoming edge's direction.
+            let s = [n1[0] + n2[0], n1[1] + n2[1]];
+            let sl = dot(s, s).sqrt();
+            let mid = if sl > 1e-6 {
+                [s[0] / sl, s[1] / sl]
+            } else {
+                [-n1[1], n1[0]]
+            };
+            out.push(miter(v, n1, mid));
+            out.push(miter(v, mid, n2));
         }
         Self { pts: out }
     }

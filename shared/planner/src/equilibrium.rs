@@ -74,6 +74,9 @@ impl EquilibriumMap {
 /// The equilibrium polytope of one quadruple as a clarabel LP.
 pub struct EquilibriumLp {
     solver: DefaultSolver<f64>,
+    /// The constraint rows `rows·z (=|<=) rhs`, the equality first.
+    rows: Vec<[f64; 6]>,
+    rhs: Vec<f64>,
 }
 
 impl std::fmt::Debug for EquilibriumLp {
@@ -91,11 +94,11 @@ fn settings() -> DefaultSettings<f64> {
         .expect("static clarabel settings are valid")
 }
 
-fn dense_to_csc(rows: &[[f64; 6]]) -> CscMatrix<f64> {
+fn dense_to_csc<const N: usize>(rows: &[[f64; N]]) -> CscMatrix<f64> {
     let mut colptr = vec![0usize];
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();
-    for c in 0..6 {
+    for c in 0..N {
         for (r, row) in rows.iter().enumerate() {
             if row[c] != 0.0 {
                 rowval.push(r);
@@ -104,7 +107,7 @@ fn dense_to_csc(rows: &[[f64; 6]]) -> CscMatrix<f64> {
         }
         colptr.push(rowval.len());
     }
-    CscMatrix::new(rows.len(), 6, colptr, rowval, nzval)
+    CscMatrix::new(rows.len(), N, colptr, rowval, nzval)
 }
 
 impl EquilibriumLp {
@@ -137,7 +140,44 @@ impl EquilibriumLp {
         ];
         let solver = DefaultSolver::new(&p, &[0.0; 6], &a, &rhs, &cones, settings())
             .expect("equilibrium LP dimensions are consistent");
-        EquilibriumLp { solver }
+        EquilibriumLp { solver, rows, rhs }
+    }
+
+    /// The L∞ distance from `p` to the projection of the polytope on face `i`'s plane:
+    /// `min t` with `|z_i − p|∞ <= t` over the polytope (its own LP, well conditioned
+    /// where the projection has sharp corners); `None` when the polytope is empty.
+    pub fn distance(&self, i: usize, p: [f64; 2]) -> Option<f64> {
+        LP_COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let mut rows: Vec<[f64; 7]> = self
+            .rows
+            .iter()
+            .map(|r| [r[0], r[1], r[2], r[3], r[4], r[5], 0.0])
+            .collect();
+        let mut rhs = self.rhs.clone();
+        for (k, sign) in [(0, 1.0), (1, 1.0), (0, -1.0), (1, -1.0)] {
+            // sign·(z_ik − p_k) − t <= 0
+            let mut r = [0.0; 7];
+            r[2 * i + k] = sign;
+            r[6] = -1.0;
+            rows.push(r);
+            rhs.push(sign * p[k]);
+        }
+        let a = dense_to_csc(&rows);
+        let cones = [
+            SupportedConeT::ZeroConeT(1),
+            SupportedConeT::NonnegativeConeT(rows.len() - 1),
+        ];
+        let mut q = [0.0; 7];
+        q[6] = 1.0;
+        let mut solver =
+            DefaultSolver::new(&CscMatrix::zeros((7, 7)), &q, &a, &rhs, &cones, settings())
+                .expect("distance LP dimensions are consistent");
+        solver.solve();
+        matches!(
+            solver.solution.status,
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+        )
+        .then(|| solver.solution.x[6].max(0.0))
     }
 
     /// Maximises `q·z`; the maximiser, or `None` when the polytope is empty.

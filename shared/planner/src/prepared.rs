@@ -1,7 +1,7 @@
 //! A part prepared for one gripper: every bottom support with its frame, support polygon
 //! and the grown pin faces, in grid units.
 
-use crate::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
+use crate::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use crate::frame::BottomFrame;
 use crate::grasp::enumerate::{Quadruple, quadruples};
 use crate::gripper::Gripper;
@@ -143,7 +143,7 @@ impl PreparedPart {
             let grown = faces.map(|f| &f.polygon);
             let shrunk = lp.feasible().map(|_| {
                 [0, 1, 2].map(|i| {
-                    let p = exact_projection(&bottom.support, grown, &map, i)
+                    let p = exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK)
                         .unwrap_or_else(|| lp.project(i));
                     p.intersect(&faces[i].polygon.offset(SHRINK_SLACK))
                 })

@@ -9,7 +9,7 @@
 //! support-function projection ([`crate::equilibrium::EquilibriumLp::project`]) is its
 //! numeric twin (tests) and its fallback when W is flat.
 
-use crate::equilibrium::{EquilibriumMap, PROJECTION_SLACK};
+use crate::equilibrium::EquilibriumMap;
 use nalgebra::{Point3, Vector3};
 use pingrip_geometry::mesh::convex_hull;
 use pingrip_geometry::polygon::ConvexPolygon;
@@ -24,13 +24,20 @@ fn apply(map: &EquilibriumMap, i: usize, p: [f64; 2]) -> Vector3<f64> {
 }
 
 /// Face `i`'s projection (three grown face polygons `faces`, the support polygon), or
-/// `None` when W is degenerate (flat) and the caller should use the LP method. The
-/// result is widened by [`PROJECTION_SLACK`] and lies within `faces[i]` widened so.
+/// `None` when W is degenerate (flat) and the caller should use the LP method. Every
+/// half-plane of the result is widened by `slack`
+/// ([`PROJECTION_SLACK`](crate::equilibrium::PROJECTION_SLACK) in the planner,
+/// 0 for the exact polygon), and the result lies within `faces[i]` widened so.
+///
+/// Where two of these lines meet at a small angle α, the widened corner moves by about
+/// `slack / sin(α/2)`: on a thin face that is 10–100 × `slack` (a superset, so no grasp
+/// is lost; the twin test compares the unwidened polygon).
 pub fn exact_projection(
     support: &ConvexPolygon,
     faces: [&ConvexPolygon; 3],
     map: &EquilibriumMap,
     i: usize,
+    slack: f64,
 ) -> Option<ConvexPolygon> {
     let (j, k) = match i {
         0 => (1, 2),
@@ -54,7 +61,11 @@ pub fn exact_projection(
     }
     let centre = pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64;
     let (c0, c1) = (l_col(map, i, 0), l_col(map, i, 1));
-    let mut poly = faces[i].offset(PROJECTION_SLACK);
+    let mut poly = if slack > 0.0 {
+        faces[i].offset(slack)
+    } else {
+        faces[i].clone()
+    };
     for t in tris {
         let (a, b, c) = (pts[t[0]].coords, pts[t[1]].coords, pts[t[2]].coords);
         let mut n = (b - a).cross(&(c - a));
@@ -75,7 +86,7 @@ pub fn exact_projection(
             }
             continue;
         }
-        poly = poly.clip([v[0] / vl, v[1] / vl], off / vl + PROJECTION_SLACK);
+        poly = poly.clip([v[0] / vl, v[1] / vl], off / vl + slack);
         if poly.pts.is_empty() {
             break;
         }

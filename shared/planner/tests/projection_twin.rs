@@ -1,16 +1,34 @@
 //! The exact projection of the equilibrium polytope (Minkowski-sum construction) against
-//! its numeric twin, the clarabel support-function projection, on every positively
-//! spanning face quadruple of the bundled test parts: the two polygons agree within
-//! 1e-5 grid units (every vertex of one is inside the other, widened by that much), and
-//! an LP-infeasible quadruple has an empty exact projection.
+//! its numeric twins on every positively spanning face quadruple of the bundled test
+//! parts:
+//! - every vertex of the unwidened exact polygon is within 1e-6 grid units (L∞) of the
+//!   projection by clarabel's distance LP ([`EquilibriumLp::distance`]);
+//! - every vertex of the clarabel support-function projection lies within 1e-5 of the
+//!   unwidened exact polygon;
+//! - the planner's widened polygon holds the unwidened one;
+//! - an LP-infeasible quadruple has an empty exact projection.
+//!
+//! The widened polygon itself is not compared vertex by vertex: where two of its lines
+//! meet at a small angle, widening each by 1e-6 moves the corner by up to 1e-4 (poly10,
+//! quadruple 87).
 
 mod common;
 
-use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
+use pingrip_geometry::polygon::{ConvexPolygon, P2, point_segment_distance};
+use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use pingrip_planner::projection::exact_projection;
 use pingrip_planner::{Gripper, PreparedPart};
 
-const TOL: f64 = 1e-5;
+/// Distance from `p` to a convex polygon (0 inside, up to 1e-12).
+fn distance(poly: &ConvexPolygon, p: P2) -> f64 {
+    if poly.inside_distance(p) >= -1e-12 {
+        return 0.0;
+    }
+    let n = poly.pts.len();
+    (0..n)
+        .map(|k| point_segment_distance(p, poly.pts[k], poly.pts[(k + 1) % n]))
+        .fold(f64::INFINITY, f64::min)
+}
 
 #[test]
 fn exact_projection_matches_the_lp_projection() {
@@ -28,28 +46,36 @@ fn exact_projection_matches_the_lp_projection() {
             let grown = faces.map(|f| &f.polygon);
             let feasible = lp.feasible().is_some();
             for i in 0..3 {
-                let Some(exact) = exact_projection(&bottom.support, grown, &map, i) else {
+                let at = format!("{name} quadruple {qi} face {i}");
+                let Some(exact) = exact_projection(&bottom.support, grown, &map, i, 0.0) else {
                     continue; // flat W: the planner falls back to the LP itself
                 };
-                let exact = exact.intersect(&grown[i].offset(1e-7));
                 if !feasible {
                     assert!(
                         exact.area().abs() < 1e-9,
-                        "{name} quadruple {qi}: LP infeasible, exact projection not empty"
+                        "{at}: LP infeasible, exact projection not empty"
                     );
                     continue;
                 }
-                let numeric = lp.project(i).intersect(&grown[i].offset(1e-7));
+                let widened = exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK)
+                    .expect("W is not flat");
                 for p in &exact.pts {
+                    let d = lp.distance(i, *p).expect("feasible");
                     assert!(
-                        numeric.inside_distance(*p) > -TOL,
-                        "{name} quadruple {qi} face {i}: exact vertex {p:?} outside the LP projection"
+                        d < 1e-6,
+                        "{at}: exact vertex {p:?} is {d} from the projection"
+                    );
+                    assert!(
+                        widened.inside_distance(*p) > 0.0,
+                        "{at}: exact vertex {p:?} outside the widened polygon {widened:?}"
                     );
                 }
+                let numeric = lp.project(i);
                 for p in &numeric.pts {
+                    let d = distance(&exact, *p);
                     assert!(
-                        exact.inside_distance(*p) > -TOL,
-                        "{name} quadruple {qi} face {i}: LP vertex {p:?} outside the exact projection"
+                        d < 1e-5,
+                        "{at}: LP vertex {p:?} is {d} from the exact projection"
                     );
                 }
                 compared += 1;

@@ -6,12 +6,16 @@
 //! (b) every grasp it finds passes the independent verifier of `verify/mod.rs`,
 //!     enumerated without `paper` so that the physical-feasibility verdicts are checked
 //!     too (the grasp set itself does not depend on `paper`, which (a) also checks).
+//!
+//! The cases are new at every run (a failure prints its minimal input); inputs that
+//! failed once are kept below as fixed tests.
 
 mod verify;
 
 use nalgebra::Point3;
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};
+use pingrip_planner::grasp::CanonicalKey;
 use pingrip_planner::grasp::brute::enumerate_brute;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
@@ -67,6 +71,96 @@ fn hull_part(pts: &[Point3<f64>]) -> Option<Result<Part, String>> {
     Some(part_from_triangles("random hull", vertices, triangles, &opts).map_err(|e| e.to_string()))
 }
 
+/// The keys only one of two sorted key sets holds, at most five of each side.
+fn difference(found: &[CanonicalKey], brute: &[CanonicalKey]) -> String {
+    let missing: Vec<_> = brute
+        .iter()
+        .filter(|k| found.binary_search(k).is_err())
+        .collect();
+    let extra: Vec<_> = found
+        .iter()
+        .filter(|k| brute.binary_search(k).is_err())
+        .collect();
+    format!(
+        "missing ({}): {:?}\nextra ({}): {:?}",
+        missing.len(),
+        &missing[..missing.len().min(5)],
+        extra.len(),
+        &extra[..extra.len().min(5)]
+    )
+}
+
+/// The property for one polyhedron and grid: (a) and (b) of the module header.
+fn check(pts: &[Point3<f64>], k: u32, levels: u32) -> Result<(), TestCaseError> {
+    let Some(part) = hull_part(pts) else {
+        return Err(TestCaseError::reject("flat or nearly coplanar hull"));
+    };
+    let part = part.map_err(TestCaseError::fail)?;
+    let g = Gripper {
+        grid: k,
+        height_levels: levels,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
+    let independent = verify::independent::lemma1_keys(&part, &prep, &g);
+    prop_assert!(
+        independent == brute,
+        "K={} H={}: the independent enumerator finds {} grasps, brute force {}\npoints: {:?}",
+        k,
+        levels,
+        independent.len(),
+        brute.len(),
+        pts
+    );
+    for (pruning, paper) in [
+        (Pruning::ProjectionShell, true),
+        (Pruning::Shell, true),
+        (Pruning::ProjectionShell, false),
+    ] {
+        let opts = EnumerateOptions {
+            pruning,
+            shard: None,
+        };
+        let set = enumerate(&prep, &g, &opts, paper, None);
+        let keys = set.canonical_keys(&prep);
+        prop_assert!(
+            keys == brute,
+            "K={} H={} {:?} paper={}: pruned set differs from brute force ({} vs {})\n{}",
+            k,
+            levels,
+            pruning,
+            paper,
+            keys.len(),
+            brute.len(),
+            difference(&keys, &brute)
+        );
+        if paper {
+            continue; // the same grasps are verified below, with their verdicts
+        }
+        let s = Setup {
+            part: &part,
+            prep: &prep,
+            gripper: &g,
+            paper,
+        };
+        for (grasp, verdict) in set.grasps.iter().zip(verify_all(&s, &set.grasps)) {
+            if let Err(e) = verdict {
+                return Err(TestCaseError::fail(format!(
+                    "K={k} H={levels}: {}: {e}\npoints: {pts:?}",
+                    describe(grasp)
+                )));
+            }
+        }
+    }
+    println!(
+        "{} faces, K={k} H={levels}: {} grasps",
+        part.faces.len(),
+        brute.len()
+    );
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig {
         cases: 24,
@@ -80,45 +174,29 @@ proptest! {
         k in 3u32..=4,
         levels in 4u32..=6,
     ) {
-        let Some(part) = hull_part(&pts) else {
-            return Err(TestCaseError::reject("flat or nearly coplanar hull"));
-        };
-        let part = part.map_err(TestCaseError::fail)?;
-        let g = Gripper { grid: k, height_levels: levels, ..Gripper::default() };
-        let prep = PreparedPart::new(&part, &g);
-        let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
-        let independent = verify::independent::lemma1_keys(&part, &prep, &g);
-        prop_assert!(
-            independent == brute,
-            "K={} H={}: the independent enumerator finds {} grasps, brute force {}\npoints: {:?}",
-            k, levels, independent.len(), brute.len(), pts
-        );
-        for (pruning, paper) in [
-            (Pruning::ProjectionShell, true),
-            (Pruning::Shell, true),
-            (Pruning::ProjectionShell, false),
-        ] {
-            let opts = EnumerateOptions { pruning, shard: None };
-            let set = enumerate(&prep, &g, &opts, paper, None);
-            prop_assert_eq!(
-                set.canonical_keys(&prep),
-                brute.clone(),
-                "K={} H={} {:?} paper={}: pruned set differs from brute force ({} vs {})",
-                k, levels, pruning, paper, set.grasps.len(), brute.len()
-            );
-            if paper {
-                continue; // the same grasps are verified below, with their verdicts
-            }
-            let s = Setup { part: &part, prep: &prep, gripper: &g, paper };
-            for (grasp, verdict) in set.grasps.iter().zip(verify_all(&s, &set.grasps)) {
-                if let Err(e) = verdict {
-                    return Err(TestCaseError::fail(format!(
-                        "K={k} H={levels}: {}: {e}\npoints: {pts:?}",
-                        describe(grasp)
-                    )));
-                }
-            }
-        }
-        println!("{} faces, K={k} H={levels}: {} grasps", part.faces.len(), brute.len());
+        check(&pts, k, levels)?;
+    }
+}
+
+/// The minimal failing input of a CI run (2026-12-12), kept as a fixed case: with
+/// ProjectionShell, K = 3, H = 4, two of 19 216 grasps were lost. Their quadruple's F′
+/// (the object positions that keep every pin over its shrunk face) had three nearly
+/// collinear vertices, and `ConvexPolygon::offset` moved one of them by 0.08 grid units
+/// inward for a widening of 1e-7 (see `shared/geometry/tests/polygon_offset.rs`).
+#[test]
+fn ci_regression_2026_12_12() {
+    let pts = [
+        [10.069723340123714, 33.65198867654213, 1.6303976825950945],
+        [15.78341375550842, 14.485631842220771, 23.717468763189103],
+        [0.055414098168765726, 15.401768140358417, 2.402232785362301],
+        [2.295953745513697, 37.36622390045375, 24.586127449061355],
+        [33.683964484700894, 18.76833708871244, 18.777563175630565],
+        [0.31926814660804453, 0.9089656796358754, 16.072721809869112],
+        [13.954035359867355, 14.926397281577023, 0.7190388849335992],
+        [32.6532322659497, 31.53953111980422, 2.1344843892497263],
+    ]
+    .map(|[x, y, z]| Point3::new(x, y, z));
+    if let Err(e) = check(&pts, 3, 4) {
+        panic!("{e}");
     }
 }
