@@ -87,13 +87,15 @@ fn build_graph(store: &JobStore, job: u64, shards: Option<JobShards>) -> Result<
         p.retain(|g| g.feasibility.feasible);
     }
     let feasible = merge_shard_pieces(pieces);
-    let prep = PreparedPart::new(&stored.part, gripper);
     let merged_us = started.elapsed().as_micros() as u64;
+    let prep = PreparedPart::new(&stored.part, gripper);
+    let prepared_us = started.elapsed().as_micros() as u64;
     let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;
     store.mark_built(job).map_err(|e| e.to_string())?;
     debug!(
         job,
         merged_us,
+        prepared_us,
         us = started.elapsed().as_micros() as u64,
         "graph built"
     );
@@ -130,7 +132,9 @@ fn save_graph(
 }
 
 /// Removes the finished jobs beyond the newest `keep` from the store; runs on the save
-/// thread after each saved artifact. A failure only costs space: logged, not fatal.
+/// thread after each saved artifact, and at a sweep while the store holds more than
+/// `keep` jobs (grasp-enum writes its shard files after the artifact: the job finishes
+/// then). A failure only costs space: logged, not fatal.
 fn prune_jobs(store: &JobStore, keep: usize) {
     match store.prune(keep) {
         Ok(removed) if !removed.is_empty() => {
@@ -234,6 +238,7 @@ impl Handler for GraphBuild {
         if self.swept.elapsed() >= SWEEP_PERIOD {
             self.swept = Instant::now();
             self.sweep();
+            self.prune_late();
         }
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
@@ -397,6 +402,25 @@ impl GraphBuild {
             if shards.done() {
                 self.due.insert(*job);
             }
+        }
+    }
+
+    /// Prunes the store on the save thread when it is idle and holds more than
+    /// `keep_jobs` jobs (see [`prune_jobs`]).
+    fn prune_late(&mut self) {
+        if self.keep_jobs == 0
+            || self.saver.is_busy()
+            || !self.to_save.is_empty()
+            || self.store.jobs().len() <= self.keep_jobs
+        {
+            return;
+        }
+        let (store, keep) = (self.store.clone(), self.keep_jobs);
+        if let Err(e) = self.saver.start_background("prune", move || {
+            prune_jobs(&store, keep);
+            (0, Ok(()))
+        }) {
+            warn!(error = %e, "cannot start pruning the job store");
         }
     }
 

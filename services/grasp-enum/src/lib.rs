@@ -7,7 +7,12 @@
 //! as soon as the job is validated, overlapping the store writes), publishes them as
 //! zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job, shard,
 //! seq/total, `LAST` on the last batch; a shard without grasps sends one empty batch),
-//! and then writes the shard file on a second thread.
+//! and then writes the shard file on a second thread: once the job's graph is
+//! published (the store's `published` mark: its artifact is saved, so graph-build and
+//! the clients are done with the job), or [`GraspEnumConfig::persist_after`] after
+//! publishing at the latest. Written at once, the file took the cores that the rest of
+//! the job needed (graph-build's loop, its merge, the client's copy of the graph): about
+//! 1 ms a job on two cores, even at `SCHED_IDLE`.
 //!
 //! **Restart.** Before acknowledging a job, the shard records `pending-<i>` in the job
 //! store; the mark goes only once the shard is published *and* its file written. A
@@ -60,7 +65,14 @@ pub struct GraspEnumConfig {
     /// Enumeration threads of this instance; 0: the machine's cores shared evenly among
     /// the instances ([`GraspEnumConfig::enumeration_threads`]).
     pub threads: usize,
+    /// Longest wait, after publishing a shard, for its graph before writing the shard
+    /// file anyway (the loop checks at least once a heartbeat period). Until it is
+    /// written, a restarted graph-build waits for it (its sweep reads it then).
+    pub persist_after: std::time::Duration,
 }
+
+/// Default of [`GraspEnumConfig::persist_after`].
+pub const PERSIST_AFTER: std::time::Duration = std::time::Duration::from_millis(250);
 
 impl GraspEnumConfig {
     /// Defaults for `service` storing under `data_dir`.
@@ -74,6 +86,7 @@ impl GraspEnumConfig {
             jaw_speed: g.jaw_speed,
             pin_speed: g.pin_speed,
             threads: 0,
+            persist_after: PERSIST_AFTER,
         }
     }
 
@@ -112,6 +125,10 @@ pub struct Cli {
     /// Enumeration threads; 0 shares the machine's cores evenly among the instances.
     #[arg(long, env = "PINGRIP_GRASP_THREADS", default_value_t = 0)]
     threads: usize,
+    /// Write a published shard's file once its graph is out, or after this long at the
+    /// latest (ms; 0: at once).
+    #[arg(long, env = "PINGRIP_PERSIST_AFTER_MS", default_value_t = PERSIST_AFTER.as_millis() as u64)]
+    persist_after_ms: u64,
 }
 
 impl From<Cli> for GraspEnumConfig {
@@ -124,6 +141,7 @@ impl From<Cli> for GraspEnumConfig {
             jaw_speed: c.jaw_speed,
             pin_speed: c.pin_speed,
             threads: c.threads,
+            persist_after: std::time::Duration::from_millis(c.persist_after_ms),
         }
     }
 }

@@ -41,12 +41,16 @@ pub struct GraspEnum {
     cancelled: BTreeSet<u64>,
     /// Writes a published shard to the store, then clears its `pending-<i>` mark.
     persist: Worker<(u64, Result<(), String>)>,
-    /// Published shards waiting for `persist`.
-    to_persist: VecDeque<(u64, u32, Vec<Grasp>)>,
+    /// Published shards waiting for `persist`, each with the time it is due at the
+    /// latest (earlier once its graph is built, see the crate docs).
+    to_persist: VecDeque<(Instant, ShardWrite)>,
     /// The enumeration's threads ([`GraspEnumConfig::enumeration_threads`]).
     pool: std::sync::Arc<rayon::ThreadPool>,
     hook: Hook,
 }
+
+/// A published shard to write: job, shard count, grasps.
+type ShardWrite = (u64, u32, Vec<Grasp>);
 
 /// A shard computed (or reloaded) by the worker.
 #[derive(Debug)]
@@ -152,6 +156,8 @@ impl Handler for GraspEnum {
         let batches_wake = setup.notifier(pingrip_wire::pipeline::GRASP_DETAILS)?;
         let events = JobEventSender::create(node)?;
         setup.wake_on(names::JOBS)?;
+        // A built graph makes its shards' files due soon (see `persist_imminent`).
+        setup.wake_on(names::GRAPH_READY)?;
         let config = setup.config();
         let queue: VecDeque<(u64, Option<StoredJob>)> = store
             .pending_jobs(config.instance)
@@ -252,7 +258,9 @@ impl Handler for GraspEnum {
                 debug!(job, "result of a job that could not be stored dropped");
             } else {
                 match result.and_then(|r| r).and_then(|c| self.publish_shard(c)) {
-                    Ok(Some(write)) => self.to_persist.push_back(write),
+                    Ok(Some(write)) => self
+                        .to_persist
+                        .push_back((Instant::now() + self.cfg.persist_after, write)),
                     Ok(None) => {}
                     Err(e) => self.shard_failed(job, &e),
                 }
@@ -267,7 +275,7 @@ impl Handler for GraspEnum {
             }
         }
         if !self.persist.is_busy()
-            && let Some((job, shards, grasps)) = self.to_persist.pop_front()
+            && let Some((job, shards, grasps)) = self.next_to_persist()
         {
             work = Work::Busy;
             let (store, shard) = (self.store.clone(), self.shard);
@@ -281,7 +289,9 @@ impl Handler for GraspEnum {
             work = Work::Busy;
             self.start_next();
         }
-        if matches!(work, Work::Idle) && (unwoken(&self.worker) || unwoken(&self.persist)) {
+        if matches!(work, Work::Idle)
+            && (unwoken(&self.worker) || unwoken(&self.persist) || self.persist_imminent())
+        {
             // A busy worker that cannot wake the loop: poll again soon, not a period later.
             work = Work::Pending;
         }
@@ -293,7 +303,7 @@ impl Handler for GraspEnum {
         let deadline = Instant::now() + std::time::Duration::from_secs(2);
         while Instant::now() < deadline {
             if self.persist.finished().is_some() || !self.persist.is_busy() {
-                let Some((job, shards, grasps)) = self.to_persist.pop_front() else {
+                let Some((_, (job, shards, grasps))) = self.to_persist.pop_front() else {
                     break;
                 };
                 if let Err(e) = persist_shard(&self.store, job, self.shard, shards, &grasps) {
@@ -307,6 +317,27 @@ impl Handler for GraspEnum {
 }
 
 impl GraspEnum {
+    /// The first published shard whose file is due: its graph is published (the
+    /// artifact is saved, graph-build and its clients are done with the job), or it
+    /// waited [`GraspEnumConfig::persist_after`](crate::GraspEnumConfig::persist_after).
+    fn next_to_persist(&mut self) -> Option<ShardWrite> {
+        let now = Instant::now();
+        let i = self
+            .to_persist
+            .iter()
+            .position(|(due, (job, ..))| now >= *due || self.store.is_published(*job))?;
+        self.to_persist.remove(i).map(|(_, w)| w)
+    }
+
+    /// Whether a waiting shard's graph is built (graph-ready woke the loop): it is
+    /// published within milliseconds, so poll again soon rather than at the next
+    /// heartbeat.
+    fn persist_imminent(&self) -> bool {
+        self.to_persist
+            .iter()
+            .any(|(_, (job, ..))| self.store.is_built(*job))
+    }
+
     /// Starts the next queued job on the worker, if it is free.
     fn start_next(&mut self) {
         if self.worker.is_busy() {
@@ -388,7 +419,7 @@ impl GraspEnum {
         clippy::type_complexity,
         reason = "(job, shard count, grasps) of the write that follows"
     )]
-    fn publish_shard(&mut self, c: Computed) -> Result<Option<(u64, u32, Vec<Grasp>)>, String> {
+    fn publish_shard(&mut self, c: Computed) -> Result<Option<ShardWrite>, String> {
         let Computed {
             job,
             shards,

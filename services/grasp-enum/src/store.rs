@@ -226,7 +226,8 @@ impl JobStore {
             .collect()
     }
 
-    fn shard_path(&self, job: u64, shard: u32, count: u32) -> PathBuf {
+    /// Path of the file of shard `shard` of `count` of `job`.
+    pub fn shard_path(&self, job: u64, shard: u32, count: u32) -> PathBuf {
         self.job_dir(job)
             .join(format!("shard-{shard}-of-{count}.bin"))
     }

@@ -1,0 +1,134 @@
+//! When grasp-enum writes a published shard's file (see the grasp-enum crate docs): once
+//! the job's graph is published, not while graph-build and the clients still work on the
+//! job; and, with no graph coming, after `persist_after` at the latest. Services run
+//! in-process (one thread each, no supervisor).
+mod pipeline_support;
+
+use std::path::Path;
+use std::time::{Duration, Instant, SystemTime};
+
+use pingrip_client::{Client, JobSpec};
+use pingrip_graph_build::GraphBuildConfig;
+use pingrip_grasp_enum::GraspEnumConfig;
+use pingrip_grasp_enum::store::JobStore;
+use pingrip_runtime::{ServiceConfig, Shutdown, StopReason};
+use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
+use pingrip_wire::PartFormat;
+use pipeline_support::{gripper4, part, run_job};
+
+/// Runs two grasp-enum instances (waiting at most `persist_after`) and, when `graph`,
+/// graph-build, all on `data`; `f` gets a connected client. Stops them afterwards.
+fn with_services(
+    test: &str,
+    persist_after: Duration,
+    graph: bool,
+    f: impl FnOnce(&mut Client, &JobStore),
+) {
+    let domain = TestDomain::new(test);
+    let data = domain.dir.join("data");
+    let shutdown = Shutdown::new();
+    let service = |name: &str, instance: u32, count: u32| {
+        let mut c = ServiceConfig::new(name);
+        c.instance = instance;
+        c.instance_count = count;
+        c.iceoryx = domain.settings();
+        c.heartbeat_period = Duration::from_millis(50);
+        c
+    };
+    let mut threads = Vec::new();
+    for i in 0..2 {
+        let mut cfg = GraspEnumConfig::new(service("grasp-enum", i, 2), &data);
+        cfg.persist_after = persist_after;
+        let s = shutdown.clone();
+        threads.push(std::thread::spawn(move || {
+            pingrip_grasp_enum::run(&cfg, &s)
+        }));
+    }
+    if graph {
+        let gb = GraphBuildConfig::new(service("graph-build", 0, 1), &data);
+        let s = shutdown.clone();
+        threads.push(std::thread::spawn(move || {
+            pingrip_graph_build::run(&gb, &s)
+        }));
+    }
+    {
+        let mut client = Client::connect(&domain.config).expect("connect");
+        let store = JobStore::open(&data).expect("the job store");
+        f(&mut client, &store);
+    }
+    shutdown.request();
+    for t in threads {
+        let r = t.join().expect("service thread");
+        assert!(matches!(r, Ok(StopReason::Requested)), "{r:?}");
+    }
+}
+
+fn modified(path: &Path) -> SystemTime {
+    std::fs::metadata(path)
+        .and_then(|m| m.modified())
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn shard_files_are_written_after_the_graph_is_published() {
+    // A long `persist_after`: only the published graph can make the files due.
+    with_services(
+        "pipeline_persist_graph",
+        Duration::from_secs(20),
+        true,
+        |client, store| {
+            let got = run_job(
+                client,
+                "tetrahedron.obj",
+                &part("tetrahedron.obj"),
+                &gripper4(),
+            );
+            let job = got.job;
+            poll_until(DEADLINE, "both shard files written", || {
+                (0..2).all(|s| !store.is_pending(job, s)).then_some(())
+            });
+            let published = modified(&store.job_dir(job).join("published"));
+            for s in 0..2 {
+                let shard = modified(&store.shard_path(job, s, 2));
+                assert!(
+                    shard >= published,
+                    "shard {s} written at {shard:?}, before the graph was published at {published:?}"
+                );
+            }
+        },
+    );
+}
+
+#[test]
+fn without_a_graph_shard_files_are_written_after_persist_after() {
+    let wait = Duration::from_millis(300);
+    with_services("pipeline_persist_deadline", wait, false, |client, store| {
+        let gripper = gripper4();
+        let bytes = part("tetrahedron.obj");
+        let spec = JobSpec {
+            name: "tetrahedron.obj",
+            bytes: &bytes,
+            format: PartFormat::Obj,
+            gripper: &gripper,
+        };
+        let job = client.submit(&spec, DEADLINE).expect("submit the job");
+        // Both shards accepted the job; each publishes after that, so each file is due
+        // `wait` after this point at the earliest (less the client's wake-up).
+        let accepted = Instant::now();
+        let written = poll_until(DEADLINE, "both shard files written", || {
+            (0..2).all(|s| !store.is_pending(job, s)).then(Instant::now)
+        });
+        assert!(
+            written - accepted >= wait - Duration::from_millis(50),
+            "shard files written {:?} after the job was accepted, before persist-after ({wait:?})",
+            written - accepted
+        );
+        for s in 0..2 {
+            let g = store.read_shard(job, s, 2).expect("readable");
+            assert!(
+                g.is_some_and(|g| !g.is_empty()),
+                "shard {s} stored with its grasps"
+            );
+        }
+    });
+}
