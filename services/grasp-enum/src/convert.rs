@@ -4,6 +4,7 @@ use pingrip_planner::grasp::feasibility::Feasibility;
 use pingrip_planner::grasp::{Grasp, Pin};
 use pingrip_wire::pipeline::{GraspDetail, PinDetail};
 use pingrip_wire::{GripperParams, ReasonCode};
+use rayon::prelude::*;
 
 /// The wire image of a grasp (bit-exact floats; the infeasibility text becomes
 /// [`ReasonCode::Other`]).
@@ -101,6 +102,9 @@ pub fn merge_shards(shards: impl IntoIterator<Item = Vec<Grasp>>) -> Vec<Grasp> 
     merge_shard_pieces(shards.into_iter().map(|s| vec![s]).collect())
 }
 
+/// Below this many grasps the merge copies on the calling thread only.
+const PARALLEL_COPY_MIN: usize = 2048;
+
 /// [`merge_shards`] for shards held in pieces (their batches, in order): the grasps are
 /// copied once, into the merged list, without first joining each shard's pieces.
 ///
@@ -126,7 +130,8 @@ pub fn merge_shard_pieces(shards: Vec<Vec<Vec<Grasp>>>) -> Vec<Grasp> {
         all.sort_by_key(|g| g.quadruple);
         return all;
     }
-    let mut all = Vec::with_capacity(shards.iter().flatten().map(Vec::len).sum());
+    // The merged order as references first, then one copy.
+    let mut order: Vec<&Grasp> = Vec::with_capacity(shards.iter().flatten().map(Vec::len).sum());
     // Per shard: (piece, index in the piece) of its next grasp.
     let mut at = vec![(0usize, 0usize); shards.len()];
     loop {
@@ -147,12 +152,25 @@ pub fn merge_shard_pieces(shards: Vec<Vec<Vec<Grasp>>>) -> Vec<Grasp> {
             .iter()
             .position(|g| g.quadruple != q)
             .unwrap_or(run.len());
-        all.extend_from_slice(&run[..len]);
+        order.extend(&run[..len]);
         at[i] = if from + len == shards[i][piece].len() {
             (piece + 1, 0)
         } else {
             (piece, from + len)
         };
+    }
+    // The copy goes to memory no cache holds (graph-build: 1.3 MB for the demo's job).
+    // On both cores, graph-build's `merged_us` had medians of 0.59 ms instead of 0.78
+    // (two IPC bench runs each, 15 jobs).
+    let mut all = Vec::new();
+    if order.len() < PARALLEL_COPY_MIN {
+        all.extend(order.into_iter().cloned());
+    } else {
+        order
+            .par_iter()
+            .with_min_len(PARALLEL_COPY_MIN / 2)
+            .map(|&g| g.clone())
+            .collect_into_vec(&mut all);
     }
     all
 }
@@ -224,6 +242,31 @@ mod tests {
             assert_eq!(merge_shard_pieces(pieces), want, "in pieces");
             assert_eq!(merge_shards(shards), want);
         }
+    }
+
+    #[test]
+    fn a_large_merge_copies_in_parallel_in_the_same_order() {
+        let n = 3 * PARALLEL_COPY_MIN;
+        let mut shards = vec![Vec::new(); 3];
+        let mut want = Vec::new();
+        for i in 0..n {
+            // Quadruples of varying run length, shard = quadruple % 3.
+            let g = Grasp {
+                quadruple: (i / (1 + i % 4)) as u32,
+                x: i as f64,
+                ..sample()
+            };
+            want.push(g.clone());
+        }
+        want.sort_by_key(|g| g.quadruple);
+        for g in &want {
+            shards[g.quadruple as usize % 3].push(g.clone());
+        }
+        let pieces: Vec<Vec<Vec<Grasp>>> = shards
+            .iter()
+            .map(|s| s.chunks(100).map(<[Grasp]>::to_vec).collect())
+            .collect();
+        assert_eq!(merge_shard_pieces(pieces), want);
     }
 
     fn sample() -> Grasp {
