@@ -6,6 +6,11 @@
 /// A point or vector in the plane.
 pub type P2 = [f64; 2];
 
+/// Below this cosine of the turn between two edges (a turn of more than 168.5°, where
+/// the miter is 10 times as long as the offset), [`ConvexPolygon::offset`] bevels the
+/// corner instead of taking its miter.
+const BEVEL_BELOW: f64 = -0.98;
+
 /// A convex polygon, counter-clockwise.
 ///
 /// ```
@@ -195,20 +200,25 @@ impl ConvexPolygon {
     /// edge vanishes). Each vertex moves by the miter `eps·(n1 + n2)/(1 + n1·n2)` of its
     /// two edge normals, which stays well conditioned when the edges are nearly
     /// collinear (intersecting the two moved edge lines does not: clipped polygons have
-    /// such vertices, and a lost grasp came of it). Where a growing polygon turns by
-    /// more than 90°, the corner is bevelled by a third line tangent to the `eps` circle
-    /// around the vertex, so the result holds the whole `eps`-neighbourhood and no
-    /// vertex moves by more than `√2·|eps|`.
+    /// such vertices, and a lost grasp came of it). Near a hairpin the miter runs far
+    /// out (to infinity at the hairpin itself): where a growing polygon turns by more
+    /// than 168.5°, the corner is bevelled by a third line tangent to the `eps` circle
+    /// around the vertex. The result holds the whole `eps`-neighbourhood and no vertex
+    /// moves by more than `10·|eps|`. (Bevelling every corner sharper than 90° would
+    /// bound that by `√2·|eps|`, but every triangle has such corners, and the extra
+    /// vertices made the enumeration 10 % slower.)
     pub fn offset(&self, eps: f64) -> Self {
         let n = self.pts.len();
-        let edges: Vec<(P2, P2)> = (0..n)
-            .filter_map(|i| {
-                let a = self.pts[i];
-                let e = sub(self.pts[(i + 1) % n], a);
-                let len = dot(e, e).sqrt();
-                (len > 0.0).then(|| (a, [e[1] / len, -e[0] / len]))
-            })
-            .collect();
+        // (start vertex, unit outward normal) of every edge of non-zero length.
+        let mut edges: Vec<(P2, P2)> = Vec::with_capacity(n);
+        for i in 0..n {
+            let a = self.pts[i];
+            let e = sub(self.pts[(i + 1) % n], a);
+            let len = dot(e, e).sqrt();
+            if len > 0.0 {
+                edges.push((a, [e[1] / len, -e[0] / len]));
+            }
+        }
         let m = edges.len();
         if m < 3 {
             return self.clone();
@@ -221,7 +231,7 @@ impl ConvexPolygon {
         for i in 0..m {
             let n1 = edges[(i + m - 1) % m].1;
             let (v, n2) = edges[i];
-            if dot(n1, n2) >= 0.0 || eps < 0.0 {
+            if dot(n1, n2) >= BEVEL_BELOW || eps < 0.0 {
                 out.push(miter(v, n1, n2));
                 continue;
             }

@@ -1,6 +1,7 @@
 //! `ConvexPolygon::offset` against its definition, by sampling: growing a convex polygon
 //! by `eps` must hold every point within `eps` of it, and no vertex of the result may lie
-//! farther than `√2·eps` from it or nearer than `eps`.
+//! farther than `10·eps` from it (the miter, bevelled only at near-hairpins) or nearer
+//! than `eps`.
 //!
 //! The polygons are random hulls with extra vertices a hair outside an edge (nearly
 //! collinear neighbours, as clipping makes them) and thin slivers (corners turning by
@@ -59,7 +60,7 @@ fn check_offset(poly: &ConvexPolygon, eps: f64, dirs: &[f64]) -> Result<(), Stri
     }
     for v in &grown.pts {
         let d = distance(poly, *v);
-        if d > std::f64::consts::SQRT_2 * eps * (1.0 + 1e-9) + tol {
+        if d > 10.0 * eps * (1.0 + 1e-9) + tol {
             return Err(format!("vertex {v:?} is {d} from the polygon (eps {eps})"));
         }
         if d < eps * (1.0 - 1e-6) - tol {
