@@ -4,8 +4,6 @@
 //! in-process planner's.
 mod pipeline_support;
 
-use std::time::Duration;
-
 use iceoryx2::prelude::*;
 use pingrip_client::{Client, new_job_id};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
@@ -15,10 +13,10 @@ use pingrip_grasp_enum::ports;
 use pingrip_grasp_enum::store::{JobMeta, JobStore};
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
-use pingrip_runtime::{ServiceConfig, Shutdown, create_node};
+use pingrip_runtime::{Shutdown, create_node};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::{MessageKind, WireHeader};
-use pipeline_support::{gripper4, part, reference};
+use pipeline_support::{gripper4, in_process_service, part, reference};
 
 #[test]
 fn missing_batches_are_completed_from_the_store() {
@@ -28,10 +26,7 @@ fn missing_batches_are_completed_from_the_store() {
     let want = reference(name, &bytes, &g);
 
     let shutdown = Shutdown::new();
-    let mut service = ServiceConfig::new("graph-build");
-    service.iceoryx = domain.settings();
-    service.heartbeat_period = Duration::from_millis(50);
-    let cfg = GraphBuildConfig::new(service, &data);
+    let cfg = GraphBuildConfig::new(in_process_service(&domain, "graph-build", 0, 1), &data);
     let s = shutdown.clone();
     let builder = std::thread::spawn(move || pingrip_graph_build::run(&cfg, &s));
 

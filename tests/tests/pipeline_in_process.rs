@@ -11,23 +11,17 @@ use pingrip_graph_build::GraphBuildConfig;
 use pingrip_grasp_enum::store::JobStore;
 use pingrip_grasp_enum::{CommonArgs, GraspEnumConfig};
 use pingrip_path_search::PathSearchConfig;
-use pingrip_runtime::{ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{Shutdown, StopReason};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
-use pipeline_support::{REQUEST, gripper4, part, reference, run_job};
+use pipeline_support::{REQUEST, gripper4, in_process_service, part, reference, run_job};
 
 #[test]
 fn services_run_in_process_threads() {
     let domain = TestDomain::new("pipeline_in_process");
     let data = domain.dir.join("data");
     let shutdown = Shutdown::new();
-    let service = |name: &str, instance: u32, count: u32| {
-        let mut c = ServiceConfig::new(name);
-        c.instance = instance;
-        c.instance_count = count;
-        c.iceoryx = domain.settings();
-        c.heartbeat_period = Duration::from_millis(50);
-        c
-    };
+    let service =
+        |name: &str, instance: u32, count: u32| in_process_service(&domain, name, instance, count);
     let mut threads = Vec::new();
     for i in 0..2 {
         let mut cfg = GraspEnumConfig::new(service("grasp-enum", i, 2), &data);

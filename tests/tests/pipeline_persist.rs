@@ -11,10 +11,10 @@ use pingrip_client::{Client, JobSpec};
 use pingrip_graph_build::GraphBuildConfig;
 use pingrip_grasp_enum::GraspEnumConfig;
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_runtime::{ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{Shutdown, StopReason};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::PartFormat;
-use pipeline_support::{gripper4, part, run_job};
+use pipeline_support::{gripper4, in_process_service, part, run_job};
 
 /// Runs two grasp-enum instances (waiting at most `persist_after`) and, when `graph`,
 /// graph-build, all on `data`; `f` gets a connected client. Stops them afterwards.
@@ -27,14 +27,8 @@ fn with_services(
     let domain = TestDomain::new(test);
     let data = domain.dir.join("data");
     let shutdown = Shutdown::new();
-    let service = |name: &str, instance: u32, count: u32| {
-        let mut c = ServiceConfig::new(name);
-        c.instance = instance;
-        c.instance_count = count;
-        c.iceoryx = domain.settings();
-        c.heartbeat_period = Duration::from_millis(50);
-        c
-    };
+    let service =
+        |name: &str, instance: u32, count: u32| in_process_service(&domain, name, instance, count);
     let mut threads = Vec::new();
     for i in 0..2 {
         let mut cfg = GraspEnumConfig::new(service("grasp-enum", i, 2), &data);

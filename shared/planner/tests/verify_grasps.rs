@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
 use verify::equilibrium::{Contact, max_min_weight};
-use verify::{Setup, describe, geom, independent, verify, verify_all};
+use verify::{Setup, describe, geom, independent, key_difference, verify, verify_all};
 
 fn gripper(k: u32) -> Gripper {
     Gripper {
@@ -229,14 +229,6 @@ fn an_independent_enumerator_finds_the_same_grasps() {
         let planner = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
         let planner = planner.canonical_keys(&prep);
         let mine = independent::lemma1_keys(&part, &prep, &g);
-        let missing: Vec<_> = mine
-            .iter()
-            .filter(|k| planner.binary_search(k).is_err())
-            .collect();
-        let extra: Vec<_> = planner
-            .iter()
-            .filter(|k| mine.binary_search(k).is_err())
-            .collect();
         println!(
             "{name} K={k}: {} grasps independently, {} by the planner",
             mine.len(),
@@ -244,13 +236,11 @@ fn an_independent_enumerator_finds_the_same_grasps() {
         );
         assert!(!mine.is_empty(), "{name} K={k}: nothing to compare");
         assert!(
-            missing.is_empty() && extra.is_empty() && mine.len() == planner.len(),
-            "{name} K={k}: independent {} grasps, planner {}; missing from the planner {:?}, \
-             not found independently {:?}",
+            mine == planner,
+            "{name} K={k}: independent {} grasps, planner {}; {}",
             mine.len(),
             planner.len(),
-            missing.iter().take(3).collect::<Vec<_>>(),
-            extra.iter().take(3).collect::<Vec<_>>()
+            key_difference(&planner, &mine, 3)
         );
     }
 }

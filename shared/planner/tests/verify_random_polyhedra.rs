@@ -15,13 +15,12 @@ mod verify;
 use nalgebra::Point3;
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};
-use pingrip_planner::grasp::CanonicalKey;
 use pingrip_planner::grasp::brute::enumerate_brute;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
-use verify::{Setup, describe, verify_all};
+use verify::{Setup, describe, key_difference, verify_all};
 
 /// 6–10 points in a box of 3–4 pitches (10 mm) per side, in mm.
 fn points() -> impl Strategy<Value = Vec<Point3<f64>>> {
@@ -71,25 +70,6 @@ fn hull_part(pts: &[Point3<f64>]) -> Option<Result<Part, String>> {
     Some(part_from_triangles("random hull", vertices, triangles, &opts).map_err(|e| e.to_string()))
 }
 
-/// The keys only one of two sorted key sets holds, at most five of each side.
-fn difference(found: &[CanonicalKey], brute: &[CanonicalKey]) -> String {
-    let missing: Vec<_> = brute
-        .iter()
-        .filter(|k| found.binary_search(k).is_err())
-        .collect();
-    let extra: Vec<_> = found
-        .iter()
-        .filter(|k| brute.binary_search(k).is_err())
-        .collect();
-    format!(
-        "missing ({}): {:?}\nextra ({}): {:?}",
-        missing.len(),
-        &missing[..missing.len().min(5)],
-        extra.len(),
-        &extra[..extra.len().min(5)]
-    )
-}
-
 /// The property for one polyhedron and grid: (a) and (b) of the module header.
 fn check(pts: &[Point3<f64>], k: u32, levels: u32) -> Result<(), TestCaseError> {
     let Some(part) = hull_part(pts) else {
@@ -133,7 +113,7 @@ fn check(pts: &[Point3<f64>], k: u32, levels: u32) -> Result<(), TestCaseError> 
             paper,
             keys.len(),
             brute.len(),
-            difference(&keys, &brute)
+            key_difference(&keys, &brute, 5)
         );
         if paper {
             continue; // the same grasps are verified below, with their verdicts

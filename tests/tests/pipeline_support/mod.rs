@@ -18,6 +18,7 @@ use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, plan};
+use pingrip_runtime::ServiceConfig;
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until, status};
 use pingrip_wire::pipeline::GraspDetail;
 use pingrip_wire::{ChildStatus, GraphNode, PartFormat, PlanStep};
@@ -77,6 +78,22 @@ pub fn service_bin_dir() -> PathBuf {
             dir
         })
         .clone()
+}
+
+/// The configuration of instance `instance` of `count` of service `name` run in-process
+/// on `domain`, with the test cells' 50 ms heartbeat.
+pub fn in_process_service(
+    domain: &TestDomain,
+    name: &str,
+    instance: u32,
+    count: u32,
+) -> ServiceConfig {
+    let mut c = ServiceConfig::new(name);
+    c.instance = instance;
+    c.instance_count = count;
+    c.iceoryx = domain.settings();
+    c.heartbeat_period = Duration::from_millis(50);
+    c
 }
 
 /// The grid-4 gripper of the tests (default cell otherwise).

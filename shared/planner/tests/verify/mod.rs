@@ -40,6 +40,7 @@ pub mod independent;
 use equilibrium::Contact;
 use nalgebra::{Matrix3, Point3, Vector3};
 use pingrip_geometry::Part;
+use pingrip_planner::grasp::CanonicalKey;
 use pingrip_planner::{Grasp, Gripper, PreparedPart};
 
 type V = Vector3<f64>;
@@ -82,6 +83,22 @@ pub struct Verdict {
     /// A pin sphere cutting a triangle of the part (allowed only with `paper`, where
     /// Lemma 1 ignores it, or in a grasp judged infeasible), in words.
     pub penetration: Option<String>,
+}
+
+/// The keys only one of two sorted key sets holds: (in `want` only, in `got` only), at
+/// most `show` of each, and the full counts.
+pub fn key_difference(got: &[CanonicalKey], want: &[CanonicalKey], show: usize) -> String {
+    let only = |a: &[CanonicalKey], b: &[CanonicalKey]| -> (usize, Vec<CanonicalKey>) {
+        let v: Vec<_> = a
+            .iter()
+            .filter(|k| b.binary_search(k).is_err())
+            .cloned()
+            .collect();
+        (v.len(), v.into_iter().take(show).collect())
+    };
+    let (nm, missing) = only(want, got);
+    let (ne, extra) = only(got, want);
+    format!("missing ({nm}): {missing:?}\nextra ({ne}): {extra:?}")
 }
 
 /// A grasp's identity for messages.
