@@ -105,17 +105,17 @@ fn without_a_graph_shard_files_are_written_after_persist_after() {
             format: PartFormat::Obj,
             gripper: &gripper,
         };
+        // Each shard publishes after it got the job, so after this point: its file is
+        // due `wait` after this at the earliest, however slow the machine.
+        let submitted = Instant::now();
         let job = client.submit(&spec, DEADLINE).expect("submit the job");
-        // Both shards accepted the job; each publishes after that, so each file is due
-        // `wait` after this point at the earliest (less the client's wake-up).
-        let accepted = Instant::now();
         let written = poll_until(DEADLINE, "both shard files written", || {
             (0..2).all(|s| !store.is_pending(job, s)).then(Instant::now)
         });
         assert!(
-            written - accepted >= wait - Duration::from_millis(50),
-            "shard files written {:?} after the job was accepted, before persist-after ({wait:?})",
-            written - accepted
+            written - submitted >= wait,
+            "shard files written {:?} after the job was submitted, before persist-after ({wait:?})",
+            written - submitted
         );
         for s in 0..2 {
             let g = store.read_shard(job, s, 2).expect("readable");
