@@ -42,7 +42,7 @@ pub struct GraspEnum {
     /// Writes a published shard to the store, then clears its `pending-<i>` mark.
     persist: Worker<(u64, Result<(), String>)>,
     /// Published shards waiting for `persist`, each with the time it is due at the
-    /// latest (earlier once its graph is built, see the crate docs).
+    /// latest (earlier once its graph is published, see the crate docs).
     to_persist: VecDeque<(Instant, ShardWrite)>,
     /// The enumeration's threads ([`GraspEnumConfig::enumeration_threads`]).
     pool: std::sync::Arc<rayon::ThreadPool>,
@@ -292,7 +292,8 @@ impl Handler for GraspEnum {
         if matches!(work, Work::Idle)
             && (unwoken(&self.worker) || unwoken(&self.persist) || self.persist_imminent())
         {
-            // A busy worker that cannot wake the loop: poll again soon, not a period later.
+            // A busy worker that cannot wake the loop, or a graph about to be published:
+            // poll again soon, not a period later.
             work = Work::Pending;
         }
         Ok(work)
@@ -415,10 +416,6 @@ impl GraspEnum {
 
     /// Publishes a computed shard as batches. A stored shard's pending mark is cleared
     /// at once; a computed one is returned to be written (then its mark is cleared).
-    #[allow(
-        clippy::type_complexity,
-        reason = "(job, shard count, grasps) of the write that follows"
-    )]
     fn publish_shard(&mut self, c: Computed) -> Result<Option<ShardWrite>, String> {
         let Computed {
             job,
