@@ -7,11 +7,12 @@ mod pipeline_support;
 use std::path::Path;
 use std::time::{Duration, Instant, SystemTime};
 
+use iceoryx2::prelude::*;
 use pingrip_client::{Client, JobSpec};
 use pingrip_graph_build::GraphBuildConfig;
-use pingrip_grasp_enum::GraspEnumConfig;
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_runtime::{Shutdown, StopReason};
+use pingrip_grasp_enum::{GraspEnumConfig, ports};
+use pingrip_runtime::{Shutdown, StopReason, create_node};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::PartFormat;
 use pipeline_support::{gripper4, in_process_service, part, run_job};
@@ -47,6 +48,15 @@ fn with_services(
     }
     {
         let mut client = Client::connect(&domain.config).expect("connect");
+        if graph {
+            // graph-build must get the batches: a shard published before it subscribed
+            // is only read from its file, which then comes first (by design).
+            let node = create_node("persist-test", &domain.config).expect("node");
+            let details = ports::grasp_details(&node).expect("grasp-details");
+            poll_until(DEADLINE, "graph-build and the client subscribed", || {
+                (details.dynamic_config().number_of_subscribers() >= 2).then_some(())
+            });
+        }
         let store = JobStore::open(&data).expect("the job store");
         f(&mut client, &store);
     }
