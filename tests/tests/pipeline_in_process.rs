@@ -8,12 +8,14 @@ use std::time::Duration;
 use pingrip_actuator::ActuatorConfig;
 use pingrip_client::Client;
 use pingrip_graph_build::GraphBuildConfig;
+use pingrip_grasp_enum::CommonArgs;
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_grasp_enum::{CommonArgs, GraspEnumConfig};
 use pingrip_path_search::PathSearchConfig;
-use pingrip_runtime::{Shutdown, StopReason};
+use pingrip_runtime::Shutdown;
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
-use pipeline_support::{REQUEST, gripper4, in_process_service, part, reference, run_job};
+use pipeline_support::{
+    REQUEST, gripper4, in_process_service, part, reference, run_job, spawn_grasp_enums, stop_all,
+};
 
 #[test]
 fn services_run_in_process_threads() {
@@ -22,15 +24,7 @@ fn services_run_in_process_threads() {
     let shutdown = Shutdown::new();
     let service =
         |name: &str, instance: u32, count: u32| in_process_service(&domain, name, instance, count);
-    let mut threads = Vec::new();
-    for i in 0..2 {
-        let mut cfg = GraspEnumConfig::new(service("grasp-enum", i, 2), &data);
-        cfg.batch_size = 64;
-        let s = shutdown.clone();
-        threads.push(std::thread::spawn(move || {
-            pingrip_grasp_enum::run(&cfg, &s)
-        }));
-    }
+    let mut threads = spawn_grasp_enums(&domain, &data, &shutdown, |cfg| cfg.batch_size = 64);
     // One finished job kept: the second job's graph removes the first job.
     let mut gb = GraphBuildConfig::new(service("graph-build", 0, 1), &data);
     gb.keep_jobs = 1;
@@ -89,9 +83,5 @@ fn services_run_in_process_threads() {
         assert_eq!(steps, want.plan(from, to, false));
     }
 
-    shutdown.request();
-    for t in threads {
-        let r = t.join().expect("service thread");
-        assert!(matches!(r, Ok(StopReason::Requested)), "{r:?}");
-    }
+    stop_all(&shutdown, threads);
 }

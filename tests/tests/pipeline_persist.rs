@@ -10,12 +10,12 @@ use std::time::{Duration, Instant, SystemTime};
 use iceoryx2::prelude::*;
 use pingrip_client::{Client, JobSpec};
 use pingrip_graph_build::GraphBuildConfig;
+use pingrip_grasp_enum::ports;
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_grasp_enum::{GraspEnumConfig, ports};
-use pingrip_runtime::{Shutdown, StopReason, create_node};
+use pingrip_runtime::{Shutdown, create_node};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::PartFormat;
-use pipeline_support::{gripper4, in_process_service, part, run_job};
+use pipeline_support::{gripper4, in_process_service, part, run_job, spawn_grasp_enums, stop_all};
 
 /// Runs two grasp-enum instances (waiting at most `persist_after`) and, when `graph`,
 /// graph-build, all on `data`; `f` gets a connected client. Stops them afterwards.
@@ -28,19 +28,11 @@ fn with_services(
     let domain = TestDomain::new(test);
     let data = domain.dir.join("data");
     let shutdown = Shutdown::new();
-    let service =
-        |name: &str, instance: u32, count: u32| in_process_service(&domain, name, instance, count);
-    let mut threads = Vec::new();
-    for i in 0..2 {
-        let mut cfg = GraspEnumConfig::new(service("grasp-enum", i, 2), &data);
+    let mut threads = spawn_grasp_enums(&domain, &data, &shutdown, |cfg| {
         cfg.persist_after = persist_after;
-        let s = shutdown.clone();
-        threads.push(std::thread::spawn(move || {
-            pingrip_grasp_enum::run(&cfg, &s)
-        }));
-    }
+    });
     if graph {
-        let gb = GraphBuildConfig::new(service("graph-build", 0, 1), &data);
+        let gb = GraphBuildConfig::new(in_process_service(&domain, "graph-build", 0, 1), &data);
         let s = shutdown.clone();
         threads.push(std::thread::spawn(move || {
             pingrip_graph_build::run(&gb, &s)
@@ -60,11 +52,7 @@ fn with_services(
         let store = JobStore::open(&data).expect("the job store");
         f(&mut client, &store);
     }
-    shutdown.request();
-    for t in threads {
-        let r = t.join().expect("service thread");
-        assert!(matches!(r, Ok(StopReason::Requested)), "{r:?}");
-    }
+    stop_all(&shutdown, threads);
 }
 
 fn modified(path: &Path) -> SystemTime {

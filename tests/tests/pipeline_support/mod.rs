@@ -13,12 +13,13 @@ use std::time::Duration;
 
 use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
+use pingrip_grasp_enum::GraspEnumConfig;
 use pingrip_grasp_enum::convert::to_detail;
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, plan};
-use pingrip_runtime::ServiceConfig;
+use pingrip_runtime::{RuntimeError, ServiceConfig, Shutdown, StopReason};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until, status};
 use pingrip_wire::pipeline::GraspDetail;
 use pingrip_wire::{ChildStatus, GraphNode, PartFormat, PlanStep};
@@ -94,6 +95,36 @@ pub fn in_process_service(
     c.iceoryx = domain.settings();
     c.heartbeat_period = Duration::from_millis(50);
     c
+}
+
+/// A service run in a test thread by its library `run(config, shutdown)`.
+pub type ServiceThread = std::thread::JoinHandle<Result<StopReason, RuntimeError>>;
+
+/// Two grasp-enum instances on `data` in threads, each configuration adjusted by `tweak`.
+pub fn spawn_grasp_enums(
+    domain: &TestDomain,
+    data: &Path,
+    shutdown: &Shutdown,
+    tweak: impl Fn(&mut GraspEnumConfig),
+) -> Vec<ServiceThread> {
+    (0..2)
+        .map(|i| {
+            let mut cfg =
+                GraspEnumConfig::new(in_process_service(domain, "grasp-enum", i, 2), data);
+            tweak(&mut cfg);
+            let s = shutdown.clone();
+            std::thread::spawn(move || pingrip_grasp_enum::run(&cfg, &s))
+        })
+        .collect()
+}
+
+/// Requests the stop and checks that every service thread stopped on that request.
+pub fn stop_all(shutdown: &Shutdown, threads: Vec<ServiceThread>) {
+    shutdown.request();
+    for t in threads {
+        let r = t.join().expect("service thread");
+        assert!(matches!(r, Ok(StopReason::Requested)), "{r:?}");
+    }
 }
 
 /// The grid-4 gripper of the tests (default cell otherwise).
