@@ -33,11 +33,7 @@ fn pipeline_matches_the_in_process_planner() {
                 "reported grasp count"
             );
             let (o, t) = want.graph.edges.as_parts();
-            assert_eq!(
-                (r.offsets.as_slice(), r.targets.as_slice()),
-                (o, t),
-                "graph"
-            );
+            assert_eq!((&r.offsets[..], &r.targets[..]), (o, t), "graph");
             assert_eq!(r.nodes, want.nodes(), "graph nodes");
         }
         let (from, goal) = want.endpoints();

@@ -217,6 +217,8 @@ pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
             message: "the graph has no nodes".into(),
         }
     })?;
+    // The graph is read in shared memory: release it before the cell goes away.
+    drop(result);
     let t = Instant::now();
     let steps = client.plan(job, from, to, false, Duration::from_secs(30))?;
     phase("plan", t, &mut report);

@@ -19,7 +19,8 @@ mod error;
 
 pub use cell::{Cell, CellOptions, exe_dir, scratch_root};
 pub use client::{
-    Client, ConnectOptions, JobResult, JobSpec, NOTIFY_AFTER, Progress, RESUBMIT_AFTER, new_job_id,
+    Client, ConnectOptions, JobResult, JobSpec, Leases, NOTIFY_AFTER, Progress, RESUBMIT_AFTER,
+    Received, new_job_id,
 };
 pub use demo::{
     DemoOptions, DemoReport, TETRAHEDRON, binaries_present, demo, farthest_from, pick_endpoints,

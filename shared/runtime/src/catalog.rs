@@ -44,6 +44,11 @@ pub type EventService = event::PortFactory<Ipc>;
 
 const MAX_NODES: usize = 32;
 
+/// Samples a subscriber of `pingrip/graph` or `pingrip/graph-nodes` may hold at once. A
+/// client reads a job's graph in place (offsets and targets are two samples, the nodes
+/// one), so it can hold a few jobs' graphs without copying them; past that it copies.
+pub const GRAPH_BORROWED: usize = 8;
+
 fn ctx(name: &str) -> String {
     format!("open or create service `{name}`")
 }
@@ -84,7 +89,7 @@ pub fn graph(node: &Node<Ipc>) -> Result<GraphService, RuntimeError> {
         .max_publishers(2)
         .max_subscribers(4)
         .subscriber_max_buffer_size(2)
-        .subscriber_max_borrowed_samples(2)
+        .subscriber_max_borrowed_samples(GRAPH_BORROWED)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::GRAPH)))
@@ -98,7 +103,7 @@ pub fn graph_nodes(node: &Node<Ipc>) -> Result<GraphNodesService, RuntimeError> 
         .max_publishers(2)
         .max_subscribers(4)
         .subscriber_max_buffer_size(2)
-        .subscriber_max_borrowed_samples(2)
+        .subscriber_max_borrowed_samples(GRAPH_BORROWED)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::GRAPH_NODES)))

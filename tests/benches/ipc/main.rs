@@ -149,8 +149,8 @@ fn through_services(
     JobRun {
         job,
         grasps: result.grasp_count,
-        offsets: result.offsets,
-        targets: result.targets,
+        offsets: result.offsets.to_vec(),
+        targets: result.targets.to_vec(),
         total,
         accepted,
         phases,

@@ -23,7 +23,10 @@ use pingrip_wire::{
 
 use crate::error::{ClientError, ClientResult};
 
+mod received;
 mod requests;
+
+pub use received::{Leases, Received};
 
 pub use requests::NOTIFY_AFTER;
 
@@ -56,12 +59,12 @@ pub struct JobResult {
     pub grasps_complete: bool,
     /// Number of grasps the shards reported (their `ShardDone` events), received or not.
     pub grasp_count: u64,
-    /// CSR offsets (`nodes + 1`).
-    pub offsets: Vec<u32>,
-    /// CSR targets.
-    pub targets: Vec<u32>,
-    /// Graph nodes.
-    pub nodes: Vec<GraphNode>,
+    /// CSR offsets (`nodes + 1`), read in shared memory (see [`Received`]).
+    pub offsets: Received<u32>,
+    /// CSR targets, read in shared memory.
+    pub targets: Received<u32>,
+    /// Graph nodes, read in shared memory.
+    pub nodes: Received<GraphNode>,
 }
 
 /// What a job submission is.
@@ -100,9 +103,9 @@ struct Collected {
     batches: BTreeMap<(u32, u32), Vec<GraspDetail>>,
     batch_totals: BTreeMap<u32, u32>,
     shard_count: u32,
-    offsets: Option<Vec<u32>>,
-    targets: Option<Vec<u32>>,
-    nodes: Option<Vec<GraphNode>>,
+    offsets: Option<Received<u32>>,
+    targets: Option<Received<u32>>,
+    nodes: Option<Received<GraphNode>>,
 }
 
 type DetailsSubscriber = Subscriber<Ipc, [GraspDetail], WireHeader>;
@@ -120,6 +123,9 @@ pub struct Client {
     details: Option<(DetailsSubscriber, Listener<Ipc>)>,
     graph: Subscriber<Ipc, [u32], WireHeader>,
     graph_nodes: Subscriber<Ipc, [GraphNode], WireHeader>,
+    /// Graph and node samples held in results and collected jobs.
+    graph_leases: Leases,
+    node_leases: Leases,
     other_wakes: Vec<Listener<Ipc>>,
     plan: IoxClient<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>,
     plan_notify: Notifier<Ipc>,
@@ -240,6 +246,8 @@ impl Client {
             details,
             graph,
             graph_nodes,
+            graph_leases: Leases::new(catalog::GRAPH_BORROWED - 1),
+            node_leases: Leases::new(catalog::GRAPH_BORROWED - 1),
             other_wakes,
             plan,
             exec,
@@ -401,8 +409,8 @@ impl Client {
             let h = *s.user_header();
             if let Some(c) = self.collected.get_mut(&h.job_id) {
                 match h.message_kind() {
-                    Some(MessageKind::GraphOffsets) => c.offsets = Some(s.payload().to_vec()),
-                    Some(MessageKind::GraphTargets) => c.targets = Some(s.payload().to_vec()),
+                    Some(MessageKind::GraphOffsets) => c.offsets = Some(self.graph_leases.keep(s)),
+                    Some(MessageKind::GraphTargets) => c.targets = Some(self.graph_leases.keep(s)),
                     _ => {}
                 }
             }
@@ -412,7 +420,7 @@ impl Client {
             if h.check(MessageKind::GraphNodes).is_ok()
                 && let Some(c) = self.collected.get_mut(&h.job_id)
             {
-                c.nodes = Some(s.payload().to_vec());
+                c.nodes = Some(self.node_leases.keep(s));
             }
         }
     }
