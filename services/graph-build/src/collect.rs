@@ -69,6 +69,22 @@ impl JobShards {
         Added::New
     }
 
+    /// Replaces the grasps of batch `seq` of `shard`, added (as [`Added::New`]) with a
+    /// placeholder: the caller converts a batch only when it does not complete the job
+    /// (the job's last batch goes straight into the merge).
+    pub fn fill(&mut self, shard: u32, seq: u32, grasps: Vec<Grasp>) {
+        let Some(s) = self.shards.get_mut(&shard) else {
+            return;
+        };
+        let slot = match &mut s.complete {
+            Some(pieces) => pieces.get_mut(seq as usize),
+            None => s.batches.get_mut(&seq),
+        };
+        if let Some(slot) = slot {
+            *slot = grasps;
+        }
+    }
+
     /// Sets a whole shard (read from the store).
     pub fn set_complete(&mut self, shard: u32, grasps: Vec<Grasp>) {
         let s = self.shards.entry(shard).or_default();
@@ -96,7 +112,8 @@ impl JobShards {
         self.complete() == self.shard_count
     }
 
-    /// The complete shards in shard order, each in its pieces.
+    /// The complete shards in shard order, each in its pieces (a shard's batches in
+    /// order: batch `seq` is piece `seq`; a shard from the store is one piece).
     pub fn take(self) -> Vec<Vec<Vec<Grasp>>> {
         self.shards
             .into_values()
@@ -121,5 +138,25 @@ mod tests {
         assert!(!j.done());
         j.set_complete(1, vec![]);
         assert!(j.done());
+    }
+
+    #[test]
+    fn a_placeholder_is_filled_in_place() {
+        let g = |quadruple| {
+            pingrip_grasp_enum::convert::from_detail(&pingrip_wire::pipeline::GraspDetail {
+                quadruple,
+                ..Default::default()
+            })
+        };
+        let mut j = JobShards::new(2);
+        assert_eq!(j.add(0, 0, 2, false, vec![]), Added::New);
+        // Filled while the shard is open, and once it is complete.
+        j.fill(0, 0, vec![g(1)]);
+        assert_eq!(j.add(0, 1, 2, true, vec![]), Added::New);
+        assert!(j.is_complete(0));
+        j.fill(0, 1, vec![g(3)]);
+        j.set_complete(1, vec![g(2)]);
+        let pieces = j.take();
+        assert_eq!(pieces, vec![vec![vec![g(1)], vec![g(3)]], vec![vec![g(2)]]]);
     }
 }

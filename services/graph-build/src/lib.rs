@@ -1,6 +1,8 @@
 //! graph-build service: collects every shard of a job from `pingrip/grasp-details`
 //! (deduplicated by job, shard and seq, so a restarted grasp-enum republishing a shard
-//! changes nothing), merges them into the unsharded order, computes the ICS/δ* of every
+//! changes nothing), merges them into the unsharded order (the batch that completes a
+//! job is merged straight from its shared-memory sample; earlier ones are converted as
+//! they arrive, while the other shards still run), computes the ICS/δ* of every
 //! feasible grasp and the dominance graph, marks the job `built` and publishes the
 //! graph: CSR offsets and targets on `pingrip/graph`, node records on
 //! `pingrip/graph-nodes`, then the `pingrip/graph-ready` event and a `Ready`

@@ -6,7 +6,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::convert::{from_detail, merge_shard_pieces};
+use pingrip_grasp_enum::convert::{Piece, from_detail, merge_feasible};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::{self, JobEventSender};
 use pingrip_grasp_enum::store::JobStore;
@@ -37,6 +37,8 @@ pub struct GraphBuild {
     ready: Notifier<Ipc>,
     events: JobEventSender,
     jobs: BTreeMap<u64, (JobShards, Instant)>,
+    /// Jobs whose shards are all in, merged: to build.
+    merged: BTreeMap<u64, Merged>,
     /// Last sweep of the store for shards whose batches did not all arrive.
     swept: Instant,
     /// Jobs whose graph is published: their batches are ignored.
@@ -57,6 +59,13 @@ pub struct GraphBuild {
     hook: Hook,
 }
 
+/// The feasible grasps of a job's shards, merged in the unsharded order.
+#[derive(Debug)]
+struct Merged {
+    grasps: Vec<pingrip_planner::Grasp>,
+    shard_count: u32,
+}
+
 /// A graph the worker built (to publish, then save) or loaded from its artifact (built
 /// before a restart: to publish only).
 #[derive(Debug)]
@@ -67,34 +76,29 @@ struct Built {
     started: Instant,
 }
 
-/// Builds the graph of `job` from its shards and marks it built, or (no shards: built
-/// before a restart) loads the artifact; runs on the worker thread. The artifact is
-/// saved after publishing ([`save_graph`]), off the job's critical path.
-fn build_graph(store: &JobStore, job: u64, shards: Option<JobShards>) -> Result<Built, String> {
+/// Builds the graph of `job` from its merged feasible grasps and marks it built, or
+/// (none: built before a restart) loads the artifact; runs on the worker thread. The
+/// artifact is saved after publishing ([`save_graph`]), off the job's critical path.
+fn build_graph(store: &JobStore, job: u64, merged: Option<Merged>) -> Result<Built, String> {
     let started = Instant::now();
     let stored = store.read_job(job).map_err(|e| e.to_string())?;
+    let read_us = started.elapsed().as_micros() as u64;
     let gripper = &stored.meta.gripper;
-    let Some(shards) = shards else {
+    let Some(merged) = merged else {
         return Ok(Built {
             graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
             unsaved: None,
             started,
         });
     };
-    // Batches hold only feasible grasps already; shards read from the store hold all.
-    let mut pieces = shards.take();
-    for p in pieces.iter_mut().flatten() {
-        p.retain(|g| g.feasibility.feasible);
-    }
-    let feasible = merge_shard_pieces(pieces);
-    let merged_us = started.elapsed().as_micros() as u64;
     let prep = PreparedPart::new(&stored.part, gripper);
     let prepared_us = started.elapsed().as_micros() as u64;
-    let graph = ManipulationGraph::build(&prep, feasible, gripper).map_err(|e| e.to_string())?;
+    let graph =
+        ManipulationGraph::build(&prep, merged.grasps, gripper).map_err(|e| e.to_string())?;
     store.mark_built(job).map_err(|e| e.to_string())?;
     debug!(
         job,
-        merged_us,
+        read_us,
         prepared_us,
         us = started.elapsed().as_micros() as u64,
         "graph built"
@@ -188,6 +192,7 @@ impl Handler for GraphBuild {
             graph,
             nodes,
             jobs: BTreeMap::new(),
+            merged: BTreeMap::new(),
             finished: BTreeSet::new(),
             due: BTreeSet::new(),
             building: None,
@@ -217,14 +222,6 @@ impl Handler for GraphBuild {
                 warn!(job = h.job_id, error = %e, "rejected a grasp batch");
                 continue;
             }
-            // Only feasible grasps enter the graph: convert just those.
-            let grasps = sample
-                .payload()
-                .iter()
-                .filter(|d| d.feasible != 0)
-                .map(from_detail)
-                .collect();
-            drop(sample);
             if h.seq == 0 || h.is_last() {
                 debug!(
                     job = h.job_id,
@@ -233,7 +230,24 @@ impl Handler for GraphBuild {
                     "batch received"
                 );
             }
-            self.add_batch(&h, grasps);
+            if self.add_batch(&h) != Some(Added::New) {
+                continue;
+            }
+            let job = h.job_id;
+            if self.jobs.get(&job).is_some_and(|(s, _)| s.done()) {
+                // The job's last batch: merged straight from shared memory, so its grasps
+                // are converted once, into the merged list.
+                self.merge(job, Some((h.shard, h.seq, sample.payload())));
+            } else if let Some((shards, _)) = self.jobs.get_mut(&job) {
+                // Only feasible grasps enter the graph: convert just those.
+                let grasps = sample
+                    .payload()
+                    .iter()
+                    .filter(|d| d.feasible != 0)
+                    .map(from_detail)
+                    .collect();
+                shards.fill(h.shard, h.seq, grasps);
+            }
         }
         if self.swept.elapsed() >= SWEEP_PERIOD {
             self.swept = Instant::now();
@@ -291,19 +305,19 @@ impl Handler for GraphBuild {
             && let Some(job) = self.due.pop_first()
         {
             work = Work::Busy;
-            let shards = self.jobs.remove(&job).map(|(s, _)| s);
-            if let Some(s) = &shards {
+            let merged = self.merged.remove(&job);
+            if let Some(m) = &merged {
                 self.hook.point("build");
                 let mut ev = JobEvent::new(JobPhase::Building, job);
-                ev.count = s.shard_count;
-                ev.total = s.shard_count;
+                ev.count = m.shard_count;
+                ev.total = m.shard_count;
                 self.events.send(ev);
             }
             let store = self.store.clone();
             self.building = Some(job);
             if let Err(e) = self
                 .worker
-                .start("build", move || build_graph(&store, job, shards))
+                .start("build", move || build_graph(&store, job, merged))
             {
                 self.building = None;
                 self.failed(job, &format!("cannot start the worker: {e}"));
@@ -367,10 +381,10 @@ impl GraphBuild {
                         of = n,
                         "resuming a job after a restart"
                     );
-                    if shards.done() {
-                        self.due.insert(job);
-                    }
                     self.jobs.insert(job, (shards, Instant::now()));
+                    if self.jobs.get(&job).is_some_and(|(s, _)| s.done()) {
+                        self.merge(job, None);
+                    }
                 }
                 Err(e) => warn!(job, error = %e, "cannot resume a stored job"),
             }
@@ -381,6 +395,7 @@ impl GraphBuild {
     /// finished publishing (no `pending-<i>` mark) but whose batches did not all arrive
     /// here (e.g. the last batch was discarded while this service was slow).
     fn sweep(&mut self) {
+        let mut done = Vec::new();
         for (job, (shards, since)) in &mut self.jobs {
             if since.elapsed() < SWEEP_PERIOD {
                 continue;
@@ -400,8 +415,11 @@ impl GraphBuild {
                 }
             }
             if shards.done() {
-                self.due.insert(*job);
+                done.push(*job);
             }
+        }
+        for job in done {
+            self.merge(job, None);
         }
     }
 
@@ -424,10 +442,14 @@ impl GraphBuild {
         }
     }
 
-    fn add_batch(&mut self, h: &WireHeader, grasps: Vec<pingrip_planner::Grasp>) {
+    /// Adds batch `h` of an open job with a placeholder (the caller fills it or merges
+    /// it, see [`JobShards::fill`]); `None` when the job is finished, being built or
+    /// merged, or the batch does not fit it.
+    fn add_batch(&mut self, h: &WireHeader) -> Option<Added> {
         let job = h.job_id;
         if self.finished.contains(&job)
             || self.building == Some(job)
+            || self.merged.contains_key(&job)
             || (self.due.contains(&job) && !self.jobs.contains_key(&job))
         {
             debug!(
@@ -436,7 +458,7 @@ impl GraphBuild {
                 seq = h.seq,
                 "batch of a finished job ignored"
             );
-            return;
+            return None;
         }
         let (shards, _) = self
             .jobs
@@ -449,13 +471,13 @@ impl GraphBuild {
                 expected = shards.shard_count,
                 "batch with another shard count ignored"
             );
-            return;
+            return None;
         }
-        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), grasps);
+        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), Vec::new());
         match added {
             Added::Duplicate => {
                 debug!(job, shard = h.shard, seq = h.seq, "duplicate batch ignored");
-                return;
+                return Some(added);
             }
             Added::Gap => match self.store.read_shard(job, h.shard, h.shard_count) {
                 Ok(Some(g)) => {
@@ -484,9 +506,52 @@ impl GraphBuild {
             ev.total = shards.shard_count;
             self.events.send(ev);
         }
-        if shards.done() {
-            self.due.insert(job);
+        if added == Added::Gap && shards.done() {
+            self.merge(job, None);
         }
+        Some(added)
+    }
+
+    /// Merges the feasible grasps of a job whose shards are all in and makes it due.
+    /// `last` is the batch that completed the job, still in its sample: (shard, seq,
+    /// records), in place of its placeholder.
+    fn merge(&mut self, job: u64, last: Option<(u32, u32, &[GraspDetail])>) {
+        let Some((shards, _)) = self.jobs.remove(&job) else {
+            return;
+        };
+        let at = Instant::now();
+        let shard_count = shards.shard_count;
+        let owned = shards.take();
+        let pieces: Vec<Vec<Piece<'_>>> = owned
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                s.iter()
+                    .enumerate()
+                    .map(|(k, p)| match last {
+                        Some((shard, seq, records)) if shard as usize == i && seq as usize == k => {
+                            Piece::Wire(records)
+                        }
+                        _ => Piece::Grasps(p),
+                    })
+                    .collect()
+            })
+            .collect();
+        let grasps = merge_feasible(&pieces);
+        debug!(
+            job,
+            grasps = grasps.len(),
+            us = at.elapsed().as_micros() as u64,
+            "shards merged"
+        );
+        self.merged.insert(
+            job,
+            Merged {
+                grasps,
+                shard_count,
+            },
+        );
+        self.due.insert(job);
     }
 
     fn failed(&mut self, job: u64, e: &str) {
@@ -528,41 +593,64 @@ impl GraphBuild {
 
     fn publish(&self, job: u64, graph: &ManipulationGraph) -> Result<(), String> {
         let (offsets, targets) = graph.edges.as_parts();
-        for (seq, (kind, data)) in [
-            (MessageKind::GraphOffsets, offsets),
-            (MessageKind::GraphTargets, targets),
-        ]
-        .into_iter()
-        .enumerate()
-        {
+        let nodes = &graph.nodes.nodes;
+        let loan = |kind: MessageKind, seq: u32, len: usize| {
             let mut s = self
                 .graph
-                .loan_slice_uninit(data.len())
-                .map_err(|e| format!("loan graph slice of {}: {e:?}", data.len()))?;
-            *s.user_header_mut() = WireHeader::new(kind, job).with_seq(seq as u32, 2);
-            s.write_from_slice(data)
-                .send()
-                .map_err(|e| format!("send graph slice: {e:?}"))?;
-        }
-        let nodes = &graph.nodes.nodes;
-        let mut s = self
+                .loan_slice_uninit(len)
+                .map_err(|e| format!("loan graph slice of {len}: {e:?}"))?;
+            *s.user_header_mut() = WireHeader::new(kind, job).with_seq(seq, 2);
+            Ok::<_, String>(s)
+        };
+        let mut off = loan(MessageKind::GraphOffsets, 0, offsets.len())?;
+        let mut tgt = loan(MessageKind::GraphTargets, 1, targets.len())?;
+        let mut nod = self
             .nodes
             .loan_slice_uninit(nodes.len())
             .map_err(|e| format!("loan node slice of {}: {e:?}", nodes.len()))?;
-        *s.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
-        s.write_from_fn(|i| GraphNode {
-            grasp_id: nodes[i].grasp,
-            shift_q: i32::from(nodes[i].sq),
-            shift_r: i32::from(nodes[i].sr),
-            reserved: 0,
-        })
-        .send()
-        .map_err(|e| format!("send node slice: {e:?}"))?;
+        *nod.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
+        // The targets on one core, the offsets and nodes on the other: the copy is most of
+        // the publish (2 MB for the demo's job).
+        let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
+        rayon::join(
+            || write_copy(t, targets),
+            || {
+                write_copy(o, offsets);
+                for (d, s) in n.iter_mut().zip(nodes) {
+                    d.write(GraphNode {
+                        grasp_id: s.grasp,
+                        shift_q: i32::from(s.sq),
+                        shift_r: i32::from(s.sr),
+                        reserved: 0,
+                    });
+                }
+            },
+        );
+        #[allow(unsafe_code, reason = "each slice was written whole just above")]
+        // SAFETY: `write_copy` and the loop wrote every element of the three slices (each
+        // was loaned with its source's length).
+        let sent = unsafe { [off.assume_init().send(), tgt.assume_init().send()] };
+        for r in sent {
+            r.map_err(|e| format!("send graph slice: {e:?}"))?;
+        }
+        #[allow(unsafe_code, reason = "the slice was written whole just above")]
+        // SAFETY: as above, every node was written.
+        unsafe { nod.assume_init() }
+            .send()
+            .map_err(|e| format!("send node slice: {e:?}"))?;
         for n in [&self.graph_wake, &self.nodes_wake, &self.ready] {
             if let Err(e) = n.notify() {
                 debug!(error = ?e, "graph notify failed");
             }
         }
         Ok(())
+    }
+}
+
+/// Copies `src` into the loaned `dst` of the same length.
+fn write_copy(dst: &mut [std::mem::MaybeUninit<u32>], src: &[u32]) {
+    debug_assert_eq!(dst.len(), src.len());
+    for (d, s) in dst.iter_mut().zip(src) {
+        d.write(*s);
     }
 }
