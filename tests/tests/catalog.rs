@@ -6,7 +6,8 @@ use iceoryx2::prelude::*;
 use pingrip_runtime::catalog::{self, Catalog};
 use pingrip_runtime::create_node;
 use pingrip_tests::harness::TestDomain;
-use pingrip_wire::{GraspRecord, MessageKind, ReasonCode, WireHeader};
+use pingrip_wire::pipeline::GraspDetail;
+use pingrip_wire::{MessageKind, ReasonCode, WireHeader};
 
 #[test]
 fn supervisor_creates_and_children_open_every_service() {
@@ -27,7 +28,7 @@ fn supervisor_creates_and_children_open_every_service() {
 fn grasp_batches_travel_as_loaned_slices() {
     let d = TestDomain::new("slices");
     let node = create_node("shard", &d.config).unwrap();
-    let svc = catalog::grasp_batches(&node).unwrap();
+    let svc = catalog::grasp_details(&node).unwrap();
     let publisher = svc
         .publisher_builder()
         .initial_max_slice_len(64)
@@ -39,21 +40,21 @@ fn grasp_batches_travel_as_loaned_slices() {
     *batch.user_header_mut() = WireHeader::new(MessageKind::GraspBatch, 9)
         .with_shard(1, 2)
         .with_seq(0, 1);
-    let batch = batch.write_from_fn(|i| GraspRecord {
-        grasp_id: i as u32,
+    let batch = batch.write_from_fn(|i| GraspDetail {
+        quadruple: i as u32,
         feasible: (i % 2) as u32,
         reason: if i % 2 == 1 {
             ReasonCode::Feasible
         } else {
-            ReasonCode::Collision
+            ReasonCode::Other
         },
-        ..GraspRecord::default()
+        ..GraspDetail::default()
     });
     batch.send().unwrap();
     let sample = subscriber.receive().unwrap().expect("a batch");
     sample.user_header().check(MessageKind::GraspBatch).unwrap();
     assert!(sample.user_header().is_last());
     assert_eq!(sample.payload().len(), 100);
-    assert_eq!(sample.payload()[99].grasp_id, 99);
-    assert!(sample.payload()[99].is_feasible());
+    assert_eq!(sample.payload()[99].quadruple, 99);
+    assert_eq!(sample.payload()[99].feasible, 1);
 }

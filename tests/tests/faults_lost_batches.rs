@@ -9,11 +9,10 @@ use pingrip_client::{Client, new_job_id};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_graph_build::GraphBuildConfig;
 use pingrip_grasp_enum::convert::to_detail;
-use pingrip_grasp_enum::ports;
 use pingrip_grasp_enum::store::{JobMeta, JobStore};
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
-use pingrip_runtime::{Shutdown, create_node};
+use pingrip_runtime::{Shutdown, catalog, create_node};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::{MessageKind, WireHeader};
 use pipeline_support::{gripper4, in_process_service, part, reference};
@@ -32,7 +31,7 @@ fn missing_batches_are_completed_from_the_store() {
 
     let mut client = Client::connect(&domain.config).expect("client");
     let node = create_node("lossy-shards", &domain.config).expect("node");
-    let details = ports::grasp_details(&node).expect("grasp-details");
+    let details = catalog::grasp_details(&node).expect("grasp-details");
     let publisher = details
         .publisher_builder()
         .initial_max_slice_len(8192)

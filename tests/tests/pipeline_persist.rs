@@ -10,9 +10,8 @@ use std::time::{Duration, Instant, SystemTime};
 use iceoryx2::prelude::*;
 use pingrip_client::{Client, JobSpec};
 use pingrip_graph_build::GraphBuildConfig;
-use pingrip_grasp_enum::ports;
 use pingrip_grasp_enum::store::JobStore;
-use pingrip_runtime::{Shutdown, create_node};
+use pingrip_runtime::{Shutdown, catalog, create_node};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::PartFormat;
 use pipeline_support::{gripper4, in_process_service, part, run_job, spawn_grasp_enums, stop_all};
@@ -44,7 +43,7 @@ fn with_services(
             // graph-build must get the batches: a shard published before it subscribed
             // is only read from its file, which then comes first (by design).
             let node = create_node("persist-test", &domain.config).expect("node");
-            let details = ports::grasp_details(&node).expect("grasp-details");
+            let details = catalog::grasp_details(&node).expect("grasp-details");
             poll_until(DEADLINE, "graph-build and the client subscribed", || {
                 (details.dynamic_config().number_of_subscribers() >= 2).then_some(())
             });

@@ -8,7 +8,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_grasp_enum::convert::{Piece, from_detail, merge_feasible};
 use pingrip_grasp_enum::hook::Hook;
-use pingrip_grasp_enum::ports::{self, JobEventSender};
+use pingrip_grasp_enum::ports::JobEventSender;
 use pingrip_grasp_enum::store::JobStore;
 use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::PreparedPart;
@@ -158,7 +158,7 @@ impl Handler for GraphBuild {
         let cfg: GraphBuildConfig = pingrip_grasp_enum::args::take()?;
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
-        let batches = ports::grasp_details(node)?
+        let batches = catalog::grasp_details(node)?
             .subscriber_builder()
             .create()
             .map_err(iox_err("create grasp-details subscriber"))?;

@@ -1,26 +1,14 @@
-//! The pipeline services outside the runtime's catalogue
-//! ([`pingrip_wire::pipeline`]): one function each, with the QoS every user passes, so
-//! whoever opens first creates them identically.
+//! The ports of the pipeline services ([`pingrip_wire::pipeline`], opened through
+//! [`pingrip_runtime::catalog`]) that every pipeline process uses alike: the bounded
+//! backpressure of grasp-details publishers and the job-event sender.
 use std::collections::HashSet;
 use std::sync::Mutex;
 use std::time::Duration;
 
 use iceoryx2::port::{BackpressureAction, BackpressureInfo};
 use iceoryx2::prelude::*;
-use iceoryx2::service::port_factory::publish_subscribe as ps;
-use pingrip_runtime::{Ipc, RuntimeError, iox_err, service_name};
-use pingrip_wire::WireHeader;
-use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent};
-
-/// `pingrip/grasp-details`.
-pub type GraspDetailsService = ps::PortFactory<Ipc, [GraspDetail], WireHeader>;
-/// `pingrip/job-events`.
-pub type JobEventsService = ps::PortFactory<Ipc, JobEvent, ()>;
-
-/// Queue depth of a grasp-details subscriber, in batches. The service has no safe
-/// overflow: a publisher waits for a full queue (see [`bounded_backpressure`]). A batch
-/// that is still discarded is not lost to graph-build, which then reads the shard file.
-pub const GRASP_DETAILS_BUFFER: usize = 32;
+use pingrip_runtime::{Ipc, RuntimeError, catalog, iox_err};
+use pingrip_wire::pipeline::{JOB_EVENTS, JobEvent};
 
 /// How long a publisher waits for a full subscriber queue before it discards the batch
 /// for that subscriber (well below any heartbeat deadline: the wait blocks the loop).
@@ -29,7 +17,7 @@ pub const BACKPRESSURE_WAIT: Duration = Duration::from_millis(250);
 /// subscriber's port stays until the supervisor cleans its node).
 pub const BACKPRESSURE_WAIT_STALLED: Duration = Duration::from_millis(5);
 
-/// A backpressure handler for [`grasp_details`] publishers: retry for
+/// A backpressure handler for [`catalog::grasp_details`] publishers: retry for
 /// [`BACKPRESSURE_WAIT`], then discard for that subscriber and from then on wait only
 /// [`BACKPRESSURE_WAIT_STALLED`] for it.
 pub fn bounded_backpressure() -> impl Fn(&BackpressureInfo) -> BackpressureAction + Send + 'static {
@@ -55,37 +43,6 @@ pub fn bounded_backpressure() -> impl Fn(&BackpressureInfo) -> BackpressureActio
         }
     }
 }
-/// Queue depth of a job-events subscriber.
-pub const JOB_EVENTS_BUFFER: usize = 64;
-
-/// Opens/creates `pingrip/grasp-details`.
-pub fn grasp_details(node: &Node<Ipc>) -> Result<GraspDetailsService, RuntimeError> {
-    node.service_builder(&service_name(GRASP_DETAILS)?)
-        .publish_subscribe::<[GraspDetail]>()
-        .user_header::<WireHeader>()
-        .max_publishers(8)
-        .max_subscribers(4)
-        .subscriber_max_buffer_size(GRASP_DETAILS_BUFFER)
-        .subscriber_max_borrowed_samples(2)
-        .enable_safe_overflow(false)
-        .max_nodes(32)
-        .open_or_create()
-        .map_err(iox_err(format!("open or create service `{GRASP_DETAILS}`")))
-}
-
-/// Opens/creates `pingrip/job-events`.
-pub fn job_events(node: &Node<Ipc>) -> Result<JobEventsService, RuntimeError> {
-    node.service_builder(&service_name(JOB_EVENTS)?)
-        .publish_subscribe::<JobEvent>()
-        .max_publishers(16)
-        .max_subscribers(8)
-        .subscriber_max_buffer_size(JOB_EVENTS_BUFFER)
-        .subscriber_max_borrowed_samples(2)
-        .enable_safe_overflow(true)
-        .max_nodes(32)
-        .open_or_create()
-        .map_err(iox_err(format!("open or create service `{JOB_EVENTS}`")))
-}
 
 /// Publishes [`JobEvent`]s and wakes their listeners. Failures are logged, never fatal:
 /// progress is advisory, the data travels elsewhere.
@@ -98,11 +55,11 @@ pub struct JobEventSender {
 impl JobEventSender {
     /// Opens the service and creates the ports.
     pub fn create(node: &Node<Ipc>) -> Result<Self, RuntimeError> {
-        let publisher = job_events(node)?
+        let publisher = catalog::job_events(node)?
             .publisher_builder()
             .create()
             .map_err(iox_err("create job-events publisher"))?;
-        let notifier = pingrip_runtime::catalog::event(node, JOB_EVENTS)?
+        let notifier = catalog::event(node, JOB_EVENTS)?
             .notifier_builder()
             .default_event_id(EventId::new(pingrip_wire::services::EVENT_DATA))
             .create()

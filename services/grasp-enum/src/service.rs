@@ -146,7 +146,7 @@ impl Handler for GraspEnum {
             .subscriber_builder()
             .create()
             .map_err(iox_err("create jobs subscriber"))?;
-        let batches = ports::grasp_details(node)?
+        let batches = catalog::grasp_details(node)?
             .publisher_builder()
             .initial_max_slice_len(cfg.batch_size.max(1))
             .allocation_strategy(AllocationStrategy::PowerOfTwo)

@@ -15,18 +15,21 @@ use std::time::Duration;
 
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::{event, publish_subscribe as ps, request_response as rr};
+use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent};
 use pingrip_wire::services as names;
 use pingrip_wire::{
-    ChildStatus, GraphNode, GraspRecord, GripperState, JobHeader, PlanRequest, PlanStep,
-    ReplyHeader, StatusQuery, WireHeader,
+    ChildStatus, GraphNode, GripperState, JobHeader, PlanRequest, PlanStep, ReplyHeader,
+    StatusQuery, WireHeader,
 };
 
 use crate::{Ipc, RuntimeError, iox_err, service_name};
 
 /// `pingrip/jobs`: part bytes with a [`JobHeader`].
 pub type JobsService = ps::PortFactory<Ipc, [u8], JobHeader>;
-/// `pingrip/grasp-batches`.
-pub type GraspBatchesService = ps::PortFactory<Ipc, [GraspRecord], WireHeader>;
+/// `pingrip/grasp-details`: batches of full grasps from the grasp-enum shards.
+pub type GraspDetailsService = ps::PortFactory<Ipc, [GraspDetail], WireHeader>;
+/// `pingrip/job-events`: progress and errors of jobs.
+pub type JobEventsService = ps::PortFactory<Ipc, JobEvent, ()>;
 /// `pingrip/graph`: CSR offsets/targets.
 pub type GraphService = ps::PortFactory<Ipc, [u32], WireHeader>;
 /// `pingrip/graph-nodes`.
@@ -67,18 +70,42 @@ pub fn jobs(node: &Node<Ipc>) -> Result<JobsService, RuntimeError> {
         .map_err(iox_err(ctx(names::JOBS)))
 }
 
-/// Opens/creates `pingrip/grasp-batches`.
-pub fn grasp_batches(node: &Node<Ipc>) -> Result<GraspBatchesService, RuntimeError> {
-    node.service_builder(&service_name(names::GRASP_BATCHES)?)
-        .publish_subscribe::<[GraspRecord]>()
+/// Queue depth of a grasp-details subscriber, in batches. The service has no safe
+/// overflow: a publisher waits for a full queue (grasp-enum's `bounded_backpressure`).
+/// A batch that is still discarded is not lost to graph-build, which then reads the
+/// shard file.
+pub const GRASP_DETAILS_BUFFER: usize = 32;
+
+/// Opens/creates `pingrip/grasp-details`.
+pub fn grasp_details(node: &Node<Ipc>) -> Result<GraspDetailsService, RuntimeError> {
+    node.service_builder(&service_name(GRASP_DETAILS)?)
+        .publish_subscribe::<[GraspDetail]>()
         .user_header::<WireHeader>()
         .max_publishers(8)
-        .max_subscribers(2)
-        .subscriber_max_buffer_size(4)
+        .max_subscribers(4)
+        .subscriber_max_buffer_size(GRASP_DETAILS_BUFFER)
         .subscriber_max_borrowed_samples(2)
+        .enable_safe_overflow(false)
         .max_nodes(MAX_NODES)
         .open_or_create()
-        .map_err(iox_err(ctx(names::GRASP_BATCHES)))
+        .map_err(iox_err(ctx(GRASP_DETAILS)))
+}
+
+/// Queue depth of a job-events subscriber.
+pub const JOB_EVENTS_BUFFER: usize = 64;
+
+/// Opens/creates `pingrip/job-events`.
+pub fn job_events(node: &Node<Ipc>) -> Result<JobEventsService, RuntimeError> {
+    node.service_builder(&service_name(JOB_EVENTS)?)
+        .publish_subscribe::<JobEvent>()
+        .max_publishers(16)
+        .max_subscribers(8)
+        .subscriber_max_buffer_size(JOB_EVENTS_BUFFER)
+        .subscriber_max_borrowed_samples(2)
+        .enable_safe_overflow(true)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(JOB_EVENTS)))
 }
 
 /// Opens/creates `pingrip/graph`.
@@ -209,8 +236,10 @@ pub fn heartbeat(
 pub struct Catalog {
     /// `pingrip/jobs`.
     pub jobs: JobsService,
-    /// `pingrip/grasp-batches`.
-    pub grasp_batches: GraspBatchesService,
+    /// `pingrip/grasp-details`.
+    pub grasp_details: GraspDetailsService,
+    /// `pingrip/job-events`.
+    pub job_events: JobEventsService,
     /// `pingrip/graph`.
     pub graph: GraphService,
     /// `pingrip/graph-nodes`.
@@ -233,7 +262,8 @@ impl Catalog {
         let mut events = Vec::new();
         for name in [
             names::JOBS,
-            names::GRASP_BATCHES,
+            GRASP_DETAILS,
+            JOB_EVENTS,
             names::GRAPH,
             names::GRAPH_NODES,
             names::GRAPH_READY,
@@ -247,7 +277,8 @@ impl Catalog {
         }
         Ok(Self {
             jobs: jobs(node)?,
-            grasp_batches: grasp_batches(node)?,
+            grasp_details: grasp_details(node)?,
+            job_events: job_events(node)?,
             graph: graph(node)?,
             graph_nodes: graph_nodes(node)?,
             plan: plan(node)?,

@@ -8,7 +8,7 @@ use iceoryx2::prelude::ZeroCopySend;
 #[repr(C)]
 #[type_name("pingrip::GraphNode")]
 pub struct GraphNode {
-    /// Grasp id (see [`GraspRecord::grasp_id`](crate::GraspRecord)).
+    /// Index of the grasp in the job's feasible grasps, in the unsharded order.
     pub grasp_id: u32,
     /// Grid shift along q.
     pub shift_q: i32,

@@ -21,7 +21,7 @@ pub mod flags {
 pub enum MessageKind {
     /// A job request on `pingrip/jobs` (part bytes + [`JobHeader`](crate::JobHeader)).
     Job = 1,
-    /// A batch of [`GraspRecord`](crate::GraspRecord)s on `pingrip/grasp-batches`.
+    /// A batch of [`GraspDetail`](crate::pipeline::GraspDetail)s on `pingrip/grasp-details`.
     GraspBatch = 2,
     /// CSR offsets (`[u32]`, one per node + 1) on `pingrip/graph`.
     GraphOffsets = 3,

@@ -1,6 +1,6 @@
-//! Messages of the job pipeline that the catalogue's [`GraspRecord`](crate::GraspRecord)
-//! cannot carry: the full grasp (what graph-build needs to rebuild the in-process
-//! graph bit for bit) and the per-job progress and error events.
+//! Messages of the job pipeline: the full grasp (what graph-build needs to rebuild the
+//! in-process graph bit for bit) and the per-job progress and error events. The
+//! services are in the catalogue (`pingrip_runtime::catalog`) like the others.
 //!
 //! | name | pattern | payload / header |
 //! |---|---|---|

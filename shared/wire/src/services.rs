@@ -4,7 +4,8 @@
 //! | name | pattern | payload / header |
 //! |---|---|---|
 //! | [`JOBS`] | pub-sub | `[u8]` / [`JobHeader`](crate::JobHeader) |
-//! | [`GRASP_BATCHES`] | pub-sub | `[GraspRecord]` / [`WireHeader`](crate::WireHeader) |
+//! | [`GRASP_DETAILS`](crate::pipeline::GRASP_DETAILS) | pub-sub | `[GraspDetail]` / [`WireHeader`](crate::WireHeader) |
+//! | [`JOB_EVENTS`](crate::pipeline::JOB_EVENTS) | pub-sub | `JobEvent` / none |
 //! | [`GRAPH`] | pub-sub | `[u32]` CSR offsets or targets / `WireHeader` |
 //! | [`GRAPH_NODES`] | pub-sub | `[GraphNode]` / `WireHeader` |
 //! | [`GRAPH_READY`] | event | id [`EVENT_DATA`] once a graph is complete |
@@ -20,8 +21,6 @@
 
 /// Job requests (part bytes + job header).
 pub const JOBS: &str = "pingrip/jobs";
-/// Grasp record batches from the grasp-enum shards.
-pub const GRASP_BATCHES: &str = "pingrip/grasp-batches";
 /// CSR slices of the grasp graph.
 pub const GRAPH: &str = "pingrip/graph";
 /// Node records of the grasp graph.
@@ -57,7 +56,8 @@ pub fn heartbeat(service: &str, instance: u32) -> String {
 /// All fixed service names (not the per-instance heartbeats), for listings.
 pub const ALL: &[&str] = &[
     JOBS,
-    GRASP_BATCHES,
+    crate::pipeline::GRASP_DETAILS,
+    crate::pipeline::JOB_EVENTS,
     GRAPH,
     GRAPH_NODES,
     GRAPH_READY,

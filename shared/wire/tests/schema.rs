@@ -2,6 +2,7 @@
 use core::mem::{align_of, size_of};
 
 use iceoryx2::prelude::ZeroCopySend;
+use pingrip_wire::pipeline::{GraspDetail, JobEvent};
 use pingrip_wire::*;
 
 #[test]
@@ -31,10 +32,11 @@ fn schema_is_pinned() {
             align_of::<GripperParams>(),
         ),
         (
-            "GraspRecord",
-            size_of::<GraspRecord>(),
-            align_of::<GraspRecord>(),
+            "GraspDetail",
+            size_of::<GraspDetail>(),
+            align_of::<GraspDetail>(),
         ),
+        ("JobEvent", size_of::<JobEvent>(), align_of::<JobEvent>()),
         ("GraphNode", size_of::<GraphNode>(), align_of::<GraphNode>()),
         (
             "PlanRequest",
@@ -65,7 +67,8 @@ fn schema_is_pinned() {
         ("ErrorResponse", 144, 8),
         ("JobHeader", 144, 8),
         ("GripperParams", 48, 8),
-        ("GraspRecord", 168, 8),
+        ("GraspDetail", 296, 8),
+        ("JobEvent", 208, 8),
         ("GraphNode", 16, 4),
         ("PlanRequest", 24, 8),
         ("PlanStep", 144, 8),
@@ -87,7 +90,7 @@ fn type_names_are_stable() {
     let names = unsafe {
         [
             WireHeader::type_name(),
-            GraspRecord::type_name(),
+            GraspDetail::type_name(),
             PlanStep::type_name(),
             ChildStatus::type_name(),
         ]
@@ -96,7 +99,7 @@ fn type_names_are_stable() {
         names,
         [
             "pingrip::WireHeader",
-            "pingrip::GraspRecord",
+            "pingrip::GraspDetail",
             "pingrip::PlanStep",
             "pingrip::ChildStatus"
         ]

@@ -11,7 +11,6 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use pingrip_grasp_enum::convert::params_from_gripper;
-use pingrip_grasp_enum::ports;
 use pingrip_planner::Gripper;
 use pingrip_runtime::{Ipc, catalog, create_node, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent, JobPhase};
@@ -195,15 +194,15 @@ impl Client {
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
             .create()
             .map_err(iox_err("create jobs publisher"))?;
-        let events = ports::job_events(&node)?
+        let events = catalog::job_events(&node)?
             .subscriber_builder()
-            .buffer_size(ports::JOB_EVENTS_BUFFER)
+            .buffer_size(catalog::JOB_EVENTS_BUFFER)
             .create()
             .map_err(iox_err("create job-events subscriber"))?;
         let details = if opts.grasp_details {
-            let sub = ports::grasp_details(&node)?
+            let sub = catalog::grasp_details(&node)?
                 .subscriber_builder()
-                .buffer_size(ports::GRASP_DETAILS_BUFFER)
+                .buffer_size(catalog::GRASP_DETAILS_BUFFER)
                 .create()
                 .map_err(iox_err("create grasp-details subscriber"))?;
             Some((sub, listener(&node, GRASP_DETAILS)?))
