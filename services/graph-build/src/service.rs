@@ -9,7 +9,7 @@ use iceoryx2::prelude::AllocationStrategy;
 use pingrip_grasp_enum::convert::{Piece, from_detail, merge_feasible};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::JobEventSender;
-use pingrip_grasp_enum::store::JobStore;
+use pingrip_grasp_enum::store::{JobStore, StoredJob};
 use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::PreparedPart;
 use pingrip_planner::graph::ManipulationGraph;
@@ -39,6 +39,9 @@ pub struct GraphBuild {
     jobs: BTreeMap<u64, (JobShards, Instant)>,
     /// Jobs whose shards are all in, merged: to build.
     merged: BTreeMap<u64, Merged>,
+    /// The stored job (part, gripper) of jobs being collected, read when their first
+    /// batch arrives (while the other shards still run) rather than by the build.
+    stored: BTreeMap<u64, StoredJob>,
     /// Last sweep of the store for shards whose batches did not all arrive.
     swept: Instant,
     /// Jobs whose graph is published: their batches are ignored.
@@ -64,6 +67,8 @@ pub struct GraphBuild {
 struct Merged {
     grasps: Vec<pingrip_planner::Grasp>,
     shard_count: u32,
+    /// The job as read from the store, if it was (else the build reads it).
+    stored: Option<StoredJob>,
 }
 
 /// A graph the worker built (to publish, then save) or loaded from its artifact (built
@@ -81,10 +86,20 @@ struct Built {
 /// artifact is saved after publishing ([`save_graph`]), off the job's critical path.
 fn build_graph(store: &JobStore, job: u64, merged: Option<Merged>) -> Result<Built, String> {
     let started = Instant::now();
-    let stored = store.read_job(job).map_err(|e| e.to_string())?;
+    let (merged, stored) = match merged {
+        Some(Merged {
+            grasps,
+            stored: Some(stored),
+            ..
+        }) => (Some(grasps), stored),
+        m => (
+            m.map(|m| m.grasps),
+            store.read_job(job).map_err(|e| e.to_string())?,
+        ),
+    };
     let read_us = started.elapsed().as_micros() as u64;
     let gripper = &stored.meta.gripper;
-    let Some(merged) = merged else {
+    let Some(grasps) = merged else {
         return Ok(Built {
             graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
             unsaved: None,
@@ -93,8 +108,7 @@ fn build_graph(store: &JobStore, job: u64, merged: Option<Merged>) -> Result<Bui
     };
     let prep = PreparedPart::new(&stored.part, gripper);
     let prepared_us = started.elapsed().as_micros() as u64;
-    let graph =
-        ManipulationGraph::build(&prep, merged.grasps, gripper).map_err(|e| e.to_string())?;
+    let graph = ManipulationGraph::build(&prep, grasps, gripper).map_err(|e| e.to_string())?;
     store.mark_built(job).map_err(|e| e.to_string())?;
     debug!(
         job,
@@ -193,6 +207,7 @@ impl Handler for GraphBuild {
             nodes,
             jobs: BTreeMap::new(),
             merged: BTreeMap::new(),
+            stored: BTreeMap::new(),
             finished: BTreeSet::new(),
             due: BTreeSet::new(),
             building: None,
@@ -382,6 +397,7 @@ impl GraphBuild {
                         "resuming a job after a restart"
                     );
                     self.jobs.insert(job, (shards, Instant::now()));
+                    self.stored.insert(job, stored);
                     if self.jobs.get(&job).is_some_and(|(s, _)| s.done()) {
                         self.merge(job, None);
                     }
@@ -459,6 +475,15 @@ impl GraphBuild {
                 "batch of a finished job ignored"
             );
             return None;
+        }
+        if !self.jobs.contains_key(&job) {
+            // Read now, off the job's critical path (the last shard is still coming).
+            match self.store.read_job(job) {
+                Ok(stored) => {
+                    self.stored.insert(job, stored);
+                }
+                Err(e) => debug!(job, error = %e, "job not readable yet; the build reads it"),
+            }
         }
         let (shards, _) = self
             .jobs
@@ -549,6 +574,7 @@ impl GraphBuild {
             Merged {
                 grasps,
                 shard_count,
+                stored: self.stored.remove(&job),
             },
         );
         self.due.insert(job);
@@ -560,6 +586,7 @@ impl GraphBuild {
         ev.error = ErrorResponse::new(ErrorCode::Internal, e);
         self.events.send(ev);
         self.jobs.remove(&job);
+        self.stored.remove(&job);
         self.finished.insert(job);
     }
 
