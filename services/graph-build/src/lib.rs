@@ -1,8 +1,9 @@
 //! graph-build service: collects every shard of a job from `pingrip/grasp-details`
 //! (deduplicated by job, shard and seq, so a restarted grasp-enum republishing a shard
-//! changes nothing), merges them into the unsharded order (the batch that completes a
-//! job is merged straight from its shared-memory sample; earlier ones are converted as
-//! they arrive, while the other shards still run), computes the ICS/δ* of every
+//! changes nothing), merges them into the unsharded order (earlier batches are converted
+//! as they arrive, while the other shards still run; the batch that completes a job of
+//! up to `--loop-merge-max` grasps is merged on the loop, straight from its
+//! shared-memory sample, larger jobs on the build thread), computes the ICS/δ* of every
 //! feasible grasp and the dominance graph, marks the job `built` and publishes the
 //! graph: CSR offsets and targets on `pingrip/graph`, node records on
 //! `pingrip/graph-nodes`, then the `pingrip/graph-ready` event and a `Ready`
@@ -48,10 +49,18 @@ pub struct GraphBuildConfig {
     ///
     /// [`JobStore::prune`]: pingrip_grasp_enum::store::JobStore::prune
     pub keep_jobs: usize,
+    /// The largest job (grasps, feasible or not) whose shards are merged on the service
+    /// loop, the job's last batch straight from its sample; larger ones are merged on
+    /// the build thread, so the loop keeps heartbeating.
+    pub loop_merge_max: usize,
 }
 
 /// Default of [`GraphBuildConfig::keep_jobs`].
 pub const KEEP_JOBS: usize = 32;
+
+/// Default of [`GraphBuildConfig::loop_merge_max`]: 64 Ki grasps (20 MB, a merge of a
+/// few milliseconds).
+pub const LOOP_MERGE_MAX: usize = 1 << 16;
 
 impl GraphBuildConfig {
     /// Defaults for `service` storing under `data_dir`.
@@ -60,6 +69,7 @@ impl GraphBuildConfig {
             service,
             common: CommonArgs::new(data_dir),
             keep_jobs: KEEP_JOBS,
+            loop_merge_max: LOOP_MERGE_MAX,
         }
     }
 }
@@ -79,6 +89,11 @@ pub struct Cli {
     /// ones are removed after each new graph is saved. 0 keeps every job.
     #[arg(long, env = "PINGRIP_KEEP_JOBS", default_value_t = KEEP_JOBS)]
     keep_jobs: usize,
+    /// Jobs of up to this many grasps are merged on the service loop (their last batch
+    /// straight from shared memory); larger ones on the build thread, so the loop keeps
+    /// heartbeating.
+    #[arg(long, env = "PINGRIP_LOOP_MERGE_MAX", default_value_t = LOOP_MERGE_MAX)]
+    loop_merge_max: usize,
 }
 
 /// Runs the service until a stop.
@@ -93,6 +108,7 @@ pub fn main() -> ExitCode {
         service: cli.service.into(),
         common: cli.common,
         keep_jobs: cli.keep_jobs,
+        loop_merge_max: cli.loop_merge_max,
     };
     pingrip_runtime::keep_freed_memory();
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))

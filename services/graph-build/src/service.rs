@@ -11,9 +11,9 @@ use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::JobEventSender;
 use pingrip_grasp_enum::store::{JobStore, StoredJob};
 use pingrip_grasp_enum::worker::{Worker, unwoken};
-use pingrip_planner::PreparedPart;
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::persist;
+use pingrip_planner::{Grasp, PreparedPart};
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
@@ -29,6 +29,8 @@ pub struct GraphBuild {
     store: JobStore,
     /// Finished jobs kept in the store ([`GraphBuildConfig::keep_jobs`]).
     keep_jobs: usize,
+    /// [`GraphBuildConfig::loop_merge_max`].
+    loop_merge_max: usize,
     batches: Subscriber<Ipc, [GraspDetail], WireHeader>,
     graph: Publisher<Ipc, [u32], WireHeader>,
     graph_wake: Notifier<Ipc>,
@@ -65,10 +67,53 @@ pub struct GraphBuild {
 /// The feasible grasps of a job's shards, merged in the unsharded order.
 #[derive(Debug)]
 struct Merged {
-    grasps: Vec<pingrip_planner::Grasp>,
+    grasps: Grasps,
     shard_count: u32,
     /// The job as read from the store, if it was (else the build reads it).
     stored: Option<StoredJob>,
+}
+
+/// The feasible grasps of a job whose shards are all in.
+#[derive(Debug)]
+enum Grasps {
+    /// Merged on the loop thread (a job of at most
+    /// [`GraphBuildConfig::loop_merge_max`] grasps).
+    Merged(Vec<Grasp>),
+    /// The shards' pieces, for the worker to merge (a larger job: merged on the loop,
+    /// it would hold up the heartbeat).
+    Pieces(Vec<Vec<Vec<Grasp>>>),
+}
+
+impl Grasps {
+    fn merged(self) -> Vec<Grasp> {
+        match self {
+            Grasps::Merged(g) => g,
+            Grasps::Pieces(shards) => merge_feasible(&pieces_of(&shards, None)),
+        }
+    }
+}
+
+/// The merge's view of a job's shards; `last` = (shard, seq, records) stands for the
+/// placeholder of the batch that completed the job, still in its sample.
+fn pieces_of<'a>(
+    shards: &'a [Vec<Vec<Grasp>>],
+    last: Option<(u32, u32, &'a [GraspDetail])>,
+) -> Vec<Vec<Piece<'a>>> {
+    shards
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.iter()
+                .enumerate()
+                .map(|(k, p)| match last {
+                    Some((shard, seq, records)) if shard as usize == i && seq as usize == k => {
+                        Piece::Wire(records)
+                    }
+                    _ => Piece::Grasps(p),
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// A graph the worker built (to publish, then save) or loaded from its artifact (built
@@ -91,9 +136,9 @@ fn build_graph(store: &JobStore, job: u64, merged: Option<Merged>) -> Result<Bui
             grasps,
             stored: Some(stored),
             ..
-        }) => (Some(grasps), stored),
+        }) => (Some(grasps.merged()), stored),
         m => (
-            m.map(|m| m.grasps),
+            m.map(|m| m.grasps.merged()),
             store.read_job(job).map_err(|e| e.to_string())?,
         ),
     };
@@ -202,6 +247,7 @@ impl Handler for GraphBuild {
             ),
             store,
             keep_jobs: cfg.keep_jobs,
+            loop_merge_max: cfg.loop_merge_max,
             batches,
             graph,
             nodes,
@@ -537,38 +583,42 @@ impl GraphBuild {
         Some(added)
     }
 
-    /// Merges the feasible grasps of a job whose shards are all in and makes it due.
-    /// `last` is the batch that completed the job, still in its sample: (shard, seq,
-    /// records), in place of its placeholder.
+    /// Merges the feasible grasps of a job whose shards are all in (here up to
+    /// [`GraphBuildConfig::loop_merge_max`] grasps, else on the worker) and makes it due. `last` is the
+    /// batch that completed the job, still in its sample: (shard, seq, records), in
+    /// place of its placeholder.
     fn merge(&mut self, job: u64, last: Option<(u32, u32, &[GraspDetail])>) {
         let Some((shards, _)) = self.jobs.remove(&job) else {
             return;
         };
         let at = Instant::now();
         let shard_count = shards.shard_count;
-        let owned = shards.take();
-        let pieces: Vec<Vec<Piece<'_>>> = owned
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                s.iter()
-                    .enumerate()
-                    .map(|(k, p)| match last {
-                        Some((shard, seq, records)) if shard as usize == i && seq as usize == k => {
-                            Piece::Wire(records)
-                        }
-                        _ => Piece::Grasps(p),
-                    })
-                    .collect()
-            })
-            .collect();
-        let grasps = merge_feasible(&pieces);
-        debug!(
-            job,
-            grasps = grasps.len(),
-            us = at.elapsed().as_micros() as u64,
-            "shards merged"
-        );
+        let mut owned = shards.take();
+        let size = owned.iter().flatten().map(Vec::len).sum::<usize>()
+            + last.map_or(0, |(_, _, r)| r.len());
+        let grasps = if size <= self.loop_merge_max {
+            let grasps = merge_feasible(&pieces_of(&owned, last));
+            debug!(
+                job,
+                grasps = grasps.len(),
+                us = at.elapsed().as_micros() as u64,
+                "shards merged"
+            );
+            Grasps::Merged(grasps)
+        } else {
+            if let Some((shard, seq, records)) = last
+                && let Some(p) = owned
+                    .get_mut(shard as usize)
+                    .and_then(|s| s.get_mut(seq as usize))
+            {
+                *p = records
+                    .iter()
+                    .filter(|d| d.feasible != 0)
+                    .map(from_detail)
+                    .collect();
+            }
+            Grasps::Pieces(owned)
+        };
         self.merged.insert(
             job,
             Merged {
