@@ -6,14 +6,12 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::convert::{Piece, from_detail, merge_feasible};
+use pingrip_grasp_enum::convert::{from_detail, merge_feasible};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::JobEventSender;
 use pingrip_grasp_enum::store::{JobStore, StoredJob};
 use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::persist;
-use pingrip_planner::{Grasp, PreparedPart};
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
@@ -22,6 +20,11 @@ use tracing::{debug, error, info, warn};
 
 use crate::GraphBuildConfig;
 use crate::collect::{Added, JobShards};
+
+mod publish;
+mod work;
+
+use work::{Built, Grasps, Merged, build_graph, pieces_of, prune_jobs, save_graph};
 
 /// The graph-build service (see the crate docs).
 #[derive(Debug)]
@@ -62,150 +65,6 @@ pub struct GraphBuild {
         pingrip_planner::artifact::ArtifactKey,
     )>,
     hook: Hook,
-}
-
-/// The feasible grasps of a job's shards, merged in the unsharded order.
-#[derive(Debug)]
-struct Merged {
-    grasps: Grasps,
-    shard_count: u32,
-    /// The job as read from the store, if it was (else the build reads it).
-    stored: Option<StoredJob>,
-}
-
-/// The feasible grasps of a job whose shards are all in.
-#[derive(Debug)]
-enum Grasps {
-    /// Merged on the loop thread (a job of at most
-    /// [`GraphBuildConfig::loop_merge_max`] grasps).
-    Merged(Vec<Grasp>),
-    /// The shards' pieces, for the worker to merge (a larger job: merged on the loop,
-    /// it would hold up the heartbeat).
-    Pieces(Vec<Vec<Vec<Grasp>>>),
-}
-
-impl Grasps {
-    fn merged(self) -> Vec<Grasp> {
-        match self {
-            Grasps::Merged(g) => g,
-            Grasps::Pieces(shards) => merge_feasible(&pieces_of(&shards, None)),
-        }
-    }
-}
-
-/// The merge's view of a job's shards; `last` = (shard, seq, records) stands for the
-/// placeholder of the batch that completed the job, still in its sample.
-fn pieces_of<'a>(
-    shards: &'a [Vec<Vec<Grasp>>],
-    last: Option<(u32, u32, &'a [GraspDetail])>,
-) -> Vec<Vec<Piece<'a>>> {
-    shards
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            s.iter()
-                .enumerate()
-                .map(|(k, p)| match last {
-                    Some((shard, seq, records)) if shard as usize == i && seq as usize == k => {
-                        Piece::Wire(records)
-                    }
-                    _ => Piece::Grasps(p),
-                })
-                .collect()
-        })
-        .collect()
-}
-
-/// A graph the worker built (to publish, then save) or loaded from its artifact (built
-/// before a restart: to publish only).
-#[derive(Debug)]
-struct Built {
-    graph: ManipulationGraph,
-    /// `Some(key)`: built now, the artifact is still to be saved.
-    unsaved: Option<pingrip_planner::artifact::ArtifactKey>,
-    started: Instant,
-}
-
-/// Builds the graph of `job` from its merged feasible grasps and marks it built, or
-/// (none: built before a restart) loads the artifact; runs on the worker thread. The
-/// artifact is saved after publishing ([`save_graph`]), off the job's critical path.
-fn build_graph(store: &JobStore, job: u64, merged: Option<Merged>) -> Result<Built, String> {
-    let started = Instant::now();
-    let (merged, stored) = match merged {
-        Some(Merged {
-            grasps,
-            stored: Some(stored),
-            ..
-        }) => (Some(grasps.merged()), stored),
-        m => (
-            m.map(|m| m.grasps.merged()),
-            store.read_job(job).map_err(|e| e.to_string())?,
-        ),
-    };
-    let read_us = started.elapsed().as_micros() as u64;
-    let gripper = &stored.meta.gripper;
-    let Some(grasps) = merged else {
-        return Ok(Built {
-            graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
-            unsaved: None,
-            started,
-        });
-    };
-    let prep = PreparedPart::new(&stored.part, gripper);
-    let prepared_us = started.elapsed().as_micros() as u64;
-    let graph = ManipulationGraph::build(&prep, grasps, gripper).map_err(|e| e.to_string())?;
-    store.mark_built(job).map_err(|e| e.to_string())?;
-    debug!(
-        job,
-        read_us,
-        prepared_us,
-        us = started.elapsed().as_micros() as u64,
-        "graph built"
-    );
-    Ok(Built {
-        graph,
-        unsaved: Some(persist::artifact_key(&stored.part, gripper, false)),
-        started,
-    })
-}
-
-/// Saves the artifact of a published graph, then records the job as published; runs on
-/// the save thread. On failure the `built` mark is withdrawn (path-search then answers
-/// "not built yet" instead of waiting for the artifact).
-fn save_graph(
-    store: &JobStore,
-    job: u64,
-    graph: &ManipulationGraph,
-    key: &pingrip_planner::artifact::ArtifactKey,
-) -> Result<(), String> {
-    let t = Instant::now();
-    let saved = persist::save(graph, &store.artifact_path(job), key)
-        .map_err(|e| e.to_string())
-        .and_then(|()| store.mark_published(job).map_err(|e| e.to_string()));
-    if saved.is_err() {
-        store.clear_built(job);
-    }
-    debug!(
-        job,
-        us = t.elapsed().as_micros() as u64,
-        ok = saved.is_ok(),
-        "artifact saved"
-    );
-    saved
-}
-
-/// Removes the finished jobs beyond the newest `keep` from the store; runs on the save
-/// thread after each saved artifact, and at a sweep while the store holds more than
-/// `keep` jobs (grasp-enum writes its shard files after the artifact: the job finishes
-/// then). A failure only costs space: logged, not fatal.
-fn prune_jobs(store: &JobStore, keep: usize) {
-    match store.prune(keep) {
-        Ok(removed) if !removed.is_empty() => {
-            debug!(jobs = ?removed, keep, "finished jobs removed from the store");
-        }
-        Ok(_) => {}
-        Err(e) => warn!(error = %e, "pruning the job store failed"),
-    }
 }
 
 /// How often, and after how long without completion, a job's missing shards are looked
@@ -583,10 +442,10 @@ impl GraphBuild {
         Some(added)
     }
 
-    /// Merges the feasible grasps of a job whose shards are all in (here up to
-    /// [`GraphBuildConfig::loop_merge_max`] grasps, else on the worker) and makes it due. `last` is the
-    /// batch that completed the job, still in its sample: (shard, seq, records), in
-    /// place of its placeholder.
+    /// Merges the feasible grasps of a job whose shards are all in and makes it due:
+    /// here, when its pieces hold at most [`GraphBuildConfig::loop_merge_max`] grasps,
+    /// else on the worker. `last` is the batch that completed the job, still in its
+    /// sample: (shard, seq, records), in place of its placeholder.
     fn merge(&mut self, job: u64, last: Option<(u32, u32, &[GraspDetail])>) {
         let Some((shards, _)) = self.jobs.remove(&job) else {
             return;
@@ -666,68 +525,5 @@ impl GraphBuild {
             "graph published"
         );
         Ok(())
-    }
-
-    fn publish(&self, job: u64, graph: &ManipulationGraph) -> Result<(), String> {
-        let (offsets, targets) = graph.edges.as_parts();
-        let nodes = &graph.nodes.nodes;
-        let loan = |kind: MessageKind, seq: u32, len: usize| {
-            let mut s = self
-                .graph
-                .loan_slice_uninit(len)
-                .map_err(|e| format!("loan graph slice of {len}: {e:?}"))?;
-            *s.user_header_mut() = WireHeader::new(kind, job).with_seq(seq, 2);
-            Ok::<_, String>(s)
-        };
-        let mut off = loan(MessageKind::GraphOffsets, 0, offsets.len())?;
-        let mut tgt = loan(MessageKind::GraphTargets, 1, targets.len())?;
-        let mut nod = self
-            .nodes
-            .loan_slice_uninit(nodes.len())
-            .map_err(|e| format!("loan node slice of {}: {e:?}", nodes.len()))?;
-        *nod.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
-        // The targets on one core, the offsets and nodes on the other: the copy is most of
-        // the publish (2 MB for the demo's job).
-        let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
-        rayon::join(
-            || write_copy(t, targets),
-            || {
-                write_copy(o, offsets);
-                for (d, s) in n.iter_mut().zip(nodes) {
-                    d.write(GraphNode {
-                        grasp_id: s.grasp,
-                        shift_q: i32::from(s.sq),
-                        shift_r: i32::from(s.sr),
-                        reserved: 0,
-                    });
-                }
-            },
-        );
-        #[allow(unsafe_code, reason = "each slice was written whole just above")]
-        // SAFETY: `write_copy` and the loop wrote every element of the three slices (each
-        // was loaned with its source's length).
-        let sent = unsafe { [off.assume_init().send(), tgt.assume_init().send()] };
-        for r in sent {
-            r.map_err(|e| format!("send graph slice: {e:?}"))?;
-        }
-        #[allow(unsafe_code, reason = "the slice was written whole just above")]
-        // SAFETY: as above, every node was written.
-        unsafe { nod.assume_init() }
-            .send()
-            .map_err(|e| format!("send node slice: {e:?}"))?;
-        for n in [&self.graph_wake, &self.nodes_wake, &self.ready] {
-            if let Err(e) = n.notify() {
-                debug!(error = ?e, "graph notify failed");
-            }
-        }
-        Ok(())
-    }
-}
-
-/// Copies `src` into the loaned `dst` of the same length.
-fn write_copy(dst: &mut [std::mem::MaybeUninit<u32>], src: &[u32]) {
-    debug_assert_eq!(dst.len(), src.len());
-    for (d, s) in dst.iter_mut().zip(src) {
-        d.write(*s);
     }
 }

@@ -1,0 +1,74 @@
+//! Publishing a built graph: the CSR slices on `pingrip/graph` and the nodes on
+//! `pingrip/graph-nodes`, written in place in their loaned samples, then the wake-ups.
+use std::mem::MaybeUninit;
+
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_wire::{GraphNode, MessageKind, WireHeader};
+use tracing::debug;
+
+use super::GraphBuild;
+
+impl GraphBuild {
+    pub(super) fn publish(&self, job: u64, graph: &ManipulationGraph) -> Result<(), String> {
+        let (offsets, targets) = graph.edges.as_parts();
+        let nodes = &graph.nodes.nodes;
+        let loan = |kind: MessageKind, seq: u32, len: usize| {
+            let mut s = self
+                .graph
+                .loan_slice_uninit(len)
+                .map_err(|e| format!("loan graph slice of {len}: {e:?}"))?;
+            *s.user_header_mut() = WireHeader::new(kind, job).with_seq(seq, 2);
+            Ok::<_, String>(s)
+        };
+        let mut off = loan(MessageKind::GraphOffsets, 0, offsets.len())?;
+        let mut tgt = loan(MessageKind::GraphTargets, 1, targets.len())?;
+        let mut nod = self
+            .nodes
+            .loan_slice_uninit(nodes.len())
+            .map_err(|e| format!("loan node slice of {}: {e:?}", nodes.len()))?;
+        *nod.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
+        // The targets on one core, the offsets and nodes on the other: the copy is most of
+        // the publish (2 MB for the demo's job).
+        let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
+        rayon::join(
+            || write_copy(t, targets),
+            || {
+                write_copy(o, offsets);
+                for (d, s) in n.iter_mut().zip(nodes) {
+                    d.write(GraphNode {
+                        grasp_id: s.grasp,
+                        shift_q: i32::from(s.sq),
+                        shift_r: i32::from(s.sr),
+                        reserved: 0,
+                    });
+                }
+            },
+        );
+        #[allow(unsafe_code, reason = "each slice was written whole just above")]
+        // SAFETY: `write_copy` and the loop wrote every element of the three slices (each
+        // was loaned with its source's length).
+        let sent = unsafe { [off.assume_init().send(), tgt.assume_init().send()] };
+        for r in sent {
+            r.map_err(|e| format!("send graph slice: {e:?}"))?;
+        }
+        #[allow(unsafe_code, reason = "the slice was written whole just above")]
+        // SAFETY: as above, every node was written.
+        unsafe { nod.assume_init() }
+            .send()
+            .map_err(|e| format!("send node slice: {e:?}"))?;
+        for n in [&self.graph_wake, &self.nodes_wake, &self.ready] {
+            if let Err(e) = n.notify() {
+                debug!(error = ?e, "graph notify failed");
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Copies `src` into the loaned `dst` of the same length.
+fn write_copy(dst: &mut [MaybeUninit<u32>], src: &[u32]) {
+    debug_assert_eq!(dst.len(), src.len());
+    for (d, s) in dst.iter_mut().zip(src) {
+        d.write(*s);
+    }
+}

@@ -1,0 +1,159 @@
+//! What graph-build's threads do off the service loop: build a job's graph from its
+//! merged grasps (or load it), save its artifact, prune the store.
+use std::time::Instant;
+
+use pingrip_grasp_enum::convert::{Piece, merge_feasible};
+use pingrip_grasp_enum::store::{JobStore, StoredJob};
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::graph::persist;
+use pingrip_planner::{Grasp, PreparedPart};
+use pingrip_wire::pipeline::GraspDetail;
+use tracing::{debug, warn};
+
+/// The feasible grasps of a job's shards, merged in the unsharded order.
+#[derive(Debug)]
+pub(super) struct Merged {
+    pub(super) grasps: Grasps,
+    pub(super) shard_count: u32,
+    /// The job as read from the store, if it was (else the build reads it).
+    pub(super) stored: Option<StoredJob>,
+}
+
+/// The feasible grasps of a job whose shards are all in.
+#[derive(Debug)]
+pub(super) enum Grasps {
+    /// Merged on the loop thread (a job of at most
+    /// [`GraphBuildConfig::loop_merge_max`] grasps).
+    Merged(Vec<Grasp>),
+    /// The shards' pieces, for the worker to merge (a larger job: merged on the loop,
+    /// it would hold up the heartbeat).
+    Pieces(Vec<Vec<Vec<Grasp>>>),
+}
+
+impl Grasps {
+    fn merged(self) -> Vec<Grasp> {
+        match self {
+            Grasps::Merged(g) => g,
+            Grasps::Pieces(shards) => merge_feasible(&pieces_of(&shards, None)),
+        }
+    }
+}
+
+/// The merge's view of a job's shards; `last` = (shard, seq, records) stands for the
+/// placeholder of the batch that completed the job, still in its sample.
+pub(super) fn pieces_of<'a>(
+    shards: &'a [Vec<Vec<Grasp>>],
+    last: Option<(u32, u32, &'a [GraspDetail])>,
+) -> Vec<Vec<Piece<'a>>> {
+    shards
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.iter()
+                .enumerate()
+                .map(|(k, p)| match last {
+                    Some((shard, seq, records)) if shard as usize == i && seq as usize == k => {
+                        Piece::Wire(records)
+                    }
+                    _ => Piece::Grasps(p),
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A graph the worker built (to publish, then save) or loaded from its artifact (built
+/// before a restart: to publish only).
+#[derive(Debug)]
+pub(super) struct Built {
+    pub(super) graph: ManipulationGraph,
+    /// `Some(key)`: built now, the artifact is still to be saved.
+    pub(super) unsaved: Option<pingrip_planner::artifact::ArtifactKey>,
+    pub(super) started: Instant,
+}
+
+/// Builds the graph of `job` from its merged feasible grasps and marks it built, or
+/// (none: built before a restart) loads the artifact; runs on the worker thread. The
+/// artifact is saved after publishing ([`save_graph`]), off the job's critical path.
+pub(super) fn build_graph(
+    store: &JobStore,
+    job: u64,
+    merged: Option<Merged>,
+) -> Result<Built, String> {
+    let started = Instant::now();
+    let (merged, stored) = match merged {
+        Some(Merged {
+            grasps,
+            stored: Some(stored),
+            ..
+        }) => (Some(grasps.merged()), stored),
+        m => (
+            m.map(|m| m.grasps.merged()),
+            store.read_job(job).map_err(|e| e.to_string())?,
+        ),
+    };
+    let read_us = started.elapsed().as_micros() as u64;
+    let gripper = &stored.meta.gripper;
+    let Some(grasps) = merged else {
+        return Ok(Built {
+            graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
+            unsaved: None,
+            started,
+        });
+    };
+    let prep = PreparedPart::new(&stored.part, gripper);
+    let prepared_us = started.elapsed().as_micros() as u64;
+    let graph = ManipulationGraph::build(&prep, grasps, gripper).map_err(|e| e.to_string())?;
+    store.mark_built(job).map_err(|e| e.to_string())?;
+    debug!(
+        job,
+        read_us,
+        prepared_us,
+        us = started.elapsed().as_micros() as u64,
+        "graph built"
+    );
+    Ok(Built {
+        graph,
+        unsaved: Some(persist::artifact_key(&stored.part, gripper, false)),
+        started,
+    })
+}
+
+/// Saves the artifact of a published graph, then records the job as published; runs on
+/// the save thread. On failure the `built` mark is withdrawn (path-search then answers
+/// "not built yet" instead of waiting for the artifact).
+pub(super) fn save_graph(
+    store: &JobStore,
+    job: u64,
+    graph: &ManipulationGraph,
+    key: &pingrip_planner::artifact::ArtifactKey,
+) -> Result<(), String> {
+    let t = Instant::now();
+    let saved = persist::save(graph, &store.artifact_path(job), key)
+        .map_err(|e| e.to_string())
+        .and_then(|()| store.mark_published(job).map_err(|e| e.to_string()));
+    if saved.is_err() {
+        store.clear_built(job);
+    }
+    debug!(
+        job,
+        us = t.elapsed().as_micros() as u64,
+        ok = saved.is_ok(),
+        "artifact saved"
+    );
+    saved
+}
+
+/// Removes the finished jobs beyond the newest `keep` from the store; runs on the save
+/// thread after each saved artifact, and at a sweep while the store holds more than
+/// `keep` jobs (grasp-enum writes its shard files after the artifact: the job finishes
+/// then). A failure only costs space: logged, not fatal.
+pub(super) fn prune_jobs(store: &JobStore, keep: usize) {
+    match store.prune(keep) {
+        Ok(removed) if !removed.is_empty() => {
+            debug!(jobs = ?removed, keep, "finished jobs removed from the store");
+        }
+        Ok(_) => {}
+        Err(e) => warn!(error = %e, "pruning the job store failed"),
+    }
+}
