@@ -8,10 +8,10 @@
 
 use super::csr::{Csr, CsrError};
 use super::hits::{Hit, rows_from_hits};
+use super::input::GraphGrasp;
 use super::nodes::{Layer, NodeSet, node_pose};
 use super::rows::RowBlock;
 use crate::dominance::dominance_pairs;
-use crate::grasp::Grasp;
 use crate::ics::sinusoid::RANGE_EPS;
 use crate::ics::{Ics, POSE_EPS};
 use rayon::prelude::*;
@@ -96,8 +96,8 @@ struct Scratch {
 }
 
 /// What the edges of one point layer need.
-struct GraphInput<'a> {
-    grasps: &'a [Grasp],
+struct GraphInput<'a, G> {
+    grasps: &'a [G],
     regions: &'a [Ics],
     nodes: &'a NodeSet,
 }
@@ -112,13 +112,18 @@ struct GraphInput<'a> {
 /// thresholds the grasps of the family at their prototype placement, and every
 /// dominance pair ((g, Δ), g′) stands for the block of node pairs (σ, σ − Δ) that fit
 /// the plate: the dominance works on O(grasps·K²) items whatever the number of nodes.
-fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &Family<'_>, sc: &mut Scratch) {
+fn layer_family_edges<G: GraphGrasp>(
+    input: &GraphInput<'_, G>,
+    a: &Layer,
+    family: &Family<'_>,
+    sc: &mut Scratch,
+) {
     let GraphInput {
         grasps,
         regions,
         nodes,
     } = *input;
-    let theta = grasps[a.grasps[0] as usize].theta;
+    let theta = grasps[a.grasps[0] as usize].theta();
     let dir = {
         let (s, c) = theta.sin_cos();
         [c, s]
@@ -148,13 +153,13 @@ fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &Family<'_>, sc
         if nodes.of_grasp(g).is_empty() {
             continue;
         }
-        let gr = &grasps[g as usize];
+        let (gx, gy) = (grasps[g as usize].x(), grasps[g as usize].y());
         for dr in -(k - 1)..k {
-            let Some((q0, q1)) = shift_window(gr.x, gr.y + dr as f64, &normals, lo, k) else {
+            let Some((q0, q1)) = shift_window(gx, gy + dr as f64, &normals, lo, k) else {
                 continue;
             };
             for dq in q0..=q1 {
-                let (x, y) = (gr.x + dq as f64, gr.y + dr as f64);
+                let (x, y) = (gx + dq as f64, gy + dr as f64);
                 let p = normals.map(|nr| x * nr[0] + y * nr[1]);
                 if (0..3).all(|i| p[i] >= lo[i]) {
                     sc.keys.push((pos as u32, dq, dr));
@@ -218,8 +223,8 @@ fn shift_window(
 }
 
 /// The rows of every node of layer `a`: its edges to the layers of its bottom.
-fn layer_rows(
-    input: &GraphInput<'_>,
+fn layer_rows<G: GraphGrasp>(
+    input: &GraphInput<'_, G>,
     fams: &[Family<'_>],
     a: &Layer,
     sc: &mut Scratch,
@@ -240,13 +245,20 @@ fn layer_rows(
 type FamilyKey = (u32, [u32; 3]);
 
 /// Layers grouped by bottom and face triple, with their region grasps.
-fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Family<'a>> {
+fn families<'a, G: GraphGrasp>(
+    grasps: &[G],
+    regions: &[Ics],
+    nodes: &'a NodeSet,
+) -> Vec<Family<'a>> {
     let mut keyed: Vec<(FamilyKey, &Layer)> = nodes
         .layers
         .iter()
         .map(|l| {
             (
-                (l.bottom, grasps[l.grasps[0] as usize].pins.map(|p| p.face)),
+                (
+                    l.bottom,
+                    grasps[l.grasps[0] as usize].cells().map(|p| p.face),
+                ),
                 l,
             )
         })
@@ -277,7 +289,11 @@ fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Fa
 }
 
 /// Every edge of the graph, in parallel over point layers; deterministic CSR.
-pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
+pub fn build_edges<G: GraphGrasp>(
+    grasps: &[G],
+    regions: &[Ics],
+    nodes: &NodeSet,
+) -> Result<Csr, CsrError> {
     let fams = families(grasps, regions, nodes);
     let input = GraphInput {
         grasps,
@@ -294,8 +310,8 @@ pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with
 /// [`Ics::contains_pose`] on the shifted region. O(V²); for tests at small K.
-pub fn build_edges_brute(
-    grasps: &[Grasp],
+pub fn build_edges_brute<G: GraphGrasp>(
+    grasps: &[G],
     regions: &[Ics],
     nodes: &NodeSet,
 ) -> Result<Csr, CsrError> {
@@ -309,7 +325,7 @@ pub fn build_edges_brute(
             let mut out = Vec::new();
             for s in 0..n {
                 let sn = nodes.nodes[s as usize];
-                if s == t || grasps[sn.grasp as usize].bottom != g.bottom {
+                if s == t || grasps[sn.grasp as usize].bottom() != g.bottom() {
                     continue;
                 }
                 let [x, y, th] = node_pose(grasps, &sn);

@@ -2,6 +2,7 @@
 //! edge s → s′ means the pose of s lies in the maximal ICS of s′, so opening to δ*′,
 //! swapping the pins and closing to δ′0 moves the part from s to s′.
 //!
+//! - [`input`]: what the build reads of a grasp ([`input::GraphGrasp`]).
 //! - [`nodes`]: node layout and layers, ICS of every grasp.
 //! - [`build`]: edges by 3-D dominance, and the brute-force reference; `hits`: the
 //!   edge blocks of the dominance pairs, written as rows.
@@ -11,6 +12,7 @@
 pub mod build;
 pub mod csr;
 mod hits;
+pub mod input;
 pub mod nodes;
 pub mod persist;
 pub mod rows;
@@ -20,6 +22,7 @@ use crate::gripper::Gripper;
 use crate::ics::Ics;
 use crate::prepared::PreparedPart;
 use csr::{Csr, CsrError};
+use input::GraphGrasp;
 use nodes::NodeSet;
 use std::time::{Duration, Instant};
 
@@ -32,6 +35,19 @@ pub struct BuildTimes {
     pub nodes: Duration,
     /// Dominance and CSR.
     pub edges: Duration,
+}
+
+/// What [`ManipulationGraph::build_from`] computes: the graph without its grasp list.
+#[derive(Debug, Clone)]
+pub struct BuiltGraph {
+    /// The maximal ICS of each grasp.
+    pub regions: Vec<Ics>,
+    /// Nodes and layers.
+    pub nodes: NodeSet,
+    /// Edges s → s′.
+    pub edges: Csr,
+    /// Phase times of the build.
+    pub times: BuildTimes,
 }
 
 /// The manipulation graph of a grasp set on one gripper.
@@ -56,33 +72,63 @@ impl ManipulationGraph {
         grasps: Vec<Grasp>,
         gripper: &Gripper,
     ) -> Result<Self, CsrError> {
+        let built = Self::build_from(prep, &grasps, gripper)?;
+        Ok(Self::from_built(grasps, built))
+    }
+
+    /// [`ManipulationGraph::build`] from grasps in any form the build can read (see
+    /// [`GraphGrasp`]): the regions, nodes and edges of the grasps in their order.
+    /// [`ManipulationGraph::from_built`] then adds the grasp list.
+    pub fn build_from<G: GraphGrasp>(
+        prep: &PreparedPart,
+        grasps: &[G],
+        gripper: &Gripper,
+    ) -> Result<BuiltGraph, CsrError> {
         let step = gripper.step();
         // The node layout does not need the regions: lay it out while they are computed.
         let ((regions, t_ics), (nodes, t_nodes)) = rayon::join(
             || {
                 let t = Instant::now();
-                let regions = nodes::regions(prep, &grasps, step);
+                let regions = nodes::regions(prep, grasps, step);
                 (regions, t.elapsed())
             },
             || {
                 let t = Instant::now();
-                (NodeSet::new(&grasps, gripper.grid), t.elapsed())
+                (NodeSet::new(grasps, gripper.grid), t.elapsed())
             },
         );
         let t = Instant::now();
-        let edges = build::build_edges(&grasps, &regions, &nodes)?;
+        let edges = build::build_edges(grasps, &regions, &nodes)?;
         let times = BuildTimes {
             ics: t_ics,
             nodes: t_nodes,
             edges: t.elapsed(),
         };
-        Ok(ManipulationGraph {
-            grasps,
+        Ok(BuiltGraph {
             regions,
             nodes,
             edges,
             times,
         })
+    }
+
+    /// The graph of `built` and `grasps`: the grasps it was built from, in the same order,
+    /// in their [`Grasp`] form.
+    pub fn from_built(grasps: Vec<Grasp>, built: BuiltGraph) -> Self {
+        debug_assert_eq!(grasps.len(), built.regions.len());
+        let BuiltGraph {
+            regions,
+            nodes,
+            edges,
+            times,
+        } = built;
+        ManipulationGraph {
+            grasps,
+            regions,
+            nodes,
+            edges,
+            times,
+        }
     }
 
     /// Number of nodes.

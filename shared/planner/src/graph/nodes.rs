@@ -1,7 +1,7 @@
 //! Nodes of the manipulation graph: every grasp shifted over the K×K plate, grouped in
 //! layers (one per bottom and prototype: a layer shares one orientation θ).
 
-use crate::grasp::Grasp;
+use super::input::GraphGrasp;
 use crate::ics::{self, Ics, IcsInput};
 use crate::prepared::PreparedPart;
 use rayon::prelude::*;
@@ -45,7 +45,7 @@ pub struct NodeSet {
 
 impl NodeSet {
     /// Lays out every shift of every grasp on a K×K plate.
-    pub fn new(grasps: &[Grasp], k: u32) -> Self {
+    pub fn new<G: GraphGrasp>(grasps: &[G], k: u32) -> Self {
         let mut nodes = Vec::new();
         let mut first = Vec::with_capacity(grasps.len() + 1);
         for (gi, g) in grasps.iter().enumerate() {
@@ -69,7 +69,7 @@ impl NodeSet {
         let mut keyed: Vec<(LayerKey, u32)> = grasps
             .iter()
             .enumerate()
-            .map(|(i, g)| ((g.bottom, g.prototype()), i as u32))
+            .map(|(i, g)| ((g.bottom(), g.prototype()), i as u32))
             .collect();
         keyed.sort();
         let mut layers: Vec<Layer> = Vec::new();
@@ -116,13 +116,13 @@ impl NodeSet {
 }
 
 /// The pose of a node in the gripper frame (grid units): (x, y, θ).
-pub fn node_pose(grasps: &[Grasp], node: &Node) -> [f64; 3] {
+pub fn node_pose<G: GraphGrasp>(grasps: &[G], node: &Node) -> [f64; 3] {
     let g = &grasps[node.grasp as usize];
-    [g.x + node.sq as f64, g.y + node.sr as f64, g.theta]
+    [g.x() + node.sq as f64, g.y() + node.sr as f64, g.theta()]
 }
 
 /// The ICS input of a grasp (its pins at the prototype placement).
-pub fn ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64) -> IcsInput {
+pub fn ics_input<G: GraphGrasp>(prep: &PreparedPart, grasp: &G, step: f64) -> IcsInput {
     let empty = || ics::PinFace {
         a: 0.0,
         b: 0.0,
@@ -144,9 +144,15 @@ pub fn ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64) -> IcsInput {
 }
 
 /// [`ics_input`] written over `input`, reusing its polygon buffers.
-pub fn fill_ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64, input: &mut IcsInput) {
-    let bottom = &prep.bottoms[grasp.bottom as usize];
-    for (face, p) in input.faces.iter_mut().zip(&grasp.pins) {
+pub fn fill_ics_input<G: GraphGrasp>(
+    prep: &PreparedPart,
+    grasp: &G,
+    step: f64,
+    input: &mut IcsInput,
+) {
+    let bottom = &prep.bottoms[grasp.bottom() as usize];
+    let cells = grasp.cells();
+    for (face, p) in input.faces.iter_mut().zip(&cells) {
         let f = bottom
             .pin_faces
             .iter()
@@ -156,17 +162,17 @@ pub fn fill_ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64, input: &mut
         face.polygon.clear();
         face.polygon.extend_from_slice(&f.polygon.pts);
     }
-    input.pins = grasp.pins.map(|p| [p.q as f64, p.r as f64]);
-    input.heights = grasp.pins.map(|p| p.h as f64 * step);
-    input.mu = grasp.mu;
-    input.theta0 = grasp.theta;
-    input.x0 = grasp.x;
-    input.y0 = grasp.y;
-    input.delta0 = grasp.delta;
+    input.pins = cells.map(|p| [p.q as f64, p.r as f64]);
+    input.heights = cells.map(|p| p.h as f64 * step);
+    input.mu = grasp.mu();
+    input.theta0 = grasp.theta();
+    input.x0 = grasp.x();
+    input.y0 = grasp.y();
+    input.delta0 = grasp.delta();
 }
 
 /// The maximal ICS of every grasp, in parallel (each worker reuses one input buffer).
-pub fn regions(prep: &PreparedPart, grasps: &[Grasp], step: f64) -> Vec<Ics> {
+pub fn regions<G: GraphGrasp>(prep: &PreparedPart, grasps: &[G], step: f64) -> Vec<Ics> {
     grasps
         .par_iter()
         .map_init(

@@ -83,7 +83,7 @@ pub struct Grasp {
 impl Grasp {
     /// The prototype: the normalised pin positions with their faces.
     pub fn prototype(&self) -> [(i32, i32, u32); 3] {
-        self.pins.map(|p| (p.q, p.r, p.face))
+        crate::graph::input::GraphGrasp::prototype(self)
     }
 
     /// The canonical identity of NOTES.md, independent of any indexing: the bottom's
@@ -101,9 +101,7 @@ impl Grasp {
 
     /// Width and height of the prototype's bounding box in grid steps.
     pub fn extent(&self) -> (i32, i32) {
-        let w = self.pins.iter().map(|p| p.q).max().unwrap_or(0);
-        let h = self.pins.iter().map(|p| p.r).max().unwrap_or(0);
-        (w, h)
+        crate::graph::input::GraphGrasp::extent(self)
     }
 }
 
