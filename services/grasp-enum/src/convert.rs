@@ -1,5 +1,6 @@
 //! Conversions between the planner's types and the wire records.
 use pingrip_planner::Gripper;
+use pingrip_planner::graph::input::{GraphGrasp, PinCell};
 use pingrip_planner::grasp::feasibility::Feasibility;
 use pingrip_planner::grasp::{Grasp, Pin};
 use pingrip_wire::pipeline::{GraspDetail, PinDetail};
@@ -110,11 +111,64 @@ pub enum Piece<'a> {
     Wire(&'a [GraspDetail]),
 }
 
-/// One grasp of a [`Piece`].
+/// One grasp of a [`Piece`]: what [`merged_items`] orders and the graph build reads in
+/// place ([`GraphGrasp`]: the same fields as its [`from_detail`] form).
 #[derive(Debug, Clone, Copy)]
-enum Item<'a> {
+pub enum Item<'a> {
+    /// A planner grasp.
     Grasp(&'a Grasp),
+    /// A wire record.
     Wire(&'a GraspDetail),
+}
+
+impl GraphGrasp for Item<'_> {
+    fn bottom(&self) -> u32 {
+        match self {
+            Item::Grasp(g) => g.bottom,
+            Item::Wire(d) => d.bottom,
+        }
+    }
+    fn cells(&self) -> [PinCell; 3] {
+        match self {
+            Item::Grasp(g) => g.cells(),
+            Item::Wire(d) => d.pins.map(|p| PinCell {
+                q: p.q,
+                r: p.r,
+                h: p.h,
+                face: p.face,
+            }),
+        }
+    }
+    fn mu(&self) -> [f64; 3] {
+        match self {
+            Item::Grasp(g) => g.mu,
+            Item::Wire(d) => d.mu,
+        }
+    }
+    fn theta(&self) -> f64 {
+        match self {
+            Item::Grasp(g) => g.theta,
+            Item::Wire(d) => d.theta,
+        }
+    }
+    fn x(&self) -> f64 {
+        match self {
+            Item::Grasp(g) => g.x,
+            Item::Wire(d) => d.x,
+        }
+    }
+    fn y(&self) -> f64 {
+        match self {
+            Item::Grasp(g) => g.y,
+            Item::Wire(d) => d.y,
+        }
+    }
+    fn delta(&self) -> f64 {
+        match self {
+            Item::Grasp(g) => g.delta,
+            Item::Wire(d) => d.delta,
+        }
+    }
 }
 
 impl Item<'_> {
@@ -168,6 +222,12 @@ impl<'a> Piece<'a> {
 /// run: the grasps of one quadruple are contiguous, so a run costs one comparison, not
 /// one per grasp. A quadruple belongs to one shard, so ties keep their order either way.
 pub fn merge_feasible(shards: &[Vec<Piece<'_>>]) -> Vec<Grasp> {
+    to_grasps(&merged_items(shards))
+}
+
+/// The order of [`merge_feasible`] without its copy: the feasible grasps of the shards
+/// by reference, in the unsharded order (what the graph build can read in place).
+pub fn merged_items<'a>(shards: &[Vec<Piece<'a>>]) -> Vec<Item<'a>> {
     let shards: Vec<Vec<Piece<'_>>> = shards
         .iter()
         .map(|s| s.iter().copied().filter(|p| p.len() > 0).collect())
@@ -180,7 +240,7 @@ pub fn merge_feasible(shards: &[Vec<Piece<'_>>]) -> Vec<Grasp> {
             ok
         })
     });
-    let order: Vec<Item<'_>> = if sorted {
+    if sorted {
         merged_order(&shards)
     } else {
         let mut all: Vec<Item<'_>> = shards
@@ -191,20 +251,29 @@ pub fn merge_feasible(shards: &[Vec<Piece<'_>>]) -> Vec<Grasp> {
             .collect();
         all.sort_by_key(|g| g.quadruple());
         all
-    };
+    }
+}
+
+/// The planner grasps of `order`, each converted or copied once, on the calling thread
+/// only (graph-build after a publish: the other core is the client's).
+pub fn to_grasps_here(order: &[Item<'_>]) -> Vec<Grasp> {
+    order.iter().map(|g| g.to_grasp()).collect()
+}
+
+/// The planner grasps of `order`, each converted or copied once.
+pub fn to_grasps(order: &[Item<'_>]) -> Vec<Grasp> {
     // The copy goes to memory no cache holds (graph-build: 1.3 MB for the demo's job).
     // On both cores, graph-build's `merged_us` had medians of 0.59 ms instead of 0.78
     // (two IPC bench runs each, 15 jobs).
-    let mut all = Vec::new();
     if order.len() < PARALLEL_COPY_MIN {
-        all.extend(order.into_iter().map(Item::to_grasp));
-    } else {
-        order
-            .par_iter()
-            .with_min_len(PARALLEL_COPY_MIN / 2)
-            .map(|g| g.to_grasp())
-            .collect_into_vec(&mut all);
+        return to_grasps_here(order);
     }
+    let mut all = Vec::new();
+    order
+        .par_iter()
+        .with_min_len(PARALLEL_COPY_MIN / 2)
+        .map(|g| g.to_grasp())
+        .collect_into_vec(&mut all);
     all
 }
 
