@@ -28,8 +28,8 @@ fn services_run_in_process_threads() {
     // One finished job kept: the second job's graph removes the first job.
     let mut gb = GraphBuildConfig::new(service("graph-build", 0, 1), &data);
     gb.keep_jobs = 1;
-    // Every job merged on the build thread, as a large one is (the other pipeline tests
-    // merge on the loop, the last batch straight from its sample).
+    // Every job merged and built on the build thread, as a large one is (the other
+    // pipeline tests merge on the loop, the last batch straight from its sample).
     gb.loop_merge_max = 0;
     let s = shutdown.clone();
     threads.push(std::thread::spawn(move || {

@@ -31,7 +31,11 @@ fn with_services(
         cfg.persist_after = persist_after;
     });
     if graph {
-        let gb = GraphBuildConfig::new(in_process_service(&domain, "graph-build", 0, 1), &data);
+        let mut gb = GraphBuildConfig::new(in_process_service(&domain, "graph-build", 0, 1), &data);
+        // Merged on the loop, built on the build thread: the other pipeline tests build
+        // their small jobs on the loop, in place (`pipeline_in_process` merges on the
+        // build thread too).
+        gb.loop_build_max = 0;
         let s = shutdown.clone();
         threads.push(std::thread::spawn(move || {
             pingrip_graph_build::run(&gb, &s)

@@ -22,8 +22,13 @@
 //! came with gaps, or that finished publishing (no `pending-<i>` mark) without all its
 //! batches arriving, is read from its shard file (swept once a second).
 //!
-//! The ICS/dominance build runs on a worker thread, so the loop keeps heartbeating
-//! and collecting while it runs.
+//! A small job's graph (of a job merged on the loop, with a node bound of at most
+//! `--loop-build-max`) is built on the loop as soon as its last batch is in, reading
+//! that batch's wire records in their sample and the earlier batches as converted on
+//! arrival, and published right after: no thread to start, no wake-up to wait for, no
+//! copy before the build. The grasps are copied into the graph's own list (for its
+//! artifact) after the publish. A larger graph is built on a worker thread, so the loop
+//! keeps heartbeating and collecting while it runs.
 #![warn(missing_docs)]
 
 pub mod collect;
@@ -53,6 +58,12 @@ pub struct GraphBuildConfig {
     /// loop, the job's last batch straight from its sample; larger ones are merged on
     /// the build thread, so the loop keeps heartbeating.
     pub loop_merge_max: usize,
+    /// The largest graph built on the service loop, right after the merge and followed
+    /// at once by its publish, as a bound of its nodes: grasps × K² (each grasp has at
+    /// most K² shifts). Larger ones (and jobs merged on the build thread) are built on
+    /// the build thread, so the loop keeps heartbeating. 0 builds every graph on the
+    /// build thread.
+    pub loop_build_max: usize,
 }
 
 /// Default of [`GraphBuildConfig::keep_jobs`].
@@ -62,6 +73,12 @@ pub const KEEP_JOBS: usize = 32;
 /// few milliseconds).
 pub const LOOP_MERGE_MAX: usize = 1 << 16;
 
+/// Default of [`GraphBuildConfig::loop_build_max`]: a bound of 1 Mi nodes. The IPC
+/// bench's job (the tetrahedron's 4 244 grasps on a 4×4 plate: bound 68 Ki, 35 Ki
+/// nodes) builds in 10 ms, the demo's (the deployed 8×8 plate: bound 272 Ki, 200 Ki
+/// nodes) in 20 ms: far inside any heartbeat deadline.
+pub const LOOP_BUILD_MAX: usize = 1 << 20;
+
 impl GraphBuildConfig {
     /// Defaults for `service` storing under `data_dir`.
     pub fn new(service: ServiceConfig, data_dir: impl Into<std::path::PathBuf>) -> Self {
@@ -70,6 +87,7 @@ impl GraphBuildConfig {
             common: CommonArgs::new(data_dir),
             keep_jobs: KEEP_JOBS,
             loop_merge_max: LOOP_MERGE_MAX,
+            loop_build_max: LOOP_BUILD_MAX,
         }
     }
 }
@@ -94,6 +112,11 @@ pub struct Cli {
     /// heartbeating.
     #[arg(long, env = "PINGRIP_LOOP_MERGE_MAX", default_value_t = LOOP_MERGE_MAX)]
     loop_merge_max: usize,
+    /// Graphs whose node bound (grasps × K²) is at most this (of jobs merged on the
+    /// loop) are built on the service loop and published at once; larger ones on the
+    /// build thread, so the loop keeps heartbeating. 0: always on the build thread.
+    #[arg(long, env = "PINGRIP_LOOP_BUILD_MAX", default_value_t = LOOP_BUILD_MAX)]
+    loop_build_max: usize,
 }
 
 /// Runs the service until a stop.
@@ -109,6 +132,7 @@ pub fn main() -> ExitCode {
         common: cli.common,
         keep_jobs: cli.keep_jobs,
         loop_merge_max: cli.loop_merge_max,
+        loop_build_max: cli.loop_build_max,
     };
     pingrip_runtime::keep_freed_memory();
     pingrip_runtime::serve(|shutdown| run(&config, shutdown))

@@ -6,12 +6,14 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::convert::{from_detail, merge_feasible};
+use pingrip_grasp_enum::convert::{from_detail, merged_items, to_grasps};
 use pingrip_grasp_enum::hook::Hook;
 use pingrip_grasp_enum::ports::JobEventSender;
 use pingrip_grasp_enum::store::{JobStore, StoredJob};
 use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::graph::csr::Csr;
+use pingrip_planner::graph::nodes::NodeSet;
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
@@ -21,6 +23,7 @@ use tracing::{debug, error, info, warn};
 use crate::GraphBuildConfig;
 use crate::collect::{Added, JobShards};
 
+mod in_place;
 mod publish;
 mod work;
 
@@ -34,6 +37,8 @@ pub struct GraphBuild {
     keep_jobs: usize,
     /// [`GraphBuildConfig::loop_merge_max`].
     loop_merge_max: usize,
+    /// [`GraphBuildConfig::loop_build_max`].
+    loop_build_max: usize,
     batches: Subscriber<Ipc, [GraspDetail], WireHeader>,
     graph: Publisher<Ipc, [u32], WireHeader>,
     graph_wake: Notifier<Ipc>,
@@ -107,6 +112,7 @@ impl Handler for GraphBuild {
             store,
             keep_jobs: cfg.keep_jobs,
             loop_merge_max: cfg.loop_merge_max,
+            loop_build_max: cfg.loop_build_max,
             batches,
             graph,
             nodes,
@@ -177,25 +183,7 @@ impl Handler for GraphBuild {
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
             let job = self.building.take().unwrap_or_default();
-            match result.and_then(|r| r) {
-                Ok(built) => match self.finish(job, &built.graph, built.started) {
-                    Ok(()) => match built.unsaved {
-                        Some(key) => self.to_save.push_back((job, built.graph, key)),
-                        None => {
-                            if let Err(e) = self.store.mark_published(job) {
-                                warn!(job, error = %e, "cannot record the graph as published");
-                            }
-                        }
-                    },
-                    Err(e) => {
-                        if built.unsaved.is_some() {
-                            self.store.clear_built(job);
-                        }
-                        self.failed(job, &e);
-                    }
-                },
-                Err(e) => self.failed(job, &e),
-            }
+            self.built(job, result.and_then(|r| r));
         }
         if let Some(result) = self.saver.finished() {
             work = Work::Busy;
@@ -444,8 +432,11 @@ impl GraphBuild {
 
     /// Merges the feasible grasps of a job whose shards are all in and makes it due:
     /// here, when its pieces hold at most [`GraphBuildConfig::loop_merge_max`] grasps,
-    /// else on the worker. `last` is the batch that completed the job, still in its
-    /// sample: (shard, seq, records), in place of its placeholder.
+    /// else on the worker. A job merged here whose graph is small enough
+    /// ([`GraphBuildConfig::loop_build_max`]) is built and published here at once, from
+    /// its grasps in place ([`GraphBuild::build_here`]). `last` is the batch that
+    /// completed the job, still in its sample: (shard, seq, records), in place of its
+    /// placeholder.
     fn merge(&mut self, job: u64, last: Option<(u32, u32, &[GraspDetail])>) {
         let Some((shards, _)) = self.jobs.remove(&job) else {
             return;
@@ -456,7 +447,20 @@ impl GraphBuild {
         let size = owned.iter().flatten().map(Vec::len).sum::<usize>()
             + last.map_or(0, |(_, _, r)| r.len());
         let grasps = if size <= self.loop_merge_max {
-            let grasps = merge_feasible(&pieces_of(&owned, last));
+            let items = merged_items(&pieces_of(&owned, last));
+            if let Some(stored) = self.stored.remove(&job) {
+                if self.builds_here(&stored, items.len()) {
+                    debug!(
+                        job,
+                        grasps = items.len(),
+                        us = at.elapsed().as_micros() as u64,
+                        "shards ordered"
+                    );
+                    return self.build_here(job, shard_count, &items, &stored);
+                }
+                self.stored.insert(job, stored);
+            }
+            let grasps = to_grasps(&items);
             debug!(
                 job,
                 grasps = grasps.len(),
@@ -489,6 +493,31 @@ impl GraphBuild {
         self.due.insert(job);
     }
 
+    /// Publishes a built (or loaded) graph and queues its artifact for saving, or
+    /// reports the job failed.
+    fn built(&mut self, job: u64, result: Result<Built, String>) {
+        let built = match result {
+            Ok(b) => b,
+            Err(e) => return self.failed(job, &e),
+        };
+        match self.finish(job, &built.graph.nodes, &built.graph.edges, built.started) {
+            Ok(()) => match built.unsaved {
+                Some(key) => self.to_save.push_back((job, built.graph, key)),
+                None => {
+                    if let Err(e) = self.store.mark_published(job) {
+                        warn!(job, error = %e, "cannot record the graph as published");
+                    }
+                }
+            },
+            Err(e) => {
+                if built.unsaved.is_some() {
+                    self.store.clear_built(job);
+                }
+                self.failed(job, &e);
+            }
+        }
+    }
+
     fn failed(&mut self, job: u64, e: &str) {
         error!(job, error = %e, "building the graph failed");
         let mut ev = JobEvent::new(JobPhase::Failed, job);
@@ -503,14 +532,15 @@ impl GraphBuild {
     fn finish(
         &mut self,
         job: u64,
-        graph: &ManipulationGraph,
+        nodes: &NodeSet,
+        edges: &Csr,
         started: Instant,
     ) -> Result<(), String> {
         let t = Instant::now();
-        self.publish(job, graph)?;
+        self.publish(job, nodes, edges)?;
         let publish_us = t.elapsed().as_micros() as u64;
         self.finished.insert(job);
-        let (offsets, targets) = graph.edges.as_parts();
+        let (offsets, targets) = edges.as_parts();
         let mut ev = JobEvent::new(JobPhase::Ready, job);
         ev.count = offsets.len().saturating_sub(1) as u32;
         ev.total = targets.len() as u32;

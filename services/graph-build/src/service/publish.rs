@@ -2,16 +2,17 @@
 //! `pingrip/graph-nodes`, written in place in their loaned samples, then the wake-ups.
 use std::mem::MaybeUninit;
 
-use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::graph::csr::Csr;
+use pingrip_planner::graph::nodes::NodeSet;
 use pingrip_wire::{GraphNode, MessageKind, WireHeader};
 use tracing::debug;
 
 use super::GraphBuild;
 
 impl GraphBuild {
-    pub(super) fn publish(&self, job: u64, graph: &ManipulationGraph) -> Result<(), String> {
-        let (offsets, targets) = graph.edges.as_parts();
-        let nodes = &graph.nodes.nodes;
+    pub(super) fn publish(&self, job: u64, nodes: &NodeSet, edges: &Csr) -> Result<(), String> {
+        let (offsets, targets) = edges.as_parts();
+        let nodes = &nodes.nodes;
         let loan = |kind: MessageKind, seq: u32, len: usize| {
             let mut s = self
                 .graph
