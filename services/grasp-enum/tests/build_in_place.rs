@@ -77,13 +77,18 @@ fn in_place_build_from_mixed_pieces_is_the_planners_graph() {
             assert!(want.edges.num_edges() > 0, "{name} K={k}: no edge at all");
             assert_eq!(built.regions, want.regions, "{name} K={k}: regions");
             assert_eq!(built.nodes, want.nodes, "{name} K={k}: nodes");
-            assert_eq!(built.edges, want.edges, "{name} K={k}: edges");
+            assert_eq!(
+                (built.edges.offsets(), built.edges.num_edges()),
+                (want.edges.as_parts().0, want.edges.num_edges()),
+                "{name} K={k}: edge offsets"
+            );
             assert_eq!(
                 to_grasps(&items),
                 want.grasps,
                 "{name} K={k}: merged grasps"
             );
             let graph = ManipulationGraph::from_built(to_grasps_here(&items), built);
+            assert_eq!(graph.edges, want.edges, "{name} K={k}: edges");
             assert_eq!(
                 graph.grasps, want.grasps,
                 "{name} K={k}: the artifact's grasps"

@@ -12,7 +12,6 @@ use pingrip_grasp_enum::ports::JobEventSender;
 use pingrip_grasp_enum::store::{JobStore, StoredJob};
 use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::csr::Csr;
 use pingrip_planner::graph::nodes::NodeSet;
 use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
@@ -26,6 +25,8 @@ use crate::collect::{Added, JobShards};
 mod in_place;
 mod publish;
 mod work;
+
+use publish::Edges;
 
 use work::{Built, Grasps, Merged, build_graph, pieces_of, prune_jobs, save_graph};
 
@@ -533,17 +534,16 @@ impl GraphBuild {
         &mut self,
         job: u64,
         nodes: &NodeSet,
-        edges: &Csr,
+        edges: &impl Edges,
         started: Instant,
     ) -> Result<(), String> {
         let t = Instant::now();
         self.publish(job, nodes, edges)?;
         let publish_us = t.elapsed().as_micros() as u64;
         self.finished.insert(job);
-        let (offsets, targets) = edges.as_parts();
         let mut ev = JobEvent::new(JobPhase::Ready, job);
-        ev.count = offsets.len().saturating_sub(1) as u32;
-        ev.total = targets.len() as u32;
+        ev.count = edges.offsets().len().saturating_sub(1) as u32;
+        ev.total = edges.num_edges() as u32;
         ev.elapsed_us = started.elapsed().as_micros() as u64;
         self.events.send(ev);
         info!(

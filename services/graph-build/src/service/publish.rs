@@ -2,6 +2,7 @@
 //! `pingrip/graph-nodes`, written in place in their loaned samples, then the wake-ups.
 use std::mem::MaybeUninit;
 
+use pingrip_planner::graph::concat::EdgeRows;
 use pingrip_planner::graph::csr::Csr;
 use pingrip_planner::graph::nodes::NodeSet;
 use pingrip_wire::{GraphNode, MessageKind, WireHeader};
@@ -9,9 +10,49 @@ use tracing::debug;
 
 use super::GraphBuild;
 
+/// The edges of a graph to publish: its CSR (a graph built on the worker or loaded), or
+/// the rows a build on the loop left, concatenated straight into the loaned slice.
+pub(super) trait Edges: Sync {
+    /// The CSR offsets.
+    fn offsets(&self) -> &[u32];
+    /// Number of edges (targets).
+    fn num_edges(&self) -> usize;
+    /// Writes every target into `out` (`num_edges` long).
+    fn write_targets(&self, out: &mut [MaybeUninit<u32>]);
+}
+
+impl Edges for Csr {
+    fn offsets(&self) -> &[u32] {
+        self.as_parts().0
+    }
+    fn num_edges(&self) -> usize {
+        self.as_parts().1.len()
+    }
+    fn write_targets(&self, out: &mut [MaybeUninit<u32>]) {
+        write_copy(out, self.as_parts().1);
+    }
+}
+
+impl Edges for EdgeRows {
+    fn offsets(&self) -> &[u32] {
+        EdgeRows::offsets(self)
+    }
+    fn num_edges(&self) -> usize {
+        EdgeRows::num_edges(self)
+    }
+    fn write_targets(&self, out: &mut [MaybeUninit<u32>]) {
+        EdgeRows::write_targets(self, out);
+    }
+}
+
 impl GraphBuild {
-    pub(super) fn publish(&self, job: u64, nodes: &NodeSet, edges: &Csr) -> Result<(), String> {
-        let (offsets, targets) = edges.as_parts();
+    pub(super) fn publish(
+        &self,
+        job: u64,
+        nodes: &NodeSet,
+        edges: &impl Edges,
+    ) -> Result<(), String> {
+        let offsets = edges.offsets();
         let nodes = &nodes.nodes;
         let loan = |kind: MessageKind, seq: u32, len: usize| {
             let mut s = self
@@ -22,7 +63,7 @@ impl GraphBuild {
             Ok::<_, String>(s)
         };
         let mut off = loan(MessageKind::GraphOffsets, 0, offsets.len())?;
-        let mut tgt = loan(MessageKind::GraphTargets, 1, targets.len())?;
+        let mut tgt = loan(MessageKind::GraphTargets, 1, edges.num_edges())?;
         let mut nod = self
             .nodes
             .loan_slice_uninit(nodes.len())
@@ -32,7 +73,7 @@ impl GraphBuild {
         // the publish (2 MB for the demo's job).
         let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
         rayon::join(
-            || write_copy(t, targets),
+            || edges.write_targets(t),
             || {
                 write_copy(o, offsets);
                 for (d, s) in n.iter_mut().zip(nodes) {
@@ -46,8 +87,8 @@ impl GraphBuild {
             },
         );
         #[allow(unsafe_code, reason = "each slice was written whole just above")]
-        // SAFETY: `write_copy` and the loop wrote every element of the three slices (each
-        // was loaned with its source's length).
+        // SAFETY: `write_copy`, `write_targets` and the loop wrote every element of the
+        // three slices (each was loaned with its source's length).
         let sent = unsafe { [off.assume_init().send(), tgt.assume_init().send()] };
         for r in sent {
             r.map_err(|e| format!("send graph slice: {e:?}"))?;

@@ -6,6 +6,7 @@
 //! edge normals N_i(θ_A) of B are common to all its grasps, so each pose maps to
 //! (x, y)·N_i and each triangle to its thresholds y_i: inside ⇔ dominance.
 
+use super::concat::EdgeRows;
 use super::csr::{Csr, CsrError};
 use super::hits::{Hit, rows_from_hits};
 use super::input::GraphGrasp;
@@ -288,12 +289,14 @@ fn families<'a, G: GraphGrasp>(
         .collect()
 }
 
-/// Every edge of the graph, in parallel over point layers; deterministic CSR.
-pub fn build_edges<G: GraphGrasp>(
+/// Every edge of the graph, in parallel over point layers: each layer's canonical rows,
+/// laid out in node order ([`EdgeRows`]: concatenated into the caller's buffer or into
+/// the graph's CSR).
+pub fn build_rows<G: GraphGrasp>(
     grasps: &[G],
     regions: &[Ics],
     nodes: &NodeSet,
-) -> Result<Csr, CsrError> {
+) -> Result<EdgeRows, CsrError> {
     let fams = families(grasps, regions, nodes);
     let input = GraphInput {
         grasps,
@@ -305,7 +308,22 @@ pub fn build_edges<G: GraphGrasp>(
         .par_iter()
         .map_init(Scratch::default, |sc, a| layer_rows(&input, &fams, a, sc))
         .collect();
-    Csr::from_own_row_blocks(nodes.nodes.len() as u32, &blocks)
+    let n = nodes.nodes.len() as u32;
+    // The planner's own blocks are canonical: checked in debug builds only (so in the
+    // tests, which also compare them with the brute force).
+    if cfg!(debug_assertions) {
+        blocks.par_iter().try_for_each(|b| b.check(n))?;
+    }
+    EdgeRows::new(n, blocks)
+}
+
+/// Every edge of the graph, in parallel over point layers; deterministic CSR.
+pub fn build_edges<G: GraphGrasp>(
+    grasps: &[G],
+    regions: &[Ics],
+    nodes: &NodeSet,
+) -> Result<Csr, CsrError> {
+    Ok(build_rows(grasps, regions, nodes)?.into_csr())
 }
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with

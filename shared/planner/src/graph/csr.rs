@@ -16,6 +16,7 @@
 //! # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
 //! ```
 
+use super::concat::Layout;
 use super::rows::RowBlock;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -189,72 +190,17 @@ impl Csr {
         Self::concat_row_blocks(nodes, blocks)
     }
 
-    /// [`Csr::from_row_blocks`] for blocks the planner built itself and knows canonical
-    /// (checked in debug builds, so in the tests, which compare them with the brute
-    /// force): skips a pass over every edge.
-    pub(crate) fn from_own_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
-        if cfg!(debug_assertions) {
-            blocks.par_iter().try_for_each(|b| b.check(nodes))?;
-        }
-        Self::concat_row_blocks(nodes, blocks)
-    }
-
     /// The rows of checked blocks, in node order. Nodes in no block get none.
     fn concat_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
-        const NONE: (u32, u32) = (u32::MAX, 0);
-        let n = nodes as usize;
-        let mut row_of = vec![NONE; n];
-        for (b, block) in blocks.iter().enumerate() {
-            for (i, &s) in block.sources.iter().enumerate() {
-                if row_of[s as usize] != NONE {
-                    return Err(CsrError::Malformed {
-                        reason: "a node is the source of two row blocks",
-                    });
-                }
-                row_of[s as usize] = (b as u32, i as u32);
-            }
-        }
-        let row = |&(b, i): &(u32, u32)| {
-            if b == u32::MAX {
-                &[][..]
-            } else {
-                blocks[b as usize].row(i as usize)
-            }
-        };
-        let mut offsets = Vec::with_capacity(n + 1);
-        offsets.push(0u32);
-        let mut total = 0usize;
-        for r in &row_of {
-            total += row(r).len();
-            if total > u32::MAX as usize {
-                return Err(CsrError::TooManyEdges);
-            }
-            offsets.push(total as u32);
-        }
-        // Copy the rows in parallel: node ranges of ~64 K targets, each its own slice.
-        let mut targets = vec![0u32; total];
-        let mut pieces: Vec<(std::ops::Range<usize>, &mut [u32])> = Vec::new();
-        let mut rest: &mut [u32] = &mut targets;
-        let mut u0 = 0usize;
-        while u0 < n {
-            let mut u1 = u0 + 1;
-            while u1 < n && (offsets[u1] - offsets[u0]) < (1 << 16) {
-                u1 += 1;
-            }
-            let (piece, tail) = rest.split_at_mut((offsets[u1] - offsets[u0]) as usize);
-            pieces.push((u0..u1, piece));
-            rest = tail;
-            u0 = u1;
-        }
-        pieces.into_par_iter().for_each(|(nodes, piece)| {
-            let mut at = 0;
-            for r in &row_of[nodes] {
-                let src = row(r);
-                piece[at..at + src.len()].copy_from_slice(src);
-                at += src.len();
-            }
-        });
-        Ok(Self { offsets, targets })
+        let layout = Layout::new(nodes, blocks)?;
+        let mut targets = vec![0u32; layout.num_edges()];
+        layout.copy_rows(blocks, &mut targets, |d, s| *d = s);
+        Ok(Self::from_canonical(layout.offsets, targets))
+    }
+
+    /// A CSR from arrays already canonical (the planner's own concatenation).
+    pub(crate) fn from_canonical(offsets: Vec<u32>, targets: Vec<u32>) -> Self {
+        Self { offsets, targets }
     }
 
     /// Builds from lexicographically sorted edges, skipping repeats.
@@ -388,6 +334,7 @@ impl Csr {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::graph::concat::EdgeRows;
     use proptest::prelude::*;
 
     fn edge_lists() -> impl Strategy<Value = (u32, Vec<(u32, u32)>)> {
@@ -463,7 +410,18 @@ mod tests {
                 })
                 .collect();
             let rows = Csr::from_row_blocks(n, &blocks).unwrap();
-            prop_assert_eq!(rows, Csr::from_edges(n, &mut edges.clone()).unwrap());
+            let want = Csr::from_edges(n, &mut edges.clone()).unwrap();
+            prop_assert_eq!(&rows, &want);
+            // The same rows concatenated into a caller's buffer, and into the CSR.
+            let er = EdgeRows::new(n, blocks).unwrap();
+            prop_assert_eq!(er.offsets(), want.as_parts().0);
+            let mut out = vec![std::mem::MaybeUninit::new(u32::MAX); er.num_edges()];
+            er.write_targets(&mut out);
+            #[allow(unsafe_code, reason = "reading the buffer the test initialised")]
+            // SAFETY: every element was initialised by `MaybeUninit::new` above.
+            let got: Vec<u32> = out.iter().map(|m| unsafe { m.assume_init() }).collect();
+            prop_assert_eq!(got.as_slice(), want.as_parts().1);
+            prop_assert_eq!(er.into_csr(), want);
         }
     }
 

@@ -6,10 +6,12 @@
 //! - [`nodes`]: node layout and layers, ICS of every grasp.
 //! - [`build`]: edges by 3-D dominance, and the brute-force reference; `hits`: the
 //!   edge blocks of the dominance pairs, written as rows.
-//! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from.
+//! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from;
+//!   [`concat`]: their concatenation, into the CSR or a caller's buffer.
 //! - [`persist`]: the versioned artifact.
 
 pub mod build;
+pub mod concat;
 pub mod csr;
 mod hits;
 pub mod input;
@@ -21,6 +23,7 @@ use crate::grasp::Grasp;
 use crate::gripper::Gripper;
 use crate::ics::Ics;
 use crate::prepared::PreparedPart;
+use concat::EdgeRows;
 use csr::{Csr, CsrError};
 use input::GraphGrasp;
 use nodes::NodeSet;
@@ -37,15 +40,16 @@ pub struct BuildTimes {
     pub edges: Duration,
 }
 
-/// What [`ManipulationGraph::build_from`] computes: the graph without its grasp list.
+/// What [`ManipulationGraph::build_from`] computes: the graph without its grasp list,
+/// its edges not yet concatenated into a CSR.
 #[derive(Debug, Clone)]
 pub struct BuiltGraph {
     /// The maximal ICS of each grasp.
     pub regions: Vec<Ics>,
     /// Nodes and layers.
     pub nodes: NodeSet,
-    /// Edges s → s′.
-    pub edges: Csr,
+    /// Edges s → s′, as rows.
+    pub edges: EdgeRows,
     /// Phase times of the build.
     pub times: BuildTimes,
 }
@@ -73,12 +77,16 @@ impl ManipulationGraph {
         gripper: &Gripper,
     ) -> Result<Self, CsrError> {
         let built = Self::build_from(prep, &grasps, gripper)?;
-        Ok(Self::from_built(grasps, built))
+        let t = Instant::now();
+        let mut graph = Self::from_built(grasps, built);
+        graph.times.edges += t.elapsed();
+        Ok(graph)
     }
 
     /// [`ManipulationGraph::build`] from grasps in any form the build can read (see
-    /// [`GraphGrasp`]): the regions, nodes and edges of the grasps in their order.
-    /// [`ManipulationGraph::from_built`] then adds the grasp list.
+    /// [`GraphGrasp`]): the regions, nodes and edge rows of the grasps in their order.
+    /// [`ManipulationGraph::from_built`] then adds the grasp list and concatenates the
+    /// rows.
     pub fn build_from<G: GraphGrasp>(
         prep: &PreparedPart,
         grasps: &[G],
@@ -98,7 +106,7 @@ impl ManipulationGraph {
             },
         );
         let t = Instant::now();
-        let edges = build::build_edges(grasps, &regions, &nodes)?;
+        let edges = build::build_rows(grasps, &regions, &nodes)?;
         let times = BuildTimes {
             ics: t_ics,
             nodes: t_nodes,
@@ -113,7 +121,7 @@ impl ManipulationGraph {
     }
 
     /// The graph of `built` and `grasps`: the grasps it was built from, in the same order,
-    /// in their [`Grasp`] form.
+    /// in their [`Grasp`] form. Concatenates the edge rows into the CSR.
     pub fn from_built(grasps: Vec<Grasp>, built: BuiltGraph) -> Self {
         debug_assert_eq!(grasps.len(), built.regions.len());
         let BuiltGraph {
@@ -126,7 +134,7 @@ impl ManipulationGraph {
             grasps,
             regions,
             nodes,
-            edges,
+            edges: edges.into_csr(),
             times,
         }
     }
