@@ -72,37 +72,9 @@ fn enumerate_with(
     progress: Option<&AtomicU64>,
     parallel: bool,
 ) -> GraspSet {
-    let d = Discrete {
-        k: gripper.grid,
-        levels: gripper.height_levels,
-        step: gripper.step(),
-    };
-    let picked: Vec<(usize, Quadruple)> = prep
-        .quadruples
-        .iter()
-        .copied()
-        .enumerate()
-        .filter(|(i, _)| opts.shard.is_none_or(|(s, n)| n == 0 || *i as u32 % n == s))
-        .collect();
-    let examine = |&(qi, q): &(usize, Quadruple)| {
-        let bottom = &prep.bottoms[q.bottom as usize];
-        let r = quadruple::run(prep, qi, d, opts.pruning);
-        let grasps: Vec<Grasp> = r
-            .found
-            .iter()
-            .map(|f| {
-                to_grasp(
-                    prep,
-                    bottom,
-                    gripper,
-                    q,
-                    qi as u32,
-                    r.mu.unwrap_or_default(),
-                    f,
-                    paper,
-                )
-            })
-            .collect();
+    let picked = shard_quadruples(prep, opts);
+    let examine = |&qi: &usize| {
+        let (q, r, grasps) = examine_quadruple(prep, gripper, opts.pruning, qi, paper);
         if let Some(p) = progress {
             p.fetch_add(1, Ordering::Relaxed);
         }
@@ -148,6 +120,63 @@ fn enumerate_with(
         s.prototypes = protos.len() as u64;
     }
     GraspSet { grasps, per_bottom }
+}
+
+/// The quadruples (indices into `prep.quadruples`) that `opts.shard` selects, in the
+/// order [`enumerate`] lists their grasps.
+pub fn shard_quadruples(prep: &PreparedPart, opts: &EnumerateOptions) -> Vec<usize> {
+    (0..prep.quadruples.len())
+        .filter(|i| opts.shard.is_none_or(|(s, n)| n == 0 || *i as u32 % n == s))
+        .collect()
+}
+
+/// The grasps of quadruple `qi` alone, as [`enumerate`] lists them. The grasps of each
+/// quadruple of [`shard_quadruples`], one after the other, are [`enumerate`]'s, in its
+/// order: for a caller that enumerates a shard step by step (grasp-enum's loop, which
+/// must keep heartbeating).
+pub fn quadruple_grasps(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    pruning: super::Pruning,
+    qi: usize,
+    paper: bool,
+) -> Vec<Grasp> {
+    examine_quadruple(prep, gripper, pruning, qi, paper).2
+}
+
+/// Runs quadruple `qi` and converts what it found.
+fn examine_quadruple(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    pruning: super::Pruning,
+    qi: usize,
+    paper: bool,
+) -> (Quadruple, quadruple::QuadrupleResult, Vec<Grasp>) {
+    let d = Discrete {
+        k: gripper.grid,
+        levels: gripper.height_levels,
+        step: gripper.step(),
+    };
+    let q = prep.quadruples[qi];
+    let bottom = &prep.bottoms[q.bottom as usize];
+    let r = quadruple::run(prep, qi, d, pruning);
+    let grasps = r
+        .found
+        .iter()
+        .map(|f| {
+            to_grasp(
+                prep,
+                bottom,
+                gripper,
+                q,
+                qi as u32,
+                r.mu.unwrap_or_default(),
+                f,
+                paper,
+            )
+        })
+        .collect();
+    (q, r, grasps)
 }
 
 /// Normalises a found combination (min q = min r = 0, min h = 0) into a [`Grasp`].
