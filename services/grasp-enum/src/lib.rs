@@ -3,8 +3,9 @@
 //! Instance `i` of `N` (from the supervisor, `PINGRIP_INSTANCE`/`PINGRIP_INSTANCE_COUNT`)
 //! takes every job from `pingrip/jobs`, validates it (schema version, size limit,
 //! gripper, mesh; a rejection goes back as a `Failed` [`JobEvent`](pingrip_wire::pipeline::JobEvent)),
-//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i` (started
-//! as soon as the job is validated, overlapping the store writes), publishes them as
+//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i` (on a
+//! worker: started as soon as the job is validated, overlapping the store writes; on
+//! the loop: once stored), publishes them as
 //! zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job, shard,
 //! seq/total, `LAST` on the last batch; a shard without grasps sends one empty batch),
 //! and then writes the shard file on a second thread: once the job's graph is
@@ -22,8 +23,11 @@
 //! published gets it again from the client, which repeats a job until every shard
 //! accepted it; a shard that already holds the job only acknowledges the repeat.
 //!
-//! The enumeration runs on a [`worker`] thread; the loop keeps heartbeating and
-//! accepting jobs meanwhile. Publishing waits for a full subscriber queue for at most
+//! A one-thread instance enumerates a new job on its loop, a few quadruples per poll
+//! ([`stepper`]), so no thread start and no wake-up stand between the job and its
+//! batches; an instance with a pool of threads (and a resumed job) enumerates on a
+//! [`worker`] thread. Either way the loop keeps heartbeating and accepting jobs
+//! meanwhile. Publishing waits for a full subscriber queue for at most
 //! [`ports::BACKPRESSURE_WAIT`].
 //!
 //! The crate also holds what all pipeline services share: the [`store`] layout,
@@ -36,6 +40,7 @@ pub mod convert;
 pub mod hook;
 pub mod ports;
 mod service;
+pub mod stepper;
 pub mod store;
 pub mod worker;
 

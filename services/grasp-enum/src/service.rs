@@ -19,6 +19,7 @@ use crate::GraspEnumConfig;
 use crate::convert::{gripper_from_params, to_detail};
 use crate::hook::Hook;
 use crate::ports::{self, JobEventSender};
+use crate::stepper::{STEP, Stepper};
 use crate::store::{JobMeta, JobStore, StoredJob};
 use crate::worker::{Worker, unwoken};
 
@@ -36,6 +37,9 @@ pub struct GraspEnum {
     /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
     queue: VecDeque<(u64, Option<StoredJob>)>,
     worker: Worker<Result<Computed, String>>,
+    /// A new job's shard enumerated on the loop (a one-thread instance).
+    here: Option<Stepper>,
+    /// The job of `worker` or `here`.
     current: Option<u64>,
     /// Jobs whose storing failed after their enumeration started: result dropped.
     cancelled: BTreeSet<u64>,
@@ -191,6 +195,7 @@ impl Handler for GraspEnum {
             events,
             queue,
             worker: Worker::with_waker(setup.waker()),
+            here: None,
             current: None,
             cancelled: BTreeSet::new(),
             persist: Worker::with_waker(setup.waker()),
@@ -241,7 +246,11 @@ impl Handler for GraspEnum {
                 Err(err) => {
                     warn!(job, part = %header.part_name, error = %err.message, "job rejected");
                     self.queue.retain(|(j, _)| *j != job);
-                    if self.current == Some(job) {
+                    if self.here.as_ref().is_some_and(|h| h.job == job) {
+                        // Not started yet: the loop steps it after this.
+                        self.here = None;
+                        self.current = None;
+                    } else if self.current == Some(job) {
                         self.cancelled.insert(job);
                     }
                     let mut ev = JobEvent::new(JobPhase::Failed, job);
@@ -257,13 +266,31 @@ impl Handler for GraspEnum {
             if self.cancelled.remove(&job) {
                 debug!(job, "result of a job that could not be stored dropped");
             } else {
-                match result.and_then(|r| r).and_then(|c| self.publish_shard(c)) {
-                    Ok(Some(write)) => self
-                        .to_persist
-                        .push_back((Instant::now() + self.cfg.persist_after, write)),
-                    Ok(None) => {}
-                    Err(e) => self.shard_failed(job, &e),
-                }
+                self.computed(job, result.and_then(|r| r));
+            }
+        }
+        if let Some(h) = &mut self.here {
+            work = Work::Busy;
+            if h.step(STEP)
+                && let Some(done) = self.here.take()
+            {
+                let job = done.job;
+                let (shards, grasps, started) = done.finish();
+                self.current = None;
+                debug!(
+                    job,
+                    grasps = grasps.len(),
+                    us = started.elapsed().as_micros() as u64,
+                    "shard enumerated"
+                );
+                let c = Computed {
+                    job,
+                    shards,
+                    grasps,
+                    stored: false,
+                    started,
+                };
+                self.computed(job, Ok(c));
             }
         }
         if let Some(result) = self.persist.finished() {
@@ -339,16 +366,41 @@ impl GraspEnum {
             .any(|(_, (job, ..))| self.store.is_built(*job))
     }
 
-    /// Starts the next queued job on the worker, if it is free.
+    /// Publishes a computed shard and queues its file, or reports the shard failed.
+    fn computed(&mut self, job: u64, result: Result<Computed, String>) {
+        match result.and_then(|c| self.publish_shard(c)) {
+            Ok(Some(write)) => self
+                .to_persist
+                .push_back((Instant::now() + self.cfg.persist_after, write)),
+            Ok(None) => {}
+            Err(e) => self.shard_failed(job, &e),
+        }
+    }
+
+    /// Starts the next queued job, if no job runs: a one-thread instance steps a new job
+    /// on the loop ([`Stepper`]), else the worker computes it.
     fn start_next(&mut self) {
-        if self.worker.is_busy() {
+        if self.worker.is_busy() || self.here.is_some() {
             return;
         }
         let Some((job, accepted)) = self.queue.pop_front() else {
             return;
         };
-        let (store, shard, pool) = (self.store.clone(), self.shard, self.pool.clone());
         self.current = Some(job);
+        let accepted = match accepted {
+            Some(stored)
+                if self.pool.current_num_threads() == 1
+                    && !self
+                        .store
+                        .shard_path(job, self.shard, stored.meta.shard_count)
+                        .is_file() =>
+            {
+                self.here = Some(Stepper::new(job, self.shard, stored));
+                return;
+            }
+            other => other,
+        };
+        let (store, shard, pool) = (self.store.clone(), self.shard, self.pool.clone());
         if let Err(e) = self.worker.start("enumerate", move || {
             compute_shard(&store, &pool, job, shard, accepted)
         }) {
