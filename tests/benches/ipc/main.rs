@@ -5,7 +5,8 @@
 //! 1. Warm plan query (same goal repeatedly, its goal tree cached) through
 //!    `pingrip/plan` vs `TreeCache::path` + `plan_from_path` on the same graph.
 //! 2. The demo's job (tetrahedron, 4×4 gripper): submit → graph received vs
-//!    enumerate + `ManipulationGraph::build` in-process.
+//!    enumerate + `ManipulationGraph::build` in-process, alternating, each run after
+//!    [`SETTLE`].
 //! 3. SIGKILL of path-search (and of graph-build) until it answers again.
 //!
 //! Needs the service binaries of the same profile next to the bench's directory:
@@ -160,6 +161,12 @@ fn through_services(
 
 use restart::{restart_graph_build, restart_path_search};
 
+/// How long the machine settles before each measured job (cell and in-process alike). A
+/// cell job submitted the moment the in-process run returned met the end of that run:
+/// its median was 1–2 ms above the same job 5 ms later, the in-process median 0.5 ms
+/// (BENCHMARKS.md, IPC, seventh session).
+const SETTLE: Duration = Duration::from_millis(5);
+
 fn main() {
     let bin = bin_dir();
     if !binaries_present(&bin) {
@@ -204,9 +211,11 @@ fn main() {
     let (mut enum_t, mut build_t, mut save_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut marks = Vec::new();
     for _ in 0..jobs {
+        std::thread::sleep(SETTLE);
         let run = through_services(&mut client, &store, &bytes, &gripper);
         svc.push(run.total);
         marks.push(run.milestones());
+        std::thread::sleep(SETTLE);
         let l = in_process(&bytes, &gripper, &work);
         local.push(l.total);
         enum_t.push(l.enumerate);
@@ -354,7 +363,10 @@ fn main() {
     // two wake-ups of their loop, so the heartbeat period shows up in the job time.
     let _ = through_services(&mut client, &store, &bytes, &gripper);
     let svc_fast: Vec<Duration> = (0..jobs)
-        .map(|_| through_services(&mut client, &store, &bytes, &gripper).total)
+        .map(|_| {
+            std::thread::sleep(SETTLE);
+            through_services(&mut client, &store, &bytes, &gripper).total
+        })
         .collect();
     let ps_fast = restart_path_search(&mut client, req, kills);
     let gb_fast = restart_graph_build(&client, kills);
@@ -467,6 +479,18 @@ fn main() {
     );
     println!(
         "| in-process (parse + prepare + enumerate + `ManipulationGraph::build`) | {lmin:.1} | {lmed:.1} | {lmax:.1} |"
+    );
+    let in_order = |v: &[Duration]| -> String {
+        v.iter()
+            .map(|d| format!("{:.1}", d.as_secs_f64() * 1e3))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    println!(
+        "\nin run order (ms): cell {}; in-process {}; test cell {}",
+        in_order(&svc),
+        in_order(&local),
+        in_order(&svc_fast)
     );
     println!(
         "\noverhead: median {:.1} ms = {:.0} % of the in-process time (goal < 10 %: {})",
