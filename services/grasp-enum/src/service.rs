@@ -247,7 +247,8 @@ impl Handler for GraspEnum {
                     warn!(job, part = %header.part_name, error = %err.message, "job rejected");
                     self.queue.retain(|(j, _)| *j != job);
                     if self.here.as_ref().is_some_and(|h| h.job == job) {
-                        // Not started yet: the loop steps it after this.
+                        // Its storing failed: the shard is dropped, as a worker's result
+                        // would be.
                         self.here = None;
                         self.current = None;
                     } else if self.current == Some(job) {
