@@ -121,12 +121,19 @@ pub enum Item<'a> {
     Wire(&'a GraspDetail),
 }
 
+/// The field `$f` of an [`Item`], planner grasp or wire record alike.
+macro_rules! field {
+    ($item:expr, $f:ident) => {
+        match $item {
+            Item::Grasp(g) => g.$f,
+            Item::Wire(d) => d.$f,
+        }
+    };
+}
+
 impl GraphGrasp for Item<'_> {
     fn bottom(&self) -> u32 {
-        match self {
-            Item::Grasp(g) => g.bottom,
-            Item::Wire(d) => d.bottom,
-        }
+        field!(self, bottom)
     }
     fn cells(&self) -> [PinCell; 3] {
         match self {
@@ -140,43 +147,25 @@ impl GraphGrasp for Item<'_> {
         }
     }
     fn mu(&self) -> [f64; 3] {
-        match self {
-            Item::Grasp(g) => g.mu,
-            Item::Wire(d) => d.mu,
-        }
+        field!(self, mu)
     }
     fn theta(&self) -> f64 {
-        match self {
-            Item::Grasp(g) => g.theta,
-            Item::Wire(d) => d.theta,
-        }
+        field!(self, theta)
     }
     fn x(&self) -> f64 {
-        match self {
-            Item::Grasp(g) => g.x,
-            Item::Wire(d) => d.x,
-        }
+        field!(self, x)
     }
     fn y(&self) -> f64 {
-        match self {
-            Item::Grasp(g) => g.y,
-            Item::Wire(d) => d.y,
-        }
+        field!(self, y)
     }
     fn delta(&self) -> f64 {
-        match self {
-            Item::Grasp(g) => g.delta,
-            Item::Wire(d) => d.delta,
-        }
+        field!(self, delta)
     }
 }
 
 impl Item<'_> {
     fn quadruple(self) -> u32 {
-        match self {
-            Item::Grasp(g) => g.quadruple,
-            Item::Wire(d) => d.quadruple,
-        }
+        field!(self, quadruple)
     }
 
     fn feasible(self) -> bool {

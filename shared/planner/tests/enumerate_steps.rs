@@ -6,17 +6,12 @@ mod common;
 use pingrip_planner::grasp::enumerate::{
     enumerate, enumerate_here, quadruple_grasps, shard_quadruples,
 };
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
+use pingrip_planner::{EnumerateOptions, Pruning};
 
 #[test]
 fn quadruple_steps_are_the_shards_enumeration() {
     for name in common::SMALL_PARTS {
-        let part = common::load(name);
-        let g = Gripper {
-            grid: 4,
-            ..Gripper::default()
-        };
-        let prep = PreparedPart::new(&part, &g);
+        let (g, prep) = common::prepared(name, 4);
         for (shard, shards) in [(0, 1), (0, 2), (1, 2), (2, 3)] {
             let opts = EnumerateOptions {
                 pruning: Pruning::ProjectionShell,

@@ -3,6 +3,7 @@
 
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, load_part};
+use pingrip_planner::{Gripper, PreparedPart};
 use std::path::PathBuf;
 
 /// The bundled parts small enough for brute force.
@@ -24,4 +25,14 @@ pub fn part_path(name: &str) -> PathBuf {
 pub fn load(name: &str) -> Part {
     load_part(&part_path(name), &LoadOptions::default())
         .unwrap_or_else(|e| panic!("bundled part {name} must load: {e}"))
+}
+
+/// A bundled part prepared for the default gripper on a `grid`×`grid` plate.
+pub fn prepared(name: &str, grid: u32) -> (Gripper, PreparedPart) {
+    let g = Gripper {
+        grid,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&load(name), &g);
+    (g, prep)
 }
