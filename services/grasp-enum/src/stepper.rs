@@ -74,3 +74,52 @@ impl Stepper {
         (self.stored.meta.shard_count, self.grasps, self.started)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::store::JobMeta;
+    use pingrip_geometry::mesh::{LoadOptions, load_part};
+    use pingrip_planner::Gripper;
+    use pingrip_planner::grasp::enumerate::enumerate_here;
+
+    #[test]
+    fn a_shard_stepped_one_quadruple_at_a_time_is_the_shards_enumeration() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts/poly10.obj");
+        let part = load_part(&path, &LoadOptions::default()).expect("test part");
+        let gripper = Gripper {
+            grid: 4,
+            ..Gripper::default()
+        };
+        let prep = PreparedPart::new(&part, &gripper);
+        for (shard, shards) in [(0, 1), (1, 2), (2, 3)] {
+            let stored = StoredJob {
+                job: 7,
+                meta: JobMeta {
+                    name: "poly10".into(),
+                    format: "obj".into(),
+                    gripper: gripper.clone(),
+                    shard_count: shards,
+                },
+                part: part.clone(),
+            };
+            let mut s = Stepper::new(7, shard, stored);
+            // A zero budget: one quadruple per step, as a long shard goes.
+            let mut steps = 1;
+            while !s.step(Duration::ZERO) {
+                steps += 1;
+            }
+            let (count, grasps, _) = s.finish();
+            let opts = EnumerateOptions {
+                pruning: Pruning::ProjectionShell,
+                shard: Some((shard, shards)),
+            };
+            let want = enumerate_here(&prep, &gripper, &opts, false, None).grasps;
+            assert_eq!(count, shards);
+            assert_eq!(steps, shard_quadruples(&prep, &opts).len().max(1));
+            assert!(steps > 1, "shard {shard}/{shards}: several steps");
+            assert_eq!(grasps, want, "shard {shard}/{shards}");
+        }
+    }
+}
