@@ -5,8 +5,8 @@
 //! 1. Warm plan query (same goal repeatedly, its goal tree cached) through
 //!    `pingrip/plan` vs `TreeCache::path` + `plan_from_path` on the same graph.
 //! 2. The demo's job (tetrahedron, 4×4 gripper): submit → graph received vs
-//!    enumerate + `ManipulationGraph::build` in-process, alternating, each run after
-//!    [`SETTLE`].
+//!    enumerate + `ManipulationGraph::build` in-process, alternating in blocks of
+//!    [`BLOCK`], each run after [`SETTLE`].
 //! 3. SIGKILL of path-search (and of graph-build) until it answers again.
 //!
 //! Needs the service binaries of the same profile next to the bench's directory:
@@ -16,7 +16,7 @@
 //! ```
 //!
 //! `PINGRIP_BENCH_QUERIES` (20 000), `PINGRIP_BENCH_JOBS` (5) and `PINGRIP_BENCH_KILLS`
-//! (10) shrink a run. No timing asserts: the goals are printed next to the numbers.
+//! (10) shrink a run; `PINGRIP_BENCH_BLOCK` (5) sets the blocks of section 2. No timing asserts: the goals are printed next to the numbers.
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -167,6 +167,11 @@ use restart::{restart_graph_build, restart_path_search};
 /// (BENCHMARKS.md, IPC, seventh session).
 const SETTLE: Duration = Duration::from_millis(5);
 
+/// The cell's and the in-process jobs alternate in blocks of this many
+/// (`PINGRIP_BENCH_BLOCK`): the first job after a switch pays for what the other side
+/// left in the caches (3–9 ms either way here), one job in five rather than each.
+const BLOCK: usize = 5;
+
 fn main() {
     let bin = bin_dir();
     if !binaries_present(&bin) {
@@ -210,20 +215,28 @@ fn main() {
     let _ = in_process(&bytes, &gripper, &work);
     let (mut enum_t, mut build_t, mut save_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut marks = Vec::new();
-    for _ in 0..jobs {
-        std::thread::sleep(SETTLE);
-        let run = through_services(&mut client, &store, &bytes, &gripper);
-        svc.push(run.total);
-        marks.push(run.milestones());
-        std::thread::sleep(SETTLE);
-        let l = in_process(&bytes, &gripper, &work);
-        local.push(l.total);
-        enum_t.push(l.enumerate);
-        build_t.push(l.build);
-        save_t.push(l.save);
-        graph = Some(l.graph);
-        grasps = l.grasps;
-        last_run = Some(run);
+    let block = env_usize("PINGRIP_BENCH_BLOCK", BLOCK).max(1);
+    let mut done = 0;
+    while done < jobs {
+        let n = block.min(jobs - done);
+        done += n;
+        for _ in 0..n {
+            std::thread::sleep(SETTLE);
+            let run = through_services(&mut client, &store, &bytes, &gripper);
+            svc.push(run.total);
+            marks.push(run.milestones());
+            last_run = Some(run);
+        }
+        for _ in 0..n {
+            std::thread::sleep(SETTLE);
+            let l = in_process(&bytes, &gripper, &work);
+            local.push(l.total);
+            enum_t.push(l.enumerate);
+            build_t.push(l.build);
+            save_t.push(l.save);
+            graph = Some(l.graph);
+            grasps = l.grasps;
+        }
     }
     let run = last_run.expect("at least one job");
     let graph = graph.expect("at least one in-process graph");
@@ -464,7 +477,8 @@ fn main() {
     }
 
     println!(
-        "\n## 2. The demo's job, submit → graph received ({jobs} runs each, alternating, ms)\n"
+        "\n## 2. The demo's job, submit → graph received ({jobs} runs each, alternating in blocks of {block}, {} ms settle before each, ms)\n",
+        SETTLE.as_millis()
     );
     let (smin, smed, smax) = min_med_max(&svc);
     let (lmin, lmed, lmax) = min_med_max(&local);
