@@ -37,6 +37,7 @@ mod error;
 mod iox;
 mod logging;
 mod memory;
+mod placement;
 mod priority;
 mod service;
 mod shutdown;
@@ -48,6 +49,7 @@ pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
 pub use memory::keep_freed_memory;
+pub use placement::hop_to_cpu;
 pub use priority::lower_this_thread;
 pub use service::{
     Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
