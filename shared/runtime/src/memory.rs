@@ -5,7 +5,7 @@
 /// glibc accepts on 64-bit targets (mallopt(3)).
 pub const KEEP_BYTES: i32 = 32 << 20;
 
-/// Keeps freed memory for the next job (glibc): blocks up to [`KEEP_BYTES`] come from
+/// Keeps freed memory for the next job (glibc): blocks up to `KEEP_BYTES` (32 MiB) come from
 /// the heap and freed heap memory is not returned to the kernel below that size.
 ///
 /// A job allocates a few MB per phase (grasp lists, regions, CSR) and frees them. By

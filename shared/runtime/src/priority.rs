@@ -6,7 +6,7 @@ pub const BACKGROUND_NICE: i32 = 10;
 
 /// Moves the calling thread to the `SCHED_IDLE` policy (sched(7): it runs when no
 /// normal thread wants the core, with a weight of 3 against 1024 when it must share),
-/// or, where that is refused, to [`BACKGROUND_NICE`]. Persistence threads (shard files,
+/// or, where that is refused, to nice `BACKGROUND_NICE` (10). Persistence threads (shard files,
 /// artifacts) use it: on a 2-core cell they would otherwise take a core from the
 /// job that follows them. Policy and nice value are per thread under NPTL. Only ever
 /// lowers the priority; a failure leaves the thread as it was (the work still runs).

@@ -7,7 +7,7 @@
 //! - [`build`]: edges by 3-D dominance, and the brute-force reference; `hits`: the
 //!   edge blocks of the dominance pairs, written as rows.
 //! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from;
-//!   [`concat`]: their concatenation, into the CSR or a caller's buffer.
+//!   [`concat`](mod@concat): their concatenation, into the CSR or a caller's buffer.
 //! - [`persist`]: the versioned artifact.
 
 pub mod build;

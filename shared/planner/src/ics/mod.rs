@@ -3,7 +3,7 @@
 //! V(δ) = {(x, y, θ) : C_i(x, y, θ, δ) ≥ 0, i = 1, 2, 3} imprisons the object.
 //!
 //! Lengths are in grid units; angles in radians. Files: [`input`] (the grasp),
-//! [`line`] (eq. 5), [`sinusoid`] (eq. 6, range of orientations), [`segments`] (E_i as
+//! [`line`](mod@line) (eq. 5), [`sinusoid`] (eq. 6, range of orientations), [`segments`] (E_i as
 //! (η, δ) chains), [`critical`] (eq. 11), [`delta_star`] (δ*), [`sample`] (random valid
 //! grasps for tests and benches).
 //!
