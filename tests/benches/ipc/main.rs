@@ -372,16 +372,23 @@ fn main() {
 
     let bc = start_cell(&bin, &work, FAST, 1, "bench-ipc-fast1");
     let mut client = bc.client();
-    // The same job with a 50 ms heartbeat: the services' worker threads finish between
-    // two wake-ups of their loop, so the heartbeat period shows up in the job time.
-    let _ = through_services(&mut client, &store, &bytes, &gripper);
+    // The same job with a 50 ms heartbeat, back to back.
+    let mut newest = through_services(&mut client, &store, &bytes, &gripper).job;
     let svc_fast: Vec<Duration> = (0..jobs)
         .map(|_| {
             std::thread::sleep(SETTLE);
-            through_services(&mut client, &store, &bytes, &gripper).total
+            let run = through_services(&mut client, &store, &bytes, &gripper);
+            newest = run.job;
+            run.total
         })
         .collect();
-    let ps_fast = restart_path_search(&mut client, req, kills);
+    // The same graph as `req`'s, of a job the store still holds (it keeps the newest 32:
+    // with more jobs above, `req`'s own is gone).
+    let req_fast = PlanRequest {
+        graph_id: newest,
+        ..req
+    };
+    let ps_fast = restart_path_search(&mut client, req_fast, kills);
     let gb_fast = restart_graph_build(&client, kills);
     drop(client);
     let mut bc = bc;
