@@ -449,17 +449,19 @@ impl GraphBuild {
             + last.map_or(0, |(_, _, r)| r.len());
         let grasps = if size <= self.loop_merge_max {
             let items = merged_items(&pieces_of(&owned, last));
-            if let Some(stored) = self.stored.remove(&job) {
-                if self.builds_here(&stored, items.len()) {
-                    debug!(
-                        job,
-                        grasps = items.len(),
-                        us = at.elapsed().as_micros() as u64,
-                        "shards ordered"
-                    );
-                    return self.build_here(job, shard_count, &items, &stored);
-                }
-                self.stored.insert(job, stored);
+            if self
+                .stored
+                .get(&job)
+                .is_some_and(|s| self.builds_here(s, items.len()))
+                && let Some(stored) = self.stored.remove(&job)
+            {
+                debug!(
+                    job,
+                    grasps = items.len(),
+                    us = at.elapsed().as_micros() as u64,
+                    "shards ordered"
+                );
+                return self.build_here(job, shard_count, &items, &stored);
             }
             let grasps = to_grasps(&items);
             debug!(
