@@ -59,6 +59,7 @@ fn missing_batches_are_completed_from_the_store() {
             let opts = EnumerateOptions {
                 pruning: Pruning::ProjectionShell,
                 shard: Some((s, 2)),
+                ..EnumerateOptions::default()
             };
             let set = enumerate(&prep, &g, &opts, false, None);
             store

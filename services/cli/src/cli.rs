@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
 use pingrip_planner::rank::Metric;
 
+use crate::budget_args::BudgetArgs;
 use crate::graph_args::GraphSourceArgs;
 use crate::gripper_args::GripperArgs;
 use crate::node_spec::NodeSpec;
@@ -191,6 +192,9 @@ pub struct GraspsArgs {
     /// The cell and gripper overrides.
     #[command(flatten)]
     pub gripper: GripperArgs,
+    /// The enumeration's limits.
+    #[command(flatten)]
+    pub limits: BudgetArgs,
     /// Paper mode: Lemma 1 only, skip the physical checks (jaw range, plate and shaft
     /// clearance); every grasp is then feasible.
     #[arg(long)]

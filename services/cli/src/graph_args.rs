@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::budget_args::BudgetArgs;
 use crate::gripper_args::GripperArgs;
 use crate::part_args::PartArgs;
 
@@ -17,6 +18,9 @@ pub struct GraphSourceArgs {
     /// The cell and gripper overrides.
     #[command(flatten)]
     pub gripper: GripperArgs,
+    /// The enumeration's limits.
+    #[command(flatten)]
+    pub limits: BudgetArgs,
     /// Paper mode: the graph over every Lemma-1 grasp (physical checks skipped);
     /// without it, over the physically feasible grasps only.
     #[arg(long)]

@@ -6,15 +6,15 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use pingrip_geometry::Part;
+use pingrip_planner::PreparedPart;
 use pingrip_planner::artifact::ArtifactError;
 use pingrip_planner::graph::persist::{self, Provenance};
 use pingrip_planner::graph::{BuildTimes, ManipulationGraph};
-use pingrip_planner::grasp::enumerate::{enumerate, quadruples};
-use pingrip_planner::{EnumerateOptions, PreparedPart};
 
+use crate::enumeration::enumerate_within;
 use crate::graph_args::GraphSourceArgs;
 use crate::gripper_args::Cell;
-use crate::progress::{with_progress, with_spinner};
+use crate::progress::with_spinner;
 
 /// How long each phase took (a phase that did not run is `None`).
 #[derive(Debug, Clone, Copy, Default)]
@@ -113,16 +113,17 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
     }
 
     let t = Instant::now();
-    let total = quadruples(&prep).len() as u64;
-    let set = with_progress(total, "grasps", |done| {
-        enumerate(
-            &prep,
-            &cell.gripper,
-            &EnumerateOptions::default(),
-            args.paper,
-            Some(done),
-        )
-    });
+    let set = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper).set;
+    if let Some(p) = &set.partial {
+        anyhow::bail!(
+            "the enumeration stopped early ({} after {:.1} s, {} of {} work units): a graph \
+             over part of the grasps would miss edges; raise the limit or use a smaller grid",
+            p.limit,
+            p.seconds,
+            p.units_done,
+            p.units_total
+        );
+    }
     times.enumeration = Some(t.elapsed());
     let enumerated = set.grasps.len();
     let grasps: Vec<_> = set

@@ -23,9 +23,11 @@
 //! planner's own messages.
 #![warn(missing_docs)]
 
+pub mod budget_args;
 pub mod cell;
 pub mod cli;
 pub mod commands;
+pub mod enumeration;
 pub mod graph_args;
 pub mod graph_source;
 pub mod gripper_args;

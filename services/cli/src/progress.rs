@@ -1,6 +1,7 @@
-//! Progress on a terminal only: a bar over face quadruples while the enumeration runs,
-//! a spinner for phases without a count (graph build, artifact load and save). Nothing
-//! is drawn when stderr is not a terminal (piped, redirected, tests).
+//! Progress on a terminal only: a bar over the enumeration's estimated work once it has
+//! run for [`BAR_AFTER`], a spinner for phases without a count (graph build, artifact
+//! load and save). Nothing is drawn when stderr is not a terminal (piped, redirected,
+//! tests).
 
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -12,9 +13,12 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 /// How often the bar reads the counter.
 const REFRESH: Duration = Duration::from_millis(100);
 
-/// Runs `work` with a counter it should advance once per finished quadruple. When stderr
-/// is a terminal a scoped thread shows a bar over `total` quadruples until `work`
-/// returns; otherwise nothing is drawn.
+/// A run shorter than this shows no bar.
+pub const BAR_AFTER: Duration = Duration::from_secs(1);
+
+/// Runs `work` with a counter it advances by the work it finished, out of `total`. When
+/// stderr is a terminal and the work lasts more than [`BAR_AFTER`], a scoped thread
+/// shows a bar until `work` returns; otherwise nothing is drawn.
 pub fn with_progress<T>(total: u64, label: &str, work: impl FnOnce(&AtomicU64) -> T) -> T {
     let done = AtomicU64::new(0);
     if !std::io::stderr().is_terminal() {
@@ -23,9 +27,16 @@ pub fn with_progress<T>(total: u64, label: &str, work: impl FnOnce(&AtomicU64) -
     let finished = AtomicBool::new(false);
     thread::scope(|s| {
         let watcher = s.spawn(|| {
+            let start = std::time::Instant::now();
+            while start.elapsed() < BAR_AFTER {
+                if finished.load(Ordering::Acquire) {
+                    return;
+                }
+                thread::park_timeout(REFRESH);
+            }
             let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
             if let Ok(style) = ProgressStyle::with_template(
-                "{prefix} [{bar:40}] {pos}/{len} quadruples, {elapsed} (eta {eta})",
+                "{prefix} [{bar:40}] {percent:>3}% of the estimated work, {elapsed} (eta {eta})",
             ) {
                 bar.set_style(style.progress_chars("=> "));
             }

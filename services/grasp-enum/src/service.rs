@@ -101,6 +101,7 @@ fn compute_shard(
     let opts = EnumerateOptions {
         pruning: Pruning::ProjectionShell,
         shard: Some((shard, shards)),
+        ..EnumerateOptions::default()
     };
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.

@@ -1,4 +1,4 @@
-//! A new job's shard enumerated on the service loop, quadruple by quadruple, for about
+//! A new job's shard enumerated on the service loop, work unit by work unit, for about
 //! [`STEP`] per poll: no thread to start before the enumeration (median 0.13–0.15 ms
 //! here, the new thread waiting for a core) and no wake-up of the loop before the
 //! publish, while the loop still heartbeats, accepts jobs and sees a stop between
@@ -11,13 +11,13 @@
 //! a pin, the scheduler may move it on): the start skew's p90 fell from 2.07 to 0.26 ms.
 use std::time::{Duration, Instant};
 
-use pingrip_planner::grasp::enumerate::{quadruple_grasps, shard_quadruples};
+use pingrip_planner::grasp::enumerate::Enumeration;
+use pingrip_planner::grasp::units::WorkPlan;
 use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
 
 use crate::store::StoredJob;
 
-/// How long one poll enumerates before it returns to the loop (at least one
-/// quadruple).
+/// How long one poll enumerates before it returns to the loop (at least one unit).
 pub const STEP: Duration = Duration::from_millis(20);
 
 /// A shard being enumerated on the loop.
@@ -27,8 +27,8 @@ pub struct Stepper {
     pub job: u64,
     stored: StoredJob,
     shard: u32,
-    /// Made at the first step, with the quadruples of the shard.
-    prep: Option<(PreparedPart, Vec<usize>)>,
+    /// Made at the first step, with the work plan and the units of the shard.
+    prep: Option<(PreparedPart, WorkPlan, Vec<usize>)>,
     next: usize,
     grasps: Vec<Grasp>,
     started: Instant,
@@ -48,28 +48,29 @@ impl Stepper {
         }
     }
 
-    /// Enumerates quadruples for about `budget` (at least one); whether the shard is
-    /// done.
+    /// Enumerates units for about `budget` (at least one); whether the shard is done.
     pub fn step(&mut self, budget: Duration) -> bool {
         let t = Instant::now();
         let gripper = &self.stored.meta.gripper;
         let opts = EnumerateOptions {
             pruning: Pruning::ProjectionShell,
             shard: Some((self.shard, self.stored.meta.shard_count)),
+            ..EnumerateOptions::default()
         };
         if self.prep.is_none() {
             // Shard i starts on core i (mod the cores): both shards of a job are woken by
             // one notification, and two that share a core run one after the other.
             pingrip_runtime::hop_to_cpu(self.shard as usize);
         }
-        let (prep, picked) = self.prep.get_or_insert_with(|| {
+        let (prep, plan, picked) = self.prep.get_or_insert_with(|| {
             let prep = PreparedPart::new(&self.stored.part, gripper);
-            let picked = shard_quadruples(&prep, &opts);
-            (prep, picked)
+            let plan = WorkPlan::new(&prep, gripper.grid);
+            let picked = Enumeration::new(&prep, gripper, &plan, &opts, false).units();
+            (prep, plan, picked)
         });
-        while let Some(&qi) = picked.get(self.next) {
-            self.grasps
-                .extend(quadruple_grasps(prep, gripper, opts.pruning, qi, false));
+        let run = Enumeration::new(prep, gripper, plan, &opts, false);
+        while let Some(&u) = picked.get(self.next) {
+            self.grasps.extend(run.unit_grasps(u));
             self.next += 1;
             if t.elapsed() >= budget {
                 break;
@@ -94,7 +95,7 @@ mod tests {
     use pingrip_planner::grasp::enumerate::enumerate_here;
 
     #[test]
-    fn a_shard_stepped_one_quadruple_at_a_time_is_the_shards_enumeration() {
+    fn a_shard_stepped_one_unit_at_a_time_is_the_shards_enumeration() {
         let path =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts/poly10.obj");
         let part = load_part(&path, &LoadOptions::default()).expect("test part");
@@ -115,7 +116,7 @@ mod tests {
                 part: part.clone(),
             };
             let mut s = Stepper::new(7, shard, stored);
-            // A zero budget: one quadruple per step, as a long shard goes.
+            // A zero budget: one unit per step, as a long shard goes.
             let mut steps = 1;
             while !s.step(Duration::ZERO) {
                 steps += 1;
@@ -124,10 +125,13 @@ mod tests {
             let opts = EnumerateOptions {
                 pruning: Pruning::ProjectionShell,
                 shard: Some((shard, shards)),
+                ..EnumerateOptions::default()
             };
             let want = enumerate_here(&prep, &gripper, &opts, false, None).grasps;
+            let plan = WorkPlan::new(&prep, gripper.grid);
+            let units = Enumeration::new(&prep, &gripper, &plan, &opts, false).units();
             assert_eq!(count, shards);
-            assert_eq!(steps, shard_quadruples(&prep, &opts).len().max(1));
+            assert_eq!(steps, units.len().max(1));
             assert!(steps > 1, "shard {shard}/{shards}: several steps");
             assert_eq!(grasps, want, "shard {shard}/{shards}");
         }

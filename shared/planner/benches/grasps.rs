@@ -46,6 +46,7 @@ fn run(prep: &PreparedPart, g: &Gripper, pruning: Pruning) -> GraspSet {
         &EnumerateOptions {
             pruning,
             shard: None,
+            ..EnumerateOptions::default()
         },
         true,
         None,
@@ -306,6 +307,7 @@ fn report_scaling(parts: &[(&str, Part)]) {
         let opts = EnumerateOptions {
             pruning: Pruning::ProjectionShell,
             shard: (m > 1).then_some((0, m)),
+            ..EnumerateOptions::default()
         };
         let t = Instant::now();
         let prep = PreparedPart::new(&p, &g);

@@ -1,7 +1,7 @@
 //! Rough cost of the equilibrium LPs (quick look; benches measure).
 use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
-use pingrip_planner::grasp::enumerate::quadruples;
+use pingrip_planner::grasp::units::all_quadruples;
 use pingrip_planner::{Gripper, PreparedPart};
 use std::time::Instant;
 
@@ -17,7 +17,7 @@ fn main() {
     let t = Instant::now();
     let mut n = 0;
     let mut feas = 0;
-    for q in quadruples(&prep) {
+    for q in all_quadruples(&prep) {
         let b = &prep.bottoms[q.bottom as usize];
         let f = q.faces.map(|i| &b.pin_faces[i as usize]);
         if let Some(mu) = positive_mu(f) {

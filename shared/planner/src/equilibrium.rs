@@ -7,12 +7,12 @@
 //! support polygon. Eliminating the support weights λ this way gives the paper's
 //! 5-dimensional polytope as a polytope in the 6 contact coordinates.
 
+use crate::grasp::triples::spans;
 use crate::prepared::PinFace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
-use nalgebra::{Matrix3, Vector3};
 use pingrip_geometry::polygon::ConvexPolygon;
 
 /// Number of LPs solved (for benchmarks and diagnostics).
@@ -23,10 +23,23 @@ pub static LP_COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64
 pub const PROJECTION_SLACK: f64 = 1e-6;
 
 /// μ with `n = −Σ μ_i n_i`, `n = (0,0,1)`, if all three are strictly positive.
+///
+/// With `p_i = (a_i, b_i)` and `w_i = μ_i / l_i` the condition reads `Σ w_i = 1`,
+/// `Σ w_i p_i = 0`: the `w_i` are the barycentric coordinates of the origin in the
+/// triangle of the three points, and μ exists exactly when the origin is strictly
+/// inside. That is decided on the directions of the points ([`spans`]), which stays
+/// sound where CAD parts are degenerate (mirrored faces, faces parallel to the bottom),
+/// and μ then comes from the barycentric coordinates.
 pub fn positive_mu(faces: [&PinFace; 3]) -> Option<[f64; 3]> {
-    let m = Matrix3::from_columns(&[faces[0].n, faces[1].n, faces[2].n]);
-    let mu = m.lu().solve(&Vector3::new(0.0, 0.0, -1.0))?;
-    (mu.iter().all(|&x| x.is_finite() && x > 1e-12)).then(|| [mu.x, mu.y, mu.z])
+    let p = faces.map(|f| [f.a, f.b]);
+    if !spans(p) {
+        return None;
+    }
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    let w = [cross(p[1], p[2]), cross(p[2], p[0]), cross(p[0], p[1])];
+    let sum: f64 = w.iter().sum();
+    let mu = [0, 1, 2].map(|i| w[i] / sum * faces[i].l);
+    mu.iter().all(|&x| x.is_finite() && x > 0.0).then_some(mu)
 }
 
 /// The linear map from the six contact coordinates to the centre of pressure, and the

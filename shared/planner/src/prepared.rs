@@ -3,13 +3,12 @@
 
 use crate::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use crate::frame::BottomFrame;
-use crate::grasp::enumerate::{Quadruple, quadruples};
+use crate::grasp::units::Quadruple;
 use crate::gripper::Gripper;
 use crate::projection::exact_projection;
 use nalgebra::Vector3;
 use pingrip_geometry::polygon::{ConvexPolygon, Edges};
 use pingrip_geometry::{Part, SupportKind};
-use std::sync::OnceLock;
 
 /// Smallest w-component of an outward face normal for the face to take a pin.
 pub const PIN_FACE_MIN_NW: f64 = 1e-9;
@@ -80,7 +79,8 @@ pub struct QuadEquilibrium {
 /// Outward slack of the shrunk faces over the grown ones (grid units).
 const SHRINK_SLACK: f64 = 1e-7;
 
-/// A part prepared for a gripper (its radius and pitch): independent of K and H.
+/// A part prepared for a gripper (its radius and pitch): independent of K and H. Its
+/// size grows with bottoms × faces, never with face triples.
 #[derive(Debug, Clone)]
 pub struct PreparedPart {
     /// Every bottom support, in hull-facet order.
@@ -89,10 +89,6 @@ pub struct PreparedPart {
     pub rho: f64,
     /// True when every face lies on the convex hull (pin shafts then never hit the part).
     pub convex: bool,
-    /// Every face quadruple, in the canonical order.
-    pub quadruples: Vec<Quadruple>,
-    /// Step (1) per quadruple, computed on first use (then shared by every K and H).
-    equilibrium: Vec<OnceLock<QuadEquilibrium>>,
 }
 
 impl PreparedPart {
@@ -105,32 +101,42 @@ impl PreparedPart {
             .enumerate()
             .map(|(i, facet)| prepare_bottom(part, i, rho, gripper.pitch, facet))
             .collect();
-        let mut prep = PreparedPart {
+        PreparedPart {
             bottoms,
             rho,
             convex: part_is_convex(part),
-            quadruples: Vec::new(),
-            equilibrium: Vec::new(),
-        };
-        prep.quadruples = quadruples(&prep);
-        prep.equilibrium = prep.quadruples.iter().map(|_| OnceLock::new()).collect();
-        prep
+        }
     }
 
-    /// The bottom and pin faces of quadruple `qi`.
-    pub fn faces(&self, qi: usize) -> (&Bottom, [&PinFace; 3]) {
-        let q = self.quadruples[qi];
+    /// The bottom and pin faces of quadruple `q`.
+    pub fn faces(&self, q: Quadruple) -> (&Bottom, [&PinFace; 3]) {
         let bottom = &self.bottoms[q.bottom as usize];
         (bottom, q.faces.map(|f| &bottom.pin_faces[f as usize]))
     }
 
-    /// Step (1) of quadruple `qi`: the μ test, the equilibrium feasibility LP (clarabel)
+    /// Bytes the prepared part holds, roughly (for the enumeration's memory budget).
+    pub fn approx_bytes(&self) -> u64 {
+        let poly = |p: &ConvexPolygon| p.pts.len() * 16 + 24;
+        self.bottoms
+            .iter()
+            .map(|b| {
+                let faces: usize = b
+                    .pin_faces
+                    .iter()
+                    .map(|f| std::mem::size_of::<PinFace>() + 2 * poly(&f.polygon))
+                    .sum();
+                faces + b.triangles.len() * 72 + std::mem::size_of::<Bottom>()
+            })
+            .sum::<usize>() as u64
+    }
+
+    /// Step (1) of quadruple `q`: the μ test, the equilibrium feasibility LP (clarabel)
     /// and the projection of the equilibrium polytope on each face (exact, by
-    /// [`exact_projection`]; the clarabel support-function projection where W is flat),
-    /// computed once and shared by every K and H.
-    pub fn equilibrium(&self, qi: usize) -> &QuadEquilibrium {
-        self.equilibrium[qi].get_or_init(|| {
-            let (bottom, faces) = self.faces(qi);
+    /// [`exact_projection`]; the clarabel support-function projection where W is flat).
+    /// Computed on each call: nothing is kept per quadruple.
+    pub fn equilibrium(&self, q: Quadruple) -> QuadEquilibrium {
+        {
+            let (bottom, faces) = self.faces(q);
             let Some(mu) = positive_mu(faces) else {
                 return QuadEquilibrium {
                     mu: None,
@@ -153,7 +159,7 @@ impl PreparedPart {
                 map: Some(map),
                 shrunk,
             }
-        })
+        }
     }
 }
 

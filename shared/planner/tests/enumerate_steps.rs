@@ -1,36 +1,46 @@
-//! A shard enumerated quadruple by quadruple (`shard_quadruples` + `quadruple_grasps`,
-//! as grasp-enum's loop does) gives exactly the shard's `enumerate` grasps, in order.
+//! A shard enumerated unit by unit (`Enumeration::units` + `Enumeration::unit_grasps`,
+//! as grasp-enum's loop does) gives exactly the shard's `enumerate` grasps, in order,
+//! and the shards together hold every unit once.
 
 mod common;
 
-use pingrip_planner::grasp::enumerate::{
-    enumerate, enumerate_here, quadruple_grasps, shard_quadruples,
-};
+use pingrip_planner::grasp::enumerate::{Enumeration, enumerate, enumerate_here};
+use pingrip_planner::grasp::units::WorkPlan;
 use pingrip_planner::{EnumerateOptions, Pruning};
 
 #[test]
-fn quadruple_steps_are_the_shards_enumeration() {
+fn unit_steps_are_the_shards_enumeration() {
     for name in common::SMALL_PARTS {
         let (g, prep) = common::prepared(name, 4);
-        for (shard, shards) in [(0, 1), (0, 2), (1, 2), (2, 3)] {
-            let opts = EnumerateOptions {
-                pruning: Pruning::ProjectionShell,
-                shard: Some((shard, shards)),
-            };
-            let want = enumerate_here(&prep, &g, &opts, false, None).grasps;
+        let plan = WorkPlan::new(&prep, g.grid);
+        for shards in [1u32, 2, 3] {
+            let mut every = Vec::new();
+            for shard in 0..shards {
+                let opts = EnumerateOptions {
+                    pruning: Pruning::ProjectionShell,
+                    shard: Some((shard, shards)),
+                    ..EnumerateOptions::default()
+                };
+                let want = enumerate_here(&prep, &g, &opts, false, None).grasps;
+                assert_eq!(
+                    want,
+                    enumerate(&prep, &g, &opts, false, None).grasps,
+                    "{name} shard {shard}/{shards}: the pool's order"
+                );
+                let run = Enumeration::new(&prep, &g, &plan, &opts, false);
+                let picked = run.units();
+                assert!(picked.windows(2).all(|w| w[0] < w[1]), "units in order");
+                every.extend(picked.iter().copied());
+                let stepped: Vec<_> = picked.iter().flat_map(|&u| run.unit_grasps(u)).collect();
+                assert!(!want.is_empty() || shards > 1, "{name}: no grasp at all");
+                assert_eq!(stepped, want, "{name} shard {shard}/{shards}");
+            }
+            every.sort_unstable();
             assert_eq!(
-                want,
-                enumerate(&prep, &g, &opts, false, None).grasps,
-                "{name} shard {shard}/{shards}: the pool's order"
+                every,
+                (0..plan.units.len()).collect::<Vec<_>>(),
+                "{name}: {shards} shards"
             );
-            let picked = shard_quadruples(&prep, &opts);
-            assert!(picked.iter().all(|&q| q as u32 % shards == shard));
-            let stepped: Vec<_> = picked
-                .iter()
-                .flat_map(|&q| quadruple_grasps(&prep, &g, opts.pruning, q, false))
-                .collect();
-            assert!(!want.is_empty() || shards > 1, "{name}: no grasp at all");
-            assert_eq!(stepped, want, "{name} shard {shard}/{shards}");
         }
     }
 }

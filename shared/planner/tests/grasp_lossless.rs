@@ -50,6 +50,7 @@ fn pruned_planner_equals_brute_force() {
                 let opts = EnumerateOptions {
                     pruning,
                     shard: None,
+                    ..EnumerateOptions::default()
                 };
                 let keys = enumerate(&prep, &g, &opts, true, None).canonical_keys(&prep);
                 if let Some(d) = first_difference(&keys, &brute) {
@@ -132,6 +133,7 @@ fn enumeration_on_the_calling_thread_equals_the_parallel_one() {
             let opts = EnumerateOptions {
                 pruning: Pruning::ProjectionShell,
                 shard,
+                ..EnumerateOptions::default()
             };
             let par = enumerate(&prep, &g, &opts, false, None);
             let here = enumerate_here(&prep, &g, &opts, false, None);

@@ -16,6 +16,7 @@ mod common;
 
 use pingrip_geometry::polygon::{ConvexPolygon, P2, point_segment_distance};
 use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
+use pingrip_planner::grasp::units::all_quadruples;
 use pingrip_planner::projection::exact_projection;
 use pingrip_planner::{Gripper, PreparedPart};
 
@@ -36,8 +37,8 @@ fn exact_projection_matches_the_lp_projection() {
     for name in common::SMALL_PARTS {
         let part = common::load(name);
         let prep = PreparedPart::new(&part, &Gripper::default());
-        for qi in 0..prep.quadruples.len() {
-            let (bottom, faces) = prep.faces(qi);
+        for (qi, q) in all_quadruples(&prep).enumerate() {
+            let (bottom, faces) = prep.faces(q);
             let Some(mu) = positive_mu(faces) else {
                 continue;
             };

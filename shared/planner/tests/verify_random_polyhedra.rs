@@ -101,6 +101,7 @@ fn check(pts: &[Point3<f64>], k: u32, levels: u32) -> Result<(), TestCaseError> 
         let opts = EnumerateOptions {
             pruning,
             shard: None,
+            ..EnumerateOptions::default()
         };
         let set = enumerate(&prep, &g, &opts, paper, None);
         let keys = set.canonical_keys(&prep);

@@ -23,6 +23,7 @@ pub(crate) fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Loc
     let opts = EnumerateOptions {
         pruning: Pruning::ProjectionShell,
         shard: None,
+        ..EnumerateOptions::default()
     };
     let set = enumerate(&prep, gripper, &opts, false, None);
     let enumerate = t.elapsed();

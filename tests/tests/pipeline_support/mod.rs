@@ -338,6 +338,7 @@ pub fn reference(name: &str, bytes: &[u8], gripper: &Gripper) -> Reference {
     let opts = EnumerateOptions {
         pruning: Pruning::ProjectionShell,
         shard: None,
+        ..EnumerateOptions::default()
     };
     let set = enumerate(&prep, gripper, &opts, false, None);
     let grasps = set.grasps.iter().map(to_detail).collect();

@@ -4,12 +4,12 @@
 use std::io::Write;
 use std::time::Instant;
 
-use pingrip_planner::grasp::enumerate::{enumerate, quadruples};
-use pingrip_planner::{EnumerateOptions, PreparedPart};
+use pingrip_planner::PreparedPart;
 
 use crate::cli::GraspsArgs;
+use crate::enumeration::enumerate_within;
 use crate::json_out::{JsonOut, emit};
-use crate::progress::{with_progress, with_spinner};
+use crate::progress::with_spinner;
 use crate::ranking::rank_best;
 use crate::report::grasps_json::GraspsDoc;
 use crate::report::ranked::write_ranking;
@@ -30,15 +30,10 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
 
     let t1 = Instant::now();
     let prep = PreparedPart::new(&part, &cell.gripper);
-    let total = quadruples(&prep).len() as u64;
-    let opts = EnumerateOptions::default();
-    tracing::info!(quadruples = total, paper = args.paper, "enumerating");
-    let set = with_progress(total, "grasps", |done| {
-        enumerate(&prep, &cell.gripper, &opts, args.paper, Some(done))
-    });
+    let run = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper);
+    let set = run.set;
     let enumerate_time = t1.elapsed();
     tracing::info!(
-        quadruples = total,
         grasps = set.grasps.len(),
         seconds = enumerate_time.as_secs_f64(),
         "enumeration done"
@@ -62,6 +57,7 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         part: &part,
         cell: &cell,
         set: &set,
+        estimate: &run.estimate,
         paper: args.paper,
         load_time,
         enumerate_time,

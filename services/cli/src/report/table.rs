@@ -6,6 +6,9 @@ use std::time::Duration;
 
 use pingrip_geometry::Part;
 use pingrip_planner::GraspSet;
+use pingrip_planner::grasp::estimate::Estimate;
+
+use crate::enumeration::estimate_line;
 
 use super::why_none::why_no_grasp;
 use crate::gripper_args::Cell;
@@ -19,6 +22,8 @@ pub struct Summary<'a> {
     pub cell: &'a Cell,
     /// The enumeration's result.
     pub set: &'a GraspSet,
+    /// What was estimated before it ran.
+    pub estimate: &'a Estimate,
     /// Physical checks skipped.
     pub paper: bool,
     /// Time to load and validate the part.
@@ -33,9 +38,18 @@ const HEADER: [&str; 8] = ["bottom", "kind", "grasps", "feasible", "G", "N", "S"
 pub fn write_summary(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
     write_part(out, s.part)?;
     write_cell(out, s.cell, s.paper)?;
+    writeln!(out, "work:    {}", estimate_line(s.estimate))?;
     writeln!(out)?;
     write_table(out, s)?;
     write_diagnostics(out, s)?;
+    if let Some(p) = &s.set.partial {
+        writeln!(
+            out,
+            "PARTIAL: stopped by the {} after {:.1} s, {} of {} work units done: the counts \
+             above are of those units only",
+            p.limit, p.seconds, p.units_done, p.units_total
+        )?;
+    }
     writeln!(
         out,
         "elapsed: {:.3} s (load {:.3} s, enumerate {:.3} s)",

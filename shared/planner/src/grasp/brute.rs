@@ -1,10 +1,12 @@
 //! The brute-force reference enumerator: every pin-position triple in the window and
 //! every height combination, tested with Lemma 1 directly. No pruning at all; used to
-//! show the pruned planner is lossless.
+//! show the pruned planner is lossless. It walks all `C(n, 3)` face triples of every
+//! bottom: for small parts only.
 
 use super::enumerate::to_grasp;
 use super::lemma1;
 use super::quadruple::{Found, for_each_window_candidate};
+use super::units::{Quadruple, all_quadruples, unit_index};
 use super::{Grasp, GraspSet};
 use crate::equilibrium::{EquilibriumMap, positive_mu};
 use crate::gripper::Gripper;
@@ -16,11 +18,11 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
     let k = gripper.grid;
     let top = gripper.height_levels as i64 - 1;
     let step = gripper.step();
-    let quads = &prep.quadruples;
+    let quads: Vec<Quadruple> = all_quadruples(prep).collect();
     let per_quad: Vec<Vec<Grasp>> = quads
         .par_iter()
-        .enumerate()
-        .map(|(qi, q)| {
+        .map(|q| {
+            let unit = unit_index(prep, *q);
             let bottom = &prep.bottoms[q.bottom as usize];
             let faces = q.faces.map(|f| &bottom.pin_faces[f as usize]);
             let Some(mu) = positive_mu(faces) else {
@@ -47,9 +49,7 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
                                 theta: o.theta,
                                 sol,
                             };
-                            out.push(to_grasp(
-                                prep, bottom, gripper, *q, qi as u32, mu, &f, paper,
-                            ));
+                            out.push(to_grasp(prep, bottom, gripper, *q, unit, mu, &f, paper));
                         }
                     }
                 }
@@ -60,5 +60,6 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
     GraspSet {
         grasps: per_quad.into_iter().flatten().collect(),
         per_bottom: Vec::new(),
+        partial: None,
     }
 }

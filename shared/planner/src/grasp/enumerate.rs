@@ -1,46 +1,26 @@
-//! Every immobilizing grasp of a prepared part: all bottoms, all unordered face triples,
-//! in parallel over face quadruples, in a deterministic order.
+//! Every immobilizing grasp of a prepared part: every bottom, every face triple that can
+//! hold a grasp ([`super::triples`]), unit by unit ([`super::units`]), in parallel, in a
+//! deterministic order, within a [`Budget`].
+//!
+//! Memory is the part, the per-bottom search data and the grasps: nothing is kept per
+//! face triple. The grasps come out in unit order, within a unit by triple (in
+//! lexicographic face order) and then in candidate order: the order of a walk over every
+//! quadruple in lexicographic order.
 
+use super::budget::{Budget, Meter, Partial};
 use super::feasibility::{self, PinsForCheck};
-use super::quadruple::{self, Discrete, Found};
-use super::{BottomSummary, EnumerateOptions, Grasp, GraspSet, Pin};
+use super::quadruple::{self, Discrete, Found, window_triples};
+use super::units::{Quadruple, WorkPlan};
+use super::{BottomSummary, Candidates, EnumerateOptions, Grasp, GraspSet, Pin, Rejections};
 use crate::gripper::Gripper;
 use crate::prepared::{Bottom, PreparedPart};
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-/// One face quadruple: a bottom and three of its pin faces (indices into
-/// `Bottom::pin_faces`, increasing).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Quadruple {
-    /// Bottom index.
-    pub bottom: u32,
-    /// Pin-face indices within the bottom.
-    pub faces: [u32; 3],
-}
-
-/// Every quadruple of the part in the canonical order (bottom, then lexicographic).
-pub fn quadruples(prep: &PreparedPart) -> Vec<Quadruple> {
-    let mut out = Vec::new();
-    for (b, bottom) in prep.bottoms.iter().enumerate() {
-        let n = bottom.pin_faces.len() as u32;
-        for i in 0..n {
-            for j in i + 1..n {
-                for k in j + 1..n {
-                    out.push(Quadruple {
-                        bottom: b as u32,
-                        faces: [i, j, k],
-                    });
-                }
-            }
-        }
-    }
-    out
-}
-
-/// Enumerates the grasps, in parallel over the quadruples on the current rayon pool.
-/// `progress`, when given, counts finished quadruples.
+/// Enumerates the grasps, in parallel over the units on the current rayon pool.
+/// `progress`, when given, advances by each finished unit's cost (out of
+/// [`WorkPlan::total_cost`]).
 pub fn enumerate(
     prep: &PreparedPart,
     gripper: &Gripper,
@@ -48,7 +28,10 @@ pub fn enumerate(
     paper: bool,
     progress: Option<&AtomicU64>,
 ) -> GraspSet {
-    enumerate_with(prep, gripper, opts, paper, progress, true)
+    let plan = WorkPlan::new(prep, gripper.grid);
+    Enumeration::new(prep, gripper, &plan, opts, paper)
+        .progress(progress)
+        .run(true)
 }
 
 /// [`enumerate`] on the calling thread alone, without handing the work to a rayon pool
@@ -61,122 +44,218 @@ pub fn enumerate_here(
     paper: bool,
     progress: Option<&AtomicU64>,
 ) -> GraspSet {
-    enumerate_with(prep, gripper, opts, paper, progress, false)
+    let plan = WorkPlan::new(prep, gripper.grid);
+    Enumeration::new(prep, gripper, &plan, opts, paper)
+        .progress(progress)
+        .run(false)
 }
 
-fn enumerate_with(
-    prep: &PreparedPart,
-    gripper: &Gripper,
-    opts: &EnumerateOptions,
+/// One enumeration: the part, the gripper, the work plan and what watches the run.
+#[derive(Debug, Clone, Copy)]
+pub struct Enumeration<'a> {
+    prep: &'a PreparedPart,
+    gripper: &'a Gripper,
+    plan: &'a WorkPlan,
+    opts: &'a EnumerateOptions,
     paper: bool,
-    progress: Option<&AtomicU64>,
-    parallel: bool,
-) -> GraspSet {
-    let picked = shard_quadruples(prep, opts);
-    let examine = |&qi: &usize| {
-        let (q, r, grasps) = examine_quadruple(prep, gripper, opts.pruning, qi, paper);
-        if let Some(p) = progress {
-            p.fetch_add(1, Ordering::Relaxed);
+    progress: Option<&'a AtomicU64>,
+    cancel: Option<&'a AtomicBool>,
+}
+
+/// What one unit gave.
+#[derive(Debug, Clone, Default)]
+struct UnitResult {
+    bottom: u32,
+    candidates: Candidates,
+    rejections: Rejections,
+    /// Triples examined that passed the μ test.
+    spanning: u64,
+    grasps: Vec<Grasp>,
+}
+
+impl<'a> Enumeration<'a> {
+    /// An enumeration of `prep` on `gripper` over `plan` (made for `gripper.grid`).
+    pub fn new(
+        prep: &'a PreparedPart,
+        gripper: &'a Gripper,
+        plan: &'a WorkPlan,
+        opts: &'a EnumerateOptions,
+        paper: bool,
+    ) -> Self {
+        Enumeration {
+            prep,
+            gripper,
+            plan,
+            opts,
+            paper,
+            progress: None,
+            cancel: None,
         }
-        (q, r.candidates, r.rejections, grasps)
-    };
-    let results: Vec<_> = if parallel {
-        picked.par_iter().map(examine).collect()
-    } else {
-        picked.iter().map(examine).collect()
-    };
-    let mut per_bottom: Vec<BottomSummary> = prep
-        .bottoms
-        .iter()
-        .enumerate()
-        .map(|(i, b)| BottomSummary {
-            bottom: i as u32,
-            kind: b.kind,
-            normal: [b.normal.x, b.normal.y, b.normal.z],
-            grasps: 0,
-            feasible_grasps: 0,
-            prototypes: 0,
-            candidates: Default::default(),
-            rejections: Default::default(),
-        })
-        .collect();
-    let mut grasps = Vec::new();
-    for (q, cand, rej, gs) in results {
-        let s = &mut per_bottom[q.bottom as usize];
-        s.candidates.add(&cand);
-        s.rejections.add(&rej);
-        s.grasps += gs.len() as u64;
-        s.feasible_grasps += gs.iter().filter(|g| g.feasibility.feasible).count() as u64;
-        grasps.extend(gs);
     }
-    for s in &mut per_bottom {
-        let mut protos: Vec<_> = grasps
+
+    /// Counts each finished unit's cost in `progress`.
+    pub fn progress(mut self, progress: Option<&'a AtomicU64>) -> Self {
+        self.progress = progress;
+        self
+    }
+
+    /// Stops the run (as [`super::budget::Limit::Cancelled`]) once `cancel` is set.
+    pub fn cancel(mut self, cancel: Option<&'a AtomicBool>) -> Self {
+        self.cancel = cancel;
+        self
+    }
+
+    /// The units of this run's shard (indices into the plan), in order.
+    pub fn units(&self) -> Vec<usize> {
+        self.plan.shard(self.opts.shard)
+    }
+
+    /// Runs every unit of the shard, on the rayon pool when `parallel`.
+    pub fn run(&self, parallel: bool) -> GraspSet {
+        let meter = Meter::new(self.opts.budget, self.prep.approx_bytes(), self.cancel);
+        let picked = self.units();
+        let work = |&u: &usize| self.unit(u, &meter);
+        let results: Vec<Option<UnitResult>> = if parallel {
+            picked.par_iter().map(work).collect()
+        } else {
+            picked.iter().map(work).collect()
+        };
+        let done = results.iter().filter(|r| r.is_some()).count() as u64;
+        let partial = meter.limit().map(|limit| Partial {
+            limit,
+            units_done: done,
+            units_total: picked.len() as u64,
+            seconds: meter.seconds(),
+        });
+        let mut set = self.combine(results.into_iter().flatten().collect());
+        set.partial = partial;
+        set
+    }
+
+    /// The grasps of unit `u` alone, in [`enumerate`]'s order: the grasps of each unit of
+    /// [`Self::units`], one after the other, are the shard's (for a caller that must
+    /// keep heartbeating between steps). Empty if the budget ran out.
+    pub fn unit_grasps(&self, u: usize) -> Vec<Grasp> {
+        let meter = Meter::new(Budget::UNLIMITED, 0, self.cancel);
+        self.unit(u, &meter).map(|r| r.grasps).unwrap_or_default()
+    }
+
+    /// Runs unit `u`; `None` when the meter stopped the run before it finished.
+    fn unit(&self, u: usize, meter: &Meter) -> Option<UnitResult> {
+        if meter.should_stop() {
+            return None;
+        }
+        let unit = self.plan.units[u];
+        let bottom = &self.prep.bottoms[unit.bottom as usize];
+        let search = &self.plan.bottoms[unit.bottom as usize];
+        let triples = search.triples_of(&self.plan.reach, unit.first as usize, || {
+            meter.should_stop()
+        });
+        let d = Discrete {
+            k: self.gripper.grid,
+            levels: self.gripper.height_levels,
+            step: self.gripper.step(),
+        };
+        let mut out = UnitResult {
+            bottom: unit.bottom,
+            ..UnitResult::default()
+        };
+        for (n, &(j, k)) in triples.iter().enumerate() {
+            if n % 16 == 0 && meter.should_stop() {
+                return None;
+            }
+            let q = Quadruple {
+                bottom: unit.bottom,
+                faces: [unit.first, j, k],
+            };
+            let r = quadruple::run(self.prep, q, d, self.opts.pruning);
+            out.candidates.add(&r.candidates);
+            out.rejections.add(&r.rejections);
+            out.spanning += u64::from(r.mu.is_some());
+            let mu = r.mu.unwrap_or_default();
+            let before = out.grasps.len();
+            out.grasps.extend(r.found.iter().map(|f| {
+                to_grasp(
+                    self.prep,
+                    bottom,
+                    self.gripper,
+                    q,
+                    u as u32,
+                    mu,
+                    f,
+                    self.paper,
+                )
+            }));
+            if !meter.add_grasps((out.grasps.len() - before) as u64) {
+                return None;
+            }
+        }
+        if meter.should_stop() {
+            return None;
+        }
+        if let Some(p) = self.progress {
+            p.fetch_add(unit.cost, Ordering::Relaxed);
+        }
+        Some(out)
+    }
+
+    /// The per-bottom summary of the units' results. The candidates of column N and the
+    /// triple tallies count every triple of the bottom (from the normals alone), also the
+    /// triples no unit had to examine.
+    fn combine(&self, results: Vec<UnitResult>) -> GraspSet {
+        let mut per_bottom: Vec<BottomSummary> = self
+            .prep
+            .bottoms
             .iter()
-            .filter(|g| g.bottom == s.bottom)
-            .map(|g| g.prototype())
+            .enumerate()
+            .map(|(i, b)| BottomSummary {
+                bottom: i as u32,
+                kind: b.kind,
+                normal: [b.normal.x, b.normal.y, b.normal.z],
+                grasps: 0,
+                feasible_grasps: 0,
+                prototypes: 0,
+                candidates: Default::default(),
+                rejections: Default::default(),
+            })
             .collect();
+        let mut examined_spanning = vec![0u64; per_bottom.len()];
+        let mut grasps = Vec::new();
+        for r in results {
+            let s = &mut per_bottom[r.bottom as usize];
+            s.candidates.add(&r.candidates);
+            s.rejections.add(&r.rejections);
+            s.grasps += r.grasps.len() as u64;
+            s.feasible_grasps += r.grasps.iter().filter(|g| g.feasibility.feasible).count() as u64;
+            examined_spanning[r.bottom as usize] += r.spanning;
+            grasps.extend(r.grasps);
+        }
+        let per_triple = window_triples(self.gripper.grid);
+        for (s, search) in per_bottom.iter_mut().zip(&self.plan.bottoms) {
+            let n = search.len() as u64;
+            let all = n * n.saturating_sub(1) * n.saturating_sub(2) / 6;
+            let spanning = search.spanning_count();
+            // The examined triples counted themselves; the rest are counted here: those
+            // that do not span, and those whose pairs fit no pin offset (no shell
+            // candidate: the grid is too small for them).
+            s.candidates.none = spanning * per_triple;
+            s.rejections.triples = all;
+            s.rejections.not_spanning = all.saturating_sub(spanning);
+            let skipped = spanning.saturating_sub(examined_spanning[s.bottom as usize]);
+            s.rejections.grid_too_small += skipped;
+        }
+        let mut protos: Vec<_> = grasps.iter().map(|g| (g.bottom, g.prototype())).collect();
         protos.sort_unstable();
         protos.dedup();
-        s.prototypes = protos.len() as u64;
+        for (b, _) in protos {
+            per_bottom[b as usize].prototypes += 1;
+        }
+        GraspSet {
+            grasps,
+            per_bottom,
+            partial: None,
+        }
     }
-    GraspSet { grasps, per_bottom }
-}
-
-/// The quadruples (indices into `prep.quadruples`) that `opts.shard` selects, in the
-/// order [`enumerate`] lists their grasps.
-pub fn shard_quadruples(prep: &PreparedPart, opts: &EnumerateOptions) -> Vec<usize> {
-    (0..prep.quadruples.len())
-        .filter(|i| opts.shard.is_none_or(|(s, n)| n == 0 || *i as u32 % n == s))
-        .collect()
-}
-
-/// The grasps of quadruple `qi` alone, as [`enumerate`] lists them. The grasps of each
-/// quadruple of [`shard_quadruples`], one after the other, are [`enumerate`]'s, in its
-/// order: for a caller that enumerates a shard step by step (grasp-enum's loop, which
-/// must keep heartbeating).
-pub fn quadruple_grasps(
-    prep: &PreparedPart,
-    gripper: &Gripper,
-    pruning: super::Pruning,
-    qi: usize,
-    paper: bool,
-) -> Vec<Grasp> {
-    examine_quadruple(prep, gripper, pruning, qi, paper).2
-}
-
-/// Runs quadruple `qi` and converts what it found.
-fn examine_quadruple(
-    prep: &PreparedPart,
-    gripper: &Gripper,
-    pruning: super::Pruning,
-    qi: usize,
-    paper: bool,
-) -> (Quadruple, quadruple::QuadrupleResult, Vec<Grasp>) {
-    let d = Discrete {
-        k: gripper.grid,
-        levels: gripper.height_levels,
-        step: gripper.step(),
-    };
-    let q = prep.quadruples[qi];
-    let bottom = &prep.bottoms[q.bottom as usize];
-    let r = quadruple::run(prep, qi, d, pruning);
-    let grasps = r
-        .found
-        .iter()
-        .map(|f| {
-            to_grasp(
-                prep,
-                bottom,
-                gripper,
-                q,
-                qi as u32,
-                r.mu.unwrap_or_default(),
-                f,
-                paper,
-            )
-        })
-        .collect();
-    (q, r, grasps)
 }
 
 /// Normalises a found combination (min q = min r = 0, min h = 0) into a [`Grasp`].
@@ -186,7 +265,7 @@ pub(crate) fn to_grasp(
     bottom: &Bottom,
     gripper: &Gripper,
     q: Quadruple,
-    qi: u32,
+    unit: u32,
     mu: [f64; 3],
     f: &Found,
     paper: bool,
@@ -217,7 +296,7 @@ pub(crate) fn to_grasp(
     };
     Grasp {
         bottom: q.bottom,
-        quadruple: qi,
+        quadruple: unit,
         pins,
         mu,
         theta: f.theta,

@@ -8,11 +8,16 @@
 //! - [`feasibility`]: what the paper ignores and a cell cannot (plate, shafts, limits).
 
 pub mod brute;
+pub mod budget;
 pub mod enumerate;
+pub mod estimate;
 pub mod feasibility;
 pub mod lemma1;
 pub mod quadruple;
+pub mod reach;
 pub mod shell;
+pub mod triples;
+pub mod units;
 
 use serde::{Deserialize, Serialize};
 
@@ -29,12 +34,15 @@ pub enum Pruning {
 }
 
 /// Options of one enumeration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct EnumerateOptions {
     /// The pruning used for the candidates actually examined.
     pub pruning: Pruning,
-    /// Only the face quadruples `k` with `k % count == index` (one shard of a job).
+    /// Only shard `index` of `count` (one grasp-enum instance of a job): the work units
+    /// shared out by their estimated cost ([`units::WorkPlan::shard`]).
     pub shard: Option<(u32, u32)>,
+    /// Limits of the run; past one the result is partial ([`GraspSet::partial`]).
+    pub budget: budget::Budget,
 }
 
 /// One pin of a grasp.
@@ -60,7 +68,9 @@ pub struct Pin {
 pub struct Grasp {
     /// Index of the bottom support (hull facet).
     pub bottom: u32,
-    /// Index of the face quadruple in the part's quadruple order (for merging shards).
+    /// Index of the work unit (bottom and first pin face, [`units::WorkPlan::units`])
+    /// that found it: grasps merged from shards by this index, stably, come out in the
+    /// order of one unsharded run.
     pub quadruple: u32,
     /// The three pins, in increasing face index.
     pub pins: [Pin; 3],
@@ -197,6 +207,9 @@ pub struct GraspSet {
     pub grasps: Vec<Grasp>,
     /// Counts per bottom, in bottom order.
     pub per_bottom: Vec<BottomSummary>,
+    /// Set when a limit of the budget ended the run early: the grasps are then those of
+    /// the units that finished.
+    pub partial: Option<budget::Partial>,
 }
 
 impl GraspSet {

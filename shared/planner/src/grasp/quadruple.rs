@@ -2,6 +2,7 @@
 
 use super::lemma1::{self, Failure, Orientation};
 use super::shell::{Shell, Window, shell_points, two_shell_points};
+use super::units::Quadruple;
 use super::{Candidates, Pruning, Rejections};
 use crate::equilibrium::{EquilibriumMap, positive_mu};
 use crate::prepared::{Bottom, PinFace, PreparedPart};
@@ -110,10 +111,9 @@ pub(crate) fn for_each_window_candidate(k: u32, mut f: impl FnMut((i64, i64), (i
     }
 }
 
-/// Runs the planner on quadruple `qi` of a prepared part (step (1) comes from the
-/// part's cache).
-pub fn run(prep: &PreparedPart, qi: usize, d: Discrete, pruning: Pruning) -> QuadrupleResult {
-    let (bottom, faces) = prep.faces(qi);
+/// Runs the planner on quadruple `q` of a prepared part.
+pub fn run(prep: &PreparedPart, q: Quadruple, d: Discrete, pruning: Pruning) -> QuadrupleResult {
+    let (bottom, faces) = prep.faces(q);
     let mut res = QuadrupleResult::default();
     res.rejections.triples = 1;
     let Some(mu) = positive_mu(faces) else {
@@ -130,7 +130,7 @@ pub fn run(prep: &PreparedPart, qi: usize, d: Discrete, pruning: Pruning) -> Qua
         res.rejections.grid_too_small = 1;
         return res;
     }
-    let eq = prep.equilibrium(qi);
+    let eq = prep.equilibrium(q);
     let Some(map) = eq.map.as_ref() else {
         return res;
     };

@@ -1,0 +1,121 @@
+//! The enumeration's work units and how they are shared out.
+//!
+//! A unit is a bottom and the first (lowest) pin face of a triple: its triples are the
+//! [`BottomTriples::triples_of`] that face. Units are listed in (bottom, face) order and
+//! a grasp records its unit's index, so grasps merged from shards by that index come out
+//! in one order whatever the sharding. The cost of a unit is estimated by the number of
+//! partner pairs it will look at, `C(partners, 2)`, and shards take units by that cost.
+
+use super::reach::PinReach;
+use super::triples::BottomTriples;
+use crate::prepared::PreparedPart;
+
+/// One face quadruple: a bottom and three of its pin faces (indices into
+/// `Bottom::pin_faces`, increasing).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct Quadruple {
+    /// Bottom index.
+    pub bottom: u32,
+    /// Pin-face indices within the bottom.
+    pub faces: [u32; 3],
+}
+
+/// One work unit: a bottom and the first pin face of its triples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Unit {
+    /// Bottom index.
+    pub bottom: u32,
+    /// Index of the first pin face within the bottom.
+    pub first: u32,
+    /// Estimated cost: the partner pairs the unit looks at (0: it has no triple).
+    pub cost: u64,
+}
+
+/// The units of a part for a K×K plate, with what the triple search needs per bottom.
+#[derive(Debug, Clone)]
+pub struct WorkPlan {
+    /// Every unit in (bottom, first face) order; a grasp's `quadruple` field is an index
+    /// into this list.
+    pub units: Vec<Unit>,
+    /// Per bottom: angles and discs of its pin faces.
+    pub bottoms: Vec<BottomTriples>,
+    /// The pin offsets of the plate.
+    pub reach: PinReach,
+}
+
+impl WorkPlan {
+    /// Lists the units of `prep` for a `k`×`k` plate (one pass of the pair test).
+    pub fn new(prep: &PreparedPart, k: u32) -> Self {
+        let reach = PinReach::new(k);
+        let bottoms: Vec<BottomTriples> = prep.bottoms.iter().map(BottomTriples::new).collect();
+        let mut units = Vec::new();
+        for (b, search) in bottoms.iter().enumerate() {
+            for i in 0..search.len() {
+                let m = search.partners(&reach, i).len() as u64;
+                units.push(Unit {
+                    bottom: b as u32,
+                    first: i as u32,
+                    cost: m * m.saturating_sub(1) / 2,
+                });
+            }
+        }
+        WorkPlan {
+            units,
+            bottoms,
+            reach,
+        }
+    }
+
+    /// Total estimated cost.
+    pub fn total_cost(&self) -> u64 {
+        self.units.iter().map(|u| u.cost).sum()
+    }
+
+    /// The units (indices, increasing) of shard `index` of `count`: units go, largest
+    /// cost first, to the shard with the least cost so far (the lowest index on a tie).
+    /// Every instance computes the same split. `None` or a count of 0 means every unit.
+    pub fn shard(&self, shard: Option<(u32, u32)>) -> Vec<usize> {
+        let Some((index, count)) = shard.filter(|s| s.1 > 1) else {
+            return (0..self.units.len()).collect();
+        };
+        let mut order: Vec<usize> = (0..self.units.len()).collect();
+        order.sort_by(|&a, &b| self.units[b].cost.cmp(&self.units[a].cost).then(a.cmp(&b)));
+        let mut load = vec![0u64; count as usize];
+        let mut mine = Vec::new();
+        for u in order {
+            let s = (0..load.len()).min_by_key(|&s| (load[s], s)).unwrap_or(0);
+            load[s] += self.units[u].cost;
+            if s == index as usize {
+                mine.push(u);
+            }
+        }
+        mine.sort_unstable();
+        mine
+    }
+}
+
+/// Every face quadruple of a part, bottom by bottom, in lexicographic order: all
+/// `C(n, 3)` triples of each bottom, for the brute-force reference on small parts.
+pub fn all_quadruples(prep: &PreparedPart) -> impl Iterator<Item = Quadruple> + '_ {
+    prep.bottoms.iter().enumerate().flat_map(|(b, bottom)| {
+        let n = bottom.pin_faces.len() as u32;
+        (0..n).flat_map(move |i| {
+            (i + 1..n).flat_map(move |j| {
+                (j + 1..n).map(move |k| Quadruple {
+                    bottom: b as u32,
+                    faces: [i, j, k],
+                })
+            })
+        })
+    })
+}
+
+/// Index of the unit of quadruple `q` in a [`WorkPlan`] of `prep` (units are every
+/// (bottom, face) pair, in order).
+pub fn unit_index(prep: &PreparedPart, q: Quadruple) -> u32 {
+    let before: usize = prep.bottoms[..q.bottom as usize]
+        .iter()
+        .map(|b| b.pin_faces.len())
+        .sum();
+    (before + q.faces[0] as usize) as u32
+}
