@@ -63,3 +63,82 @@ pub fn enumerate_brute(prep: &PreparedPart, gripper: &Gripper, paper: bool) -> G
         partial: None,
     }
 }
+
+/// The paper's walk: every face quadruple of every bottom, in lexicographic order, each
+/// run with `pruning` alone (no pair test, no angular listing), and the per-bottom
+/// counts summed over all of them. The enumeration must give the same grasps, in the
+/// same order, and the same counts. `C(n, 3)` per bottom: small and mid-size parts only.
+pub fn enumerate_every_triple(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    pruning: super::Pruning,
+    paper: bool,
+) -> GraspSet {
+    let d = super::quadruple::Discrete {
+        k: gripper.grid,
+        levels: gripper.height_levels,
+        step: gripper.step(),
+    };
+    let mut per_bottom: Vec<super::BottomSummary> = prep
+        .bottoms
+        .iter()
+        .enumerate()
+        .map(|(i, b)| super::BottomSummary {
+            bottom: i as u32,
+            kind: b.kind,
+            normal: [b.normal.x, b.normal.y, b.normal.z],
+            grasps: 0,
+            feasible_grasps: 0,
+            prototypes: 0,
+            candidates: Default::default(),
+            rejections: Default::default(),
+        })
+        .collect();
+    let mut grasps = Vec::new();
+    // One first face at a time: memory holds one face's quadruples, not the part's.
+    for (b, bottom) in prep.bottoms.iter().enumerate() {
+        let n = bottom.pin_faces.len() as u32;
+        for i in 0..n {
+            let quads: Vec<Quadruple> = (i + 1..n)
+                .flat_map(|j| (j + 1..n).map(move |k| [i, j, k]))
+                .map(|faces| Quadruple {
+                    bottom: b as u32,
+                    faces,
+                })
+                .collect();
+            let found: Vec<_> = quads
+                .par_iter()
+                .map(|&q| {
+                    let r = super::quadruple::run(prep, q, d, pruning);
+                    let mu = r.mu.unwrap_or_default();
+                    let unit = unit_index(prep, q);
+                    let g: Vec<Grasp> = r
+                        .found
+                        .iter()
+                        .map(|f| to_grasp(prep, bottom, gripper, q, unit, mu, f, paper))
+                        .collect();
+                    (r.candidates, r.rejections, g)
+                })
+                .collect();
+            let s = &mut per_bottom[b];
+            for (c, r, g) in found {
+                s.candidates.add(&c);
+                s.rejections.add(&r);
+                s.grasps += g.len() as u64;
+                s.feasible_grasps += g.iter().filter(|x| x.feasibility.feasible).count() as u64;
+                grasps.extend(g);
+            }
+        }
+    }
+    let mut protos: Vec<_> = grasps.iter().map(|g| (g.bottom, g.prototype())).collect();
+    protos.sort_unstable();
+    protos.dedup();
+    for (b, _) in protos {
+        per_bottom[b as usize].prototypes += 1;
+    }
+    GraspSet {
+        grasps,
+        per_bottom,
+        partial: None,
+    }
+}
