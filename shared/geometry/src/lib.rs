@@ -1,7 +1,7 @@
 //! Geometry types and mesh input for pingrip.
 //!
 //! - [`part`]: the validated part (convex planar faces, hull facets).
-//! - [`mesh`]: reading OBJ, OFF and STL files into a [`part::Part`], with validation.
+//! - [`mesh`]: reading OBJ, OFF, PLY and STL files into a [`part::Part`], with validation.
 //! - [`distance3`]: point, segment and triangle distances in 3-D.
 //! - [`polygon`]: 2-D convex polygons (clipping, containment, distances, lattice points).
 #![warn(missing_docs)]
@@ -11,4 +11,4 @@ pub mod mesh;
 pub mod part;
 pub mod polygon;
 
-pub use part::{Face, HullFacet, LoadReport, Part, SupportKind};
+pub use part::{Face, HullFacet, LoadReport, Part, Repairs, SupportKind};

@@ -71,9 +71,10 @@ pub struct HullFacet {
 }
 
 /// What loading a mesh found and did, for the operator.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct LoadReport {
-    /// Triangles read (polygons in the file are fan-triangulated first).
+    /// Triangles of the validated part (polygons in the file are triangulated first;
+    /// after the repairs of [`Self::repairs`]).
     pub triangles_in: usize,
     /// Planar faces after merging coplanar adjacent triangles.
     pub planar_faces: usize,
@@ -81,6 +82,62 @@ pub struct LoadReport {
     pub convex_faces: usize,
     /// True when every triangle was inward-facing and the mesh was flipped.
     pub inverted_fixed: bool,
-    /// Human-readable notes (each already names the file).
+    /// What was repaired, counted.
+    pub repairs: Repairs,
+    /// Human-readable notes (each already names the file), one per repair made and per
+    /// remark (several shells).
     pub notes: Vec<String>,
+}
+
+/// The repairs loading made, counted (all zero for a clean mesh).
+///
+/// Under [`crate::mesh::LoadOptions::strict`] only `vertices_merged`, `unused_vertices`
+/// and `inverted_fixed` can be non-zero.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Repairs {
+    /// The weld length used, in mm (0 under strict: only equal positions merge).
+    pub weld_mm: f64,
+    /// The length below which a triangle height counts as zero, in mm (the coplanarity
+    /// tolerance times the bounding-box diagonal).
+    pub length_tolerance_mm: f64,
+    /// Vertex copies at exactly the position of an earlier vertex, merged into it.
+    pub vertices_merged: usize,
+    /// Vertex copies within `weld_mm` of another vertex (but not at its position), welded
+    /// into the first of them in file order.
+    pub vertices_welded: usize,
+    /// Faces that merging or welding reduced to an edge or a point, dropped.
+    pub degenerate_dropped: usize,
+    /// Zero-area slivers removed by collapsing their short edge (two vertices merged).
+    pub slivers_collapsed: usize,
+    /// Zero-area slivers removed by flipping their long edge (the neighbour across it
+    /// split at the sliver's third vertex).
+    pub slivers_flipped: usize,
+    /// Zero-area triangles dropped outright (the surface was closed without them).
+    pub slivers_removed: usize,
+    /// Vertices used by no face, ignored.
+    pub unused_vertices: usize,
+    /// True when every triangle pointed inward and the mesh was flipped.
+    pub inverted_fixed: bool,
+}
+
+impl Repairs {
+    /// Whether anything was repaired.
+    ///
+    /// ```
+    /// assert!(!pingrip_geometry::Repairs::default().any());
+    /// ```
+    pub fn any(&self) -> bool {
+        self.vertices_merged
+            + self.vertices_welded
+            + self.degenerate_dropped
+            + self.slivers()
+            + self.unused_vertices
+            > 0
+            || self.inverted_fixed
+    }
+
+    /// Zero-area slivers removed in any way.
+    pub fn slivers(&self) -> usize {
+        self.slivers_collapsed + self.slivers_flipped + self.slivers_removed
+    }
 }

@@ -11,7 +11,22 @@ use pingrip_geometry::mesh::{
 
 /// Loads tests/data/`name`, which must fail.
 fn load_bad(name: &str) -> MeshError {
-    match load_part(&data_dir().join(name), &LoadOptions::default()) {
+    load_bad_with(name, &LoadOptions::default())
+}
+
+/// Loads tests/data/`name` with strict options (no repair), which must fail.
+fn load_bad_strict(name: &str) -> MeshError {
+    load_bad_with(
+        name,
+        &LoadOptions {
+            strict: true,
+            ..LoadOptions::default()
+        },
+    )
+}
+
+fn load_bad_with(name: &str, opts: &LoadOptions) -> MeshError {
+    match load_part(&data_dir().join(name), opts) {
         Ok(_) => panic!("{name} should not load"),
         Err(e) => e,
     }
@@ -113,7 +128,9 @@ fn repeated_vertex_names_the_face_and_line() {
 
 #[test]
 fn zero_area_names_the_face_and_line() {
-    let err = load_bad("degenerate_zero_area.obj");
+    // Strict only: by default this zero-area flap on a closed tetrahedron is dropped
+    // (see tests/import_slivers.rs).
+    let err = load_bad_strict("degenerate_zero_area.obj");
     assert_error(
         &err,
         MeshErrorKind::DegenerateFace,
@@ -179,18 +196,28 @@ fn no_face_is_an_empty_mesh() {
 
 #[test]
 fn piercing_tetrahedra_are_self_touching() {
-    let err = load_bad("self_intersecting.obj");
+    let err = load_bad_strict("self_intersecting.obj");
     assert_error(
         &err,
         MeshErrorKind::SelfTouching,
         "self_intersecting.obj:12: ",
         "face 3 and face 5 (line 14) intersect or touch",
     );
+    // Without strict only crossing is refused; these do cross.
+    let err = load_bad("self_intersecting.obj");
+    assert_error(
+        &err,
+        MeshErrorKind::SelfTouching,
+        "self_intersecting.obj:12: ",
+        "face 3 and face 5 (line 14) cross",
+    );
 }
 
 #[test]
 fn tetrahedra_touching_at_a_point_are_self_touching() {
-    let err = load_bad("self_touching_at_a_point.obj");
+    // Only strict refuses touching; by default a corner resting on a face is two shells
+    // in contact (see tests/import_touch.rs).
+    let err = load_bad_strict("self_touching_at_a_point.obj");
     assert_error(
         &err,
         MeshErrorKind::SelfTouching,
@@ -261,9 +288,10 @@ fn missing_file_is_an_io_error() {
 
 #[test]
 fn unknown_extension_is_unsupported() {
-    let err = load_bad("part.ply");
+    // (.ply is read since the PLY parser came in; .3mf is not.)
+    let err = load_bad("part.3mf");
     assert_eq!(err.kind(), MeshErrorKind::UnsupportedFormat);
-    assert!(err.to_string().contains("part.ply"), "{err}");
+    assert!(err.to_string().contains("part.3mf"), "{err}");
 }
 
 #[test]

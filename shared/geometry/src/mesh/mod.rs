@@ -30,16 +30,21 @@ mod options;
 mod orientation;
 mod parse_obj;
 mod parse_off;
+mod parse_ply;
 mod parse_stl;
 mod planar_regions;
 mod plane;
 mod raw;
+mod repair;
 mod self_touch;
+mod slivers;
 mod support_kind;
 mod text;
 mod topology;
 mod tri_mesh;
+mod triangle_crossing;
 mod triangulate;
+mod weld;
 
 use std::path::Path;
 
@@ -51,7 +56,6 @@ pub use options::{LoadOptions, MeshFormat, ParseUnitError, Unit};
 
 use crate::part::{Face, LoadReport, Part};
 use raw::{Origin, RawMesh};
-use tri_mesh::TriMesh;
 
 /// Reads and validates the mesh file at `path`, its format taken from the extension.
 /// Messages name the file by its file name.
@@ -76,6 +80,7 @@ pub fn parse_part(
         MeshFormat::Obj => parse_obj::parse_obj(name, &String::from_utf8_lossy(bytes))?,
         MeshFormat::Off => parse_off::parse_off(name, &String::from_utf8_lossy(bytes))?,
         MeshFormat::Stl => parse_stl::parse_stl(name, bytes)?,
+        MeshFormat::Ply => parse_ply::parse_ply(name, bytes)?,
     };
     let scale = opts.unit.to_mm();
     for p in &mut raw.vertices {
@@ -133,32 +138,17 @@ pub fn part_from_triangles(
     build_part(name, raw, opts)
 }
 
-/// Validation, orientation, planar faces and hull facets of a mesh read in mm.
-fn build_part(name: &str, mut raw: RawMesh, opts: &LoadOptions) -> Result<Part, MeshError> {
-    let mut notes = Vec::new();
-    let read = raw.vertices.len();
-    raw.merge_duplicate_vertices();
-    if raw.vertices.len() < read {
-        notes.push(format!(
-            "{name}: {} vertices at repeated positions merged",
-            read - raw.vertices.len()
-        ));
-    }
-    let (mut mesh, dropped) = TriMesh::from_raw(name, raw, opts.coplanar_tolerance)?;
-    if dropped > 0 {
-        notes.push(format!(
-            "{name}: {dropped} vertices used by no face ignored"
-        ));
-    }
+/// Repairs, validation, orientation, planar faces and hull facets of a mesh read in mm.
+fn build_part(name: &str, raw: RawMesh, opts: &LoadOptions) -> Result<Part, MeshError> {
+    let (mut mesh, mut repairs) = repair::repaired_mesh(name, raw, opts)?;
     let mut adjacency = topology::check_topology(&mesh)?;
-    self_touch::check_self_touch(&mesh)?;
+    self_touch::check_self_touch(&mesh, opts.strict)?;
     let inverted_fixed = orientation::orient_outward(&mut mesh);
     if inverted_fixed {
-        notes.push(format!(
-            "{name}: every face pointed inward; orientation flipped"
-        ));
         adjacency = topology::check_topology(&mesh)?;
     }
+    repairs.inverted_fixed = inverted_fixed;
+    let mut notes = repair::notes(name, &repairs);
     let shells = topology::shell_count(&adjacency);
     if shells > 1 {
         notes.push(format!("{name}: the mesh has {shells} separate shells"));
@@ -181,6 +171,7 @@ fn build_part(name: &str, mut raw: RawMesh, opts: &LoadOptions) -> Result<Part, 
         planar_faces: regions.len(),
         convex_faces: faces.len(),
         inverted_fixed,
+        repairs,
         notes,
     };
     Ok(Part {

@@ -65,35 +65,95 @@ impl RawMesh {
         Ok(())
     }
 
-    /// Merges vertices with exactly equal positions (`-0.0 == 0.0`), keeping the first.
-    pub fn merge_duplicate_vertices(&mut self) {
+    /// Merges vertices with exactly equal positions (`-0.0 == 0.0`), keeping the first;
+    /// returns how many copies were merged.
+    pub fn merge_duplicate_vertices(&mut self) -> usize {
         let mut first: HashMap<[u64; 3], usize> = HashMap::new();
-        let mut remap = Vec::with_capacity(self.vertices.len());
+        let representative: Vec<usize> = self
+            .vertices
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                // Adding 0.0 turns -0.0 into 0.0 so that the bit patterns agree.
+                let key = [
+                    (p.x + 0.0).to_bits(),
+                    (p.y + 0.0).to_bits(),
+                    (p.z + 0.0).to_bits(),
+                ];
+                *first.entry(key).or_insert(i)
+            })
+            .collect();
+        self.merge_into(&representative)
+    }
+
+    /// Merges every vertex `i` into `representative[i]`, which must be a vertex that is
+    /// its own representative and comes no later in the file (`representative[i] <= i`);
+    /// the representative keeps its position, line and number. Returns how many vertices
+    /// were merged away.
+    pub fn merge_into(&mut self, representative: &[usize]) -> usize {
+        let mut new_index = vec![usize::MAX; self.vertices.len()];
         let mut vertices = Vec::new();
         let mut lines = Vec::new();
         let mut labels = Vec::new();
-        for (i, p) in self.vertices.iter().enumerate() {
-            // Adding 0.0 turns -0.0 into 0.0 so that the bit patterns agree.
-            let key = [
-                (p.x + 0.0).to_bits(),
-                (p.y + 0.0).to_bits(),
-                (p.z + 0.0).to_bits(),
-            ];
-            let j = *first.entry(key).or_insert_with(|| {
-                vertices.push(*p);
+        for (i, &r) in representative.iter().enumerate() {
+            if r == i {
+                new_index[i] = vertices.len();
+                vertices.push(self.vertices[i]);
                 lines.push(self.vertex_lines[i]);
                 labels.push(self.source_index[i]);
-                vertices.len() - 1
-            });
-            remap.push(j);
+            } else {
+                new_index[i] = new_index[r];
+            }
         }
         for poly in &mut self.polygons {
             for v in poly.iter_mut() {
-                *v = remap[*v];
+                *v = new_index[*v];
             }
         }
+        let merged = self.vertices.len() - vertices.len();
         self.vertices = vertices;
         self.vertex_lines = lines;
         self.source_index = labels;
+        merged
+    }
+
+    /// For each polygon, whether the file itself names one vertex twice in it (before any
+    /// merging): a malformed face, not a tolerance artefact.
+    pub fn literal_repeats(&self) -> Vec<bool> {
+        self.polygons
+            .iter()
+            .map(|poly| poly.iter().enumerate().any(|(i, v)| poly[..i].contains(v)))
+            .collect()
+    }
+
+    /// Removes the repeated corners that merging gave polygons not flagged in `keep`
+    /// (consecutive equal corners, cyclically), then drops the polygons left with fewer
+    /// than 3 corners (collapsed to an edge or a point). Returns how many were dropped.
+    pub fn clean_polygons(&mut self, keep: &[bool]) -> usize {
+        let mut polygons = Vec::with_capacity(self.polygons.len());
+        let mut origins = Vec::with_capacity(self.origins.len());
+        let mut dropped = 0;
+        for ((mut poly, origin), &keep) in self
+            .polygons
+            .drain(..)
+            .zip(self.origins.drain(..))
+            .zip(keep)
+        {
+            if !keep {
+                poly.dedup();
+                while poly.len() > 1 && poly.first() == poly.last() {
+                    poly.pop();
+                }
+                if poly.len() < 3 {
+                    dropped += 1;
+                    continue;
+                }
+            }
+            polygons.push(poly);
+            origins.push(origin);
+        }
+        self.polygons = polygons;
+        self.origins = origins;
+        dropped
     }
 }

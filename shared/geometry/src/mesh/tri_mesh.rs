@@ -28,14 +28,17 @@ pub(crate) struct TriMesh {
 }
 
 impl TriMesh {
-    /// Triangulates the polygons of `raw` (already in mm and with duplicate positions
-    /// merged), rejecting polygons with a repeated vertex and triangles of zero area.
-    /// Returns the mesh and the number of unused vertices dropped.
+    /// Triangulates the polygons of `raw` (already in mm and with merged vertices),
+    /// rejecting polygons with a repeated vertex. A triangle of zero area (height at most
+    /// the length tolerance) is refused when `refuse_slivers`, else kept and listed in the
+    /// second result, for the sliver repair. Unused vertices are kept (see
+    /// [`Self::drop_unused_vertices`]).
     pub fn from_raw(
         file: &str,
         raw: RawMesh,
         relative_tol: f64,
-    ) -> Result<(Self, usize), MeshError> {
+        refuse_slivers: bool,
+    ) -> Result<(Self, Vec<usize>), MeshError> {
         let diagonal = Tolerance::diagonal(&raw.vertices);
         // A negative or non-finite tolerance means none.
         let relative = if relative_tol.is_finite() {
@@ -61,6 +64,7 @@ impl TriMesh {
         if raw.polygons.is_empty() {
             return Err(mesh.error(MeshErrorKind::Empty, None, "the mesh has no faces"));
         }
+        let mut slivers = Vec::new();
         for (polygon, origin) in raw.polygons.iter().zip(&raw.origins) {
             if let Some(v) = repeated(polygon) {
                 return Err(mesh.error(
@@ -74,20 +78,30 @@ impl TriMesh {
                 ));
             }
             for t in triangulate(&mesh.vertices, polygon, tol.length) {
-                let height = mesh.height(t);
-                if height <= tol.length {
-                    return Err(mesh.error(
-                        MeshErrorKind::DegenerateFace,
-                        origin.line,
-                        format!("face {} has zero area (height {})", origin.face, mm(height)),
-                    ));
+                if mesh.height(t) <= tol.length {
+                    if refuse_slivers {
+                        return Err(mesh.zero_area_error(t, *origin));
+                    }
+                    slivers.push(mesh.triangles.len());
                 }
                 mesh.triangles.push(t);
                 mesh.origins.push(*origin);
             }
         }
-        let dropped = mesh.drop_unused_vertices();
-        Ok((mesh, dropped))
+        Ok((mesh, slivers))
+    }
+
+    /// "face N has zero area (height h)" for triangle `t` of the face at `origin`.
+    pub fn zero_area_error(&self, t: [usize; 3], origin: Origin) -> MeshError {
+        self.error(
+            MeshErrorKind::DegenerateFace,
+            origin.line,
+            format!(
+                "face {} has zero area (height {})",
+                origin.face,
+                mm(self.height(t))
+            ),
+        )
     }
 
     /// The smallest height of triangle `t`.
@@ -95,8 +109,8 @@ impl TriMesh {
         triangle_height(&self.vertices, t)
     }
 
-    /// Removes vertices used by no triangle, renumbering the triangles.
-    fn drop_unused_vertices(&mut self) -> usize {
+    /// Removes vertices used by no triangle, renumbering the triangles; returns how many.
+    pub fn drop_unused_vertices(&mut self) -> usize {
         let mut new_index = vec![usize::MAX; self.vertices.len()];
         for t in &self.triangles {
             for &v in t {

@@ -1,0 +1,2 @@
+//! Load-time bench (filled in below in a later commit).
+fn main() {}
