@@ -172,3 +172,97 @@ pub fn kind_counts(part: &Part) -> (usize, usize, usize) {
         count(SupportKind::ThreeVertex),
     )
 }
+
+/// The folder of the CAD-exported parts (binary STL from OpenSCAD).
+pub fn cad_dir() -> PathBuf {
+    parts_dir().join("cad")
+}
+
+/// Options with `strict` set.
+pub fn strict() -> LoadOptions {
+    LoadOptions {
+        strict: true,
+        ..LoadOptions::default()
+    }
+}
+
+/// Triangles as binary STL bytes, each with its own three corners (a soup).
+pub fn to_binary_stl(triangles: &[[Point3<f64>; 3]]) -> Vec<u8> {
+    let mut bytes = b"binary STL written by the test".to_vec();
+    bytes.resize(80, b' ');
+    bytes.extend((triangles.len() as u32).to_le_bytes());
+    for t in triangles {
+        bytes.extend([0u8; 12]);
+        for p in t {
+            for c in p.iter() {
+                bytes.extend((*c as f32).to_le_bytes());
+            }
+        }
+        bytes.extend([0u8; 2]);
+    }
+    bytes
+}
+
+/// The corners of every triangle of `part`.
+pub fn corners(part: &Part) -> Vec<[Point3<f64>; 3]> {
+    part.triangles
+        .iter()
+        .map(|t| t.map(|v| part.vertices[v]))
+        .collect()
+}
+
+/// A small deterministic generator of numbers in [-1, 1) (no dependency on a crate).
+#[derive(Debug, Clone)]
+pub struct Noise(pub u64);
+
+impl Noise {
+    /// The next number in [-1, 1).
+    pub fn next(&mut self) -> f64 {
+        // SplitMix64.
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// Faces as sorted lists of indices into `reference.vertices` (each corner matched to the
+/// reference vertex within `tol` mm), sorted: equal for two loads of one geometry whose
+/// vertices moved by less than `tol`.
+pub fn face_signature_near(part: &Part, reference: &Part, tol: f64) -> Vec<Vec<usize>> {
+    let mut faces: Vec<Vec<usize>> = part
+        .faces
+        .iter()
+        .map(|f| {
+            let mut ids: Vec<usize> = f
+                .vertices
+                .iter()
+                .map(|&v| {
+                    let p = part.vertices[v];
+                    reference
+                        .vertices
+                        .iter()
+                        .position(|q| (p - q).norm() <= tol)
+                        .unwrap_or(usize::MAX)
+                })
+                .collect();
+            ids.sort();
+            ids
+        })
+        .collect();
+    faces.sort();
+    faces
+}
+
+/// The bounding-box diagonal of the part's vertices.
+pub fn diagonal(part: &Part) -> f64 {
+    let (lo, hi) = part
+        .vertices
+        .iter()
+        .fold((part.vertices[0], part.vertices[0]), |(lo, hi), p| {
+            (lo.inf(p), hi.sup(p))
+        });
+    (hi - lo).norm()
+}
