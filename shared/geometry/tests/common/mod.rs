@@ -8,6 +8,15 @@ use nalgebra::{Point3, Vector3};
 use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_geometry::{Part, SupportKind};
 
+/// The bundled OBJ parts.
+pub const BUNDLED: [&str; 5] = [
+    "tetrahedron.obj",
+    "poly10.obj",
+    "chamfered_block.obj",
+    "dented_octahedron.obj",
+    "ellipsoid136.obj",
+];
+
 /// The folder of the bundled parts.
 pub fn parts_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts")
