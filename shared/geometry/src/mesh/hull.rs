@@ -53,13 +53,14 @@ pub fn convex_hull(points: &[Point3<f64>], eps: f64) -> Vec<[usize; 3]> {
         if start.contains(&p) {
             continue;
         }
-        let (visible, kept): (Vec<_>, Vec<_>) = faces
-            .into_iter()
-            .partition(|(_, plane)| plane.distance(point) > eps);
-        faces = kept;
-        if visible.is_empty() {
+        // In place: most points see few faces, so moving every face (as a partition into
+        // two new lists would) costs more than the test itself on a large hull.
+        let sees = |(_, plane): &([usize; 3], Plane)| plane.distance(point) > eps;
+        if !faces.iter().any(sees) {
             continue;
         }
+        let visible: Vec<_> = faces.iter().filter(|f| sees(f)).copied().collect();
+        faces.retain(|f| !sees(f));
         let edges: HashSet<(usize, usize)> = visible
             .iter()
             .flat_map(|(t, _)| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])

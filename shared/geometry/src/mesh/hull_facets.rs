@@ -1,7 +1,7 @@
 //! Hull facets, the possible bottom supports: coplanar hull triangles merged into facet
 //! polygons and classified as face, edge-and-vertex or three-vertex contacts.
 
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 use nalgebra::{Point2, Vector3};
 
@@ -46,12 +46,14 @@ pub(crate) fn hull_facets(
                 .fold(f64::NEG_INFINITY, f64::max);
             let plane = Plane { normal, offset };
             // The corners of the merged hull triangles, and every other vertex near the plane.
-            let corners: HashSet<usize> = members.iter().flat_map(|&i| hull[i]).collect();
-            let on_plane: Vec<usize> = (0..mesh.vertices.len())
-                .filter(|&v| {
-                    corners.contains(&v) || plane.distance(&mesh.vertices[v]).abs() <= tol.length
-                })
+            // (Ascending: the vertices near the plane, with the corners added after the
+            // scan rather than looked up for every vertex.)
+            let mut on_plane: Vec<usize> = (0..mesh.vertices.len())
+                .filter(|&v| plane.distance(&mesh.vertices[v]).abs() <= tol.length)
+                .chain(members.iter().flat_map(|&i| hull[i]))
                 .collect();
+            on_plane.sort_unstable();
+            on_plane.dedup();
             let vertices = rotate_to_min(planar_hull(mesh, &normal, &on_plane));
             let kind = classifier.kind(&vertices, &normal, &on_plane);
             HullFacet {
