@@ -5,7 +5,7 @@
 pub enum MeshErrorKind {
     /// The file could not be read.
     Io,
-    /// The file name has no extension this crate reads (`.obj`, `.off`, `.stl`).
+    /// The file name has no extension this crate reads (`.obj`, `.off`, `.ply`, `.stl`).
     UnsupportedFormat,
     /// Malformed input: a bad number, a wrong field count, an unknown statement, a vertex
     /// index out of range, a truncated file.
@@ -14,16 +14,19 @@ pub enum MeshErrorKind {
     NonFinite,
     /// The mesh has no triangles.
     Empty,
-    /// A face has a repeated vertex or zero area.
+    /// A face names one vertex twice, or has zero area (under strict loading, or where no
+    /// repair removes it without breaking the surface).
     DegenerateFace,
-    /// An edge is used by only one triangle: the surface is not closed.
+    /// An edge is used by only one triangle: the surface is not closed (a hole or slit
+    /// wider than the weld length).
     OpenSurface,
     /// An edge is used by more than two triangles, or the triangles around a vertex form
     /// more than one fan.
     NonManifold,
     /// Two triangles traverse a shared edge in the same direction.
     InconsistentOrientation,
-    /// Two triangles that share no vertex intersect or touch.
+    /// Two triangles that share no vertex cross (an edge of one passes through the
+    /// other's interior), or, under strict loading, touch.
     SelfTouching,
 }
 

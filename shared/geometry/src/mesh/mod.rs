@@ -1,12 +1,19 @@
-//! Mesh input: OBJ, OFF, STL (ASCII and binary) into a validated [`crate::Part`].
+//! Mesh input: OBJ, OFF, PLY (ASCII and binary), STL (ASCII and binary) into a validated
+//! [`crate::Part`].
 //!
 //! Loading reads the file ([`MeshFormat`] from its extension), converts to mm
-//! ([`Unit`]), merges vertices with equal positions, triangulates polygons (a fan, or ear
-//! clipping for a non-convex polygon) and then checks, each failure a [`MeshErrorKind`]:
-//! parse errors and non-finite coordinates, an empty mesh, degenerate faces, then edge by
-//! edge in file order an open surface, a non-manifold edge or inconsistent orientation,
-//! then non-manifold vertices, then self-touching faces. A mesh whose
-//! faces all point inward is flipped (and says so in [`crate::LoadReport`]). Coplanar
+//! ([`Unit`]) and merges vertices with equal positions. Unless
+//! [`LoadOptions::strict`], it then welds vertices closer than the weld length
+//! ([`LoadOptions::weld_length`]) and drops the faces that this reduces to an edge or a
+//! point. It triangulates polygons (a fan, or ear clipping for a non-convex polygon)
+//! and checks, each failure a [`MeshErrorKind`]: parse errors and non-finite
+//! coordinates, an empty mesh, a face naming one vertex twice, zero-area faces (which,
+//! unless strict, are first removed where the surface stays closed: dropped, or their
+//! short edge collapsed, or their long edge flipped), then edge by edge in file order an
+//! open surface, a non-manifold edge or inconsistent orientation, then non-manifold
+//! vertices, then triangles sharing no vertex that cross (or, under strict, touch). A
+//! mesh whose faces all point inward is flipped. Every repair is counted in
+//! [`crate::Repairs`] and noted in [`crate::LoadReport`]. Coplanar
 //! adjacent triangles are merged into planar faces, non-convex ones split into convex
 //! pieces ([`crate::Face`]), and the facets of the convex hull are classified as bottom
 //! supports ([`crate::HullFacet`]).
