@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{cell_toml, pingrip, pingrip_env, stderr, temp_dir, tetrahedron};
+use common::{cell_toml, pingrip, pingrip_env, stderr, stdout, temp_dir, tetrahedron};
 
 /// Runs `args`, expects exit status 1 and a message containing every one of `needles`.
 fn fails_with(args: &[&str], needles: &[&str]) -> String {
@@ -163,9 +163,48 @@ fn usage_errors_exit_2() {
         vec!["grasps"],
         vec!["grasps", part.to_str().unwrap(), "--grid", "four"],
         vec!["grasps", part.to_str().unwrap(), "--no-such-flag"],
+        vec!["grasps", part.to_str().unwrap(), "--weld-mm=-1"],
+        vec!["grasps", part.to_str().unwrap(), "--weld-tolerance", "NaN"],
+        vec![
+            "grasps",
+            part.to_str().unwrap(),
+            "--strict",
+            "--weld-mm",
+            "0.01",
+        ],
         vec!["no-such-command"],
     ] {
         let out = pingrip(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
     }
+}
+
+#[test]
+fn strict_refuses_what_the_default_accepts_and_reports() {
+    // Two tetrahedra, the corner of one resting on a face of the other: a contact by
+    // default (loaded, two shells noted), a self-touching mesh under --strict.
+    let dir = temp_dir("strict");
+    let touching = dir.join("touching.obj");
+    std::fs::write(
+        &touching,
+        "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\nv 3 3 4\nv 13 3 4\nv 3 13 4\nv 3 3 14\n\
+         f 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\nf 5 7 6\nf 5 6 8\nf 6 7 8\nf 5 8 7\n",
+    )
+    .unwrap();
+    let path = touching.to_str().unwrap();
+    let out = pingrip(&["grasps", path]);
+    let text = stdout(&out);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(text.contains("repairs: none"), "{text}");
+    assert!(
+        text.contains("note:    touching.obj: the mesh has 2 separate shells"),
+        "{text}"
+    );
+    fails_with(
+        &["grasps", path, "--strict"],
+        &[
+            "touching.obj:11",
+            "face 3 and face 5 (line 13) intersect or touch",
+        ],
+    );
 }

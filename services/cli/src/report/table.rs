@@ -4,7 +4,7 @@
 use std::io::{self, Write};
 use std::time::Duration;
 
-use pingrip_geometry::Part;
+use pingrip_geometry::{Part, Repairs};
 use pingrip_planner::GraspSet;
 
 use super::why_none::why_no_grasp;
@@ -58,10 +58,49 @@ pub fn write_part(out: &mut dyn Write, part: &Part) -> io::Result<()> {
         r.convex_faces,
         part.hull.len()
     )?;
+    writeln!(out, "repairs: {}", repairs_line(&r.repairs))?;
     for note in &r.notes {
         writeln!(out, "note:    {note}")?;
     }
     Ok(())
+}
+
+/// The `repairs:` line: each count that is not zero, and the tolerances used.
+pub fn repairs_line(r: &Repairs) -> String {
+    let counts = [
+        (r.vertices_merged, "vertices at equal positions merged"),
+        (r.vertices_welded, "vertices welded"),
+        (r.degenerate_dropped, "collapsed faces dropped"),
+        (r.slivers_collapsed, "slivers collapsed"),
+        (r.slivers_flipped, "slivers flipped"),
+        (r.slivers_removed, "slivers dropped"),
+        (r.unused_vertices, "unused vertices ignored"),
+        (usize::from(r.inverted_fixed), "orientation flipped"),
+    ];
+    let made: Vec<String> = counts
+        .iter()
+        .filter(|(n, _)| *n > 0)
+        .map(|(n, what)| format!("{n} {what}"))
+        .collect();
+    let made = if made.is_empty() {
+        "none".to_owned()
+    } else {
+        made.join(", ")
+    };
+    format!(
+        "{made} (weld {}, zero height {})",
+        length(r.weld_mm),
+        length(r.length_tolerance_mm)
+    )
+}
+
+/// A small length in mm, `0 mm` or three significant digits.
+fn length(mm: f64) -> String {
+    if mm == 0.0 {
+        "0 mm".to_owned()
+    } else {
+        format!("{mm:.3e} mm")
+    }
 }
 
 /// The `cell:`, `gripper:` and `mode:` lines.
