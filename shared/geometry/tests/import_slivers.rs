@@ -154,3 +154,67 @@ fn slivers_in_a_soup_are_removed_after_welding() {
     assert!(fixed.report.repairs.vertices_welded > 0);
     assert_eq!(fixed.faces.len(), part.faces.len());
 }
+
+#[test]
+fn a_fan_of_slivers_along_one_edge_is_removed() {
+    // The edge a b of triangle 0 split on its side at three points, closed on the other
+    // side by a fan of three slivers from a (as tessellators leave at T-junctions).
+    let part = bundled("chamfered_block.obj");
+    let off = 1e-9 * diagonal(&part);
+    for t in [0, 5, 11] {
+        let mut v = part.vertices.clone();
+        let mut tris = part.triangles.clone();
+        let [a, b, c] = tris[t];
+        let normal = (v[b] - v[a]).cross(&(v[c] - v[a])).normalize();
+        let m: Vec<usize> = [0.2, 0.5, 0.7]
+            .iter()
+            .map(|&s| {
+                v.push(v[a] + (v[b] - v[a]) * s + normal * off);
+                v.len() - 1
+            })
+            .collect();
+        tris[t] = [a, m[0], c];
+        tris.extend([[m[0], m[1], c], [m[1], m[2], c], [m[2], b, c]]);
+        tris.extend([[a, b, m[2]], [a, m[2], m[1]], [a, m[1], m[0]]]);
+        let fixed = part_from_triangles("fan", v, tris, &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("triangle {t}: {e}"));
+        assert_eq!(
+            fixed.report.repairs.slivers(),
+            3,
+            "{:?}",
+            fixed.report.repairs
+        );
+        assert_eq!(
+            face_signature_near(&fixed, &part, 1e-9),
+            face_signature_near(&part, &part, 1e-9),
+            "triangle {t}"
+        );
+        check_invariants(&fixed);
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(96))]
+
+    /// A cap anywhere on any edge of the block, off the edge by less than half the
+    /// tolerance either way, is removed and the faces are the block's.
+    #[test]
+    fn any_cap_within_the_tolerance_is_removed(
+        t in 0usize..28,
+        along in 0.05..0.95f64,
+        off in -0.5..0.5f64,
+    ) {
+        let part = bundled("chamfered_block.obj");
+        let t = t % part.triangles.len();
+        let tol = 1e-6 * diagonal(&part);
+        let (v, tris) = with_sliver(&part, t, along, off * tol);
+        let fixed = part_from_triangles("cap", v, tris, &LoadOptions::default());
+        proptest::prop_assert!(fixed.is_ok(), "{:?}", fixed.err().map(|e| e.to_string()));
+        let fixed = fixed.unwrap();
+        proptest::prop_assert_eq!(fixed.report.repairs.slivers(), 1);
+        proptest::prop_assert_eq!(
+            face_signature_near(&fixed, &part, tol),
+            face_signature_near(&part, &part, tol)
+        );
+    }
+}
