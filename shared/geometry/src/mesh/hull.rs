@@ -1,8 +1,9 @@
 //! The 3-D convex hull of a point set, incremental: start from a tetrahedron of extreme
-//! points, add each point outside the current hull by replacing the faces it sees with a
-//! cone over their horizon. Points within the tolerance of the hull are left out.
+//! points, add each point outside the current hull by replacing the faces it sees (the
+//! connected set around the one it sees best) with a cone over their horizon. Points
+//! within the tolerance of the hull are left out.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use nalgebra::Point3;
 
@@ -33,7 +34,7 @@ pub fn convex_hull(points: &[Point3<f64>], eps: f64) -> Vec<[usize; 3]> {
         &nalgebra::center(&points[start[0]], &points[start[1]]),
         &nalgebra::center(&points[start[2]], &points[start[3]]),
     );
-    let mut faces: Vec<([usize; 3], Plane)> = Vec::new();
+    let mut hull = Faces::default();
     for skip in 0..4 {
         let mut t = [0; 3];
         let mut k = 0;
@@ -47,33 +48,108 @@ pub fn convex_hull(points: &[Point3<f64>], eps: f64) -> Vec<[usize; 3]> {
         if face.1.distance(&inside) > 0.0 {
             face = oriented(points, [t[0], t[2], t[1]]);
         }
-        faces.push(face);
+        hull.add(face);
     }
     for (p, point) in points.iter().enumerate() {
         if start.contains(&p) {
             continue;
         }
-        // In place: most points see few faces, so moving every face (as a partition into
-        // two new lists would) costs more than the test itself on a large hull.
-        let sees = |(_, plane): &([usize; 3], Plane)| plane.distance(point) > eps;
-        if !faces.iter().any(sees) {
+        let Some(visible) = hull.visible_from(point, eps) else {
             continue;
-        }
-        let visible: Vec<_> = faces.iter().filter(|f| sees(f)).copied().collect();
-        faces.retain(|f| !sees(f));
-        let edges: HashSet<(usize, usize)> = visible
+        };
+        let horizon: Vec<(usize, usize)> = visible
             .iter()
-            .flat_map(|(t, _)| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .flat_map(|&f| {
+                let t = hull.faces[f].map_or([0; 3], |(t, _)| t);
+                [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]
+            })
+            .filter(|&(a, b)| !hull.edge.get(&(b, a)).is_some_and(|g| visible.contains(g)))
             .collect();
-        for (t, _) in &visible {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                if !edges.contains(&(b, a)) {
-                    faces.push(oriented(points, [a, b, p]));
+        for &f in &visible {
+            hull.remove(f);
+        }
+        for (a, b) in horizon {
+            hull.add(oriented(points, [a, b, p]));
+        }
+        hull.compact_if_sparse();
+    }
+    hull.faces.into_iter().flatten().map(|(t, _)| t).collect()
+}
+
+/// The hull under construction: faces by creation (removed ones `None`) and the face on
+/// each directed edge.
+#[derive(Debug, Default)]
+struct Faces {
+    faces: Vec<Option<([usize; 3], Plane)>>,
+    edge: HashMap<(usize, usize), usize>,
+    removed: usize,
+}
+
+impl Faces {
+    fn add(&mut self, face: ([usize; 3], Plane)) {
+        let t = face.0;
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            self.edge.insert((a, b), self.faces.len());
+        }
+        self.faces.push(Some(face));
+    }
+
+    /// Drops the removed faces once they are the majority (keeping the order), so that
+    /// scans stay proportional to the live hull.
+    fn compact_if_sparse(&mut self) {
+        if 2 * self.removed <= self.faces.len() {
+            return;
+        }
+        let live: Vec<_> = self.faces.drain(..).flatten().collect();
+        self.edge.clear();
+        self.removed = 0;
+        for face in live {
+            self.add(face);
+        }
+    }
+
+    fn remove(&mut self, f: usize) {
+        if let Some((t, _)) = self.faces[f].take() {
+            self.removed += 1;
+            for e in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if self.edge.get(&e) == Some(&f) {
+                    self.edge.remove(&e);
                 }
             }
         }
     }
-    faces.into_iter().map(|(t, _)| t).collect()
+
+    /// The faces that `point` lies more than `eps` above and that are connected through
+    /// edges to the one it lies farthest above, in creation order; `None` if it sees
+    /// none. (Keeping to one connected set keeps the horizon one loop when rounding makes
+    /// a nearly coplanar point "see" scattered faces.)
+    fn visible_from(&self, point: &Point3<f64>, eps: f64) -> Option<Vec<usize>> {
+        let sees = |f: usize| self.faces[f].is_some_and(|(_, plane)| plane.distance(point) > eps);
+        let first = (0..self.faces.len())
+            .filter_map(|f| self.faces[f].map(|(_, plane)| (f, plane.distance(point))))
+            .filter(|&(_, d)| d > eps)
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))?
+            .0;
+        let mut visible = vec![first];
+        let mut seen = HashSet::from([first]);
+        let mut stack = vec![first];
+        while let Some(f) = stack.pop() {
+            let Some((t, _)) = self.faces[f] else {
+                continue;
+            };
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                if let Some(&g) = self.edge.get(&(b, a))
+                    && sees(g)
+                    && seen.insert(g)
+                {
+                    visible.push(g);
+                    stack.push(g);
+                }
+            }
+        }
+        visible.sort_unstable();
+        Some(visible)
+    }
 }
 
 /// Triangle `t` with the plane its counter-clockwise order faces.
