@@ -5,8 +5,9 @@
 
 mod common;
 
-use common::{cad_dir, polygon_area, strict};
+use common::{Noise, cad_dir, corners, polygon_area, strict};
 use pingrip_geometry::Part;
+use pingrip_geometry::mesh::part_from_triangles;
 use pingrip_geometry::mesh::{LoadOptions, MeshErrorKind, MeshFormat, load_part, parse_part};
 
 /// The STL files of deploy/parts/cad, by name, sorted.
@@ -184,5 +185,41 @@ fn a_cad_part_with_an_extra_triangle_on_an_edge_is_non_manifold() {
             err.message().contains(&format!("face {}", recs.len())),
             "{err}"
         );
+    }
+}
+
+#[test]
+fn every_cad_part_as_a_jittered_soup_welds_back_to_the_same_faces() {
+    // What a CAD kernel writing f64 leaves: copies of one vertex a few ulps apart
+    // (-1.4e-15 against 0). Strict loading finds the surface open; welding closes it.
+    for name in cad_files() {
+        let part = load_part(&cad_dir().join(&name), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut noise = Noise(17);
+        let mut vertices = Vec::new();
+        for t in corners(&part) {
+            for p in t {
+                vertices.push(p.map(|c| c * (1.0 + 1e-12 * noise.next()) + 1e-15 * noise.next()));
+            }
+        }
+        let triangles: Vec<[usize; 3]> = (0..part.triangles.len())
+            .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+            .collect();
+        let welded = part_from_triangles(
+            &name,
+            vertices.clone(),
+            triangles.clone(),
+            &LoadOptions::default(),
+        )
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(welded.faces.len(), part.faces.len(), "{name}");
+        assert_eq!(
+            welded.report.planar_faces, part.report.planar_faces,
+            "{name}"
+        );
+        assert_eq!(welded.vertices.len(), part.vertices.len(), "{name}");
+        assert!(welded.report.repairs.vertices_welded > 0, "{name}");
+        let err = part_from_triangles(&name, vertices, triangles, &strict()).expect_err(&name);
+        assert_eq!(err.kind(), MeshErrorKind::OpenSurface, "{name}: {err}");
     }
 }
