@@ -46,6 +46,26 @@ fn inside_by(tri: &[P; 3], n: &Vector3<f64>, x: &P, eps: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::mesh::distance_triangle_triangle::triangle_triangle;
+    use proptest::prelude::*;
+
+    fn triangle() -> impl Strategy<Value = [P; 3]> {
+        prop::array::uniform3((-5.0..5.0f64, -5.0..5.0f64, -5.0..5.0f64))
+            .prop_map(|c| c.map(|(x, y, z)| P::new(x, y, z)))
+    }
+
+    proptest! {
+        /// Twin of the distance: triangles that cross are at distance 0, and crossing is
+        /// symmetric.
+        #[test]
+        fn crossing_triangles_meet(s in triangle(), t in triangle()) {
+            let cross = triangles_cross(&s, &t, 1e-9);
+            prop_assert_eq!(cross, triangles_cross(&t, &s, 1e-9));
+            if cross {
+                prop_assert!(triangle_triangle(&s, &t) <= 1e-9);
+            }
+        }
+    }
 
     fn p(x: f64, y: f64, z: f64) -> P {
         P::new(x, y, z)
