@@ -218,3 +218,39 @@ proptest::proptest! {
         );
     }
 }
+
+#[test]
+fn two_hundred_caps_on_a_cad_part_are_all_removed() {
+    let path = common::cad_dir().join("turned_shaft.stl");
+    let part = load_part(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let off = 1e-9 * diagonal(&part);
+    let mut v = part.vertices.clone();
+    let mut tris = part.triangles.clone();
+    let mut used = std::collections::HashSet::new();
+    let mut caps = 0;
+    for t in (0..part.triangles.len()).step_by(37) {
+        let [a, b, c] = part.triangles[t];
+        // One cap per edge, and none on the triangle across an edge already split.
+        if [a, b, c].iter().any(|x| used.contains(x)) {
+            continue;
+        }
+        used.extend([a, b, c]);
+        let normal = (v[b] - v[a]).cross(&(v[c] - v[a])).normalize();
+        let m = v.len();
+        v.push(v[a] + (v[b] - v[a]) * 0.4 + normal * off);
+        tris[t] = [a, m, c];
+        tris.extend([[m, b, c], [b, m, a]]);
+        caps += 1;
+    }
+    assert!(caps > 150, "{caps}");
+    let fixed = part_from_triangles("shaft", v, tris, &LoadOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        fixed.report.repairs.slivers(),
+        caps,
+        "{:?}",
+        fixed.report.repairs
+    );
+    assert_eq!(fixed.report.planar_faces, part.report.planar_faces);
+    assert_eq!(fixed.faces.len(), part.faces.len());
+}
