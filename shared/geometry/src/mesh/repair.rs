@@ -39,7 +39,7 @@ pub(crate) fn repaired_mesh(
     let fixed = slivers::repair_slivers(&mut mesh, &slivers)?;
     mesh.drop_unused_vertices();
     if let Err(after) = topology::check_topology(&mesh) {
-        // The steps keep every edge they touch sound, but not every vertex fan: a surface
+        // Each step keeps what it touches sound, so this is a belt and braces: a surface
         // that was sound with its slivers and is not without them keeps them, refused.
         return Err(match topology::check_topology(&before) {
             Ok(_) => before.zero_area_error(before.triangles[first], before.origins[first]),

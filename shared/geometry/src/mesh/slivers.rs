@@ -8,8 +8,9 @@
 //!   neighbour across `p q` at `r` and drops the sliver.
 //!
 //! Each step is undone unless every edge it touches is then used exactly once in each
-//! direction (or not at all) and no triangle it changes turns over; a sliver that no step
-//! removes is left for [`repair_slivers`] to refuse with the message of strict loading.
+//! direction (or not at all), the triangles at every vertex it touches form one fan, and
+//! no triangle it changes turns over; a sliver that no step removes is left for
+//! [`repair_slivers`] to refuse with the message of strict loading.
 
 use std::collections::HashMap;
 
@@ -171,8 +172,36 @@ impl<'a> Surgery<'a> {
         )
     }
 
+    /// Whether the live triangles at `v` form one fan, connected across the edges at `v`
+    /// (asked once every touched edge is balanced, so each has one neighbour there).
+    fn one_fan(&self, v: usize) -> bool {
+        let around = &self.at_vertex[v];
+        let Some(&first) = around.first() else {
+            return true;
+        };
+        let mut reached = vec![first];
+        let mut stack = vec![first];
+        while let Some(t) = stack.pop() {
+            let tri = self.tris[t];
+            for k in 0..3 {
+                let (a, b) = edge(tri, k);
+                if a != v && b != v {
+                    continue;
+                }
+                for &u in self.users(b, a) {
+                    if !reached.contains(&u) {
+                        reached.push(u);
+                        stack.push(u);
+                    }
+                }
+            }
+        }
+        reached.len() == around.len()
+    }
+
     /// Removes `remove` and adds `add`, or changes nothing and returns `None` if that
-    /// leaves a touched edge unbalanced or turns a non-sliver new triangle over.
+    /// leaves a touched edge unbalanced, the triangles at a touched vertex in more than
+    /// one fan, or a non-sliver new triangle turned over.
     fn change(&mut self, remove: &[usize], add: &[NewTriangle]) -> Option<Vec<usize>> {
         for &t in remove {
             self.kill(t);
@@ -186,6 +215,12 @@ impl<'a> Surgery<'a> {
             .collect::<Vec<_>>()
             .iter()
             .all(|&(a, b)| self.edge_ok(a, b));
+        let corners: Vec<usize> = remove
+            .iter()
+            .chain(&added)
+            .flat_map(|&t| self.tris[t])
+            .collect();
+        let balanced = balanced && corners.iter().all(|&v| self.one_fan(v));
         let upright = add.iter().all(|&(t, _, normal)| {
             triangle_height(self.vertices, t) <= self.tol || self.unit_normal(t).dot(&normal) > 0.0
         });
