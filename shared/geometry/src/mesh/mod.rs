@@ -1,12 +1,19 @@
-//! Mesh input: OBJ, OFF, STL (ASCII and binary) into a validated [`crate::Part`].
+//! Mesh input: OBJ, OFF, PLY (ASCII and binary), STL (ASCII and binary) into a validated
+//! [`crate::Part`].
 //!
 //! Loading reads the file ([`MeshFormat`] from its extension), converts to mm
-//! ([`Unit`]), merges vertices with equal positions, triangulates polygons (a fan, or ear
-//! clipping for a non-convex polygon) and then checks, each failure a [`MeshErrorKind`]:
-//! parse errors and non-finite coordinates, an empty mesh, degenerate faces, then edge by
-//! edge in file order an open surface, a non-manifold edge or inconsistent orientation,
-//! then non-manifold vertices, then self-touching faces. A mesh whose
-//! faces all point inward is flipped (and says so in [`crate::LoadReport`]). Coplanar
+//! ([`Unit`]) and merges vertices with equal positions. Unless
+//! [`LoadOptions::strict`], it then welds vertices closer than the weld length
+//! ([`LoadOptions::weld_length`]) and drops the faces that this reduces to an edge or a
+//! point. It triangulates polygons (a fan, or ear clipping for a non-convex polygon)
+//! and checks, each failure a [`MeshErrorKind`]: parse errors and non-finite
+//! coordinates, an empty mesh, a face naming one vertex twice, zero-area faces (which,
+//! unless strict, are first removed where the surface stays closed: dropped, or their
+//! short edge collapsed, or their long edge flipped), then edge by edge in file order an
+//! open surface, a non-manifold edge or inconsistent orientation, then non-manifold
+//! vertices, then triangles sharing no vertex that cross (or, under strict, touch). A
+//! mesh whose faces all point inward is flipped. Every repair is counted in
+//! [`crate::Repairs`] and noted in [`crate::LoadReport`]. Coplanar
 //! adjacent triangles are merged into planar faces, non-convex ones split into convex
 //! pieces ([`crate::Face`]), and the facets of the convex hull are classified as bottom
 //! supports ([`crate::HullFacet`]).
@@ -30,16 +37,21 @@ mod options;
 mod orientation;
 mod parse_obj;
 mod parse_off;
+mod parse_ply;
 mod parse_stl;
 mod planar_regions;
 mod plane;
 mod raw;
+mod repair;
 mod self_touch;
+mod slivers;
 mod support_kind;
 mod text;
 mod topology;
 mod tri_mesh;
+mod triangle_crossing;
 mod triangulate;
+mod weld;
 
 use std::path::Path;
 
@@ -51,7 +63,6 @@ pub use options::{LoadOptions, MeshFormat, ParseUnitError, Unit};
 
 use crate::part::{Face, LoadReport, Part};
 use raw::{Origin, RawMesh};
-use tri_mesh::TriMesh;
 
 /// Reads and validates the mesh file at `path`, its format taken from the extension.
 /// Messages name the file by its file name.
@@ -76,6 +87,7 @@ pub fn parse_part(
         MeshFormat::Obj => parse_obj::parse_obj(name, &String::from_utf8_lossy(bytes))?,
         MeshFormat::Off => parse_off::parse_off(name, &String::from_utf8_lossy(bytes))?,
         MeshFormat::Stl => parse_stl::parse_stl(name, bytes)?,
+        MeshFormat::Ply => parse_ply::parse_ply(name, bytes)?,
     };
     let scale = opts.unit.to_mm();
     for p in &mut raw.vertices {
@@ -133,32 +145,17 @@ pub fn part_from_triangles(
     build_part(name, raw, opts)
 }
 
-/// Validation, orientation, planar faces and hull facets of a mesh read in mm.
-fn build_part(name: &str, mut raw: RawMesh, opts: &LoadOptions) -> Result<Part, MeshError> {
-    let mut notes = Vec::new();
-    let read = raw.vertices.len();
-    raw.merge_duplicate_vertices();
-    if raw.vertices.len() < read {
-        notes.push(format!(
-            "{name}: {} vertices at repeated positions merged",
-            read - raw.vertices.len()
-        ));
-    }
-    let (mut mesh, dropped) = TriMesh::from_raw(name, raw, opts.coplanar_tolerance)?;
-    if dropped > 0 {
-        notes.push(format!(
-            "{name}: {dropped} vertices used by no face ignored"
-        ));
-    }
+/// Repairs, validation, orientation, planar faces and hull facets of a mesh read in mm.
+fn build_part(name: &str, raw: RawMesh, opts: &LoadOptions) -> Result<Part, MeshError> {
+    let (mut mesh, mut repairs) = repair::repaired_mesh(name, raw, opts)?;
     let mut adjacency = topology::check_topology(&mesh)?;
-    self_touch::check_self_touch(&mesh)?;
+    self_touch::check_self_touch(&mesh, opts.strict)?;
     let inverted_fixed = orientation::orient_outward(&mut mesh);
     if inverted_fixed {
-        notes.push(format!(
-            "{name}: every face pointed inward; orientation flipped"
-        ));
         adjacency = topology::check_topology(&mesh)?;
     }
+    repairs.inverted_fixed = inverted_fixed;
+    let mut notes = repair::notes(name, &repairs);
     let shells = topology::shell_count(&adjacency);
     if shells > 1 {
         notes.push(format!("{name}: the mesh has {shells} separate shells"));
@@ -181,6 +178,7 @@ fn build_part(name: &str, mut raw: RawMesh, opts: &LoadOptions) -> Result<Part, 
         planar_faces: regions.len(),
         convex_faces: faces.len(),
         inverted_fixed,
+        repairs,
         notes,
     };
     Ok(Part {
