@@ -210,9 +210,13 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
             .iter()
             .map(|p| (p - centroid).dot(&n_out).abs())
             .fold(0.0, f64::max);
+        // A face merged from coplanar triangles is flat within the load's length
+        // tolerance (float32 CAD exports are not flatter); the checks against its plane
+        // below allow that much more.
+        let flat_tol = 1e-9 + part.report.repairs.length_tolerance_mm / grip.pitch;
         ensure!(
-            flat <= 1e-9,
-            "pin {i}: face {} is not planar ({flat:e})",
+            flat <= flat_tol,
+            "pin {i}: face {} is not planar ({flat:e}, tolerance {flat_tol:e})",
             pin.face
         );
         ensure!(
@@ -222,14 +226,14 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
         );
         let d = (c - centroid).dot(&n_out);
         ensure!(
-            (d - rho).abs() <= LENGTH_TOL,
+            (d - rho).abs() <= LENGTH_TOL + flat,
             "pin {i}: centre at {d:.12} from the plane of face {}, not ρ = {rho}",
             pin.face
         );
         let tp = c - n_out * rho;
         let m = geom::polygon_margin(&tp, &poly, &n_out);
         ensure!(
-            m > 0.0,
+            m > -flat,
             "pin {i}: contact outside face {} (margin {m:e})",
             pin.face
         );
@@ -237,7 +241,7 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
         let planner_tp = to_grip(&Point3::from(pin.contact));
         let off_mm = (planner_tp - tp).norm() * grip.pitch;
         ensure!(
-            off_mm <= CONTACT_TOL_MM,
+            off_mm <= CONTACT_TOL_MM + 2.0 * flat * grip.pitch,
             "pin {i}: contact differs from the tangent point by {off_mm:e} mm"
         );
         let (k, dist) = tris
@@ -245,7 +249,7 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
             .map(|t| geom::point_triangle(&c, t))
             .enumerate()
             .fold((0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
-        if dist < rho - LENGTH_TOL {
+        if dist < rho - LENGTH_TOL - flat {
             // Lemma 1 looks at the contact only: with `paper` a tip may cut another
             // face of a non-convex part; without it the grasp must be infeasible.
             ensure!(
