@@ -109,8 +109,10 @@ pub struct CellConfigArg {
 /// `pingrip submit`.
 #[derive(Debug, Args)]
 pub struct SubmitArgs {
-    /// The part (OBJ or STL, mm).
-    pub part: PathBuf,
+    /// The part, read and repaired here as by the offline commands (any format, --unit,
+    /// --strict, --weld-*); the cell receives it as an OBJ in mm.
+    #[command(flatten)]
+    pub part: PartArgs,
     /// The cell and gripper overrides.
     #[command(flatten)]
     pub gripper: GripperArgs,

@@ -2,7 +2,7 @@
 //! `demo`, which starts one, runs the bundled tetrahedron end to end and stops it.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
@@ -74,26 +74,31 @@ pub fn status(arg: &CellConfigArg, out: &mut dyn Write) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn part_format(path: &Path) -> anyhow::Result<PartFormat> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("obj") => Ok(PartFormat::Obj),
-        Some("stl") => Ok(PartFormat::Stl),
-        _ => bail!("{}: the cell takes OBJ or STL parts", path.display()),
+/// The validated part as OBJ text in mm (its triangles, outward): what the cell's
+/// services read, whatever format and unit the file had.
+fn obj_text(part: &pingrip_geometry::Part) -> Vec<u8> {
+    use std::fmt::Write as _;
+    let mut s = String::with_capacity(40 * (part.vertices.len() + part.triangles.len()));
+    for v in &part.vertices {
+        let _ = writeln!(s, "v {:?} {:?} {:?}", v.x, v.y, v.z);
     }
+    for t in &part.triangles {
+        let _ = writeln!(s, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1);
+    }
+    s.into_bytes()
 }
 
 /// `pingrip submit PART`: a job to the running cell; waits for its graph.
 pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let cell = args.gripper.resolve()?;
-    let bytes =
-        std::fs::read(&args.part).with_context(|| format!("reading {}", args.part.display()))?;
-    let format = part_format(&args.part)?;
+    let part = args.part.load(cell.coplanar_tolerance)?;
+    for note in &part.report.notes {
+        writeln!(out, "note:    {note}")?;
+    }
+    let bytes = obj_text(&part);
+    let format = PartFormat::Obj;
     let name = args
+        .part
         .part
         .file_name()
         .map_or_else(|| "part".into(), |n| n.to_string_lossy().into_owned());
@@ -199,4 +204,30 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
         bail!("the cell did not stop cleanly");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::obj_text;
+    use pingrip_geometry::mesh::{LoadOptions, MeshFormat, load_part, parse_part};
+
+    /// What `submit` sends for a CAD STL reads back in the cell as the same part.
+    #[test]
+    fn a_submitted_part_reads_back_as_the_same_part() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../deploy/parts/cad/minkowski_box.stl");
+        let part = load_part(&path, &LoadOptions::default()).expect("the fixture loads");
+        let sent = obj_text(&part);
+        let back = parse_part(
+            "minkowski_box.stl",
+            &sent,
+            MeshFormat::Obj,
+            &LoadOptions::default(),
+        )
+        .expect("the cell reads it");
+        assert_eq!(back.vertices, part.vertices);
+        assert_eq!(back.triangles, part.triangles);
+        assert_eq!(back.faces.len(), part.faces.len());
+        assert_eq!(back.hull.len(), part.hull.len());
+    }
 }
