@@ -10,8 +10,12 @@ use nalgebra::Vector3;
 use pingrip_geometry::polygon::{ConvexPolygon, Edges};
 use pingrip_geometry::{Part, SupportKind};
 
-/// Smallest w-component of an outward face normal for the face to take a pin.
-pub const PIN_FACE_MIN_NW: f64 = 1e-9;
+/// Smallest w-component of an outward face normal for the face to take a pin. A face
+/// closer to vertical than this is vertical: on a CAD export a wall perpendicular to a
+/// bottom comes out tilted by float32 noise (1e-8), and its projection on the support
+/// plane is then a sliver too thin for the in-face test (a contact 0.7 mm off the face
+/// passed it). A pin pressing such a face pushes sideways only and holds nothing.
+pub const PIN_FACE_MIN_NW: f64 = 1e-6;
 
 /// A face that can take a pin, in the object frame of one bottom, grown by the pin radius.
 #[derive(Debug, Clone)]

@@ -24,7 +24,8 @@ fn apply(map: &EquilibriumMap, i: usize, p: [f64; 2]) -> Vector3<f64> {
 }
 
 /// Face `i`'s projection (three grown face polygons `faces`, the support polygon), or
-/// `None` when W is degenerate (flat) and the caller should use the LP method. Every
+/// `None` when W is degenerate (flat), or its computed hull leaves a vertex sum outside,
+/// and the caller should use the LP method. Every
 /// half-plane of the result is widened by `slack`
 /// ([`PROJECTION_SLACK`](crate::equilibrium::PROJECTION_SLACK) in the planner,
 /// 0 for the exact polygon), and the result lies within `faces[i]` widened so.
@@ -61,11 +62,7 @@ pub fn exact_projection(
     }
     let centre = pts.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / pts.len() as f64;
     let (c0, c1) = (l_col(map, i, 0), l_col(map, i, 1));
-    let mut poly = if slack > 0.0 {
-        faces[i].offset(slack)
-    } else {
-        faces[i].clone()
-    };
+    let mut planes = Vec::with_capacity(tris.len());
     for t in tris {
         let (a, b, c) = (pts[t[0]].coords, pts[t[1]].coords, pts[t[2]].coords);
         let mut n = (b - a).cross(&(c - a));
@@ -77,7 +74,24 @@ pub fn exact_projection(
         if n.dot(&(centre - a)) > 0.0 {
             n = -n;
         }
-        let off = n.dot(&a);
+        planes.push((n, n.dot(&a)));
+    }
+    // On a thin W rounding can leave a hull facet that some vertex sum lies outside of;
+    // clipping by it would cut valid contacts away. Such a hull is not trusted: the
+    // caller falls back to the LP projection.
+    let tol = 1e-9 * extent;
+    if planes
+        .iter()
+        .any(|(n, off)| pts.iter().any(|p| n.dot(&p.coords) > off + tol))
+    {
+        return None;
+    }
+    let mut poly = if slack > 0.0 {
+        faces[i].offset(slack)
+    } else {
+        faces[i].clone()
+    };
+    for (n, off) in planes {
         let v = [c0.dot(&n), c1.dot(&n)];
         let vl = v[0].hypot(v[1]);
         if vl <= 1e-12 {

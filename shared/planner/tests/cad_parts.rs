@@ -81,10 +81,13 @@ fn the_enumeration_equals_the_walk_over_every_quadruple() {
     }
 }
 
-/// The fixtures whose grasps all verify. On the filleted block 58 of 35 424 grasps (K = 4)
-/// put a contact up to 0.67 mm outside its face: a planner defect on faces merged from
-/// float32 triangles, open as its own issue, so that part is left out here.
-const VERIFIED: [(&str, u32); 3] = [("wedge.stl", 6), ("bracket.stl", 4), ("bracket.stl", 5)];
+/// The fixtures verified (the filleted block once caught pins on walls a float32 tilt
+/// of 1e-8 made "face up": contacts 0.7 mm off their face; see PIN_FACE_MIN_NW).
+const VERIFIED: [(&str, u32); 3] = [
+    ("wedge.stl", 6),
+    ("bracket.stl", 5),
+    ("filleted_block.stl", 4),
+];
 
 #[test]
 fn every_grasp_of_the_cad_parts_passes_the_verifier() {

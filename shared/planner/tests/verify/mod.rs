@@ -310,9 +310,11 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
         ss += mu[i] / l * (-b * q + a * r);
     }
     let (amp, alpha) = (cc.hypot(ss), ss.atan2(cc));
+    // α = atan2(S, C) is known to about (rounding of C and S) / A: on a nearly degenerate
+    // triple (A ~ 1e-7 on a CAD part) that is more than 1e-9.
     ensure!(
-        (g.theta - alpha).sin().abs() <= 1e-9 && (g.theta - alpha).cos() < 0.0,
-        "θ = {} is not α + π (α = {alpha})",
+        (g.theta - alpha).sin().abs() <= 1e-9 + 1e-14 / amp && (g.theta - alpha).cos() < 0.0,
+        "θ = {} is not α + π (α = {alpha}, A = {amp:e})",
         g.theta
     );
     let closed_ntkn = amp * mm * (g.theta - alpha).cos();
