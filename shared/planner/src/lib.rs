@@ -9,6 +9,7 @@
 pub mod artifact;
 pub mod dominance;
 pub mod equilibrium;
+pub mod equilibrium_bound;
 pub mod frame;
 pub mod graph;
 pub mod grasp;

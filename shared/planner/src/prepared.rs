@@ -2,6 +2,7 @@
 //! and the grown pin faces, in grid units.
 
 use crate::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
+use crate::equilibrium_bound::may_balance;
 use crate::frame::BottomFrame;
 use crate::grasp::units::Quadruple;
 use crate::gripper::Gripper;
@@ -134,7 +135,8 @@ impl PreparedPart {
             .sum::<usize>() as u64
     }
 
-    /// Step (1) of quadruple `q`: the μ test, the equilibrium feasibility LP (clarabel)
+    /// Step (1) of quadruple `q`: the μ test, the equilibrium feasibility LP (clarabel,
+    /// after the cheap bound of [`may_balance`])
     /// and the projection of the equilibrium polytope on each face (exact, by
     /// [`exact_projection`]; the clarabel support-function projection where W is flat).
     /// Computed on each call: nothing is kept per quadruple.
@@ -149,6 +151,13 @@ impl PreparedPart {
                 };
             };
             let map = EquilibriumMap::new(faces, mu);
+            if !may_balance(&bottom.support, faces, &map) {
+                return QuadEquilibrium {
+                    mu: Some(mu),
+                    map: Some(map),
+                    shrunk: None,
+                };
+            }
             let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
             let grown = faces.map(|f| &f.polygon);
             let shrunk = lp.feasible().map(|_| {
