@@ -14,8 +14,11 @@ use crate::gripper::Gripper;
 use crate::prepared::PreparedPart;
 use std::time::Instant;
 
-/// The sample is about one part in this many of the total cost.
+/// The sample is about one unit in this many.
 pub const SAMPLE_SHARE: u64 = 64;
+
+/// The sample stops after this long (or 2 % of the time budget, if less).
+pub const SAMPLE_SECONDS: f64 = 5.0;
 
 /// An enumeration's estimated size.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,10 +77,17 @@ pub fn estimate(
     let samples = (units.len() as u64).div_ceil(SAMPLE_SHARE).max(1);
     let stride = (units.len() as u64 / samples).max(1) as usize;
     let t = Instant::now();
+    let cap = opts
+        .budget
+        .max_seconds
+        .map_or(SAMPLE_SECONDS, |s| (s * 0.02).min(SAMPLE_SECONDS));
     let (mut sampled_cost, mut sampled_grasps) = (0u64, 0u64);
     for &u in units.iter().skip(stride / 2).step_by(stride) {
         sampled_cost += plan.units[u].cost;
         sampled_grasps += run.unit_grasps(u).len() as u64;
+        if t.elapsed().as_secs_f64() > cap {
+            break; // a rougher estimate, from the units sampled so far
+        }
     }
     let scale = cost as f64 / sampled_cost.max(1) as f64;
     let grasps = (sampled_grasps as f64 * scale).round() as u64;

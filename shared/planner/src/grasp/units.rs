@@ -3,8 +3,9 @@
 //! A unit is a bottom and the first (lowest) pin face of a triple: its triples are the
 //! [`BottomTriples::triples_of`] that face. Units are listed in (bottom, face) order and
 //! a grasp records its unit's index, so grasps merged from shards by that index come out
-//! in one order whatever the sharding. The cost of a unit is estimated by the number of
-//! partner pairs it will look at, `C(partners, 2)`, and shards take units by that cost.
+//! in one order whatever the sharding. The cost of a unit is estimated by the pairs of
+//! later faces it may look at, `C(later faces, 2)` (no pair test: the plan is made in
+//! time linear in the faces), and shards take units by that cost.
 
 use super::reach::PinReach;
 use super::triples::BottomTriples;
@@ -27,7 +28,7 @@ pub struct Unit {
     pub bottom: u32,
     /// Index of the first pin face within the bottom.
     pub first: u32,
-    /// Estimated cost: the partner pairs the unit looks at (0: it has no triple).
+    /// Estimated cost: the pairs of later pin faces (0: the unit has no triple).
     pub cost: u64,
 }
 
@@ -44,14 +45,15 @@ pub struct WorkPlan {
 }
 
 impl WorkPlan {
-    /// Lists the units of `prep` for a `k`×`k` plate (one pass of the pair test).
+    /// Lists the units of `prep` for a `k`×`k` plate.
     pub fn new(prep: &PreparedPart, k: u32) -> Self {
         let reach = PinReach::new(k);
         let bottoms: Vec<BottomTriples> = prep.bottoms.iter().map(BottomTriples::new).collect();
         let mut units = Vec::new();
         for (b, search) in bottoms.iter().enumerate() {
-            for i in 0..search.len() {
-                let m = search.partners(&reach, i).len() as u64;
+            let n = search.len();
+            for i in 0..n {
+                let m = (n - 1 - i) as u64;
                 units.push(Unit {
                     bottom: b as u32,
                     first: i as u32,
