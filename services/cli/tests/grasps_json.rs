@@ -67,7 +67,7 @@ fn schema_and_field_names() {
     assert_keys(
         s,
         &["grasps", "prototypes", "feasible_grasps", "per_bottom"],
-        &[],
+        &["partial"],
     );
     let per_bottom = s["per_bottom"].as_array().expect("per_bottom is a list");
     assert_eq!(per_bottom.len(), 4, "a tetrahedron has 4 bottom supports");
@@ -305,4 +305,34 @@ fn json_to_stdout_puts_the_summary_on_stderr() {
     serde_json::from_slice::<Value>(&out.stdout).expect("stdout is only JSON");
     let err = stderr(&out);
     assert!(err.contains("bottom") && err.contains("P+S"), "{err}");
+}
+
+/// A limit ends the run with its results marked partial, in the JSON and the summary,
+/// and a run within its limits says `partial: null`.
+#[test]
+fn a_limit_marks_the_results_partial() {
+    let whole = grasps_json(&[]);
+    assert!(whole["summary"]["partial"].is_null());
+    let total = u(&whole["summary"]["grasps"]);
+    let part = tetrahedron();
+    let out = pingrip(&[
+        "grasps",
+        part.to_str().expect("utf-8 path"),
+        "--max-grasps",
+        "10",
+        "--json",
+        "-",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let doc: Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let p = &doc["summary"]["partial"];
+    assert_eq!(p["limit"], "grasps", "{p}");
+    assert!(u(&p["units_done"]) < u(&p["units_total"]), "{p}");
+    let kept = u(&doc["summary"]["grasps"]);
+    assert!(kept < total, "{kept} of {total} grasps kept");
+    assert!(
+        stderr(&out).contains("PARTIAL: stopped by the grasp limit"),
+        "{}",
+        stderr(&out)
+    );
 }

@@ -70,6 +70,9 @@ pub struct SummaryJson {
     pub feasible_grasps: u64,
     /// One entry per bottom support.
     pub per_bottom: Vec<BottomJson>,
+    /// `null`, or which limit ended the run early and how much of it was done (the
+    /// grasps and counts are then those of the finished work units).
+    pub partial: Option<pingrip_planner::grasp::budget::Partial>,
 }
 
 /// Counts of one bottom support.
@@ -296,6 +299,7 @@ impl<'a> GraspsDoc<'a> {
                 prototypes: set.prototypes() as u64,
                 feasible_grasps: set.feasible() as u64,
                 per_bottom: set.per_bottom.iter().map(BottomJson::new).collect(),
+                partial: set.partial,
             },
             grasps: GraspsSeq {
                 grasps: &set.grasps,
