@@ -79,21 +79,7 @@ pub fn enumerate_every_triple(
         levels: gripper.height_levels,
         step: gripper.step(),
     };
-    let mut per_bottom: Vec<super::BottomSummary> = prep
-        .bottoms
-        .iter()
-        .enumerate()
-        .map(|(i, b)| super::BottomSummary {
-            bottom: i as u32,
-            kind: b.kind,
-            normal: [b.normal.x, b.normal.y, b.normal.z],
-            grasps: 0,
-            feasible_grasps: 0,
-            prototypes: 0,
-            candidates: Default::default(),
-            rejections: Default::default(),
-        })
-        .collect();
+    let mut per_bottom = super::BottomSummary::blank(prep);
     let mut grasps = Vec::new();
     // One first face at a time: memory holds one face's quadruples, not the part's.
     for (b, bottom) in prep.bottoms.iter().enumerate() {
@@ -130,12 +116,7 @@ pub fn enumerate_every_triple(
             }
         }
     }
-    let mut protos: Vec<_> = grasps.iter().map(|g| (g.bottom, g.prototype())).collect();
-    protos.sort_unstable();
-    protos.dedup();
-    for (b, _) in protos {
-        per_bottom[b as usize].prototypes += 1;
-    }
+    super::BottomSummary::count_prototypes(&mut per_bottom, &grasps);
     GraspSet {
         grasps,
         per_bottom,

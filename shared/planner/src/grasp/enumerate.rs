@@ -203,22 +203,7 @@ impl<'a> Enumeration<'a> {
     /// triple tallies count every triple of the bottom (from the normals alone), also the
     /// triples no unit had to examine.
     fn combine(&self, results: Vec<UnitResult>) -> GraspSet {
-        let mut per_bottom: Vec<BottomSummary> = self
-            .prep
-            .bottoms
-            .iter()
-            .enumerate()
-            .map(|(i, b)| BottomSummary {
-                bottom: i as u32,
-                kind: b.kind,
-                normal: [b.normal.x, b.normal.y, b.normal.z],
-                grasps: 0,
-                feasible_grasps: 0,
-                prototypes: 0,
-                candidates: Default::default(),
-                rejections: Default::default(),
-            })
-            .collect();
+        let mut per_bottom = BottomSummary::blank(self.prep);
         let mut examined_spanning = vec![0u64; per_bottom.len()];
         let mut grasps = Vec::new();
         for r in results {
@@ -244,12 +229,7 @@ impl<'a> Enumeration<'a> {
             let skipped = spanning.saturating_sub(examined_spanning[s.bottom as usize]);
             s.rejections.grid_too_small += skipped;
         }
-        let mut protos: Vec<_> = grasps.iter().map(|g| (g.bottom, g.prototype())).collect();
-        protos.sort_unstable();
-        protos.dedup();
-        for (b, _) in protos {
-            per_bottom[b as usize].prototypes += 1;
-        }
+        BottomSummary::count_prototypes(&mut per_bottom, &grasps);
         GraspSet {
             grasps,
             per_bottom,

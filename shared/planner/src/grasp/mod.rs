@@ -200,6 +200,36 @@ pub struct BottomSummary {
     pub rejections: Rejections,
 }
 
+impl BottomSummary {
+    /// One summary per bottom of `prep`, every count 0.
+    pub(crate) fn blank(prep: &crate::PreparedPart) -> Vec<BottomSummary> {
+        prep.bottoms
+            .iter()
+            .enumerate()
+            .map(|(i, b)| BottomSummary {
+                bottom: i as u32,
+                kind: b.kind,
+                normal: [b.normal.x, b.normal.y, b.normal.z],
+                grasps: 0,
+                feasible_grasps: 0,
+                prototypes: 0,
+                candidates: Default::default(),
+                rejections: Default::default(),
+            })
+            .collect()
+    }
+
+    /// Sets each summary's `prototypes` to the distinct prototypes of its bottom.
+    pub(crate) fn count_prototypes(per_bottom: &mut [BottomSummary], grasps: &[Grasp]) {
+        let mut protos: Vec<_> = grasps.iter().map(|g| (g.bottom, g.prototype())).collect();
+        protos.sort_unstable();
+        protos.dedup();
+        for (b, _) in protos {
+            per_bottom[b as usize].prototypes += 1;
+        }
+    }
+}
+
 /// Every grasp of a part on a gripper, with per-bottom counts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GraspSet {
