@@ -153,11 +153,20 @@ impl ConvexPolygon {
             0 => f64::NEG_INFINITY,
             1 => -dot(sub(p, self.pts[0]), sub(p, self.pts[0])).sqrt(),
             2 => -point_segment_distance(p, self.pts[0], self.pts[1]),
-            _ => self
-                .halfplanes()
-                .iter()
-                .map(|(n, c)| c - dot(*n, p))
-                .fold(f64::INFINITY, f64::min),
+            n => {
+                // The edge lines of `halfplanes`, without building the list (this runs in
+                // the enumeration's inner loops).
+                let mut best = f64::INFINITY;
+                for i in 0..n {
+                    let a = self.pts[i];
+                    let e = sub(self.pts[(i + 1) % n], a);
+                    let len = dot(e, e).sqrt();
+                    if len > 0.0 {
+                        best = best.min((e[1] * (a[0] - p[0]) - e[0] * (a[1] - p[1])) / len);
+                    }
+                }
+                best
+            }
         }
     }
 

@@ -158,15 +158,26 @@ impl PreparedPart {
                     shrunk: None,
                 };
             }
-            let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
             let grown = faces.map(|f| &f.polygon);
-            let shrunk = lp.feasible().map(|_| {
-                [0, 1, 2].map(|i| {
-                    let p = exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK)
-                        .unwrap_or_else(|| lp.project(i));
-                    p.intersect(&faces[i].polygon.offset(SHRINK_SLACK))
+            let exact = [0, 1, 2]
+                .map(|i| exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK));
+            let shrunk = if let [Some(a), Some(b), Some(c)] = &exact {
+                // The polytope is empty exactly when a projection is; the widened ones
+                // are supersets, so an empty one proves it and no LP is needed.
+                let p = [a, b, c];
+                (!p.iter().any(|p| p.pts.is_empty()))
+                    .then(|| [0, 1, 2].map(|i| p[i].intersect(&faces[i].polygon.offset(SHRINK_SLACK))))
+            } else {
+                let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
+                lp.feasible().map(|_| {
+                    let [a, b, c] = exact;
+                    let mut exact = [a, b, c];
+                    [0, 1, 2].map(|i| {
+                        let p = exact[i].take().unwrap_or_else(|| lp.project(i));
+                        p.intersect(&faces[i].polygon.offset(SHRINK_SLACK))
+                    })
                 })
-            });
+            };
             QuadEquilibrium {
                 mu: Some(mu),
                 map: Some(map),

@@ -18,6 +18,7 @@ use pingrip_geometry::polygon::{ConvexPolygon, P2, point_segment_distance};
 use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use pingrip_planner::grasp::units::all_quadruples;
 use pingrip_planner::projection::exact_projection;
+use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::{Gripper, PreparedPart};
 
 /// Distance from `p` to a convex polygon (0 inside, up to 1e-12).
@@ -31,57 +32,82 @@ fn distance(poly: &ConvexPolygon, p: P2) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Compares the exact projections of the positively spanning quadruples of `prep`
+/// (every `every`-th one, at most `cap`) with the LP twins; returns how many were compared.
+fn compare(name: &str, prep: &PreparedPart, every: usize, cap: usize) -> usize {
+    let mut compared = 0;
+    let spanning = all_quadruples(prep)
+        .enumerate()
+        .filter(|(_, q)| positive_mu(prep.faces(*q).1).is_some())
+        .step_by(every)
+        .take(cap);
+    for (qi, q) in spanning {
+        let (bottom, faces) = prep.faces(q);
+        let mu = positive_mu(faces).expect("filtered on μ");
+        let map = EquilibriumMap::new(faces, mu);
+        let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
+        let grown = faces.map(|f| &f.polygon);
+        let feasible = lp.feasible().is_some();
+        for i in 0..3 {
+            let at = format!("{name} quadruple {qi} face {i}");
+            let Some(exact) = exact_projection(&bottom.support, grown, &map, i, 0.0) else {
+                continue; // no polygon among W's summands: the planner uses the LP itself
+            };
+            if !feasible {
+                assert!(
+                    exact.area().abs() < 1e-9,
+                    "{at}: LP infeasible, exact projection not empty"
+                );
+                continue;
+            }
+            let widened = exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK)
+                .expect("W has a polygon summand");
+            for p in &exact.pts {
+                let d = lp.distance(i, *p).expect("feasible");
+                assert!(
+                    d < 1e-6,
+                    "{at}: exact vertex {p:?} is {d} from the projection"
+                );
+                assert!(
+                    widened.inside_distance(*p) > 0.0,
+                    "{at}: exact vertex {p:?} outside the widened polygon {widened:?}"
+                );
+            }
+            let numeric = lp.project(i);
+            for p in &numeric.pts {
+                let d = distance(&exact, *p);
+                assert!(
+                    d < 1e-5,
+                    "{at}: LP vertex {p:?} is {d} from the exact projection"
+                );
+            }
+            compared += 1;
+        }
+    }
+    compared
+}
+
 #[test]
 fn exact_projection_matches_the_lp_projection() {
     let mut compared = 0;
     for name in common::SMALL_PARTS {
         let part = common::load(name);
         let prep = PreparedPart::new(&part, &Gripper::default());
-        for (qi, q) in all_quadruples(&prep).enumerate() {
-            let (bottom, faces) = prep.faces(q);
-            let Some(mu) = positive_mu(faces) else {
-                continue;
-            };
-            let map = EquilibriumMap::new(faces, mu);
-            let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
-            let grown = faces.map(|f| &f.polygon);
-            let feasible = lp.feasible().is_some();
-            for i in 0..3 {
-                let at = format!("{name} quadruple {qi} face {i}");
-                let Some(exact) = exact_projection(&bottom.support, grown, &map, i, 0.0) else {
-                    continue; // flat W: the planner falls back to the LP itself
-                };
-                if !feasible {
-                    assert!(
-                        exact.area().abs() < 1e-9,
-                        "{at}: LP infeasible, exact projection not empty"
-                    );
-                    continue;
-                }
-                let widened = exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK)
-                    .expect("W is not flat");
-                for p in &exact.pts {
-                    let d = lp.distance(i, *p).expect("feasible");
-                    assert!(
-                        d < 1e-6,
-                        "{at}: exact vertex {p:?} is {d} from the projection"
-                    );
-                    assert!(
-                        widened.inside_distance(*p) > 0.0,
-                        "{at}: exact vertex {p:?} outside the widened polygon {widened:?}"
-                    );
-                }
-                let numeric = lp.project(i);
-                for p in &numeric.pts {
-                    let d = distance(&exact, *p);
-                    assert!(
-                        d < 1e-5,
-                        "{at}: LP vertex {p:?} is {d} from the exact projection"
-                    );
-                }
-                compared += 1;
-            }
-        }
+        compared += compare(name, &prep, 1, usize::MAX);
     }
     assert!(compared > 50, "too few projections compared: {compared}");
+}
+
+/// The same on CAD parts (float32 STL: thin faces, near-parallel edges, mirrored faces),
+/// on a sample of their quadruples.
+#[test]
+fn exact_projection_matches_the_lp_projection_on_cad_parts() {
+    let mut compared = 0;
+    for name in ["filleted_block.stl", "minkowski_box.stl", "bracket.stl"] {
+        let path = common::part_path("cad").join(name);
+        let part = load_part(&path, &LoadOptions::default()).expect("the fixture loads");
+        let prep = PreparedPart::new(&part, &Gripper::default());
+        compared += compare(name, &prep, 23, 600);
+    }
+    assert!(compared > 300, "too few projections compared: {compared}");
 }

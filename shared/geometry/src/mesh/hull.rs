@@ -1,9 +1,10 @@
 //! The 3-D convex hull of a point set, incremental: start from a tetrahedron of extreme
 //! points, add each point outside the current hull by replacing the faces it sees (the
 //! connected set around the one it sees best) with a cone over their horizon. Points
-//! within the tolerance of the hull are left out.
+//! within the tolerance of the hull are left out. (The planner builds one small hull per
+//! face triple, so the edge map uses a fast non-keyed hash.)
 
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap, FxHashSet};
 
 use nalgebra::Point3;
 
@@ -81,7 +82,7 @@ pub fn convex_hull(points: &[Point3<f64>], eps: f64) -> Vec<[usize; 3]> {
 #[derive(Debug, Default)]
 struct Faces {
     faces: Vec<Option<([usize; 3], Plane)>>,
-    edge: HashMap<(usize, usize), usize>,
+    edge: FxHashMap<(usize, usize), usize>,
     removed: usize,
 }
 
@@ -131,7 +132,8 @@ impl Faces {
             .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))?
             .0;
         let mut visible = vec![first];
-        let mut seen = HashSet::from([first]);
+        let mut seen = FxHashSet::default();
+        seen.insert(first);
         let mut stack = vec![first];
         while let Some(f) = stack.pop() {
             let Some((t, _)) = self.faces[f] else {

@@ -1,7 +1,7 @@
 //! Steps (1)–(4) of the grasp planner for one bottom and one face triple.
 
 use super::lemma1::{self, Failure, Orientation};
-use super::shell::{Shell, Window, shell_points, two_shell_points};
+use super::shell::{Shell, Window, shell_points, two_shell_count, two_shell_points};
 use super::units::Quadruple;
 use super::{Candidates, Pruning, Rejections};
 use crate::equilibrium::{EquilibriumMap, positive_mu};
@@ -70,6 +70,28 @@ fn shell_between(a: &ConvexPolygon, b: &ConvexPolygon, centre: (i64, i64)) -> Sh
     }
 }
 
+/// Number of pin-position triples that survive shell pruning for face regions `g`: the
+/// count of [`for_each_shell_candidate`], by spans of rows.
+fn count_shell_candidates(g: [&ConvexPolygon; 3], k: u32) -> u64 {
+    let s12 = shell_between(g[0], g[1], (0, 0));
+    let s13 = shell_between(g[0], g[2], (0, 0));
+    let s23_radii = shell_between(g[1], g[2], (0, 0));
+    let w2 = Window::second_pin(k);
+    let mut n = 0;
+    shell_points(&s12, &w2, |q2, r2| {
+        if (q2, r2) == (0, 0) {
+            return;
+        }
+        let s23 = Shell {
+            centre: (q2, r2),
+            ..s23_radii
+        };
+        let w3 = Window::third_pin(k, (q2, r2));
+        n += two_shell_count(&s13, &s23, &w3, [(0, 0), (q2, r2)]);
+    });
+    n
+}
+
 /// Visits the pin-position triples that survive shell pruning for face regions `g`.
 fn for_each_shell_candidate(
     g: [&ConvexPolygon; 3],
@@ -78,12 +100,17 @@ fn for_each_shell_candidate(
 ) {
     let s12 = shell_between(g[0], g[1], (0, 0));
     let s13 = shell_between(g[0], g[2], (0, 0));
+    // The radii between faces 2 and 3 do not depend on where pin 2 sits.
+    let s23_radii = shell_between(g[1], g[2], (0, 0));
     let w2 = Window::second_pin(k);
     shell_points(&s12, &w2, |q2, r2| {
         if (q2, r2) == (0, 0) {
             return;
         }
-        let s23 = shell_between(g[1], g[2], (q2, r2));
+        let s23 = Shell {
+            centre: (q2, r2),
+            ..s23_radii
+        };
         two_shell_points(&s13, &s23, &Window::third_pin(k, (q2, r2)), |q3, r3| {
             if (q3, r3) != (0, 0) && (q3, r3) != (q2, r2) {
                 f((q2, r2), (q3, r3));
@@ -123,7 +150,7 @@ pub fn run(prep: &PreparedPart, q: Quadruple, d: Discrete, pruning: Pruning) -> 
     res.mu = Some(mu);
     let grown = faces.map(|f| &f.polygon);
     res.candidates.none = window_triples(d.k);
-    for_each_shell_candidate(grown, d.k, |_, _| res.candidates.shell += 1);
+    res.candidates.shell = count_shell_candidates(grown, d.k);
     if res.candidates.shell == 0 && pruning != Pruning::None {
         // No pin triple of the grown faces fits the window: the shrunk faces (a subset)
         // give none either, so the equilibrium LPs are not needed.
@@ -136,9 +163,7 @@ pub fn run(prep: &PreparedPart, q: Quadruple, d: Discrete, pruning: Pruning) -> 
     };
     let shrunk = &eq.shrunk;
     if let Some(s) = shrunk {
-        for_each_shell_candidate([&s[0], &s[1], &s[2]], d.k, |_, _| {
-            res.candidates.projection_shell += 1
-        });
+        res.candidates.projection_shell = count_shell_candidates([&s[0], &s[1], &s[2]], d.k);
     } else {
         res.rejections.no_equilibrium = 1;
     }
@@ -244,4 +269,33 @@ fn height_polygon(
         (faces[0].c - g[2][0] * o.q[2][0] - g[2][1] * o.q[2][1] - faces[2].c) / step,
     ];
     Some((f, m, t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn polygon(c: (f64, f64), pts: &[(f64, f64)]) -> ConvexPolygon {
+        let pts: Vec<[f64; 2]> = pts.iter().map(|p| [c.0 + p.0, c.1 + p.1]).collect();
+        ConvexPolygon::hull_of(&pts)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        /// The span count is the visiting walk's count, on random faces of every size
+        /// from a sliver to wider than the plate.
+        #[test]
+        fn span_count_matches_the_walk(
+            k in 2u32..9,
+            centres in prop::array::uniform3((-6.0f64..6.0, -6.0f64..6.0)),
+            shapes in prop::array::uniform3(prop::collection::vec((-2.0f64..2.0, -2.0f64..2.0), 1..5)),
+        ) {
+            let g: Vec<ConvexPolygon> = (0..3).map(|i| polygon(centres[i], &shapes[i])).collect();
+            let g = [&g[0], &g[1], &g[2]];
+            let mut walked = 0u64;
+            for_each_shell_candidate(g, k, |_, _| walked += 1);
+            prop_assert_eq!(count_shell_candidates(g, k), walked);
+        }
+    }
 }

@@ -119,6 +119,31 @@ pub fn shell_points(shell: &Shell, w: &Window, mut visit: impl FnMut(i64, i64)) 
 
 /// Visits every integer point of `a ∩ b ∩ window`, row by row.
 pub fn two_shell_points(a: &Shell, b: &Shell, w: &Window, mut visit: impl FnMut(i64, i64)) {
+    two_shell_spans(a, b, w, |r, lo, hi| {
+        for q in lo..=hi {
+            visit(q, r);
+        }
+    });
+}
+
+/// Number of integer points of `a ∩ b ∩ window` other than the points of `exclude`: the
+/// count of [`two_shell_points`] without visiting the points one by one.
+pub fn two_shell_count(a: &Shell, b: &Shell, w: &Window, exclude: [(i64, i64); 2]) -> u64 {
+    let mut n = 0u64;
+    two_shell_spans(a, b, w, |r, lo, hi| {
+        n += (hi - lo + 1) as u64;
+        for (i, &(q, rr)) in exclude.iter().enumerate() {
+            let repeated = exclude[..i].contains(&(q, rr));
+            if rr == r && (lo..=hi).contains(&q) && !repeated {
+                n -= 1;
+            }
+        }
+    });
+    n
+}
+
+/// The spans `(row, lo, hi)` of the integer points of `a ∩ b ∩ window`, row by row.
+fn two_shell_spans(a: &Shell, b: &Shell, w: &Window, mut visit: impl FnMut(i64, i64, i64)) {
     let r0 =
         w.r0.max((a.centre.1 as f64 - a.rmax).ceil() as i64)
             .max((b.centre.1 as f64 - b.rmax).ceil() as i64);
@@ -126,17 +151,16 @@ pub fn two_shell_points(a: &Shell, b: &Shell, w: &Window, mut visit: impl FnMut(
         w.r1.min((a.centre.1 as f64 + a.rmax).floor() as i64)
             .min((b.centre.1 as f64 + b.rmax).floor() as i64);
     let (mut sa, mut sb) = ([(0, 0); 2], [(0, 0); 2]);
-    let mut ab: Vec<(i64, i64)> = Vec::with_capacity(4);
+    let mut ab = [(0, 0); 4];
     for r in r0..=r1 {
         let na = row_spans(a, r, &mut sa);
         let nb = row_spans(b, r, &mut sb);
-        ab.clear();
-        intersect_spans(&sa[..na], &sb[..nb], |lo, hi| ab.push((lo, hi)));
-        intersect_spans(&ab, &[(w.q0, w.q1)], |lo, hi| {
-            for q in lo..=hi {
-                visit(q, r);
-            }
+        let mut n = 0;
+        intersect_spans(&sa[..na], &sb[..nb], |lo, hi| {
+            ab[n] = (lo, hi);
+            n += 1;
         });
+        intersect_spans(&ab[..n], &[(w.q0, w.q1)], |lo, hi| visit(r, lo, hi));
     }
 }
 
@@ -167,6 +191,10 @@ mod tests {
             prop_assert_eq!(&got, &want);
             let mut got2 = vec![];
             two_shell_points(&a, &b, &w, |q, r| got2.push((q, r)));
+            for exclude in [[(0, 0), (ex, ey)], [(0, 0), (0, 0)], [(cx, cy), (cx + 1, cy)]] {
+                let kept = want2.iter().filter(|p| !exclude.contains(p)).count() as u64;
+                prop_assert_eq!(two_shell_count(&a, &b, &w, exclude), kept);
+            }
             prop_assert_eq!(got2, want2);
         }
     }
