@@ -14,8 +14,8 @@ pub const KEEP_BYTES: i32 = 32 << 20;
 /// after job and keeps its peak instead. Other C libraries: a no-op.
 ///
 /// For the job services (grasp-enum, graph-build) only: in path-search it put 0.1 % of
-/// warm plan queries at ≈ 680 µs (BENCHMARKS.md, IPC), so the latency services keep
-/// glibc's defaults.
+/// warm plan queries at ≈ 680 µs (BENCHMARKS.md, "The plan query: the floor and the
+/// p99"), so the latency services keep glibc's defaults.
 pub fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt(3) with documented parameters, before the threads that allocate.

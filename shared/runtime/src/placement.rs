@@ -1,8 +1,9 @@
 //! Where a thread starts a burst of work. Two one-thread shards woken by the same job
 //! notification can land on the same core while the other idles: the second then
 //! waits for the first's enumeration, or for the next load balance, a few milliseconds
-//! (BENCHMARKS.md, IPC, seventh session). A hop moves the caller once onto a given core
-//! and then lets it go anywhere again, so the scheduler can still move it.
+//! (BENCHMARKS.md, "The demo job: what each design choice bought"). A hop moves the
+//! caller once onto a given core and then lets it go anywhere again, so the scheduler
+//! can still move it.
 
 /// Moves the calling thread onto CPU `index % n` of the `n` CPUs it may run on, then
 /// allows it every one of them again. Returns the CPU it moved to, or `None` when it

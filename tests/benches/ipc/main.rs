@@ -85,7 +85,7 @@ use restart::{restart_graph_build, restart_path_search};
 /// How long the machine settles before each measured job (cell and in-process alike). A
 /// cell job submitted the moment the in-process run returned met the end of that run:
 /// its median was 1–2 ms above the same job 5 ms later, the in-process median 0.5 ms
-/// (BENCHMARKS.md, IPC, seventh session).
+/// (BENCHMARKS.md, "IPC", "Method").
 const SETTLE: Duration = Duration::from_millis(5);
 
 /// The cell's and the in-process jobs alternate in blocks of this many
