@@ -2,16 +2,17 @@
 //! gripper messages.
 use iceoryx2::prelude::ZeroCopySend;
 
-/// Planar pose of the part relative to the gripper (metres, radians).
+/// Planar pose of the part in the gripper frame: x, y in millimetres on the plate
+/// (pin (q, r) sits at (q, r) · pitch), θ in radians about the plate normal.
 #[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
 #[repr(C)]
 #[type_name("pingrip::Pose2")]
 pub struct Pose2 {
-    /// x translation.
+    /// x translation (mm, along q).
     pub x: f64,
-    /// y translation.
+    /// y translation (mm, along r).
     pub y: f64,
-    /// Rotation about the jaw normal.
+    /// Rotation about the plate normal (rad).
     pub theta: f64,
 }
 

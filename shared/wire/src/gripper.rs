@@ -4,24 +4,25 @@ use iceoryx2::prelude::ZeroCopySend;
 use crate::grasp::Pose2;
 use crate::header::WireHeader;
 
-/// Geometry of the pin-array gripper (lengths in metres).
+/// Geometry of the pin-array gripper: a K×K grid of pins over a bare plate, lengths in
+/// millimetres (as in `deploy/cell.toml`). The speeds are not on the wire.
 #[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
 #[repr(C)]
 #[type_name("pingrip::GripperParams")]
 pub struct GripperParams {
-    /// K: pins per row of a jaw's hexagonal array.
+    /// K: pins per side of the K×K grid.
     pub k: u32,
-    /// Number of discrete pin height levels.
+    /// H: number of discrete pin extensions, 0..H−1.
     pub height_levels: u32,
-    /// Distance between neighbouring pins.
+    /// Distance between neighbouring pins (mm).
     pub pitch: f64,
-    /// Pin radius.
+    /// Radius of the spherical pin tip and of the shaft (mm).
     pub pin_radius: f64,
-    /// Height difference between two levels.
+    /// Extension per step (mm).
     pub height_step: f64,
-    /// Smallest jaw opening.
+    /// Smallest jaw separation the actuator reaches (mm).
     pub jaw_min: f64,
-    /// Largest jaw opening.
+    /// Largest jaw separation the actuator reaches (mm).
     pub jaw_max: f64,
 }
 
@@ -37,8 +38,8 @@ pub struct GripperState {
     pub step: u32,
     /// 1 while a step is executing, else 0.
     pub moving: u32,
-    /// Current jaw opening.
+    /// Current jaw separation (mm).
     pub jaw_opening: f64,
-    /// Current part pose.
+    /// Current part pose (mm, rad).
     pub pose: Pose2,
 }

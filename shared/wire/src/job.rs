@@ -11,9 +11,9 @@ use crate::text::ChildName;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
 pub enum PartFormat {
-    /// Wavefront OBJ text.
+    /// Wavefront OBJ text, coordinates in mm.
     Obj = 1,
-    /// STL, ASCII or binary.
+    /// STL, ASCII or binary, coordinates in mm.
     Stl = 2,
 }
 

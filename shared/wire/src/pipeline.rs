@@ -52,7 +52,8 @@ pub struct PinDetail {
 pub struct GraspDetail {
     /// Bottom support index.
     pub bottom: u32,
-    /// Face quadruple index (the shard merge key).
+    /// Index of the work unit (bottom and first pin face) that found it: the shard
+    /// merge key, as the planner's `Grasp::quadruple`.
     pub quadruple: u32,
     /// The three pins.
     pub pins: [PinDetail; 3],
@@ -70,7 +71,7 @@ pub struct GraspDetail {
     pub cop: [f64; 2],
     /// Jaw separation with the absolute heights (mm).
     pub jaw_mm: f64,
-    /// Height offset for execution.
+    /// Added to the normalised extensions for execution (most clearance).
     pub height_offset: i32,
     /// 1 when feasible.
     pub feasible: u32,

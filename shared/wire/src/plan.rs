@@ -31,9 +31,9 @@ pub struct PlanRequest {
 #[repr(C)]
 #[type_name("pingrip::PinRef")]
 pub struct PinRef {
-    /// Axial hex coordinate q.
+    /// Grid column q, 0..K−1.
     pub q: i32,
-    /// Axial hex coordinate r.
+    /// Grid row r, 0..K−1.
     pub r: i32,
 }
 
@@ -42,11 +42,11 @@ pub struct PinRef {
 #[repr(C)]
 #[type_name("pingrip::PinSetting")]
 pub struct PinSetting {
-    /// Axial hex coordinate q.
+    /// Grid column q, 0..K−1.
     pub q: i32,
-    /// Axial hex coordinate r.
+    /// Grid row r, 0..K−1.
     pub r: i32,
-    /// Absolute height level.
+    /// Absolute extension in steps, 0..H−1 (0 = retracted).
     pub h: u32,
     /// Zero.
     pub reserved: u32,
@@ -65,11 +65,11 @@ pub struct PlanStep {
     pub retract: [PinRef; MAX_STEP_PINS],
     /// Pins to set afterwards.
     pub set: [PinSetting; MAX_STEP_PINS],
-    /// Jaw opening to open to before the pins move.
+    /// Jaw separation to open to before the pins move (δ*′, mm).
     pub open_to: f64,
-    /// Jaw opening to close to after the pins moved.
+    /// Jaw separation to close to after the pins moved (δ′0, mm).
     pub close_to: f64,
-    /// Part pose after the step.
+    /// Part pose after the step (mm, rad; gripper frame).
     pub pose_after: Pose2,
 }
 
