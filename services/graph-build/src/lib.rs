@@ -12,9 +12,11 @@
 //! path (path-search, asked for a `built` graph whose artifact is not there yet, waits
 //! for it).
 //!
-//! **Restart.** Batches live in memory only, but every shard is also in the job store
-//! (written by grasp-enum right after it publishes, before its `pending-<i>` mark
-//! goes), so a restarted graph-build reloads the stored shards of unfinished jobs,
+//! **Restart.** Batches live in memory only, but every shard also reaches the job store:
+//! grasp-enum writes its file once the job's graph is published, or `--persist-after-ms`
+//! (250 ms) after publishing the shard at the latest, and only then removes its
+//! `pending-<i>` mark. A restarted graph-build reloads the stored shards of unfinished
+//! jobs (a shard not yet written is picked up by the sweep below once its file is in),
 //! republishes a graph whose artifact is saved but not marked published, rebuilds (and
 //! republishes) one that was published but not yet saved, and ignores batches of jobs
 //! marked published. Batches that never arrive (discarded

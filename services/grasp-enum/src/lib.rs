@@ -3,8 +3,9 @@
 //! Instance `i` of `N` (from the supervisor, `PINGRIP_INSTANCE`/`PINGRIP_INSTANCE_COUNT`)
 //! takes every job from `pingrip/jobs`, validates it (schema version, size limit,
 //! gripper, mesh; a rejection goes back as a `Failed` [`JobEvent`](pingrip_wire::pipeline::JobEvent)),
-//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i` (on a
-//! worker: started as soon as the job is validated, overlapping the store writes; on
+//! stores it ([`store`]), enumerates its share of the work units (a bottom and the first
+//! pin face of its triples, dealt out to the shards by estimated cost:
+//! `pingrip_planner::grasp::units::WorkPlan::shard`) (on a worker: started as soon as the job is validated, overlapping the store writes; on
 //! the loop: once stored), publishes them as
 //! zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job, shard,
 //! seq/total, `LAST` on the last batch; a shard without grasps sends one empty batch),

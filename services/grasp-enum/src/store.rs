@@ -5,7 +5,7 @@
 //! |---|---|---|
 //! | `job.json`, `part` | grasp-enum (first shard to accept) | the validated job |
 //! | `pending-<i>` | grasp-enum shard `i` | shard `i` accepted the job and has not yet published and stored its shard |
-//! | `shard-<i>-of-<n>.bin` | grasp-enum shard `i` | the complete shard (postcard; written right after publishing it, before `pending-<i>` goes) |
+//! | `shard-<i>-of-<n>.bin` | grasp-enum shard `i` | the complete shard (postcard), written on a background thread once the job is `published`, or `--persist-after-ms` (250 ms) after publishing the shard at the latest; `pending-<i>` goes after it |
 //! | `built` | graph-build | the graph is built and about to go out; its artifact follows |
 //! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::graph::persist`), saved after publishing |
 //! | `published` | graph-build | the graph went out on `pingrip/graph` and its artifact is saved |
@@ -14,7 +14,8 @@
 //! file, and rewriting identical content (a restarted shard) is harmless.
 //!
 //! Finished jobs (published, no shard pending) beyond the newest few are removed by
-//! [`JobStore::prune`]: graph-build calls it after each artifact it saves.
+//! [`JobStore::prune`]: graph-build calls it after each artifact it saves and, while its
+//! saver is idle, at its once-a-second sweep.
 use std::path::{Path, PathBuf};
 
 use pingrip_geometry::Part;
