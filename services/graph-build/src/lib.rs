@@ -75,10 +75,10 @@ pub const KEEP_JOBS: usize = 32;
 /// few milliseconds).
 pub const LOOP_MERGE_MAX: usize = 1 << 16;
 
-/// Default of [`GraphBuildConfig::loop_build_max`]: a bound of 1 Mi nodes. The IPC
-/// bench's job (the tetrahedron's 4 244 grasps on a 4×4 plate: bound 68 Ki, 35 Ki
-/// nodes) builds in 10 ms, the demo's (the deployed 8×8 plate: bound 272 Ki, 200 Ki
-/// nodes) in 20 ms: far inside any heartbeat deadline.
+/// Default of [`GraphBuildConfig::loop_build_max`]: a bound of 1 Mi nodes. It takes in
+/// the IPC bench's job (the tetrahedron's 4 244 grasps on a 4×4 plate: bound 68 Ki,
+/// 35 Ki nodes) and the demo's (the deployed 8×8 plate: bound 272 Ki, 200 Ki nodes),
+/// whose builds stay far inside any heartbeat deadline.
 pub const LOOP_BUILD_MAX: usize = 1 << 20;
 
 impl GraphBuildConfig {

@@ -251,9 +251,8 @@ pub fn to_grasps_here(order: &[Item<'_>]) -> Vec<Grasp> {
 
 /// The planner grasps of `order`, each converted or copied once.
 pub fn to_grasps(order: &[Item<'_>]) -> Vec<Grasp> {
-    // The copy goes to memory no cache holds (graph-build: 1.3 MB for the demo's job).
-    // On both cores, graph-build's `merged_us` had medians of 0.59 ms instead of 0.78
-    // (two IPC bench runs each, 15 jobs).
+    // The copy goes to memory no cache holds (graph-build: 1.3 MB for the demo's job), so
+    // splitting it over both cores shortens the merge (BENCHMARKS.md, "IPC").
     if order.len() < PARALLEL_COPY_MIN {
         return to_grasps_here(order);
     }

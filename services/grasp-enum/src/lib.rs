@@ -13,8 +13,8 @@
 //! published (the store's `published` mark: its artifact is saved, so graph-build and
 //! the clients are done with the job), or [`GraspEnumConfig::persist_after`] after
 //! publishing at the latest. Written at once, the file took the cores that the rest of
-//! the job needed (graph-build's loop, its merge, the client's copy of the graph): about
-//! 1 ms a job on two cores, even at `SCHED_IDLE`.
+//! the job needed (graph-build's loop, its merge, the client's copy of the graph), even
+//! at `SCHED_IDLE`.
 //!
 //! **Restart.** Before acknowledging a job, the shard records `pending-<i>` in the job
 //! store; the mark goes only once the shard is published *and* its file written. A
@@ -77,12 +77,11 @@ pub struct GraspEnumConfig {
     pub persist_after: std::time::Duration,
 }
 
-/// Default of [`GraspEnumConfig::batch_size`]: 4 096 grasps, 1.2 MB. A shard of the
-/// demo's job is one batch instead of 25-28 of 128: one loan, send and wake-up each,
-/// and graph-build converts it in one go. The shard phase of the IPC bench's demo job
-/// went from 5.6-5.9 to 5.0 ms (medians of 15, two alternating runs each). The publisher's
-/// pool reserves the space for every queued batch, but iceoryx2 reuses freed samples
-/// first, so only the batches in flight occupy memory: 1 MB per publisher after 40 jobs.
+/// Default of [`GraspEnumConfig::batch_size`]: 4 096 grasps, 1.2 MB, so that a shard of
+/// the demo's job is one batch: one loan, send and wake-up, and graph-build converts it
+/// in one go (BENCHMARKS.md, "The demo job: what each design choice bought"). The
+/// publisher's pool reserves the space for every queued batch, but iceoryx2 reuses freed
+/// samples first, so only the batches in flight occupy memory.
 pub const BATCH_SIZE: usize = 4096;
 
 /// Default of [`GraspEnumConfig::persist_after`].

@@ -1,14 +1,15 @@
 //! A new job's shard enumerated on the service loop, work unit by work unit, for about
-//! [`STEP`] per poll: no thread to start before the enumeration (median 0.13–0.15 ms
-//! here, the new thread waiting for a core) and no wake-up of the loop before the
-//! publish, while the loop still heartbeats, accepts jobs and sees a stop between
-//! steps. An instance with an enumeration pool of more than one thread enumerates on
-//! its worker instead (so does a restarted job, which may republish its stored shard).
+//! [`STEP`] per poll: no thread to start before the enumeration (a new thread waits for
+//! a core) and no wake-up of the loop before the publish, while the loop still
+//! heartbeats, accepts jobs and sees a stop between steps. An instance with an
+//! enumeration pool of more than one thread enumerates on its worker instead (so does a
+//! restarted job, which may republish its stored shard).
 //!
 //! Both shards' loops wake on the same job notification and could land on one core, the
-//! second then waiting 2–4 ms for the first's enumeration or the next load balance (one
-//! job in ten). So shard i first hops onto core i ([`pingrip_runtime::hop_to_cpu`]: not
-//! a pin, the scheduler may move it on): the start skew's p90 fell from 2.07 to 0.26 ms.
+//! second then waiting for the first's enumeration or the next load balance. So shard i
+//! first hops onto core i ([`pingrip_runtime::hop_to_cpu`]: not a pin, the scheduler may
+//! move it on). What both choices bought is in BENCHMARKS.md ("The demo job: what each
+//! design choice bought").
 use std::time::{Duration, Instant};
 
 use pingrip_planner::grasp::enumerate::Enumeration;

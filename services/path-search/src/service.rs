@@ -176,8 +176,8 @@ impl PathSearch {
     ///
     /// The wire steps are built in a local buffer and copied into the loan in one go:
     /// the loan's cache lines were last read by the client on another core, and writing
-    /// the steps there field by field took a cross-core miss per line (2.1 µs of a
-    /// warm query, against 0.8 µs for build + copy).
+    /// the steps there field by field took a cross-core miss per line (BENCHMARKS.md,
+    /// "The plan query: the floor and the p99").
     fn reply(&self, active: &Active, started: Instant, result: Result<Plan, QueryError>) {
         let req = *active.payload();
         let job = req.graph_id;

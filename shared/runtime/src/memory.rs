@@ -10,12 +10,12 @@ pub const KEEP_BYTES: i32 = 32 << 20;
 ///
 /// A job allocates a few MB per phase (grasp lists, regions, CSR) and frees them. By
 /// default glibc maps each such block fresh and unmaps it on free, so every job page-faults
-/// its memory in again (≈ 0.5 µs a page here, a millisecond per job). A service runs job
-/// after job and keeps its peak instead. Other C libraries: a no-op.
+/// its memory in again, on the job's path. A service runs job after job and keeps its
+/// peak instead. Other C libraries: a no-op.
 ///
-/// For the job services (grasp-enum, graph-build) only: in path-search it put 0.1 % of
-/// warm plan queries at ≈ 680 µs (BENCHMARKS.md, "The plan query: the floor and the
-/// p99"), so the latency services keep glibc's defaults.
+/// For the job services (grasp-enum, graph-build) only: in path-search it lengthened the
+/// tail of warm plan queries (BENCHMARKS.md, "The plan query: the floor and the p99"),
+/// so the latency services keep glibc's defaults.
 pub fn keep_freed_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: mallopt(3) with documented parameters, before the threads that allocate.

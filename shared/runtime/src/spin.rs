@@ -11,11 +11,11 @@ pub fn drain(listener: &Listener<Ipc>) -> Result<u64, RuntimeError> {
     listener.try_wait(|_| {}).map_err(iox_err("drain listener"))
 }
 
-/// Calls `poll` until it yields a value: first busy for `spin_budget` (the guide's
-/// measurements: p99 2 µs polling vs 184 µs through the event socket), then blocking on
-/// `wakeup` (the paired event service) in short slices until `timeout`. Returns
-/// `Ok(None)` on timeout. Blocking slices are short (≤ 10 ms) so a lost notification
-/// costs at most one slice.
+/// Calls `poll` until it yields a value: first busy for `spin_budget` (polling sees an
+/// answer within microseconds, a wake-up through the event socket costs far more at the
+/// tail), then blocking on `wakeup` (the paired event service) in short slices until
+/// `timeout`. Returns `Ok(None)` on timeout. Blocking slices are short (≤ 10 ms) so a
+/// lost notification costs at most one slice.
 ///
 /// ```no_run
 /// # fn demo(listener: &iceoryx2::port::listener::Listener<pingrip_runtime::Ipc>) {

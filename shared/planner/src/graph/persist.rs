@@ -4,9 +4,9 @@
 //!
 //! Sections: `grasps` (the graph's grasps, postcard), `offsets` and `targets` (the CSR).
 //! Nodes, layers and the regions (maximal ICS) are re-derived from the grasps: both are
-//! deterministic, and computing the regions again (≈ 7 ms for 6 600 grasps) is faster
-//! than decoding them (they are most of the bytes). The loaded CSR is checked against
-//! the node count.
+//! deterministic, and computing the regions again is faster than decoding them (they
+//! are most of the bytes; BENCHMARKS.md, "3. The manipulation graph"). The loaded CSR is
+//! checked against the node count.
 
 use super::ManipulationGraph;
 use super::csr::Csr;
