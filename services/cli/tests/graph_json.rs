@@ -1,6 +1,6 @@
 //! `pingrip graph --json`: the schema `pingrip/graph@1`, its counts against each other,
-//! against the grasps of `pingrip grasps` and against the node layout of NOTES.md
-//! ((K − W)(K − Hgt) shifts per grasp).
+//! against the grasps of `pingrip grasps` and against the node layout of
+//! docs/CONVENTIONS.md, "Manipulation graph" ((K − W)(K − Hgt) shifts per grasp).
 
 mod common;
 

@@ -2,8 +2,8 @@
 //! (section 2 of Sudsang–Ponce), their inescapable configuration-space regions, the
 //! manipulation graph and shortest in-hand manipulation plans (section 3).
 //!
-//! Internally every length is in grid units (pin pitch = 1); the conventions are those
-//! of `NOTES.md`, summarised in the README.
+//! Internally every length is in grid units (pin pitch = 1); units, frames, what is
+//! counted and when two grasps are the same are in `docs/CONVENTIONS.md`.
 #![warn(missing_docs)]
 
 pub mod artifact;

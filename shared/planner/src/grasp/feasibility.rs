@@ -1,7 +1,8 @@
-//! Physical feasibility beyond the paper (NOTES.md, "What the paper ignores"): the top
-//! plate and the retracted pins clear the part, pin tips and shafts do not hit a
-//! non-convex part, and the jaw stays within the actuator's range. Absolute heights are
-//! the relative ones plus the largest offset that keeps max h <= H − 1 (most clearance).
+//! Physical feasibility beyond the paper (docs/CONVENTIONS.md, "Physical feasibility"):
+//! the top plate and the retracted pins clear the part, pin tips and shafts do not hit
+//! a non-convex part, and the jaw stays within the actuator's range. Absolute heights
+//! are the relative ones plus the largest offset that keeps max h <= H − 1 (most
+//! clearance).
 
 use crate::gripper::Gripper;
 use crate::prepared::{Bottom, PreparedPart};

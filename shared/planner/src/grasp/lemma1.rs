@@ -1,5 +1,5 @@
 //! The exact test of Lemma 1 for one pin-position triple and one height combination
-//! (NOTES.md, "Lemma 1, exactly as the counts use it").
+//! (docs/CONVENTIONS.md, "The Lemma 1 test").
 
 use crate::equilibrium::EquilibriumMap;
 use crate::prepared::PinFace;

@@ -96,9 +96,10 @@ impl Grasp {
         crate::graph::input::GraphGrasp::prototype(self)
     }
 
-    /// The canonical identity of NOTES.md, independent of any indexing: the bottom's
-    /// outward normal and the sorted (q, r, h, contact point) of the pins, with lengths
-    /// quantised to 1e-6 (normal) and 1e-6 mm (contacts) so equal grasps compare equal.
+    /// The canonical identity of a grasp (docs/CONVENTIONS.md), independent of any
+    /// indexing: the bottom's outward normal and the sorted (q, r, h, contact point) of
+    /// the pins, with lengths quantised to 1e-6 (normal) and 1e-6 mm (contacts) so equal
+    /// grasps compare equal.
     pub fn canonical_key(&self, bottom_normal: [f64; 3]) -> CanonicalKey {
         let qz = |x: f64| (x * 1e6).round() as i64;
         let mut pins = self.pins.map(|p| (p.q, p.r, p.h, p.contact.map(qz)));

@@ -1,10 +1,11 @@
-//! A from-scratch Lemma 1 enumerator (NOTES.md, "Lemma 1, exactly as the counts use
-//! it"), sharing no code with the planner: every bottom (hull facet), every unordered
+//! A from-scratch Lemma 1 enumerator (docs/CONVENTIONS.md, "The Lemma 1 test"),
+//! sharing no code with the planner: every bottom (hull facet), every unordered
 //! triple of faces pointing up, every pin-position triple on the K×K plate and every
 //! height combination within H levels; θ = α + π from eq. (6), (x, y, δ) from the three
 //! tangency conditions, the tangent points strictly inside their faces and the centre
 //! of pressure strictly inside the support (margin 1e-9, in the (u, v) projection as the
-//! planner measures it). The result is the set of canonical keys of NOTES.md, so that
+//! planner measures it). The result is the set of canonical keys (docs/CONVENTIONS.md,
+//! "Canonical identity of a grasp"), so that
 //! it can be compared with the planner's (completeness, not only soundness).
 
 use super::geom;

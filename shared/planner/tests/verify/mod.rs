@@ -22,10 +22,10 @@
 //!   are rotations about the vertical axis, the relative curvature form restricted to
 //!   them is negative definite (eigenvalues < −1e-12), and nᵀ𝒦n equals the closed form
 //!   A·M·cos(θ − α) with θ = α + π (Lemma 1 (1));
-//! - physical feasibility (NOTES.md): the execution offset and jaw; with `paper` the
-//!   verdict is "feasible"; otherwise a feasible grasp keeps every vertex below the
-//!   retracted tips, every pin shaft at >= ρ from the part and the jaw in range, and an
-//!   infeasible one has a reason and really fails one of those.
+//! - physical feasibility (docs/CONVENTIONS.md): the execution offset and jaw; with
+//!   `paper` the verdict is "feasible"; otherwise a feasible grasp keeps every vertex
+//!   below the retracted tips, every pin shaft at >= ρ from the part and the jaw in
+//!   range, and an infeasible one has a reason and really fails one of those.
 //!
 //! Submodules: `geom` (distances, margins), `equilibrium` (the LP), `curvature` (free
 //! motions and eq. (2)), `physical` (the feasibility verdict), and `independent`, a

@@ -1,6 +1,6 @@
-//! Physical feasibility (NOTES.md, "What the paper ignores"): the execution offset
-//! and jaw of a grasp, and its verdict checked against the retracted tips, the pin
-//! shafts and the jaw range.
+//! Physical feasibility (docs/CONVENTIONS.md, "Physical feasibility"): the execution
+//! offset and jaw of a grasp, and its verdict checked against the retracted tips, the
+//! pin shafts and the jaw range.
 
 use super::{LENGTH_TOL, Setup, V, geom};
 use pingrip_planner::Grasp;
