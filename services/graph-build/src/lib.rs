@@ -12,9 +12,11 @@
 //! path (path-search, asked for a `built` graph whose artifact is not there yet, waits
 //! for it).
 //!
-//! **Restart.** Batches live in memory only, but every shard is also in the job store
-//! (written by grasp-enum right after it publishes, before its `pending-<i>` mark
-//! goes), so a restarted graph-build reloads the stored shards of unfinished jobs,
+//! **Restart.** Batches live in memory only, but every shard also reaches the job store:
+//! grasp-enum writes its file once the job's graph is published, or `--persist-after-ms`
+//! (250 ms) after publishing the shard at the latest, and only then removes its
+//! `pending-<i>` mark. A restarted graph-build reloads the stored shards of unfinished
+//! jobs (a shard not yet written is picked up by the sweep below once its file is in),
 //! republishes a graph whose artifact is saved but not marked published, rebuilds (and
 //! republishes) one that was published but not yet saved, and ignores batches of jobs
 //! marked published. Batches that never arrive (discarded
@@ -73,10 +75,10 @@ pub const KEEP_JOBS: usize = 32;
 /// few milliseconds).
 pub const LOOP_MERGE_MAX: usize = 1 << 16;
 
-/// Default of [`GraphBuildConfig::loop_build_max`]: a bound of 1 Mi nodes. The IPC
-/// bench's job (the tetrahedron's 4 244 grasps on a 4×4 plate: bound 68 Ki, 35 Ki
-/// nodes) builds in 10 ms, the demo's (the deployed 8×8 plate: bound 272 Ki, 200 Ki
-/// nodes) in 20 ms: far inside any heartbeat deadline.
+/// Default of [`GraphBuildConfig::loop_build_max`]: a bound of 1 Mi nodes. It takes in
+/// the IPC bench's job (the tetrahedron's 4 244 grasps on a 4×4 plate: bound 68 Ki,
+/// 35 Ki nodes) and the demo's (the deployed 8×8 plate: bound 272 Ki, 200 Ki nodes),
+/// whose builds stay far inside any heartbeat deadline.
 pub const LOOP_BUILD_MAX: usize = 1 << 20;
 
 impl GraphBuildConfig {
