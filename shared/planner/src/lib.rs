@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod artifact;
+pub mod clearance;
 pub mod dominance;
 pub mod equilibrium;
 pub mod equilibrium_bound;

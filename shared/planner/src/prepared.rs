@@ -3,6 +3,7 @@
 
 use crate::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use crate::equilibrium_bound::may_balance;
+use crate::clearance::PartTriangles;
 use crate::frame::BottomFrame;
 use crate::grasp::units::Quadruple;
 use crate::gripper::Gripper;
@@ -65,8 +66,6 @@ pub struct Bottom {
     pub pin_faces: Vec<PinFace>,
     /// Highest vertex above the support plane (grid units).
     pub top: f64,
-    /// The part's triangles in the object frame (for the physical checks).
-    pub triangles: Vec<[Vector3<f64>; 3]>,
 }
 
 /// Step (1) of the planner for one quadruple, independent of K and H: μ, the
@@ -94,6 +93,8 @@ pub struct PreparedPart {
     pub rho: f64,
     /// True when every face lies on the convex hull (pin shafts then never hit the part).
     pub convex: bool,
+    /// The part's triangles in the mesh frame (for the physical checks).
+    pub triangles: PartTriangles,
 }
 
 impl PreparedPart {
@@ -110,6 +111,7 @@ impl PreparedPart {
             bottoms,
             rho,
             convex: part_is_convex(part),
+            triangles: PartTriangles::new(part),
         }
     }
 
@@ -130,9 +132,10 @@ impl PreparedPart {
                     .iter()
                     .map(|f| std::mem::size_of::<PinFace>() + 2 * poly(&f.polygon))
                     .sum();
-                faces + b.triangles.len() * 72 + std::mem::size_of::<Bottom>()
+                faces + std::mem::size_of::<Bottom>()
             })
             .sum::<usize>() as u64
+            + self.triangles.approx_bytes() as u64
     }
 
     /// Step (1) of quadruple `q`: the μ test, the equilibrium feasibility LP (clarabel,
@@ -250,11 +253,6 @@ fn prepare_bottom(
         .iter()
         .map(|v| frame.to_object(v).z)
         .fold(0.0, f64::max);
-    let triangles = part
-        .triangles
-        .iter()
-        .map(|t| t.map(|v| frame.to_object(&part.vertices[v])))
-        .collect();
     Bottom {
         hull_facet: index,
         kind: facet.kind,
@@ -264,6 +262,5 @@ fn prepare_bottom(
         support,
         pin_faces,
         top,
-        triangles,
     }
 }

@@ -11,8 +11,8 @@
 //! none needs a hull. The directions are every facet normal W can have: a facet of a
 //! Minkowski sum is a sum of faces of the summands that spans a plane, so its normal is
 //! a summand's own normal or the cross product of two edges of different summands. When
-//! W is flat, the in-plane normals (a summand's normal crossed with an edge) bound it
-//! inside its plane. Each half-space pulls back to the half-plane `(L_iᵀ d)·z_i ≤ h(d)`.
+//! W is flat (every edge in one plane), the in-plane normals (a summand's normal crossed
+//! with an edge) bound it inside its plane. Each half-space pulls back to the half-plane `(L_iᵀ d)·z_i ≤ h(d)`.
 //! The clarabel support-function projection
 //! ([`crate::equilibrium::EquilibriumLp::project`]) is its numeric twin (tests) and its
 //! fallback when no summand is a polygon (W may then be a segment or a point).
@@ -131,10 +131,16 @@ fn facet_directions(summands: &[Vec<Vector3<f64>>; 3]) -> Option<Vec<Vector3<f64
             out.push(-d / len);
         }
     };
+    // W is flat exactly when every edge lies in a polygon summand's plane; it then needs
+    // the in-plane normals too (a thin W has its side facets among the cross products).
+    let n0 = normals[0];
+    let flat = edges.iter().flatten().all(|e| n0.dot(e).abs() <= 1e-9 * e.norm());
     for n in &normals {
         push(*n);
-        for g in edges.iter().flatten() {
-            push(n.cross(g));
+        if flat {
+            for g in edges.iter().flatten() {
+                push(n.cross(g));
+            }
         }
     }
     for x in 0..3 {

@@ -7,7 +7,6 @@
 use crate::gripper::Gripper;
 use crate::prepared::{Bottom, PreparedPart};
 use nalgebra::Vector3;
-use pingrip_geometry::distance3::segment_triangle_distance;
 use serde::{Deserialize, Serialize};
 
 /// The verdict on one grasp and how it would be executed.
@@ -72,14 +71,13 @@ pub fn assess(
         )));
     }
     if !prep.convex {
-        let tol = rho * 1e-6 + 1e-9;
+        // In the mesh frame (mm), where the part's triangles are.
+        let clear = (rho - (rho * 1e-6 + 1e-9)) * g.pitch;
         for (i, c) in pins.centres.iter().enumerate() {
-            let tip = Vector3::new(c[0], c[1], c[2]);
-            let plate = Vector3::new(c[0], c[1], delta_abs);
-            for t in &bottom.triangles {
-                if segment_triangle_distance(&tip, &plate, t) < rho - tol {
-                    return verdict(Some(format!("pin {} (tip or shaft) hits the part", i + 1)));
-                }
+            let tip = bottom.frame.to_mesh(&Vector3::new(c[0], c[1], c[2]));
+            let plate = bottom.frame.to_mesh(&Vector3::new(c[0], c[1], delta_abs));
+            if prep.triangles.within(&tip, &plate, clear) {
+                return verdict(Some(format!("pin {} (tip or shaft) hits the part", i + 1)));
             }
         }
     }
