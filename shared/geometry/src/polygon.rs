@@ -318,6 +318,49 @@ impl ConvexPolygon {
         false
     }
 
+    /// The Minkowski sum `{p + q}` of two convex polygons, counter-clockwise, by merging
+    /// their edges in angular order (O(n + m)). Polygons of fewer than three vertices
+    /// (segments, points) go through [`Self::hull_of`] of every sum instead.
+    pub fn minkowski_sum(&self, other: &ConvexPolygon) -> Self {
+        let (n, m) = (self.pts.len(), other.pts.len());
+        if n < 3 || m < 3 {
+            let sums: Vec<P2> = self
+                .pts
+                .iter()
+                .flat_map(|p| other.pts.iter().map(move |q| [p[0] + q[0], p[1] + q[1]]))
+                .collect();
+            return Self::hull_of(&sums);
+        }
+        let lowest = |pts: &[P2]| {
+            (0..pts.len())
+                .min_by(|&i, &j| {
+                    pts[i][1]
+                        .total_cmp(&pts[j][1])
+                        .then(pts[i][0].total_cmp(&pts[j][0]))
+                })
+                .unwrap_or(0)
+        };
+        let (a0, b0) = (lowest(&self.pts), lowest(&other.pts));
+        let a = |i: usize| self.pts[(a0 + i) % n];
+        let b = |j: usize| other.pts[(b0 + j) % m];
+        let mut out = Vec::with_capacity(n + m);
+        let (mut i, mut j) = (0, 0);
+        while i < n || j < m {
+            let (p, q) = (a(i), b(j));
+            out.push([p[0] + q[0], p[1] + q[1]]);
+            let turn = cross(sub(a(i + 1), p), sub(b(j + 1), q));
+            if j == m || (i < n && turn > 0.0) {
+                i += 1;
+            } else if i == n || turn < 0.0 {
+                j += 1;
+            } else {
+                i += 1;
+                j += 1;
+            }
+        }
+        Self { pts: out }
+    }
+
     /// Largest distance between a point of one polygon and a point of the other.
     pub fn max_distance(&self, other: &ConvexPolygon) -> f64 {
         let mut best: f64 = 0.0;
@@ -412,6 +455,44 @@ mod tests {
             ConvexPolygon::hull_of(&[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]);
         assert_eq!(h.pts.len(), 4);
         assert!(h.area() > 3.99);
+    }
+
+    /// The edge merge against the hull of every vertex sum, on random polygons from
+    /// points and segments to twelve vertices: same area, and each one's vertices on or
+    /// inside the other.
+    #[test]
+    fn minkowski_sum_matches_the_hull_of_all_sums() {
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for case in 0..3000 {
+            let mut random = |n: usize| {
+                let c = [next() * 3.0, next() * 3.0];
+                let pts: Vec<P2> = (0..n).map(|_| [c[0] + next(), c[1] + next()]).collect();
+                ConvexPolygon::hull_of(&pts)
+            };
+            let (a, b) = (random(1 + case % 12), random(1 + case / 12 % 12));
+            let sums: Vec<P2> = a
+                .pts
+                .iter()
+                .flat_map(|p| b.pts.iter().map(move |q| [p[0] + q[0], p[1] + q[1]]))
+                .collect();
+            let want = ConvexPolygon::hull_of(&sums);
+            let got = a.minkowski_sum(&b);
+            assert!((got.area() - want.area()).abs() < 1e-9, "case {case}: area");
+            if want.pts.len() >= 3 {
+                for p in &got.pts {
+                    assert!(want.inside_distance(*p) > -1e-9, "case {case}: {p:?} outside");
+                }
+                for p in &want.pts {
+                    assert!(got.inside_distance(*p) > -1e-9, "case {case}: {p:?} not reached");
+                }
+            }
+        }
     }
 
     #[test]

@@ -32,8 +32,8 @@ pub fn may_balance(support: &ConvexPolygon, faces: [&PinFace; 3], map: &Equilibr
     if lo > MISS || hi < -MISS {
         return false;
     }
-    let image = |i: usize| -> Vec<[f64; 2]> {
-        faces[i]
+    let image = |i: usize| -> ConvexPolygon {
+        let pts: Vec<[f64; 2]> = faces[i]
             .polygon
             .pts
             .iter()
@@ -43,21 +43,13 @@ pub fn may_balance(support: &ConvexPolygon, faces: [&PinFace; 3], map: &Equilibr
                     map.g[1][2 * i] * p[0] + map.g[1][2 * i + 1] * p[1],
                 ]
             })
-            .collect()
+            .collect();
+        ConvexPolygon::hull_of(&pts)
     };
-    let (a, b, c) = (image(0), image(1), image(2));
-    let mut sums = Vec::with_capacity(a.len() * b.len() * c.len());
-    for p in &a {
-        for q in &b {
-            for r in &c {
-                sums.push([
-                    p[0] + q[0] + r[0] + map.g0[0],
-                    p[1] + q[1] + r[1] + map.g0[1],
-                ]);
-            }
-        }
-    }
-    let reach = ConvexPolygon::hull_of(&sums);
+    let reach = image(0)
+        .minkowski_sum(&image(1))
+        .minkowski_sum(&image(2))
+        .affine([[1.0, 0.0], [0.0, 1.0]], map.g0);
     if reach.pts.len() < 3 {
         return true; // degenerate: leave it to the LP
     }

@@ -40,7 +40,7 @@ impl Disc {
             .fold([0.0, 0.0], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n]);
         let radius = pts
             .iter()
-            .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
+            .map(|p| ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt())
             .fold(0.0, f64::max);
         Disc { centre: c, radius }
     }
@@ -81,7 +81,9 @@ impl PinReach {
 
     /// The pair test for two grown faces given by their discs.
     pub fn pair(&self, a: &Disc, b: &Disc) -> bool {
-        let d = (a.centre[0] - b.centre[0]).hypot(a.centre[1] - b.centre[1]);
+        // sqrt of the squares, not hypot: this runs on every candidate pair, and the
+        // slack covers its rounding.
+        let d = ((a.centre[0] - b.centre[0]).powi(2) + (a.centre[1] - b.centre[1]).powi(2)).sqrt();
         let spread = a.radius + b.radius;
         self.admits(d - spread - SLACK, d + spread + SLACK)
     }
