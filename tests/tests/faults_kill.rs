@@ -3,7 +3,7 @@
 //! nothing duplicated), and the restart shows in the status table.
 //!
 //! The services stall at a named point through their documented **test hook**
-//! (`pingrip_grasp_enum::hook`: a trigger file in `--test-hook-dir`); the test then
+//! (`pingrip_runtime::Hook`: a trigger file in `--test-hook-dir`); the test then
 //! SIGKILLs the stalled process, or leaves it to the supervisor's heartbeat deadline.
 mod pipeline_support;
 

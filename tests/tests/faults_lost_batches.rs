@@ -8,13 +8,13 @@ use iceoryx2::prelude::*;
 use pingrip_client::{Client, new_job_id};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_graph_build::GraphBuildConfig;
-use pingrip_grasp_enum::convert::to_detail;
-use pingrip_grasp_enum::store::{JobMeta, JobStore};
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 use pingrip_runtime::{Shutdown, catalog, create_node};
+use pingrip_store::{JobMeta, JobStore};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::{MessageKind, WireHeader};
+use pingrip_wire_convert::to_detail;
 use pipeline_support::{gripper4, in_process_service, part, reference};
 
 #[test]

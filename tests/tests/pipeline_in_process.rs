@@ -8,10 +8,10 @@ use std::time::Duration;
 use pingrip_actuator::ActuatorConfig;
 use pingrip_client::Client;
 use pingrip_graph_build::GraphBuildConfig;
-use pingrip_grasp_enum::CommonArgs;
-use pingrip_grasp_enum::store::JobStore;
 use pingrip_path_search::PathSearchConfig;
+use pingrip_runtime::CommonArgs;
 use pingrip_runtime::Shutdown;
+use pingrip_store::JobStore;
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pipeline_support::{
     REQUEST, gripper4, in_process_service, part, reference, run_job, spawn_grasp_enums, stop_all,

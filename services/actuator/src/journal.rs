@@ -3,7 +3,7 @@
 use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
 
-use pingrip_grasp_enum::store::{StoreError, write_atomic};
+use pingrip_store::{StoreError, write_atomic};
 use pingrip_wire::PlanStep;
 use serde::{Deserialize, Serialize};
 

@@ -20,9 +20,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Parser;
-use pingrip_grasp_enum::CommonArgs;
 use pingrip_planner::Gripper;
-use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
 use serde::Deserialize;
 
 pub use service::Actuator;
@@ -93,7 +92,7 @@ pub struct Cli {
 
 /// Runs the service until a stop.
 pub fn run(config: &ActuatorConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_grasp_enum::args::run_with::<Actuator, _>(config.clone(), &config.service, shutdown)
+    pingrip_runtime::run_with::<Actuator, _>(config.clone(), &config.service, shutdown)
 }
 
 /// The whole `main` of `pingrip-actuator`.

@@ -4,15 +4,14 @@ use std::time::{Duration, Instant};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
-use pingrip_grasp_enum::hook::Hook;
-use pingrip_path_search::steps::from_wire;
 use pingrip_planner::Gripper;
 use pingrip_planner::plan::{self, Plan, PlanStep as Step};
-use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_runtime::{Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, GripperState, MessageKind, PlanStep, Pose2, ReplyHeader, WireHeader,
 };
+use pingrip_wire_convert::steps::from_wire;
 use tracing::{debug, error, info, warn};
 
 use crate::ActuatorConfig;
@@ -49,7 +48,7 @@ pub struct Actuator {
 
 impl Handler for Actuator {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: ActuatorConfig = pingrip_grasp_enum::args::take()?;
+        let cfg: ActuatorConfig = pingrip_runtime::take_config()?;
         cfg.cell.validate()?;
         let node = setup.node();
         let server = catalog::execute(node)?

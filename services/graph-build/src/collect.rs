@@ -143,7 +143,7 @@ mod tests {
     #[test]
     fn a_placeholder_is_filled_in_place() {
         let g = |quadruple| {
-            pingrip_grasp_enum::convert::from_detail(&pingrip_wire::pipeline::GraspDetail {
+            pingrip_wire_convert::from_detail(&pingrip_wire::pipeline::GraspDetail {
                 quadruple,
                 ..Default::default()
             })

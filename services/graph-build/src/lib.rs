@@ -37,8 +37,7 @@ mod service;
 use std::process::ExitCode;
 
 use clap::Parser;
-use pingrip_grasp_enum::CommonArgs;
-use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
 
 pub use service::GraphBuild;
 
@@ -52,7 +51,7 @@ pub struct GraphBuildConfig {
     /// Finished jobs kept in the store ([`JobStore::prune`] after each saved artifact;
     /// 0 keeps every job).
     ///
-    /// [`JobStore::prune`]: pingrip_grasp_enum::store::JobStore::prune
+    /// [`JobStore::prune`]: pingrip_store::JobStore::prune
     pub keep_jobs: usize,
     /// The largest job (grasps, feasible or not) whose shards are merged on the service
     /// loop, the job's last batch straight from its sample; larger ones are merged on
@@ -121,7 +120,7 @@ pub struct Cli {
 
 /// Runs the service until a stop.
 pub fn run(config: &GraphBuildConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_grasp_enum::args::run_with::<GraphBuild, _>(config.clone(), &config.service, shutdown)
+    pingrip_runtime::run_with::<GraphBuild, _>(config.clone(), &config.service, shutdown)
 }
 
 /// The whole `main` of `pingrip-graph-build`.

@@ -3,7 +3,7 @@
 //! Instance `i` of `N` (from the supervisor, `PINGRIP_INSTANCE`/`PINGRIP_INSTANCE_COUNT`)
 //! takes every job from `pingrip/jobs`, validates it (schema version, size limit,
 //! gripper, mesh; a rejection goes back as a `Failed` [`JobEvent`](pingrip_wire::pipeline::JobEvent)),
-//! stores it ([`store`]), enumerates the face quadruples `k` with `k % N == i` (on a
+//! stores it (`pingrip_store`), enumerates the face quadruples `k` with `k % N == i` (on a
 //! worker: started as soon as the job is validated, overlapping the store writes; on
 //! the loop: once stored), publishes them as
 //! zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job, shard,
@@ -26,30 +26,23 @@
 //! A one-thread instance enumerates a new job on its loop, a few quadruples per poll
 //! ([`stepper`]), so no thread start and no wake-up stand between the job and its
 //! batches; an instance with a pool of threads (and a resumed job) enumerates on a
-//! [`worker`] thread. Either way the loop keeps heartbeating and accepting jobs
+//! worker thread ([`pingrip_runtime::Worker`]). Either way the loop keeps heartbeating and accepting jobs
 //! meanwhile. Publishing waits for a full subscriber queue for at most
-//! [`ports::BACKPRESSURE_WAIT`].
+//! [`pingrip_runtime::BACKPRESSURE_WAIT`].
 //!
-//! The crate also holds what all pipeline services share: the [`store`] layout,
-//! [`convert`]ers between planner and wire types, the extra [`ports`], the test
-//! [`hook`] and the common [`args`].
+//! What every pipeline service shares is not here: the job store is `pingrip_store`,
+//! the planner ↔ wire conversions `pingrip_wire_convert`, and the common options,
+//! worker, test hook and ports `pingrip_runtime`.
 #![warn(missing_docs)]
 
-pub mod args;
-pub mod convert;
-pub mod hook;
-pub mod ports;
 mod service;
 pub mod stepper;
-pub mod store;
-pub mod worker;
 
 use std::process::ExitCode;
 
 use clap::Parser;
-use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
 
-pub use args::CommonArgs;
 pub use service::GraspEnum;
 
 /// Configuration of a grasp-enum instance.
@@ -162,7 +155,7 @@ impl From<Cli> for GraspEnumConfig {
 
 /// Runs the service until a stop (signal, stop event, `shutdown.request()`).
 pub fn run(config: &GraspEnumConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    args::run_with::<GraspEnum, _>(config.clone(), &config.service, shutdown)
+    pingrip_runtime::run_with::<GraspEnum, _>(config.clone(), &config.service, shutdown)
 }
 
 /// The whole `main` of `pingrip-grasp-enum`.

@@ -9,19 +9,19 @@ use iceoryx2::prelude::AllocationStrategy;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_planner::grasp::enumerate::{enumerate, enumerate_here};
 use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
-use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_runtime::{
+    Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
+    iox_err, unwoken,
+};
+use pingrip_store::{JobMeta, JobStore, StoreError, StoredJob};
 use pingrip_wire::pipeline::{GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader};
+use pingrip_wire_convert::{gripper_from_params, to_detail};
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
-use crate::convert::{gripper_from_params, to_detail};
-use crate::hook::Hook;
-use crate::ports::{self, JobEventSender};
 use crate::stepper::{STEP, Stepper};
-use crate::store::{JobMeta, JobStore, StoredJob};
-use crate::worker::{Worker, unwoken};
 
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
@@ -144,7 +144,7 @@ fn persist_shard(
 
 impl Handler for GraspEnum {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: GraspEnumConfig = crate::args::take()?;
+        let cfg: GraspEnumConfig = pingrip_runtime::take_config()?;
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
         let jobs = catalog::jobs(node)?
@@ -155,7 +155,7 @@ impl Handler for GraspEnum {
             .publisher_builder()
             .initial_max_slice_len(cfg.batch_size.max(1))
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
-            .set_backpressure_handler(ports::bounded_backpressure())
+            .set_backpressure_handler(pingrip_runtime::bounded_backpressure())
             .create()
             .map_err(iox_err("create grasp-details publisher"))?;
         let batches_wake = setup.notifier(pingrip_wire::pipeline::GRASP_DETAILS)?;
@@ -454,8 +454,7 @@ impl GraspEnum {
         reason = "the wire record is sent as is; one per rejected job"
     )]
     fn store_job(&self, job: u64, meta: &JobMeta, bytes: &[u8]) -> Result<(), ErrorResponse> {
-        let internal =
-            |e: crate::store::StoreError| ErrorResponse::new(ErrorCode::Internal, &e.to_string());
+        let internal = |e: StoreError| ErrorResponse::new(ErrorCode::Internal, &e.to_string());
         self.store.write_job(job, meta, bytes).map_err(internal)?;
         self.store.mark_pending(job, self.shard).map_err(internal)
     }

@@ -15,7 +15,7 @@ use pingrip_planner::grasp::enumerate::Enumeration;
 use pingrip_planner::grasp::units::WorkPlan;
 use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
 
-use crate::store::StoredJob;
+use pingrip_store::StoredJob;
 
 /// How long one poll enumerates before it returns to the loop (at least one unit).
 pub const STEP: Duration = Duration::from_millis(20);
@@ -89,10 +89,10 @@ impl Stepper {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::store::JobMeta;
     use pingrip_geometry::mesh::{LoadOptions, load_part};
     use pingrip_planner::Gripper;
     use pingrip_planner::grasp::enumerate::enumerate_here;
+    use pingrip_store::JobMeta;
 
     #[test]
     fn a_shard_stepped_one_unit_at_a_time_is_the_shards_enumeration() {

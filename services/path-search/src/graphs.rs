@@ -2,11 +2,11 @@
 //! goal-tree cache for repeated goals.
 use std::collections::HashMap;
 
-use pingrip_grasp_enum::store::{JobStore, StoreError};
 use pingrip_planner::Gripper;
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::plan::{self, Plan};
 use pingrip_planner::search::{TreeCache, dijkstra_path};
+use pingrip_store::{JobStore, StoreError};
 use pingrip_wire::ErrorCode;
 
 /// A graph ready for queries.

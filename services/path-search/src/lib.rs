@@ -12,13 +12,11 @@
 
 pub mod graphs;
 mod service;
-pub mod steps;
 
 use std::process::ExitCode;
 
 use clap::Parser;
-use pingrip_grasp_enum::CommonArgs;
-use pingrip_runtime::{RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
 
 pub use service::PathSearch;
 
@@ -56,7 +54,7 @@ pub struct Cli {
 
 /// Runs the service until a stop.
 pub fn run(config: &PathSearchConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_grasp_enum::args::run_with::<PathSearch, _>(config.clone(), &config.service, shutdown)
+    pingrip_runtime::run_with::<PathSearch, _>(config.clone(), &config.service, shutdown)
 }
 
 /// The whole `main` of `pingrip-path-search`.

@@ -6,15 +6,16 @@ use iceoryx2::port::ReceiveError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::hook::Hook;
-use pingrip_grasp_enum::store::JobStore;
-use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::plan::Plan;
-use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_runtime::{
+    Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, Worker, catalog, iox_err, unwoken,
+};
+use pingrip_store::JobStore;
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, MessageKind, PlanRequest, PlanStep, ReplyHeader, WireHeader,
 };
+use pingrip_wire_convert::steps;
 use tracing::{debug, error, info, warn};
 
 use crate::PathSearchConfig;
@@ -43,7 +44,7 @@ pub struct PathSearch {
 
 impl Handler for PathSearch {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: PathSearchConfig = pingrip_grasp_enum::args::take()?;
+        let cfg: PathSearchConfig = pingrip_runtime::take_config()?;
         let steps_per_reply = cfg.steps_per_reply.max(1);
         let server = catalog::plan(setup.node())?
             .server_builder()
@@ -182,7 +183,7 @@ impl PathSearch {
         let req = *active.payload();
         let job = req.graph_id;
         let result = result.and_then(|plan| {
-            if plan.steps.iter().all(crate::steps::fits_wire) {
+            if plan.steps.iter().all(steps::fits_wire) {
                 Ok(plan)
             } else {
                 Err((
@@ -208,11 +209,7 @@ impl PathSearch {
             let chunk = &steps[lo..(lo + per).min(steps.len())];
             let mut wire = self.wire.borrow_mut();
             wire.clear();
-            wire.extend(
-                chunk
-                    .iter()
-                    .map(|s| crate::steps::to_wire(s).unwrap_or_default()),
-            );
+            wire.extend(chunk.iter().map(|s| steps::to_wire(s).unwrap_or_default()));
             let sent = active.loan_slice_uninit(chunk.len()).map(|mut r| {
                 // The loan wrote `ReplyHeader::default()` (no error): set the stream header.
                 r.user_header_mut().wire =

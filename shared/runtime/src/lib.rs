@@ -29,27 +29,44 @@
 //! `warn` = degraded but working (missed heartbeat deadline, rejected message),
 //! `info` = lifecycle (start, stop; a few lines per run), `debug` = per message,
 //! `trace` = per poll. `RUST_LOG` selects; iceoryx2's own logs go to the same subscriber.
+//!
+//! What the pipeline services share besides the loop lives here too: their common
+//! options ([`CommonArgs`]), the hand-over of a service's own configuration to its
+//! handler ([`run_with`], [`take_config`]), the background [`Worker`], the
+//! fault-injection test [`Hook`], and the ports every pipeline process uses alike
+//! ([`JobEventSender`], [`bounded_backpressure`]).
 #![warn(missing_docs)]
 
 pub mod catalog;
+mod common_args;
 mod config;
 mod error;
+mod handover;
+mod hook;
 mod iox;
 mod logging;
 mod memory;
 mod placement;
+mod ports;
 mod priority;
 mod service;
 mod shutdown;
 mod spin;
 mod wake;
+mod worker;
 
+pub use common_args::CommonArgs;
 pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
+pub use handover::{run_with, take_config};
+pub use hook::Hook;
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
 pub use memory::keep_freed_memory;
 pub use placement::hop_to_cpu;
+pub use ports::{
+    BACKPRESSURE_WAIT, BACKPRESSURE_WAIT_STALLED, JobEventSender, bounded_backpressure,
+};
 pub use priority::lower_this_thread;
 pub use service::{
     Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
@@ -57,6 +74,7 @@ pub use service::{
 pub use shutdown::Shutdown;
 pub use spin::{drain, spin_then_wait, wait_any};
 pub use wake::Waker;
+pub use worker::{Worker, unwoken};
 
 /// The iceoryx2 service type used by all pingrip processes.
 pub type Ipc = iceoryx2::service::ipc::Service;

@@ -23,13 +23,13 @@ use std::time::{Duration, Instant};
 
 use pingrip_client::{Cell, CellOptions, Client, JobSpec, binaries_present, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_grasp_enum::store::JobStore;
 use pingrip_planner::graph::{ManipulationGraph, persist};
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::plan::plan_from_path;
 use pingrip_planner::search::TreeCache;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use pingrip_runtime::{catalog, create_node};
+use pingrip_store::JobStore;
 use pingrip_tests::harness::TestDomain;
 use pingrip_wire::pipeline::JobPhase;
 use pingrip_wire::services as names;
@@ -183,7 +183,7 @@ fn main() {
     let want: Vec<PlanStep> = plan_from_path(&graph, &gripper, path)
         .steps
         .iter()
-        .map(|s| pingrip_path_search::steps::to_wire(s).expect("wire step"))
+        .map(|s| pingrip_wire_convert::steps::to_wire(s).expect("wire step"))
         .collect();
     let mut inproc = Vec::with_capacity(queries);
     let mut inproc_wire = Vec::with_capacity(queries);
@@ -206,7 +206,7 @@ fn main() {
         let w: Vec<PlanStep> = p
             .steps
             .iter()
-            .filter_map(pingrip_path_search::steps::to_wire)
+            .filter_map(pingrip_wire_convert::steps::to_wire)
             .collect();
         inproc_wire.push(t.elapsed().as_nanos() as u64);
         black_box(w);

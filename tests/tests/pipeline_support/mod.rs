@@ -14,7 +14,6 @@ use std::time::Duration;
 use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_grasp_enum::GraspEnumConfig;
-use pingrip_grasp_enum::convert::to_detail;
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
@@ -23,6 +22,7 @@ use pingrip_runtime::{RuntimeError, ServiceConfig, Shutdown, StopReason};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until, status};
 use pingrip_wire::pipeline::GraspDetail;
 use pingrip_wire::{ChildStatus, GraphNode, PartFormat, PlanStep};
+use pingrip_wire_convert::to_detail;
 
 /// The directory holding `pingrip-supervisor`'s stand-in (`fixture-supervisor`) and,
 /// after [`service_bin_dir`], the four service binaries.
@@ -371,7 +371,7 @@ impl Reference {
         plan::plan_from_path(g, &self.gripper, path)
             .steps
             .iter()
-            .map(|s| pingrip_path_search::steps::to_wire(s).expect("wire step"))
+            .map(|s| pingrip_wire_convert::steps::to_wire(s).expect("wire step"))
             .collect()
     }
 

@@ -4,11 +4,11 @@
 //! for its artifact, off the job's critical path.
 use std::time::Instant;
 
-use pingrip_grasp_enum::convert::{Item, to_grasps_here};
-use pingrip_grasp_enum::store::StoredJob;
 use pingrip_planner::PreparedPart;
 use pingrip_planner::graph::{ManipulationGraph, persist};
+use pingrip_store::StoredJob;
 use pingrip_wire::pipeline::{JobEvent, JobPhase};
+use pingrip_wire_convert::{Item, to_grasps_here};
 use tracing::debug;
 
 use super::GraphBuild;

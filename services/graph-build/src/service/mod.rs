@@ -6,17 +6,17 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_grasp_enum::convert::{from_detail, merged_items, to_grasps};
-use pingrip_grasp_enum::hook::Hook;
-use pingrip_grasp_enum::ports::JobEventSender;
-use pingrip_grasp_enum::store::{JobStore, StoredJob};
-use pingrip_grasp_enum::worker::{Worker, unwoken};
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::nodes::NodeSet;
-use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_runtime::{
+    Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
+    iox_err, unwoken,
+};
+use pingrip_store::{JobStore, StoredJob};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{ErrorCode, ErrorResponse, GraphNode, MessageKind, WireHeader};
+use pingrip_wire_convert::{from_detail, merged_items, to_grasps};
 use tracing::{debug, error, info, warn};
 
 use crate::GraphBuildConfig;
@@ -79,7 +79,7 @@ const SWEEP_PERIOD: Duration = Duration::from_secs(1);
 
 impl Handler for GraphBuild {
     fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: GraphBuildConfig = pingrip_grasp_enum::args::take()?;
+        let cfg: GraphBuildConfig = pingrip_runtime::take_config()?;
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
         let batches = catalog::grasp_details(node)?

@@ -2,12 +2,12 @@
 //! merged grasps (or load it), save its artifact, prune the store.
 use std::time::Instant;
 
-use pingrip_grasp_enum::convert::{Piece, merge_feasible};
-use pingrip_grasp_enum::store::{JobStore, StoredJob};
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::persist;
 use pingrip_planner::{Grasp, PreparedPart};
+use pingrip_store::{JobStore, StoredJob};
 use pingrip_wire::pipeline::GraspDetail;
+use pingrip_wire_convert::{Piece, merge_feasible};
 use tracing::{debug, warn};
 
 /// The feasible grasps of a job's shards, merged in the unsharded order.

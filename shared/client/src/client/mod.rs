@@ -10,7 +10,6 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
-use pingrip_grasp_enum::convert::params_from_gripper;
 use pingrip_planner::Gripper;
 use pingrip_runtime::{Ipc, catalog, create_node, iox_err};
 use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent, JobPhase};
@@ -19,6 +18,7 @@ use pingrip_wire::{
     ChildStatus, GraphNode, GripperState, JobHeader, MessageKind, PartFormat, PlanRequest,
     PlanStep, ReplyHeader, WireHeader, child_name,
 };
+use pingrip_wire_convert::params_from_gripper;
 
 use crate::error::{ClientError, ClientResult};
 

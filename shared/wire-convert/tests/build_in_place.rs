@@ -4,11 +4,11 @@
 //! nodes and edges, and the same grasp list once copied for the artifact.
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_grasp_enum::convert::{Piece, merged_items, to_detail, to_grasps, to_grasps_here};
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::input::GraphGrasp;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
+use pingrip_wire_convert::{Piece, merged_items, to_detail, to_grasps, to_grasps_here};
 
 fn part(name: &str) -> Part {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

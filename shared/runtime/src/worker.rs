@@ -8,7 +8,7 @@
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use pingrip_runtime::Waker;
+use crate::Waker;
 
 type Slot<T> = Arc<Mutex<Option<Result<T, String>>>>;
 
@@ -71,7 +71,7 @@ impl<T: Send + 'static> Worker<T> {
         self.spawn(name, false, f)
     }
 
-    /// [`Worker::start`] at background priority ([`pingrip_runtime::lower_this_thread`]):
+    /// [`Worker::start`] at background priority ([`lower_this_thread`](crate::lower_this_thread)):
     /// for persistence that runs beside a job's critical path (shard files, artifacts).
     pub fn start_background(
         &mut self,
@@ -95,7 +95,7 @@ impl<T: Send + 'static> Worker<T> {
                 .name(name.into())
                 .spawn(move || {
                     if background {
-                        pingrip_runtime::lower_this_thread();
+                        crate::lower_this_thread();
                     }
                     let result = {
                         let _entered = span.enter();

@@ -1,13 +1,13 @@
 //! The ports of the pipeline services ([`pingrip_wire::pipeline`], opened through
-//! [`pingrip_runtime::catalog`]) that every pipeline process uses alike: the bounded
+//! [`catalog`](crate::catalog)) that every pipeline process uses alike: the bounded
 //! backpressure of grasp-details publishers and the job-event sender.
 use std::collections::HashSet;
 use std::sync::Mutex;
 use std::time::Duration;
 
+use crate::{Ipc, RuntimeError, catalog, iox_err};
 use iceoryx2::port::{BackpressureAction, BackpressureInfo};
 use iceoryx2::prelude::*;
-use pingrip_runtime::{Ipc, RuntimeError, catalog, iox_err};
 use pingrip_wire::pipeline::{JOB_EVENTS, JobEvent};
 
 /// How long a publisher waits for a full subscriber queue before it discards the batch

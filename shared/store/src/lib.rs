@@ -1,0 +1,29 @@
+//! The job store: what the pipeline services keep on disk so a restarted service
+//! resumes a job instead of losing it. One directory per job under `<data-dir>/jobs/`:
+//!
+//! | file | written by | meaning |
+//! |---|---|---|
+//! | `job.json`, `part` | grasp-enum (first shard to accept) | the validated job |
+//! | `pending-<i>` | grasp-enum shard `i` | shard `i` accepted the job and has not yet published and stored its shard |
+//! | `shard-<i>-of-<n>.bin` | grasp-enum shard `i` | the complete shard (postcard; written right after publishing it, before `pending-<i>` goes) |
+//! | `built` | graph-build | the graph is built and about to go out; its artifact follows |
+//! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::graph::persist`), saved after publishing |
+//! | `published` | graph-build | the graph went out on `pingrip/graph` and its artifact is saved |
+//!
+//! Every file is written to a temporary name and renamed, so a reader never sees half a
+//! file, and rewriting identical content (a restarted shard) is harmless.
+//!
+//! Finished jobs (published, no shard pending) beyond the newest few are removed by
+//! [`JobStore::prune`]: graph-build calls it after each artifact it saves.
+#![warn(missing_docs)]
+
+mod atomic;
+mod error;
+mod job;
+mod job_store;
+mod prune;
+
+pub use atomic::write_atomic;
+pub use error::StoreError;
+pub use job::{JobMeta, StoredJob};
+pub use job_store::JobStore;

@@ -1,0 +1,24 @@
+//! Conversions between the planner's types (`pingrip_planner`) and the wire records
+//! (`pingrip_wire`), which know nothing of each other: grasps ([`to_detail`],
+//! [`from_detail`]), the gripper ([`params_from_gripper`], [`gripper_from_params`]),
+//! plan steps ([`steps`]), and the merge of a job's shards into the unsharded grasp
+//! order ([`merge_feasible`], [`merged_items`]).
+//!
+//! ```
+//! use pingrip_planner::Gripper;
+//! use pingrip_wire_convert::{gripper_from_params, params_from_gripper};
+//!
+//! let g = Gripper::default();
+//! let wire = params_from_gripper(&g);
+//! assert_eq!(gripper_from_params(&wire, g.jaw_speed, g.pin_speed), g);
+//! ```
+#![warn(missing_docs)]
+
+mod grasp;
+mod gripper;
+mod merge;
+pub mod steps;
+
+pub use grasp::{from_detail, to_detail};
+pub use gripper::{gripper_from_params, params_from_gripper};
+pub use merge::{Item, Piece, merge_feasible, merged_items, to_grasps, to_grasps_here};
