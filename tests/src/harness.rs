@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 use anyhow::{Context as _, anyhow};
 use iceoryx2::config::Config;
 use iceoryx2::prelude::*;
+use pingrip_runtime::signal_group;
 use pingrip_runtime::{IceoryxSettings, Ipc, create_node, env, service_name, spin_then_wait};
-use pingrip_supervisor::signal_group;
 use pingrip_wire::ChildStatus;
 use pingrip_wire::services as names;
 
@@ -315,7 +315,7 @@ pub fn ping(cfg: &Config, service: &str, value: u64, timeout: Duration) -> anyho
 
 /// Status of the supervisor of `cfg`'s domain, `None` while it does not answer.
 pub fn status(cfg: &Config) -> Option<Vec<ChildStatus>> {
-    pingrip_supervisor::query_status(cfg, Duration::from_millis(500)).ok()
+    pingrip_runtime::query_status(cfg, Duration::from_millis(500)).ok()
 }
 
 /// The status row of `name` instance 0.

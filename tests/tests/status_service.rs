@@ -4,8 +4,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
+use pingrip_runtime::query_status;
 use pingrip_runtime::{catalog, create_node};
-use pingrip_supervisor::{StatusServer, query_status};
+use pingrip_supervisor::StatusServer;
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_wire::{
     ChildState, ChildStatus, ErrorCode, MessageKind, SCHEMA_VERSION, StatusQuery, WireError,

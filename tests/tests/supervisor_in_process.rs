@@ -1,8 +1,9 @@
 //! The supervisor library driven in-process (`run(cell, shutdown)` in a thread): it
 //! supervises, stops on `Shutdown::request`, returns the final table and removes the
 //! domain; a missing binary is a clear error at start.
+use pingrip_deployment::CellConfig;
 use pingrip_runtime::Shutdown;
-use pingrip_supervisor::{CellConfig, run};
+use pingrip_supervisor::run;
 use pingrip_tests::harness::{DEADLINE, TestDomain, ping, poll_until, row, status};
 use pingrip_tests::{echo_service, fixture};
 use pingrip_wire::ChildState;

@@ -4,28 +4,12 @@ use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
-use pingrip_runtime::{IceoryxSettings, ServiceConfig};
+use pingrip_deployment::ResolvedService;
+use pingrip_runtime::{IceoryxSettings, ServiceConfig, signal_group};
 use pingrip_wire::{ChildState, ChildStatus, ExitKind};
 use tracing::{info, warn};
 
-use crate::config::ResolvedService;
-use crate::policy::RestartTracker;
-
-/// Sends `sig` to the whole process group `pgid` (the child is its group's leader).
-/// Errors (the group is gone) are ignored.
-pub fn signal_group(pgid: u32, sig: i32) {
-    let Ok(pgid) = i32::try_from(pgid) else {
-        return;
-    };
-    if pgid <= 1 {
-        return;
-    }
-    // SAFETY: kill(2) with a negative pid signals a process group; no memory involved.
-    #[allow(unsafe_code, reason = "kill(2) on a process group needs libc")]
-    unsafe {
-        libc::kill(-pgid, sig);
-    }
-}
+use crate::restart::RestartTracker;
 
 /// A supervised child instance.
 #[derive(Debug)]

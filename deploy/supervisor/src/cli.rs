@@ -4,9 +4,8 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Parser, Subcommand};
-use pingrip_runtime::Shutdown;
-
-use crate::config::CellConfig;
+use pingrip_deployment::CellConfig;
+use pingrip_runtime::{Shutdown, StatusError, query_status, write_status_table};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -40,32 +39,6 @@ enum Command {
     },
 }
 
-/// Writes the children's status as a table (one row per child instance).
-pub fn write_status_table(
-    out: &mut dyn std::io::Write,
-    rows: &[pingrip_wire::ChildStatus],
-) -> std::io::Result<()> {
-    writeln!(
-        out,
-        "{:<20} {:>4} {:<9} {:>8} {:>8} LAST EXIT",
-        "CHILD", "INST", "STATE", "PID", "RESTARTS"
-    )?;
-    for r in rows {
-        writeln!(
-            out,
-            "{:<20} {:>4} {:<9} {:>8} {:>8} {:?} {}",
-            r.name.to_string(),
-            r.instance,
-            format!("{:?}", r.state),
-            r.pid,
-            r.restarts,
-            r.last_exit,
-            r.last_exit_value
-        )?;
-    }
-    Ok(())
-}
-
 /// The whole `pingrip-supervisor` binary (also linked by the test fixture binary).
 pub fn cli_main() -> ExitCode {
     let cli = Cli::parse();
@@ -88,7 +61,13 @@ pub fn cli_main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Command::Status { timeout_ms } => {
-            match crate::query_cell_status(&cell, Duration::from_millis(timeout_ms)) {
+            let timeout = Duration::from_millis(timeout_ms);
+            let rows = cell
+                .iceoryx_settings()
+                .to_config()
+                .map_err(StatusError::from)
+                .and_then(|cfg| query_status(&cfg, timeout));
+            match rows {
                 Ok(rows) => match write_status_table(&mut std::io::stdout(), &rows) {
                     Ok(()) => ExitCode::SUCCESS,
                     Err(e) => fail(&e),

@@ -1,10 +1,13 @@
 //! pingrip supervisor: starts, watches, restarts and stops the cell's services.
 //!
-//! * [`CellConfig::load`] reads `deploy/pingrip.toml` (format documented on the types).
+//! * [`CellConfig::load`](pingrip_deployment::CellConfig::load) reads
+//!   `deploy/pingrip.toml` (format documented on the types of `pingrip_deployment`).
 //! * [`run`] supervises until a stop request (SIGTERM/SIGINT through
 //!   [`Shutdown::with_signals`](pingrip_runtime::Shutdown::with_signals), or an
 //!   in-process [`Shutdown::request`](pingrip_runtime::Shutdown::request)).
-//! * [`query_status`] / [`query_cell_status`] ask a running supervisor for its [`ChildStatus`](pingrip_wire::ChildStatus) table.
+//! * [`StatusServer`] answers `pingrip/supervisor/status`;
+//!   [`pingrip_runtime::query_status`] asks a running supervisor for its
+//!   [`ChildStatus`](pingrip_wire::ChildStatus) table.
 //! * [`cli_main`] is the whole `pingrip-supervisor` binary.
 //!
 //! Per child: spawned in its own process group with `PINGRIP_*` environment
@@ -21,17 +24,11 @@
 
 mod child;
 mod cli;
-mod config;
-mod policy;
+mod restart;
 mod status;
 mod supervisor;
 
-pub use child::signal_group;
-pub use cli::{cli_main, write_status_table};
-pub use config::{
-    CellConfig, ConfigError, IceoryxSection, Policy, ResolvedService, ServiceSpec,
-    SupervisorSection,
-};
-pub use policy::{Backoff, Decision, RestartPolicy, RestartTracker};
-pub use status::{StatusError, StatusServer, is_remote_error, query_cell_status, query_status};
+pub use cli::cli_main;
+pub use restart::{Decision, RestartTracker};
+pub use status::StatusServer;
 pub use supervisor::{SupervisorError, run};

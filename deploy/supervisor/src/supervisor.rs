@@ -5,6 +5,7 @@ use iceoryx2::config::Config;
 use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
+use pingrip_deployment::{CellConfig, ConfigError, ResolvedService};
 use pingrip_runtime::catalog::{self, Catalog};
 use pingrip_runtime::{Ipc, RuntimeError, Shutdown, create_node, iox_err, remove_domain_leftovers};
 use pingrip_wire::services as names;
@@ -12,8 +13,7 @@ use pingrip_wire::{ChildState, ChildStatus};
 use tracing::{debug, error, info, info_span, warn};
 
 use crate::child::Child;
-use crate::config::{CellConfig, ConfigError, ResolvedService};
-use crate::policy::Decision;
+use crate::restart::Decision;
 use crate::status::StatusServer;
 
 /// Why the supervisor could not run.

@@ -5,7 +5,8 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use iceoryx2::config::Config;
-use pingrip_supervisor::{CellConfig, signal_group};
+use pingrip_deployment::CellConfig;
+use pingrip_runtime::signal_group;
 
 use crate::error::{ClientError, ClientResult};
 

@@ -41,7 +41,7 @@ pub enum ClientError {
     Cell(String),
     /// The status query failed.
     #[error(transparent)]
-    Status(#[from] pingrip_supervisor::StatusError),
+    Status(#[from] pingrip_runtime::StatusError),
 }
 
 impl ClientError {

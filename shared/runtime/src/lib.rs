@@ -34,7 +34,8 @@
 //! options ([`CommonArgs`]), the hand-over of a service's own configuration to its
 //! handler ([`run_with`], [`take_config`]), the background [`Worker`], the
 //! fault-injection test [`Hook`], and the ports every pipeline process uses alike
-//! ([`JobEventSender`], [`bounded_backpressure`]).
+//! ([`JobEventSender`], [`bounded_backpressure`]). So does what a client of the
+//! supervisor needs: [`query_status`], [`write_status_table`] and [`signal_group`].
 #![warn(missing_docs)]
 
 pub mod catalog;
@@ -49,9 +50,12 @@ mod memory;
 mod placement;
 mod ports;
 mod priority;
+mod process_group;
 mod service;
 mod shutdown;
 mod spin;
+mod status_query;
+mod status_table;
 mod wake;
 mod worker;
 
@@ -68,11 +72,14 @@ pub use ports::{
     BACKPRESSURE_WAIT, BACKPRESSURE_WAIT_STALLED, JobEventSender, bounded_backpressure,
 };
 pub use priority::lower_this_thread;
+pub use process_group::signal_group;
 pub use service::{
     Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
 };
 pub use shutdown::Shutdown;
 pub use spin::{drain, spin_then_wait, wait_any};
+pub use status_query::{StatusError, is_remote_error, query_status};
+pub use status_table::write_status_table;
 pub use wake::Waker;
 pub use worker::{Worker, unwoken};
 

@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use pingrip_client::{Client, ConnectOptions, DemoOptions, JobSpec, exe_dir};
-use pingrip_supervisor::{CellConfig, query_cell_status};
+use pingrip_deployment::CellConfig;
+use pingrip_runtime::{StatusError, query_status, write_status_table};
 use pingrip_wire::PartFormat;
 
 use crate::cli::{CellConfigArg, DemoArgs, ExecuteArgs, SubmitArgs};
@@ -68,9 +69,13 @@ pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
 /// `pingrip status`: every child of the running supervisor.
 pub fn status(arg: &CellConfigArg, out: &mut dyn Write) -> anyhow::Result<()> {
     let cell = load_cell(arg)?;
-    let rows = query_cell_status(&cell, Duration::from_secs(2))
+    let rows = cell
+        .iceoryx_settings()
+        .to_config()
+        .map_err(StatusError::from)
+        .and_then(|cfg| query_status(&cfg, Duration::from_secs(2)))
         .map_err(|e| anyhow::anyhow!("no supervisor answers for {}: {e}", cell.path.display()))?;
-    pingrip_supervisor::write_status_table(out, &rows)?;
+    write_status_table(out, &rows)?;
     Ok(())
 }
 

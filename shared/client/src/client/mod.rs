@@ -480,7 +480,7 @@ impl Client {
 
     /// The supervisor's table of children.
     pub fn status(&self, timeout: Duration) -> ClientResult<Vec<ChildStatus>> {
-        Ok(pingrip_supervisor::query_status(&self.cfg, timeout)?)
+        Ok(pingrip_runtime::query_status(&self.cfg, timeout)?)
     }
 }
 

@@ -1,65 +1,9 @@
-//! Restart policy, backoff and crash-loop detection (pure logic, no processes).
+//! Restart bookkeeping and crash-loop detection (pure logic, no processes); the policy
+//! it follows is the deployment file's ([`Policy`]).
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
-use serde::Deserialize;
-
-use crate::config::Policy;
-
-/// When a child that exited is restarted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RestartPolicy {
-    /// Never.
-    Never,
-    /// After a non-zero exit, a signal, a missed heartbeat deadline or a failed spawn.
-    OnFailure,
-    /// After every exit.
-    Always,
-}
-
-/// Exponential restart delay: `initial × factor^n`, capped at `max`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "kebab-case", default)]
-pub struct Backoff {
-    /// First delay. Default 200 ms.
-    pub initial_ms: u64,
-    /// Cap. Default 10 000 ms.
-    pub max_ms: u64,
-    /// Growth factor, ≥ 1. Default 2.
-    pub factor: f64,
-}
-
-impl Default for Backoff {
-    fn default() -> Self {
-        Self {
-            initial_ms: 200,
-            max_ms: 10_000,
-            factor: 2.0,
-        }
-    }
-}
-
-impl Backoff {
-    /// Delay before the restart after `consecutive` previous quick failures.
-    pub fn delay(&self, consecutive: u32) -> Duration {
-        let ms = self.initial_ms as f64 * self.factor.powi(consecutive.min(64) as i32);
-        Duration::from_millis(ms.min(self.max_ms as f64) as u64)
-    }
-
-    pub(crate) fn validate(&self) -> Result<(), String> {
-        if !(self.factor.is_finite() && self.factor >= 1.0) {
-            return Err(format!("factor ({}) must be >= 1", self.factor));
-        }
-        if self.initial_ms > self.max_ms {
-            return Err(format!(
-                "initial-ms ({}) must not exceed max-ms ({})",
-                self.initial_ms, self.max_ms
-            ));
-        }
-        Ok(())
-    }
-}
+use pingrip_deployment::{Policy, RestartPolicy};
 
 /// What to do after an exit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -134,6 +78,7 @@ impl RestartTracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use pingrip_deployment::Backoff;
 
     fn b() -> Backoff {
         Backoff {
@@ -151,12 +96,6 @@ mod tests {
             backoff: b(),
             ..Policy::default()
         }
-    }
-
-    #[test]
-    fn backoff_grows_and_caps() {
-        let d: Vec<u64> = (0..6).map(|n| b().delay(n).as_millis() as u64).collect();
-        assert_eq!(d, [100, 200, 400, 800, 1000, 1000]);
     }
 
     #[test]

@@ -1,0 +1,250 @@
+//! The whole deployment file (`deploy/pingrip.toml`), [`CellConfig`]: serde,
+//! kebab-case, unknown fields rejected, every default explicit. [`CellConfig::load`]
+//! reports a bad file as an error naming the file and the field.
+use std::path::{Path, PathBuf};
+
+use pingrip_runtime::IceoryxSettings;
+use serde::Deserialize;
+
+use crate::error::ConfigError;
+use crate::policy::{Policy, check_policy};
+use crate::sections::{IceoryxSection, SupervisorSection};
+use crate::service::{ResolvedService, ServiceSpec};
+
+/// The whole file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct CellConfig {
+    /// iceoryx2 domain of the cell.
+    #[serde(default)]
+    pub iceoryx2: IceoryxSection,
+    /// Supervisor settings.
+    #[serde(default)]
+    pub supervisor: SupervisorSection,
+    /// Policy every service inherits unless it overrides a field.
+    #[serde(default)]
+    pub defaults: Policy,
+    /// The supervised services (`[[service]]`).
+    #[serde(default, rename = "service")]
+    pub services: Vec<ServiceSpec>,
+    /// Directory of the config file (relative paths resolve against it).
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+    /// The file this was loaded from.
+    #[serde(skip)]
+    pub path: PathBuf,
+}
+
+impl CellConfig {
+    /// Reads, parses and validates `path`.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let err = |message: String| ConfigError {
+            path: path.to_path_buf(),
+            message,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
+        let mut cfg = Self::parse(&text).map_err(|e| err(e.message))?;
+        cfg.path = path.to_path_buf();
+        cfg.base_dir = path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."));
+        Ok(cfg)
+    }
+
+    /// Parses and validates TOML text (paths stay unresolved; `path` is empty).
+    pub fn parse(text: &str) -> Result<Self, ConfigError> {
+        let err = |message: String| ConfigError {
+            path: PathBuf::from("<config>"),
+            message,
+        };
+        let cfg: CellConfig = toml::from_str(text).map_err(|e| err(e.to_string()))?;
+        cfg.validate().map_err(err)?;
+        Ok(cfg)
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        let pre = &self.iceoryx2.prefix;
+        if pre.is_empty()
+            || !pre
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
+        {
+            return Err(format!(
+                "iceoryx2.prefix `{pre}` must be non-empty [A-Za-z0-9_-]"
+            ));
+        }
+        let len = pre.len() + self.iceoryx2.root_path.as_os_str().len();
+        if len > 60 {
+            return Err(format!(
+                "iceoryx2.prefix + iceoryx2.root-path is {len} bytes; keep it <= 60 (unix socket path limit)"
+            ));
+        }
+        if self.supervisor.tick_ms == 0 {
+            return Err("supervisor.tick-ms must be > 0".into());
+        }
+        check_policy("defaults", &self.defaults)?;
+        let mut seen = std::collections::HashSet::new();
+        for s in &self.services {
+            let n = &s.name;
+            if n.is_empty()
+                || n.len() > 32
+                || !n
+                    .bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
+            {
+                return Err(format!("service `{n}`: name must be 1..=32 of [a-z0-9-]"));
+            }
+            if !seen.insert(n.clone()) {
+                return Err(format!("service `{n}`: name is used twice"));
+            }
+            if s.instances == 0 {
+                return Err(format!("service `{n}`: instances must be >= 1"));
+            }
+            if s.binary.as_os_str().is_empty() {
+                return Err(format!("service `{n}`: binary must not be empty"));
+            }
+            check_policy(&format!("service `{n}`"), &s.policy(&self.defaults))?;
+        }
+        Ok(())
+    }
+
+    /// The services with defaults applied and binaries resolved.
+    pub fn resolved_services(&self) -> Vec<ResolvedService> {
+        let bin_dir = self
+            .supervisor
+            .bin_dir
+            .clone()
+            .map(|d| self.base_dir.join(d))
+            .unwrap_or_else(|| {
+                std::env::current_exe()
+                    .ok()
+                    .and_then(|p| p.parent().map(Path::to_path_buf))
+                    .unwrap_or_else(|| PathBuf::from("."))
+            });
+        self.services
+            .iter()
+            .map(|s| {
+                let binary = if s.binary.is_absolute() {
+                    s.binary.clone()
+                } else if s.binary.components().count() == 1 {
+                    bin_dir.join(&s.binary)
+                } else {
+                    self.base_dir.join(&s.binary)
+                };
+                ResolvedService {
+                    name: s.name.clone(),
+                    binary,
+                    args: s.args.clone(),
+                    instances: s.instances,
+                    policy: s.policy(&self.defaults),
+                }
+            })
+            .collect()
+    }
+
+    /// The iceoryx2 settings every child, client and the supervisor use (`supervised`:
+    /// only the supervisor cleans dead nodes, explicitly).
+    pub fn iceoryx_settings(&self) -> IceoryxSettings {
+        IceoryxSettings {
+            config_file: self
+                .iceoryx2
+                .config_file
+                .as_ref()
+                .map(|f| self.base_dir.join(f)),
+            prefix: Some(self.iceoryx2.prefix.clone()),
+            root_path: Some(self.iceoryx2.root_path.clone()),
+            supervised: true,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::RestartPolicy;
+    use pingrip_runtime::IceoryxSettings;
+
+    #[test]
+    fn the_production_cell_config_parses() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/pingrip.toml");
+        let cfg = CellConfig::load(&path).unwrap();
+        let names: Vec<(String, u32)> = cfg
+            .services
+            .iter()
+            .map(|s| (s.name.clone(), s.instances))
+            .collect();
+        assert_eq!(
+            names,
+            [
+                ("grasp-enum".to_string(), 2),
+                ("graph-build".to_string(), 1),
+                ("path-search".to_string(), 1),
+                ("actuator".to_string(), 1)
+            ]
+        );
+        let exe_dir = std::env::current_exe()
+            .unwrap()
+            .parent()
+            .unwrap()
+            .to_path_buf();
+        let r = cfg.resolved_services();
+        assert_eq!(r[0].binary, exe_dir.join("pingrip-grasp-enum"));
+        assert!(
+            cfg.iceoryx_settings()
+                .config_file
+                .unwrap()
+                .ends_with("iceoryx2.toml")
+        );
+    }
+
+    #[test]
+    fn the_production_iceoryx_config_loads() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/iceoryx2.toml");
+        let s = IceoryxSettings {
+            config_file: Some(path),
+            ..Default::default()
+        };
+        let cfg = s.to_config().unwrap();
+        assert_eq!(cfg.global.prefix.to_string(), "pingrip_");
+        assert_eq!(cfg.defaults.publish_subscribe.max_subscribers, 8);
+        assert!(cfg.global.node.cleanup_dead_nodes_on_creation);
+    }
+
+    #[test]
+    fn unknown_field_names_field_and_line() {
+        let e = CellConfig::parse("[defaults]\nmax-restart = 3\n").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("unknown field `max-restart`"), "{m}");
+        assert!(m.contains("line 2"), "{m}");
+    }
+
+    #[test]
+    fn invalid_values_name_the_service_and_field() {
+        let e = CellConfig::parse(
+            "[[service]]\nname = \"x\"\nbinary = \"b\"\nheartbeat-deadline-ms = 100\nheartbeat-period-ms = 200\n",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("service `x`: heartbeat-deadline-ms"),
+            "{e}"
+        );
+        let e = CellConfig::parse("[[service]]\nname = \"x\"\nbinary = \"b\"\ninstances = 0\n")
+            .unwrap_err();
+        assert!(e.to_string().contains("instances must be >= 1"), "{e}");
+        let e = CellConfig::parse("[defaults]\nrestart = \"sometimes\"\n").unwrap_err();
+        assert!(e.to_string().contains("sometimes"), "{e}");
+    }
+
+    #[test]
+    fn service_overrides_defaults() {
+        let c = CellConfig::parse(
+            "[defaults]\nmax-restarts = 7\n[[service]]\nname = \"a\"\nbinary = \"/bin/a\"\nrestart = \"always\"\n",
+        )
+        .unwrap();
+        let r = &c.resolved_services()[0];
+        assert_eq!(r.policy.restart, RestartPolicy::Always);
+        assert_eq!(r.policy.max_restarts, 7);
+        assert_eq!(r.binary, PathBuf::from("/bin/a"));
+    }
+}
