@@ -3,6 +3,8 @@
 //! * [`fixtures`]: handlers the fixture binaries (`src/bin/fixture_*.rs`) are built from.
 //! * [`harness`]: isolated iceoryx2 domains per test, a supervisor process guard,
 //!   [`harness::poll_until`], a ping client and leftover checks.
+//! * [`layering`]: the rule of which workspace crates may depend on which, checked on
+//!   `cargo metadata` by `tests/layering.rs`.
 //!
 //! The supervisor runs as a separate process (signals are per process) from the
 //! `fixture-supervisor` binary of this crate, which is `pingrip_supervisor::cli_main`
@@ -12,6 +14,7 @@
 
 pub mod fixtures;
 pub mod harness;
+pub mod layering;
 
 /// Name of the echo service of fixture service `service`: `pingrip/test/echo/<service>`.
 pub fn echo_service(service: &str) -> String {
