@@ -2,12 +2,13 @@
 //!
 //! Instance `i` of `N` (from the supervisor, `PINGRIP_INSTANCE`/`PINGRIP_INSTANCE_COUNT`)
 //! takes every job from `pingrip/jobs`, validates it (schema version, size limit,
-//! gripper, mesh; a rejection goes back as a `Failed` [`JobEvent`](pingrip_wire::pipeline::JobEvent)),
-//! stores it (`pingrip_store`), enumerates the face quadruples `k` with `k % N == i` (on a
+//! gripper, mesh; a rejection goes back as a `Failed`
+//! [`JobEvent`](pingrip_wire::pipeline::JobEvent)), stores it in the job store
+//! (`pingrip_store`), enumerates the face quadruples `k` with `k % N == i` (on a
 //! worker: started as soon as the job is validated, overlapping the store writes; on
-//! the loop: once stored), publishes them as
-//! zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job, shard,
-//! seq/total, `LAST` on the last batch; a shard without grasps sends one empty batch),
+//! the loop: once stored), publishes them as zero-copy `[GraspDetail]` batches on
+//! `pingrip/grasp-details` (header: job, shard, seq/total, `LAST` on the last batch; a
+//! shard without grasps sends one empty batch),
 //! and then writes the shard file on a second thread: once the job's graph is
 //! published (the store's `published` mark: its artifact is saved, so graph-build and
 //! the clients are done with the job), or [`GraspEnumConfig::persist_after`] after
@@ -26,9 +27,9 @@
 //! A one-thread instance enumerates a new job on its loop, a few quadruples per poll
 //! ([`stepper`]), so no thread start and no wake-up stand between the job and its
 //! batches; an instance with a pool of threads (and a resumed job) enumerates on a
-//! worker thread ([`pingrip_runtime::Worker`]). Either way the loop keeps heartbeating and accepting jobs
-//! meanwhile. Publishing waits for a full subscriber queue for at most
-//! [`pingrip_runtime::BACKPRESSURE_WAIT`].
+//! worker thread ([`pingrip_runtime::Worker`]). Either way the loop keeps heartbeating
+//! and accepting jobs meanwhile. Publishing waits for a full subscriber queue for at
+//! most [`pingrip_runtime::BACKPRESSURE_WAIT`].
 //!
 //! What every pipeline service shares is not here: the job store is `pingrip_store`,
 //! the planner ↔ wire conversions `pingrip_wire_convert`, and the common options,
