@@ -15,6 +15,23 @@
 //!
 //! Finished jobs (published, no shard pending) beyond the newest few are removed by
 //! [`JobStore::prune`]: graph-build calls it after each artifact it saves.
+//!
+//! ```
+//! use pingrip_store::{JobMeta, JobStore};
+//!
+//! let dir = tempfile::tempdir()?;
+//! let store = JobStore::open(dir.path())?;
+//! let meta = JobMeta {
+//!     name: "cube".into(),
+//!     format: "obj".into(),
+//!     gripper: pingrip_planner::Gripper::default(),
+//!     shard_count: 2,
+//! };
+//! store.write_job(7, &meta, b"v 0 0 0\n")?;
+//! store.mark_pending(7, 1)?;
+//! assert_eq!(store.pending_jobs(1), [7]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 mod atomic;
