@@ -3,12 +3,11 @@
 //! triangle's winding flipped, an extra triangle on an existing edge) is refused with
 //! the right kind and a message naming the file.
 
-mod common;
-
-use common::{Noise, cad_dir, corners, polygon_area, strict};
+use crate::common::{Noise, corners, polygon_area};
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::part_from_triangles;
 use pingrip_geometry::mesh::{LoadOptions, MeshErrorKind, MeshFormat, load_part, parse_part};
+use pingrip_test_fixtures::{cad_dir, strict};
 
 /// The STL files of deploy/parts/cad, by name, sorted.
 fn cad_files() -> Vec<String> {

@@ -5,9 +5,7 @@
 //! plain fan from it once made triangles outside the L (reported as self-touching); such
 //! polygons are now ear-clipped.
 
-mod common;
-
-use common::{check_invariants, kind_counts, polygon_area};
+use crate::common::{check_invariants, kind_counts, polygon_area};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 
 /// The L of the caps, counter-clockwise from above: 30 × 10 plus 10 × 15, area 450.

@@ -2,10 +2,9 @@
 //! over a face region (sharing no vertex) load by default and are refused under strict;
 //! shells that cross are refused with "cross".
 
-mod common;
-
-use common::{data_dir, strict};
+use crate::common::data_dir;
 use pingrip_geometry::mesh::{LoadOptions, MeshErrorKind, MeshFormat, load_part, parse_part};
+use pingrip_test_fixtures::strict;
 
 /// OBJ statements of the box `lo`–`hi`, its vertices numbered from `first` (1-based),
 /// quads counter-clockwise seen from outside.

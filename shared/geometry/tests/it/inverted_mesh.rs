@@ -1,9 +1,7 @@
 //! A consistently oriented mesh whose faces all point inward is flipped on load, and the
 //! report says so.
 
-mod common;
-
-use common::face_signature;
+use crate::common::face_signature;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 
 const VERTICES: &str = "v 0 0 0\nv 10 0 0\nv 0 10 0\nv 0 0 10\n";

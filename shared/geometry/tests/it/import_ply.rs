@@ -3,11 +3,10 @@
 //! elements) load to the same faces as the OBJ; errors name the file and the line
 //! (ASCII) or the element (binary).
 
-mod common;
-
-use common::{BUNDLED, bundled, face_signature, hull_signature};
+use crate::common::{face_signature, hull_signature};
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, MeshErrorKind, MeshFormat, load_part, parse_part};
+use pingrip_test_fixtures::{BUNDLED, bundled};
 
 /// How the test writes a PLY file.
 #[derive(Debug, Clone, Copy)]

@@ -3,12 +3,11 @@
 //! surface is closed without it is dropped; each is reported, and refused under strict.
 //! A sliver that no step removes without breaking the surface stays refused.
 
-mod common;
-
-use common::{Noise, bundled, check_invariants, data_dir, diagonal, face_signature_near, strict};
+use crate::common::{Noise, check_invariants, data_dir, diagonal, face_signature_near};
 use nalgebra::{Point3, Vector3};
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, MeshErrorKind, load_part, part_from_triangles};
+use pingrip_test_fixtures::{bundled, strict};
 
 /// `part`'s triangles with the edge from corner 0 to corner 1 of triangle `t` split on
 /// one side by a vertex at `along` (0..1) of it, moved off the edge by `off` mm: that
@@ -221,7 +220,7 @@ proptest::proptest! {
 
 #[test]
 fn two_hundred_caps_on_a_cad_part_are_all_removed() {
-    let path = common::cad_dir().join("turned_shaft.stl");
+    let path = pingrip_test_fixtures::cad_dir().join("turned_shaft.stl");
     let part = load_part(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
     let off = 1e-9 * diagonal(&part);
     let mut v = part.vertices.clone();

@@ -2,9 +2,7 @@
 //! from the face polygon), a vertex inside a face (merged away), and a face with a hole
 //! (split into convex pieces).
 
-mod common;
-
-use common::{check_invariants, kind_counts, polygon_area};
+use crate::common::{check_invariants, kind_counts, polygon_area};
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 

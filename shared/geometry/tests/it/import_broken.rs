@@ -3,13 +3,12 @@
 //! a flipped face, a non-manifold edge or vertex. The meshes are OBJ soups of a bundled
 //! part with 1e-12 relative noise, so that welding is needed before anything else.
 
-mod common;
-
-use common::{Noise, bundled, corners, data_dir, diagonal};
+use crate::common::{Noise, corners, data_dir, diagonal};
 use nalgebra::Point3;
 use pingrip_geometry::mesh::{
     LoadOptions, MeshError, MeshErrorKind, MeshFormat, load_part, parse_part,
 };
+use pingrip_test_fixtures::bundled;
 
 /// OBJ text of `triangles`, each with three `v` lines of its own (noise added), then the
 /// `f` lines: face `i` (1-based) is on line `3 n + i` for `n` triangles.

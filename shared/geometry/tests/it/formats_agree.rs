@@ -1,11 +1,10 @@
 //! The same part read from OBJ, OFF, ASCII STL and binary STL gives the same faces and
 //! hull facets; OBJ reference syntax variants and OFF header variants are accepted.
 
-mod common;
-
-use common::{bundled, check_invariants, face_signature, hull_signature, to_ascii_stl, to_off};
+use crate::common::{check_invariants, face_signature, hull_signature, to_ascii_stl, to_off};
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
+use pingrip_test_fixtures::bundled;
 
 const BUNDLED: [&str; 5] = [
     "tetrahedron.obj",

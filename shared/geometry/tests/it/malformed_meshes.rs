@@ -2,9 +2,7 @@
 //! message names the file and, where there is one, the line. The OBJ files are in
 //! tests/data (each says in its first line what is wrong); the others are built here.
 
-mod common;
-
-use common::data_dir;
+use crate::common::data_dir;
 use pingrip_geometry::mesh::{
     LoadOptions, MeshError, MeshErrorKind, MeshFormat, load_part, parse_part,
 };

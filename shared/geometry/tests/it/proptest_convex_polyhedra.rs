@@ -1,9 +1,7 @@
 //! Random convex polyhedra (the convex hull of random points, generic coordinates) load
 //! with every hull facet a face, and as many faces as hull facets.
 
-mod common;
-
-use common::check_invariants;
+use crate::common::check_invariants;
 use nalgebra::Point3;
 use pingrip_geometry::SupportKind;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};

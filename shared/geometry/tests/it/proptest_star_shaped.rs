@@ -2,9 +2,7 @@
 //! with a random radius per vertex. They load; faces tile the surface; hull facets support
 //! every vertex; a vertex pushed inside the hull is on no facet.
 
-mod common;
-
-use common::check_invariants;
+use crate::common::check_invariants;
 use nalgebra::{Point3, Vector3};
 use pingrip_geometry::SupportKind;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};

@@ -8,9 +8,7 @@
 //!    hull; the thin triangle added for the next point then folded inward by 3e-4 mm, and
 //!    a vertex lay outside a hull facet.
 
-mod common;
-
-use common::check_invariants;
+use crate::common::check_invariants;
 use nalgebra::Point3;
 use pingrip_geometry::SupportKind;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};

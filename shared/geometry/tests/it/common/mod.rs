@@ -1,36 +1,16 @@
-//! Helpers shared by the integration tests: the bundled parts, writers for OFF and ASCII
-//! STL, and a geometric signature of a part that does not depend on vertex numbering.
-#![allow(dead_code)] // Each test binary uses only some of the helpers.
+//! Helpers shared by the geometry tests: writers for OFF and STL, the checks every
+//! loaded part must pass, and a geometric signature of a part that does not depend on
+//! vertex numbering. The parts themselves come from `pingrip_test_fixtures`.
 
 use std::path::PathBuf;
 
 use nalgebra::{Point3, Vector3};
-use pingrip_geometry::mesh::{LoadOptions, load_part};
+use pingrip_geometry::mesh::LoadOptions;
 use pingrip_geometry::{Part, SupportKind};
-
-/// The bundled OBJ parts.
-pub const BUNDLED: [&str; 5] = [
-    "tetrahedron.obj",
-    "poly10.obj",
-    "chamfered_block.obj",
-    "dented_octahedron.obj",
-    "ellipsoid136.obj",
-];
-
-/// The folder of the bundled parts.
-pub fn parts_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts")
-}
 
 /// The folder of the malformed test meshes.
 pub fn data_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data")
-}
-
-/// A bundled part loaded with default options.
-pub fn bundled(name: &str) -> Part {
-    load_part(&parts_dir().join(name), &LoadOptions::default())
-        .unwrap_or_else(|e| panic!("{name} should load: {e}"))
 }
 
 /// A point rounded to 1e-4 mm, for comparing geometry read from f32 and f64 files.
@@ -180,36 +160,6 @@ pub fn kind_counts(part: &Part) -> (usize, usize, usize) {
         count(SupportKind::EdgeVertex),
         count(SupportKind::ThreeVertex),
     )
-}
-
-/// The folder of the CAD-exported parts (binary STL from OpenSCAD).
-pub fn cad_dir() -> PathBuf {
-    parts_dir().join("cad")
-}
-
-/// Options with `strict` set.
-pub fn strict() -> LoadOptions {
-    LoadOptions {
-        strict: true,
-        ..LoadOptions::default()
-    }
-}
-
-/// Triangles as binary STL bytes, each with its own three corners (a soup).
-pub fn to_binary_stl(triangles: &[[Point3<f64>; 3]]) -> Vec<u8> {
-    let mut bytes = b"binary STL written by the test".to_vec();
-    bytes.resize(80, b' ');
-    bytes.extend((triangles.len() as u32).to_le_bytes());
-    for t in triangles {
-        bytes.extend([0u8; 12]);
-        for p in t {
-            for c in p.iter() {
-                bytes.extend((*c as f32).to_le_bytes());
-            }
-        }
-        bytes.extend([0u8; 2]);
-    }
-    bytes
 }
 
 /// The corners of every triangle of `part`.

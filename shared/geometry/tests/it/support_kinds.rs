@@ -1,14 +1,13 @@
 //! The three kinds of bottom support: a hull facet that is a face, one that holds an edge
 //! of the part, and one that touches the part only at three vertices.
 
-mod common;
-
 use std::collections::HashMap;
 
-use common::{bundled, check_invariants, kind_counts};
+use crate::common::{check_invariants, kind_counts};
 use nalgebra::{Point3, Vector3};
 use pingrip_geometry::SupportKind;
 use pingrip_geometry::mesh::{LoadOptions, part_from_triangles};
+use pingrip_test_fixtures::bundled;
 
 /// An octahedron whose edges and faces are dented inward: every face is fanned around a
 /// sunken centre through sunken edge midpoints, so no edge of the part joins two corners.

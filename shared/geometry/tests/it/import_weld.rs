@@ -2,12 +2,11 @@
 //! length loads to the same faces as the clean part and reports the weld; strict loading
 //! refuses it as open; a copy moved far beyond the weld length leaves a hole.
 
-mod common;
-
-use common::{BUNDLED, Noise, bundled, corners, diagonal, face_signature_near, strict};
+use crate::common::{Noise, corners, diagonal, face_signature_near};
 use nalgebra::Point3;
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, MeshError, MeshErrorKind, part_from_triangles};
+use pingrip_test_fixtures::{BUNDLED, bundled, strict};
 use proptest::prelude::*;
 
 /// The part as a soup (three vertices of its own per triangle), each coordinate moved by

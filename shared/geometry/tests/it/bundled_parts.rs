@@ -1,8 +1,7 @@
 //! Every bundled part in deploy/parts loads with the expected faces and hull facets.
 
-mod common;
-
-use common::{bundled, check_invariants, kind_counts};
+use crate::common::{check_invariants, kind_counts};
+use pingrip_test_fixtures::bundled;
 
 #[test]
 fn tetrahedron_has_four_faces_all_on_the_hull() {

@@ -1,9 +1,7 @@
 //! Units: names parse, and coordinates are converted to mm by the unit factor.
 
-mod common;
-
-use common::parts_dir;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, Unit, load_part};
+use pingrip_test_fixtures::parts_dir;
 
 #[test]
 fn unit_names_parse_and_print() {
