@@ -30,7 +30,6 @@
 //! Submodules: `geom` (distances, margins), `equilibrium` (the LP), `curvature` (free
 //! motions and eq. (2)), `physical` (the feasibility verdict), and `independent`, a
 //! from-scratch Lemma 1 enumerator for completeness checks.
-#![allow(dead_code)] // each test binary uses a subset
 
 pub mod curvature;
 pub mod equilibrium;
@@ -69,6 +68,10 @@ pub struct Setup<'a> {
 
 /// Quantities of a verified grasp, for summaries.
 #[derive(Debug, Clone)]
+#[allow(
+    dead_code,
+    reason = "`ntkn` and the margins are computed for the summaries; no test reads them yet"
+)]
 pub struct Verdict {
     /// The smallest pin λ of the max–min equilibrium.
     pub min_pin_lambda: f64,

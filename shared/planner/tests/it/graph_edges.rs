@@ -2,7 +2,7 @@
 //! point-in-ICS builder, for every small test part at small K (the brute force is
 //! O(V²): larger sizes belong in the benches).
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::build::build_edges_brute;
@@ -11,8 +11,8 @@ use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
 
 #[test]
 fn dominance_equals_brute_force() {
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
         for k in [3, 4] {
             let g = Gripper {
                 grid: k,

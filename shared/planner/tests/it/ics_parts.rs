@@ -7,23 +7,21 @@
 //!   escape window that the witness check proves real (seen on the chamfered block,
 //!   where the escape region appears just above δ* and closes again ~1e-3 later).
 
-mod common;
-#[path = "ics_twin.rs"]
-mod twin;
+use pingrip_test_fixtures as fixtures;
 
+use crate::ics_twin::Twin;
 use pingrip_planner::graph::nodes::ics_input;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::ics;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
 use rayon::prelude::*;
-use twin::Twin;
 
 const TOL: f64 = 1e-6;
 
 #[test]
 fn ics_delta_star_matches_twin_on_every_test_part_grasp() {
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
         let g = Gripper {
             grid: 3,
             height_levels: 3,

@@ -12,13 +12,13 @@
 //! meet at a small angle, widening each by 1e-6 moves the corner by up to 1e-4 (poly10,
 //! quadruple 87).
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
+use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_geometry::polygon::{ConvexPolygon, P2, point_segment_distance};
 use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use pingrip_planner::grasp::units::all_quadruples;
 use pingrip_planner::projection::exact_projection;
-use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::{Gripper, PreparedPart};
 
 /// Distance from `p` to a convex polygon (0 inside, up to 1e-12).
@@ -90,8 +90,8 @@ fn compare(name: &str, prep: &PreparedPart, every: usize, cap: usize) -> usize {
 #[test]
 fn exact_projection_matches_the_lp_projection() {
     let mut compared = 0;
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
         let prep = PreparedPart::new(&part, &Gripper::default());
         compared += compare(name, &prep, 1, usize::MAX);
     }
@@ -104,7 +104,7 @@ fn exact_projection_matches_the_lp_projection() {
 fn exact_projection_matches_the_lp_projection_on_cad_parts() {
     let mut compared = 0;
     for name in ["filleted_block.stl", "minkowski_box.stl", "bracket.stl"] {
-        let path = common::part_path("cad").join(name);
+        let path = fixtures::cad_path(name);
         let part = load_part(&path, &LoadOptions::default()).expect("the fixture loads");
         let prep = PreparedPart::new(&part, &Gripper::default());
         compared += compare(name, &prep, 23, 600);

@@ -3,7 +3,7 @@
 //! whenever the bound rules equilibrium out, the LP is infeasible too, and the bound
 //! does rule some out.
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
 use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
@@ -13,12 +13,12 @@ use pingrip_planner::{Gripper, PreparedPart};
 
 #[test]
 fn the_bound_never_rules_out_a_feasible_lp() {
-    let mut parts: Vec<_> = common::SMALL_PARTS
+    let mut parts: Vec<_> = fixtures::SMALL_PARTS
         .iter()
-        .map(|n| common::load(n))
+        .map(|n| fixtures::bundled(n))
         .collect();
     for name in ["bracket.stl", "wedge.stl"] {
-        let path = common::part_path("cad").join(name);
+        let path = fixtures::cad_path(name);
         parts.push(load_part(&path, &LoadOptions::default()).expect("fixture"));
     }
     let (mut checked, mut ruled_out) = (0u64, 0u64);

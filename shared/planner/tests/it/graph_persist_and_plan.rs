@@ -1,7 +1,7 @@
 //! The graph artifact round-trips, a corrupt or stale file is refused, and plans over
 //! the graph are valid walks whose steps respect the cell.
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::persist::{artifact_key, load, save};
@@ -18,11 +18,8 @@ fn tetra_graph(
     Gripper,
     ManipulationGraph,
 ) {
-    let part = common::load("tetrahedron.obj");
-    let g = Gripper {
-        grid: k,
-        ..Gripper::default()
-    };
+    let part = fixtures::bundled("tetrahedron.obj");
+    let g = fixtures::gripper(k);
     let prep = PreparedPart::new(&part, &g);
     let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
     let feasible = set
@@ -62,7 +59,7 @@ fn artifact_round_trips_and_refuses_damage() {
     // Intact and with the right key, but read against another part: its grasps name
     // faces that part does not have (or not as pin faces of that bottom). The regions are
     // computed from those faces on load, so this must be an error, not a panic.
-    let block = common::load("chamfered_block.obj");
+    let block = fixtures::bundled("chamfered_block.obj");
     let block_prep = PreparedPart::new(&block, &g);
     let refused = load(&path, &key, &block_prep, &g);
     assert!(

@@ -5,8 +5,7 @@
 //! computed from the plane equations, the dominance-mapping helpers against C_i, the shift
 //! invariance, and the degenerate grasps (horizontal face, parallel lines, B_ij = 0).
 
-#[path = "ics_twin.rs"]
-mod twin;
+use crate::ics_twin as twin;
 
 use pingrip_planner::ics::{
     self, CriticalKind, IcsInput,

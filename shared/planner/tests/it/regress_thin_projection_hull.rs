@@ -5,20 +5,17 @@
 //! and clipping by it excluded valid contacts. Such a hull now falls back to the LP
 //! projection.
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
 use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
+use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 
 #[test]
 fn projection_pruning_keeps_every_grasp_of_shell_pruning_on_a_cad_part() {
-    let path = common::part_path("cad").join("filleted_block.stl");
+    let path = fixtures::cad_path("filleted_block.stl");
     let part = load_part(&path, &LoadOptions::default()).expect("the fixture loads");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
+    let g = fixtures::gripper(4);
     let prep = PreparedPart::new(&part, &g);
     let keys = |pruning| {
         let opts = EnumerateOptions {

@@ -2,7 +2,7 @@
 //! set of the brute-force enumerator (every pin position and height in the window,
 //! Lemma 1 directly), for every small test part and K = 3..5.
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
 use pingrip_planner::grasp::brute::enumerate_brute;
 use pingrip_planner::grasp::enumerate::enumerate;
@@ -28,8 +28,8 @@ fn first_difference<T: PartialEq + std::fmt::Debug>(a: &[T], b: &[T]) -> Option<
 
 #[test]
 fn pruned_planner_equals_brute_force() {
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
         for k in 3..=5 {
             let levels = if name == "tetrahedron.obj" { 10 } else { 6 };
             let g = Gripper {
@@ -63,11 +63,8 @@ fn pruned_planner_equals_brute_force() {
 
 #[test]
 fn one_lost_grasp_is_caught() {
-    let part = common::load("tetrahedron.obj");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
+    let part = fixtures::bundled("tetrahedron.obj");
+    let g = fixtures::gripper(4);
     let prep = PreparedPart::new(&part, &g);
     let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
     let mut set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
@@ -77,12 +74,9 @@ fn one_lost_grasp_is_caught() {
 
 #[test]
 fn canonical_keys_are_unique() {
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
-        let g = Gripper {
-            grid: 5,
-            ..Gripper::default()
-        };
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
+        let g = fixtures::gripper(5);
         let prep = PreparedPart::new(&part, &g);
         let keys =
             enumerate(&prep, &g, &EnumerateOptions::default(), true, None).canonical_keys(&prep);
@@ -98,11 +92,8 @@ fn canonical_keys_are_unique() {
 
 #[test]
 fn shards_reassemble_the_full_set() {
-    let part = common::load("poly10.obj");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
+    let part = fixtures::bundled("poly10.obj");
+    let g = fixtures::gripper(4);
     let prep = PreparedPart::new(&part, &g);
     let full = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
     let mut merged = Vec::new();
@@ -122,12 +113,9 @@ fn shards_reassemble_the_full_set() {
 #[test]
 fn enumeration_on_the_calling_thread_equals_the_parallel_one() {
     use pingrip_planner::grasp::enumerate::enumerate_here;
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
-        let g = Gripper {
-            grid: 4,
-            ..Gripper::default()
-        };
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
+        let g = fixtures::gripper(4);
         let prep = PreparedPart::new(&part, &g);
         for shard in [None, Some((1, 3))] {
             let opts = EnumerateOptions {

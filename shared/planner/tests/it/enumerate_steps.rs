@@ -2,7 +2,7 @@
 //! as grasp-enum's loop does) gives exactly the shard's `enumerate` grasps, in order,
 //! and the shards together hold every unit once.
 
-mod common;
+use pingrip_test_fixtures as fixtures;
 
 use pingrip_planner::grasp::enumerate::{Enumeration, enumerate, enumerate_here};
 use pingrip_planner::grasp::units::WorkPlan;
@@ -10,8 +10,8 @@ use pingrip_planner::{EnumerateOptions, Pruning};
 
 #[test]
 fn unit_steps_are_the_shards_enumeration() {
-    for name in common::SMALL_PARTS {
-        let (g, prep) = common::prepared(name, 4);
+    for name in fixtures::SMALL_PARTS {
+        let (g, prep) = fixtures::prepared(name, 4);
         let plan = WorkPlan::new(&prep, g.grid);
         for shards in [1u32, 2, 3] {
             let mut every = Vec::new();

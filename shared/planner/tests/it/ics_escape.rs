@@ -4,15 +4,12 @@
 //! geometry of `ics_twin.rs` only, against the closed form of `ics::compute`.
 //! `ICS_ESCAPE_CASES=6000` for a heavier run.
 
-#[path = "ics_twin.rs"]
-mod twin;
-
+use crate::ics_twin::{Twin, golden};
 use pingrip_planner::ics::{
     self, CriticalKind,
     sample::{SplitMix64, random_input},
 };
 use rayon::prelude::*;
-use twin::{Twin, golden};
 
 /// Random grasps checked by default; `ICS_ESCAPE_CASES` overrides.
 const DEFAULT_CASES: usize = 400;

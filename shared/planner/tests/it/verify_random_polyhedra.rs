@@ -10,8 +10,9 @@
 //! The cases are new at every run (a failure prints its minimal input); inputs that
 //! failed once are kept below as fixed tests.
 
-mod verify;
+use crate::verify;
 
+use crate::verify::{Setup, describe, key_difference, verify_all};
 use nalgebra::Point3;
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};
@@ -20,7 +21,6 @@ use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
-use verify::{Setup, describe, key_difference, verify_all};
 
 /// 6–10 points in a box of 3–4 pitches (10 mm) per side, in mm.
 fn points() -> impl Strategy<Value = Vec<Point3<f64>>> {

@@ -1,12 +1,11 @@
 //! The numeric twin of the closed-form δ*: the enclosure margin computed from the raw
-//! geometry only (face planes, polygons, pins, heights), shared by `ics_bisection.rs` and
-//! `ics_escape.rs` through `#[path]`. Nothing here uses the closed forms of `ics`: the
+//! geometry only (face planes, polygons, pins, heights), used by the `ics_*` modules.
+//! Nothing here uses the closed forms of `ics`: the
 //! contact lines come from the plane equations, the range of orientations from the
 //! non-emptiness of the triangle, the vertices from 2×2 solves and the enclosure from
 //! point-in-polygon margins in the object frame.
 //!
-//! As a test target of its own it checks that the twin is sane on a hand-made grasp.
-#![allow(dead_code)] // reason: each including test uses a different subset
+//! Its own test checks that the twin is sane on a hand-made grasp.
 
 use pingrip_planner::ics::IcsInput;
 

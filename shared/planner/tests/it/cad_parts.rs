@@ -3,14 +3,13 @@
 //! face quadruple (same grasps in the same order, same counts per bottom, every
 //! pruning mode), and every grasp passes the independent 3-D verifier.
 
-mod common;
-mod verify;
+use pingrip_test_fixtures as fixtures;
 
+use crate::verify::{Setup, describe, verify_all};
 use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::grasp::brute::enumerate_every_triple;
 use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
-use verify::{Setup, describe, verify_all};
+use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 
 /// The fixtures small enough for the paper's walk in a test, with a plate size each
 /// (the larger ones are in the grasps bench).
@@ -21,7 +20,7 @@ const PARTS: [(&str, u32); 3] = [
 ];
 
 fn load(name: &str) -> pingrip_geometry::Part {
-    let path = common::part_path("cad").join(name);
+    let path = fixtures::cad_path(name);
     load_part(&path, &LoadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
@@ -29,10 +28,7 @@ fn load(name: &str) -> pingrip_geometry::Part {
 fn the_enumeration_equals_the_walk_over_every_quadruple() {
     for (name, k) in PARTS {
         let part = load(name);
-        let g = Gripper {
-            grid: k,
-            ..Gripper::default()
-        };
+        let g = fixtures::gripper(k);
         let prep = PreparedPart::new(&part, &g);
         // The shell-only walk examines far more candidates: on the small parts only.
         let modes: &[Pruning] = if part.faces.len() < 100 {
@@ -95,10 +91,7 @@ fn every_grasp_of_the_cad_parts_passes_the_verifier() {
     let mut verified = 0;
     for (name, k) in VERIFIED {
         let part = load(name);
-        let g = Gripper {
-            grid: k,
-            ..Gripper::default()
-        };
+        let g = fixtures::gripper(k);
         let prep = PreparedPart::new(&part, &g);
         for paper in [true, false] {
             let set = enumerate(&prep, &g, &EnumerateOptions::default(), paper, None);

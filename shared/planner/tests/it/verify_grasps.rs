@@ -9,14 +9,13 @@
 //! perturbed by 1e-3 and a flipped feasibility verdict are rejected, the LP accepts and
 //! rejects known contact sets, and the distances agree with brute-force sampling.
 
-mod common;
-mod verify;
+use pingrip_test_fixtures as fixtures;
 
+use crate::verify::equilibrium::{Contact, max_min_weight};
+use crate::verify::{Setup, describe, geom, independent, key_difference, verify, verify_all};
 use nalgebra::Vector3;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
-use verify::equilibrium::{Contact, max_min_weight};
-use verify::{Setup, describe, geom, independent, key_difference, verify, verify_all};
 
 fn gripper(k: u32) -> Gripper {
     Gripper {
@@ -29,8 +28,8 @@ fn gripper(k: u32) -> Gripper {
 #[test]
 fn every_grasp_of_the_bundled_parts_passes_the_verifier() {
     let mut failures = Vec::new();
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
         for k in [4, 5] {
             let g = gripper(k);
             let prep = PreparedPart::new(&part, &g);
@@ -109,8 +108,8 @@ fn accepted_grasp(s: &Setup, grasps: &[Grasp]) -> Grasp {
 
 #[test]
 fn a_perturbed_pose_is_rejected() {
-    for name in common::SMALL_PARTS {
-        let part = common::load(name);
+    for name in fixtures::SMALL_PARTS {
+        let part = fixtures::bundled(name);
         let g = gripper(5);
         let prep = PreparedPart::new(&part, &g);
         let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
@@ -222,8 +221,8 @@ fn verifier_distances_agree_with_sampling() {
 fn an_independent_enumerator_finds_the_same_grasps() {
     // Completeness, not only soundness: a from-scratch Lemma 1 enumeration (no planner
     // code, every position and height) gives the planner's grasp set.
-    for (name, k) in common::SMALL_PARTS.iter().flat_map(|n| [(n, 4), (n, 5)]) {
-        let part = common::load(name);
+    for (name, k) in fixtures::SMALL_PARTS.iter().flat_map(|n| [(n, 4), (n, 5)]) {
+        let part = fixtures::bundled(name);
         let g = gripper(k);
         let prep = PreparedPart::new(&part, &g);
         let planner = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);

@@ -7,15 +7,12 @@
 //! The default size keeps the test to a few seconds in the dev profile; set
 //! `ICS_TWIN_CASES=20000` for the heavy version.
 
-#[path = "ics_twin.rs"]
-mod twin;
-
+use crate::ics_twin::Twin;
 use pingrip_planner::ics::{
     self, CriticalKind,
     sample::{SplitMix64, random_input},
 };
 use rayon::prelude::*;
-use twin::Twin;
 
 /// Random grasps compared by default.
 const DEFAULT_CASES: usize = 2000;
