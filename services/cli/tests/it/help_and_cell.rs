@@ -1,9 +1,8 @@
 //! `--help` documents every flag and column; the cell is found by flag, environment or
 //! the built-in copy, from any directory.
 
-mod common;
-
-use common::{cell_toml, pingrip, pingrip_env, stderr, stdout, temp_dir, tetrahedron};
+use crate::common::{pingrip, pingrip_env, stderr, stdout, temp_dir};
+use pingrip_test_fixtures::{cell_toml, tetrahedron};
 
 #[test]
 fn top_level_help_lists_subcommands() {

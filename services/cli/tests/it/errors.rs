@@ -1,9 +1,8 @@
 //! Every bad input gives one clear message naming the problem and exit status 1, never a
 //! panic; a usage error exits 2.
 
-mod common;
-
-use common::{cell_toml, pingrip, pingrip_env, stderr, stdout, temp_dir, tetrahedron};
+use crate::common::{pingrip, pingrip_env, stderr, stdout, temp_dir};
+use pingrip_test_fixtures::{cell_toml, tetrahedron};
 
 /// Runs `args`, expects exit status 1 and a message containing every one of `needles`.
 fn fails_with(args: &[&str], needles: &[&str]) -> String {

@@ -1,9 +1,7 @@
 //! `pingrip grasps --best N --by METRIC`: the N best grasps, sorted by the metric, with
 //! their scores and region in the table and the JSON.
 
-mod common;
-
-use common::{json_of, pingrip, small, small_args, stderr, stdout};
+use crate::common::{json_of, pingrip, small, small_args, stderr, stdout};
 use serde_json::Value;
 
 fn best(n: &str, by: &[&str]) -> Value {

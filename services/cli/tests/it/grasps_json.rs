@@ -1,11 +1,10 @@
 //! `pingrip grasps --json`: the schema `pingrip/grasps@1` other tools read, pinned field
 //! by field, and counts that agree with each other.
 
-mod common;
-
 use std::collections::BTreeSet;
 
-use common::{grasps_json, pingrip, stderr, stdout, temp_dir, tetrahedron};
+use crate::common::{grasps_json, pingrip, stderr, stdout, temp_dir};
+use pingrip_test_fixtures::tetrahedron;
 use serde_json::Value;
 
 /// The keys of a JSON object.

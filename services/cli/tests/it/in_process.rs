@@ -1,15 +1,20 @@
 //! The library's `run` driven in-process (no binary): stdout and stderr are separate
 //! writers, so `--json -` keeps stdout pure JSON and the summary goes to the other.
 
+use std::path::Path;
+
 use clap::Parser;
 use pingrip_cli::cli::Cli;
+use pingrip_test_fixtures::{cell_toml, tetrahedron};
+
+fn utf8(p: &Path) -> &str {
+    p.to_str().expect("utf-8 path")
+}
 
 fn run(args: &[&str]) -> (anyhow::Result<()>, String, String) {
-    let part = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../deploy/parts/tetrahedron.obj"
-    );
-    let cell = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/cell.toml");
+    let part = tetrahedron();
+    let cell = cell_toml();
+    let (part, cell) = (utf8(&part), utf8(&cell));
     let mut argv = vec!["pingrip", "grasps", part, "--cell", cell];
     argv.extend_from_slice(args);
     let cli = Cli::try_parse_from(argv).expect("arguments parse");
@@ -49,11 +54,9 @@ fn invalid_flag_is_an_error_value_not_a_panic() {
 
 #[test]
 fn graph_and_plan_in_process() {
-    let part = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../deploy/parts/tetrahedron.obj"
-    );
-    let cell = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/cell.toml");
+    let part = tetrahedron();
+    let cell = cell_toml();
+    let (part, cell) = (utf8(&part), utf8(&cell));
     let go = |args: &[&str]| {
         let mut argv = vec!["pingrip"];
         argv.extend_from_slice(args);

@@ -1,19 +1,9 @@
 //! Running the built `pingrip` binary in tests.
 
-#![allow(dead_code)] // each test file uses its own subset of the helpers
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The tetrahedron shipped in deploy/parts.
-pub fn tetrahedron() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts/tetrahedron.obj")
-}
-
-/// The default cell file.
-pub fn cell_toml() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml")
-}
+use pingrip_test_fixtures::tetrahedron;
 
 /// `pingrip` with `args`, $PINGRIP_CELL unset so the built-in cell is used.
 pub fn pingrip(args: &[&str]) -> Output {

@@ -2,11 +2,9 @@
 //! against the grasps of `pingrip grasps` and against the node layout of
 //! docs/CONVENTIONS.md, "Manipulation graph" ((K − W)(K − Hgt) shifts per grasp).
 
-mod common;
-
 use std::collections::BTreeSet;
 
-use common::{json_of, pingrip, small, small_args, stderr, stdout};
+use crate::common::{json_of, pingrip, small, small_args, stderr, stdout};
 use serde_json::Value;
 
 fn u(v: &Value) -> u64 {

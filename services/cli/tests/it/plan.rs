@@ -2,12 +2,10 @@
 //! the cell; `--fastest` is never slower than the fewest-regrasps plan; nodes can be
 //! named by index or grasp@shift; unknown nodes and unreachable goals are clear errors.
 
-mod common;
-
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use common::{fails, json_of, pingrip, small, small_args, stderr, stdout, temp_dir};
+use crate::common::{fails, json_of, pingrip, small, small_args, stderr, stdout, temp_dir};
 use serde_json::Value;
 
 /// One artifact shared by the tests of this file (built once, then loaded).
@@ -278,7 +276,7 @@ fn plan_beyond_the_jaw_range_is_reported() {
     // named, and the exit status is 1.
     let dir = temp_dir("plan-limits");
     let cell = dir.join("small_jaw.toml");
-    let text = std::fs::read_to_string(common::cell_toml())
+    let text = std::fs::read_to_string(pingrip_test_fixtures::cell_toml())
         .unwrap()
         .replace("jaw-max = 120.0", "jaw-max = 20.0");
     assert!(text.contains("jaw-max = 20.0"));

@@ -1,11 +1,9 @@
 //! `--artifact FILE`: written when missing, loaded when valid, and when stale, corrupt or
 //! not an artifact at all, the reason is printed and the graph rebuilt and rewritten.
 
-mod common;
-
 use std::path::Path;
 
-use common::{pingrip, small, small_args, stderr, stdout, temp_dir};
+use crate::common::{pingrip, small, small_args, stderr, stdout, temp_dir};
 use serde_json::Value;
 
 /// `graph` with the artifact and `extra`; (summary text, JSON).
