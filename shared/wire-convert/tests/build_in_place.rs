@@ -2,30 +2,19 @@
 //! completed the job as wire records in its sample, the earlier batches as planner
 //! grasps. That graph must be the in-process planner's, bit for bit: the same regions,
 //! nodes and edges, and the same grasp list once copied for the artifact.
-use pingrip_geometry::Part;
-use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::graph::input::GraphGrasp;
 use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
+use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart};
+use pingrip_test_fixtures::{bundled, gripper};
 use pingrip_wire_convert::{Piece, merged_items, to_detail, to_grasps, to_grasps_here};
-
-fn part(name: &str) -> Part {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../deploy/parts")
-        .join(name);
-    load_part(&path, &LoadOptions::default()).expect("test part loads")
-}
 
 #[test]
 fn in_place_build_from_mixed_pieces_is_the_planners_graph() {
     for name in ["tetrahedron.obj", "poly10.obj"] {
-        let part = part(name);
+        let part = bundled(name);
         for (k, shards) in [(4, 2), (5, 3)] {
-            let gripper = Gripper {
-                grid: k,
-                ..Gripper::default()
-            };
+            let gripper = gripper(k);
             let prep = PreparedPart::new(&part, &gripper);
             let all = enumerate(&prep, &gripper, &EnumerateOptions::default(), false, None);
             let feasible: Vec<Grasp> = all
