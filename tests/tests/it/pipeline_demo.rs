@@ -1,13 +1,11 @@
 //! `pingrip_client::demo`: the whole system (real `pingrip-supervisor` and services)
 //! takes the bundled tetrahedron from job to executed plan and shuts down cleanly,
 //! leaving nothing in /dev/shm.
-mod pipeline_support;
-
 use pingrip_client::{DemoOptions, demo};
 
 #[test]
 fn demo_runs_the_tetrahedron_end_to_end_and_stops_cleanly() {
-    let bin_dir = pipeline_support::service_bin_dir();
+    let bin_dir = pingrip_tests::pipeline::service_bin_dir();
     let work_dir = std::path::PathBuf::from(format!("/tmp/pgt/demo-{}", std::process::id()));
     let opts = DemoOptions {
         bin_dir,

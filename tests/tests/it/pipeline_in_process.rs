@@ -1,8 +1,6 @@
 //! The four services driven in-process through their library `run(config)` (one thread
 //! each, no supervisor): the job still gives the in-process planner's result, and every
 //! service stops on `Shutdown::request`.
-mod pipeline_support;
-
 use std::time::Duration;
 
 use pingrip_actuator::ActuatorConfig;
@@ -12,9 +10,10 @@ use pingrip_path_search::PathSearchConfig;
 use pingrip_runtime::CommonArgs;
 use pingrip_runtime::Shutdown;
 use pingrip_store::JobStore;
+use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
-use pipeline_support::{
-    REQUEST, gripper4, in_process_service, part, reference, run_job, spawn_grasp_enums, stop_all,
+use pingrip_tests::pipeline::{
+    REQUEST, in_process_service, reference, run_job, spawn_grasp_enums, stop_all,
 };
 
 #[test]
@@ -51,7 +50,7 @@ fn services_run_in_process_threads() {
     let act = ActuatorConfig {
         service: service("actuator", 0, 1),
         common: CommonArgs::new(&data),
-        cell: gripper4(),
+        cell: gripper(4),
         time_scale: 0.001,
     };
     let s = shutdown.clone();
@@ -59,7 +58,7 @@ fn services_run_in_process_threads() {
 
     {
         let mut client = Client::connect(&domain.config).expect("connect");
-        let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+        let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
         let want = reference(name, &bytes, &g);
         let got = run_job(&mut client, name, &bytes, &g);
         want.assert_matches(&got);

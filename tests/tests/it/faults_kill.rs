@@ -5,13 +5,12 @@
 //! The services stall at a named point through their documented **test hook**
 //! (`pingrip_runtime::Hook`: a trigger file in `--test-hook-dir`); the test then
 //! SIGKILLs the stalled process, or leaves it to the supervisor's heartbeat deadline.
-mod pipeline_support;
-
 use std::path::PathBuf;
 
+use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, poll_until, status};
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job, sigkill};
 use pingrip_wire::{ChildStatus, ExitKind};
-use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job, sigkill};
 
 /// Kills the instance of `service` that stalls at the hook, from another thread.
 fn kill_when_stalled(hooks: PathBuf, service: &'static str) -> std::thread::JoinHandle<(u32, u32)> {
@@ -94,7 +93,7 @@ fn count_executed_steps(
 fn grasp_enum_killed_mid_job() {
     let cell = TestCell::start("faults_kill_grasp_enum", &CellSpec::default());
     let mut client = cell.client();
-    let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
     cell.arm("grasp-enum", "batch");
     let killer = kill_when_stalled(cell.hooks.clone(), "grasp-enum");
@@ -113,7 +112,7 @@ fn grasp_enum_killed_mid_job() {
 fn grasp_enum_down_while_the_job_is_submitted() {
     let cell = TestCell::start("faults_kill_grasp_enum_down", &CellSpec::default());
     let mut client = cell.client();
-    let (name, bytes, g) = ("poly10.obj", part("poly10.obj"), gripper4());
+    let (name, bytes, g) = ("poly10.obj", part_bytes("poly10.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
     let pid = cell
         .status()
@@ -135,7 +134,7 @@ fn grasp_enum_down_while_the_job_is_submitted() {
 fn graph_build_killed_mid_job() {
     let cell = TestCell::start("faults_kill_graph_build", &CellSpec::default());
     let mut client = cell.client();
-    let (name, bytes, g) = ("poly10.obj", part("poly10.obj"), gripper4());
+    let (name, bytes, g) = ("poly10.obj", part_bytes("poly10.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
     cell.arm("graph-build", "build");
     let killer = kill_when_stalled(cell.hooks.clone(), "graph-build");
@@ -155,7 +154,7 @@ fn path_search_killed_mid_request() {
     };
     let cell = TestCell::start("faults_kill_path_search", &spec);
     let mut client = cell.client();
-    let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
     let got = run_job(&mut client, name, &bytes, &g);
     let (from, goal) = want.endpoints();
@@ -175,7 +174,7 @@ fn path_search_killed_mid_request() {
 fn actuator_killed_mid_plan() {
     let cell = TestCell::start("faults_kill_actuator", &CellSpec::default());
     let mut client = cell.client();
-    let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
     let got = run_job(&mut client, name, &bytes, &g);
     let (from, goal) = want.endpoints();
@@ -223,7 +222,7 @@ fn actuator_killed_mid_plan() {
 fn hung_graph_build_is_killed_and_restarted() {
     let cell = TestCell::start("faults_hang_graph_build", &CellSpec::default());
     let mut client = cell.client();
-    let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
     cell.arm("graph-build", "build");
     let got = run_job(&mut client, name, &bytes, &g);

@@ -2,8 +2,6 @@
 //! lost) do not stall a job: once the shard is finished (shard file written, no
 //! `pending-<i>` mark) graph-build completes it from the job store and the graph is the
 //! in-process planner's.
-mod pipeline_support;
-
 use iceoryx2::prelude::*;
 use pingrip_client::{Client, new_job_id};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
@@ -12,16 +10,17 @@ use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 use pingrip_runtime::{Shutdown, catalog, create_node};
 use pingrip_store::{JobMeta, JobStore};
+use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
+use pingrip_tests::pipeline::{in_process_service, reference};
 use pingrip_wire::{MessageKind, WireHeader};
 use pingrip_wire_convert::to_detail;
-use pipeline_support::{gripper4, in_process_service, part, reference};
 
 #[test]
 fn missing_batches_are_completed_from_the_store() {
     let domain = TestDomain::new("faults_lost_batches");
     let data = domain.dir.join("data");
-    let (name, bytes, g) = ("tetrahedron.obj", part("tetrahedron.obj"), gripper4());
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
 
     let shutdown = Shutdown::new();

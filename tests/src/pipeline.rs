@@ -1,16 +1,13 @@
-//! Shared by the `pipeline_*` and `faults_*` tests: a whole cell (real service
-//! binaries under the fixture supervisor) in an isolated domain, the test hook, and the
-//! in-process planner reference every result is compared with.
-#![allow(
-    dead_code,
-    reason = "each test file uses a different part of the support"
-)]
+//! For the `pipeline_*` and `faults_*` tests: a whole cell (real service binaries
+//! under the fixture supervisor) in an isolated domain, the test hook, services run
+//! in-process, and the in-process planner reference every result is compared with.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 use std::time::Duration;
 
+use crate::harness::{DEADLINE, TestDomain, poll_until, status};
 use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_grasp_enum::GraspEnumConfig;
@@ -19,18 +16,27 @@ use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, plan};
 use pingrip_runtime::{RuntimeError, ServiceConfig, Shutdown, StopReason};
-use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until, status};
+use pingrip_test_fixtures::gripper;
 use pingrip_wire::pipeline::GraspDetail;
 use pingrip_wire::{ChildStatus, GraphNode, PartFormat, PlanStep};
 use pingrip_wire_convert::to_detail;
 
 /// The directory holding `pingrip-supervisor`'s stand-in (`fixture-supervisor`) and,
-/// after [`service_bin_dir`], the four service binaries.
+/// after [`service_bin_dir`], the four service binaries: the profile directory of the
+/// running test (`target/debug/` for `target/debug/deps/it-…`). `CARGO_BIN_EXE_*` is
+/// not set when a library compiles, so the path comes from the test executable.
 fn target_profile_dir() -> PathBuf {
-    Path::new(pingrip_tests::fixture!("fixture-supervisor"))
+    let exe = std::env::current_exe().expect("the test executable's path");
+    let dir = exe
         .parent()
-        .expect("fixture binary has a directory")
-        .to_path_buf()
+        .and_then(Path::parent)
+        .expect("the test executable is in <target>/<profile>/deps/");
+    assert!(
+        dir.join("fixture-supervisor").is_file(),
+        "fixture-supervisor not found in {}: run this from the tests of pingrip-tests",
+        dir.display()
+    );
+    dir.to_path_buf()
 }
 
 /// Builds the service binaries and `pingrip-supervisor` (for the demo) (once per test
@@ -127,24 +133,6 @@ pub fn stop_all(shutdown: &Shutdown, threads: Vec<ServiceThread>) {
     }
 }
 
-/// The grid-4 gripper of the tests (default cell otherwise).
-pub fn gripper4() -> Gripper {
-    Gripper {
-        grid: 4,
-        ..Gripper::default()
-    }
-}
-
-/// A bundled part file.
-pub fn part(name: &str) -> Vec<u8> {
-    std::fs::read(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../deploy/parts")
-            .join(name),
-    )
-    .expect("read a bundled part")
-}
-
 /// What the cell runs.
 #[derive(Debug, Clone)]
 pub struct CellSpec {
@@ -173,7 +161,9 @@ impl Default for CellSpec {
 /// domain (kills leftovers, removes shm and files).
 #[derive(Debug)]
 pub struct TestCell {
+    /// The cell (its supervisor process).
     pub cell: Cell,
+    /// The cell's iceoryx2 domain.
     pub domain: TestDomain,
     /// Test hook directory.
     pub hooks: PathBuf,
@@ -191,7 +181,7 @@ impl TestCell {
         let data = domain.dir.join("data");
         let hooks = domain.dir.join("hooks");
         std::fs::create_dir_all(&hooks).expect("hook dir");
-        let g = gripper4();
+        let g = gripper(4);
         let cell_file = domain.dir.join("gripper.toml");
         std::fs::write(
             &cell_file,
@@ -325,8 +315,11 @@ pub fn sigkill(pid: u32) {
 /// The in-process planner's answer for a part: every grasp (wire image) and the graph.
 #[derive(Debug)]
 pub struct Reference {
+    /// The gripper planned with.
     pub gripper: Gripper,
+    /// Every grasp, feasible or not, as wire records.
     pub grasps: Vec<GraspDetail>,
+    /// The graph of the feasible grasps.
     pub graph: ManipulationGraph,
 }
 

@@ -2,13 +2,12 @@
 //! unknown schema version, a bad gripper, a plan request for an unknown graph or node
 //! (or with a bad header), a plan that violates the cell's limits each get a clear
 //! error back, and the next good request succeeds; no child restarted.
-mod pipeline_support;
-
 use pingrip_client::{Client, ClientError, JobSpec, new_job_id};
 use pingrip_planner::Gripper;
+use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::DEADLINE;
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
 use pingrip_wire::{ErrorCode, MessageKind, PartFormat, PlanRequest, WireHeader};
-use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job};
 
 fn refused(r: Result<impl std::fmt::Debug, ClientError>, code: ErrorCode, needle: &str) {
     match r {
@@ -44,7 +43,7 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
     };
     let cell = TestCell::start("faults_bad_input", &spec);
     let mut client = cell.client();
-    let g = gripper4();
+    let g = gripper(4);
 
     // Jobs.
     refused(
@@ -68,11 +67,11 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
         ..g.clone()
     };
     refused(
-        submit(&mut client, &part("tetrahedron.obj"), &bad_gripper),
+        submit(&mut client, &part_bytes("tetrahedron.obj"), &bad_gripper),
         ErrorCode::BadRequest,
         "grid",
     );
-    let tetra = part("tetrahedron.obj");
+    let tetra = part_bytes("tetrahedron.obj");
     let job = new_job_id();
     let mut header = Client::job_header(
         job,

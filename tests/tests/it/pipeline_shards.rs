@@ -1,8 +1,7 @@
 //! One and three grasp-enum instances give the identical grasp set, graph and plan
 //! (and both equal the in-process planner's unsharded result).
-mod pipeline_support;
-
-use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job};
+use pingrip_test_fixtures::{gripper, part_bytes};
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
 
 fn check_with_shards(grasp_enum: u32) {
     let spec = CellSpec {
@@ -12,9 +11,9 @@ fn check_with_shards(grasp_enum: u32) {
     };
     let cell = TestCell::start(&format!("pipeline_shards_{grasp_enum}"), &spec);
     let mut client = cell.client();
-    let g = gripper4();
+    let g = gripper(4);
     for name in ["tetrahedron.obj", "poly10.obj"] {
-        let bytes = part(name);
+        let bytes = part_bytes(name);
         let want = reference(name, &bytes, &g);
         let got = run_job(&mut client, name, &bytes, &g);
         want.assert_matches(&got);

@@ -2,8 +2,6 @@
 //! the job's graph is published, not while graph-build and the clients still work on the
 //! job; and, with no graph coming, after `persist_after` at the latest. Services run
 //! in-process (one thread each, no supervisor).
-mod pipeline_support;
-
 use std::path::Path;
 use std::time::{Duration, Instant, SystemTime};
 
@@ -12,9 +10,10 @@ use pingrip_client::{Client, JobSpec};
 use pingrip_graph_build::GraphBuildConfig;
 use pingrip_runtime::{Shutdown, catalog, create_node};
 use pingrip_store::JobStore;
+use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
+use pingrip_tests::pipeline::{in_process_service, run_job, spawn_grasp_enums, stop_all};
 use pingrip_wire::PartFormat;
-use pipeline_support::{gripper4, in_process_service, part, run_job, spawn_grasp_enums, stop_all};
 
 /// Runs two grasp-enum instances (waiting at most `persist_after`) and, when `graph`,
 /// graph-build, all on `data`; `f` gets a connected client. Stops them afterwards.
@@ -75,8 +74,8 @@ fn shard_files_are_written_after_the_graph_is_published() {
             let got = run_job(
                 client,
                 "tetrahedron.obj",
-                &part("tetrahedron.obj"),
-                &gripper4(),
+                &part_bytes("tetrahedron.obj"),
+                &gripper(4),
             );
             let job = got.job;
             poll_until(DEADLINE, "both shard files written", || {
@@ -98,8 +97,8 @@ fn shard_files_are_written_after_the_graph_is_published() {
 fn without_a_graph_shard_files_are_written_after_persist_after() {
     let wait = Duration::from_millis(300);
     with_services("pipeline_persist_deadline", wait, false, |client, store| {
-        let gripper = gripper4();
-        let bytes = part("tetrahedron.obj");
+        let gripper = gripper(4);
+        let bytes = part_bytes("tetrahedron.obj");
         let spec = JobSpec {
             name: "tetrahedron.obj",
             bytes: &bytes,

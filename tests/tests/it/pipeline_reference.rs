@@ -2,17 +2,16 @@
 //! shards, graph-build, 2 path-search replicas, actuator) gives exactly the grasp set,
 //! graph and plans of the in-process planner, for the tetrahedron and poly10 at K = 4,
 //! and executes the plan; a client without grasp batches gets the same graph.
-mod pipeline_support;
-
-use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job};
+use pingrip_test_fixtures::{gripper, part_bytes};
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
 
 #[test]
 fn pipeline_matches_the_in_process_planner() {
     let cell = TestCell::start("pipeline_reference", &CellSpec::default());
     let mut client = cell.client();
-    let g = gripper4();
+    let g = gripper(4);
     for name in ["tetrahedron.obj", "poly10.obj"] {
-        let bytes = part(name);
+        let bytes = part_bytes(name);
         let want = reference(name, &bytes, &g);
         eprintln!(
             "{name}: {} grasps, {} nodes in-process",
