@@ -1,5 +1,5 @@
 //! δ* in closed form for 10 000 random grasps (`ics::compute`), and the heavy version of
-//! the bisection twin is in `tests/ics_bisection.rs` behind `ICS_TWIN_CASES`.
+//! the bisection twin is in `tests/it/ics_bisection.rs` behind `ICS_TWIN_CASES`.
 //!
 //! Run: `cargo bench -p pingrip-planner --bench ics`; ns per grasp = time / 10 000.
 
