@@ -1,5 +1,6 @@
-//! The limits of an enumeration (`#[command(flatten)]`): `--max-seconds`, `--max-grasps`
-//! and `--max-memory`. Past one the run ends with its results marked partial.
+//! The limits of an enumeration and of the graph built on it (`#[command(flatten)]`):
+//! `--max-seconds`, `--max-grasps` and `--max-memory`. Past one the enumeration ends with
+//! its results marked partial, and a graph build ends with an error saying which limit.
 
 use clap::Args;
 use pingrip_planner::grasp::budget::Budget;
@@ -8,7 +9,8 @@ use pingrip_planner::grasp::budget::Budget;
 #[derive(Debug, Clone, Args)]
 pub struct BudgetArgs {
     /// Stop the enumeration after this many seconds of wall time; the grasps found so
-    /// far are reported, marked partial. 0 means no limit.
+    /// far are reported, marked partial. `graph` and `plan` build the graph within what
+    /// is left of it. 0 means no limit.
     #[arg(
         long,
         value_name = "S",
@@ -25,7 +27,8 @@ pub struct BudgetArgs {
     )]
     pub max_grasps: u64,
     /// Stop before the grasps and the prepared part take more than this much memory,
-    /// e.g. 512M, 8G (binary units; a plain number is bytes). 0: no limit.
+    /// e.g. 512M, 8G (binary units; a plain number is bytes); the same limit holds for
+    /// the graph's nodes and edges. 0: no limit.
     #[arg(long, value_name = "SIZE", default_value = "8G", value_parser = parse_size,
           help_heading = "Limits")]
     pub max_memory: u64,

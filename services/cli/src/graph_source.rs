@@ -136,8 +136,14 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
         graph_grasps = grasps.len(),
         "building the graph"
     );
+    // The graph gets what the enumeration left of the time limit, and the same memory
+    // limit.
+    let mut budget = args.limits.budget();
+    budget.max_seconds = budget
+        .max_seconds
+        .map(|s| (s - t.elapsed().as_secs_f64()).max(0.0));
     let graph = with_spinner("building the graph (ICS, nodes, edges)", || {
-        ManipulationGraph::build(&prep, grasps, &cell.gripper)
+        ManipulationGraph::build_within(&prep, grasps, &cell.gripper, budget)
     })
     .context("building the manipulation graph")?;
     times.build = Some(graph.times);

@@ -6,6 +6,7 @@
 //! edge normals N_i(θ_A) of B are common to all its grasps, so each pose maps to
 //! (x, y)·N_i and each triangle to its thresholds y_i: inside ⇔ dominance.
 
+use super::budget::{GraphBuildError, GraphMeter};
 use super::concat::EdgeRows;
 use super::csr::{Csr, CsrError};
 use super::hits::{Hit, rows_from_hits};
@@ -13,6 +14,7 @@ use super::input::GraphGrasp;
 use super::nodes::{Layer, NodeSet, node_pose};
 use super::rows::RowBlock;
 use crate::dominance::dominance_pairs;
+use crate::grasp::budget::Budget;
 use crate::ics::sinusoid::RANGE_EPS;
 use crate::ics::{Ics, POSE_EPS};
 use rayon::prelude::*;
@@ -296,25 +298,37 @@ pub fn build_rows<G: GraphGrasp>(
     grasps: &[G],
     regions: &[Ics],
     nodes: &NodeSet,
-) -> Result<EdgeRows, CsrError> {
+    meter: &GraphMeter,
+) -> Result<EdgeRows, GraphBuildError> {
     let fams = families(grasps, regions, nodes);
     let input = GraphInput {
         grasps,
         regions,
         nodes,
     };
-    let blocks: Vec<RowBlock> = nodes
+    let blocks: Vec<Option<RowBlock>> = nodes
         .layers
         .par_iter()
-        .map_init(Scratch::default, |sc, a| layer_rows(&input, &fams, a, sc))
+        .map_init(Scratch::default, |sc, a| {
+            if !meter.add_edges(0) {
+                return None; // past the budget: the build ends with its error
+            }
+            let block = layer_rows(&input, &fams, a, sc);
+            meter.add_edges(block.targets.len() as u64);
+            Some(block)
+        })
         .collect();
+    if let Some(over) = meter.verdict() {
+        return Err(over.into());
+    }
+    let blocks: Vec<RowBlock> = blocks.into_iter().flatten().collect();
     let n = nodes.nodes.len() as u32;
     // The planner's own blocks are canonical: checked in debug builds only (so in the
     // tests, which also compare them with the brute force).
     if cfg!(debug_assertions) {
         blocks.par_iter().try_for_each(|b| b.check(n))?;
     }
-    EdgeRows::new(n, blocks)
+    Ok(EdgeRows::new(n, blocks)?)
 }
 
 /// Every edge of the graph, in parallel over point layers; deterministic CSR.
@@ -323,7 +337,12 @@ pub fn build_edges<G: GraphGrasp>(
     regions: &[Ics],
     nodes: &NodeSet,
 ) -> Result<Csr, CsrError> {
-    Ok(build_rows(grasps, regions, nodes)?.into_csr())
+    let unlimited = GraphMeter::new(Budget::UNLIMITED);
+    match build_rows(grasps, regions, nodes, &unlimited) {
+        Ok(rows) => Ok(rows.into_csr()),
+        Err(GraphBuildError::Csr(e)) => Err(e),
+        Err(e) => unreachable!("no limit to pass: {e}"),
+    }
 }
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with

@@ -9,7 +9,9 @@
 //! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from;
 //!   [`concat`](mod@concat): their concatenation, into the CSR or a caller's buffer.
 //! - [`persist`]: the versioned artifact.
+//! - [`budget`]: the time and memory limits of a build.
 
+pub mod budget;
 pub mod build;
 pub mod concat;
 pub mod csr;
@@ -20,11 +22,13 @@ pub mod persist;
 pub mod rows;
 
 use crate::grasp::Grasp;
+use crate::grasp::budget::Budget;
+use budget::{GraphBuildError, GraphMeter};
 use crate::gripper::Gripper;
 use crate::ics::Ics;
 use crate::prepared::PreparedPart;
 use concat::EdgeRows;
-use csr::{Csr, CsrError};
+use csr::Csr;
 use input::GraphGrasp;
 use nodes::NodeSet;
 use std::time::{Duration, Instant};
@@ -75,8 +79,21 @@ impl ManipulationGraph {
         prep: &PreparedPart,
         grasps: Vec<Grasp>,
         gripper: &Gripper,
-    ) -> Result<Self, CsrError> {
-        let built = Self::build_from(prep, &grasps, gripper)?;
+    ) -> Result<Self, GraphBuildError> {
+        Self::build_within(prep, grasps, gripper, Budget::UNLIMITED)
+    }
+
+    /// [`ManipulationGraph::build`] within `budget` (its time and memory limits; the
+    /// memory counts the nodes, regions and edges): past a limit, the error says which
+    /// and how far the build got.
+    pub fn build_within(
+        prep: &PreparedPart,
+        grasps: Vec<Grasp>,
+        gripper: &Gripper,
+        budget: Budget,
+    ) -> Result<Self, GraphBuildError> {
+        let mut meter = GraphMeter::new(budget);
+        let built = Self::build_metered(prep, &grasps, gripper, &mut meter)?;
         let t = Instant::now();
         let mut graph = Self::from_built(grasps, built);
         graph.times.edges += t.elapsed();
@@ -91,8 +108,22 @@ impl ManipulationGraph {
         prep: &PreparedPart,
         grasps: &[G],
         gripper: &Gripper,
-    ) -> Result<BuiltGraph, CsrError> {
+    ) -> Result<BuiltGraph, GraphBuildError> {
+        Self::build_metered(prep, grasps, gripper, &mut GraphMeter::new(Budget::UNLIMITED))
+    }
+
+    fn build_metered<G: GraphGrasp>(
+        prep: &PreparedPart,
+        grasps: &[G],
+        gripper: &Gripper,
+        meter: &mut GraphMeter,
+    ) -> Result<BuiltGraph, GraphBuildError> {
         let step = gripper.step();
+        let count = NodeSet::count(grasps, gripper.grid);
+        if count > u64::from(u32::MAX) {
+            return Err(GraphBuildError::TooManyNodes(count));
+        }
+        meter.nodes(count, grasps.len() as u64)?;
         // The node layout does not need the regions: lay it out while they are computed.
         let ((regions, t_ics), (nodes, t_nodes)) = rayon::join(
             || {
@@ -106,7 +137,7 @@ impl ManipulationGraph {
             },
         );
         let t = Instant::now();
-        let edges = build::build_rows(grasps, &regions, &nodes)?;
+        let edges = build::build_rows(grasps, &regions, &nodes, meter)?;
         let times = BuildTimes {
             ics: t_ics,
             nodes: t_nodes,

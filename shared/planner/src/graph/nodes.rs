@@ -44,6 +44,19 @@ pub struct NodeSet {
 }
 
 impl NodeSet {
+    /// Number of nodes [`NodeSet::new`] lays out, without laying them out.
+    pub fn count<G: GraphGrasp>(grasps: &[G], k: u32) -> u64 {
+        grasps
+            .iter()
+            .map(|g| {
+                let (w, h) = g.extent();
+                let (w, h) = (u64::from(w as u32), u64::from(h as u32));
+                let k = u64::from(k);
+                if w >= k || h >= k { 0 } else { (k - w) * (k - h) }
+            })
+            .sum()
+    }
+
     /// Lays out every shift of every grasp on a K×K plate.
     pub fn new<G: GraphGrasp>(grasps: &[G], k: u32) -> Self {
         let mut nodes = Vec::new();
