@@ -65,6 +65,11 @@ impl Edges {
 
 /// Distance from point `p` to the segment `a`–`b`.
 pub fn point_segment_distance(p: P2, a: P2, b: P2) -> f64 {
+    point_segment_distance2(p, a, b).sqrt()
+}
+
+/// The square of [`point_segment_distance`].
+fn point_segment_distance2(p: P2, a: P2, b: P2) -> f64 {
     let ab = sub(b, a);
     let ap = sub(p, a);
     let len2 = dot(ab, ab);
@@ -74,7 +79,7 @@ pub fn point_segment_distance(p: P2, a: P2, b: P2) -> f64 {
         0.0
     };
     let d = [ap[0] - t * ab[0], ap[1] - t * ab[1]];
-    dot(d, d).sqrt()
+    dot(d, d)
 }
 
 impl ConvexPolygon {
@@ -277,13 +282,27 @@ impl ConvexPolygon {
         Self { pts }
     }
 
+    /// True when `p` is inside or on the polygon: `inside_distance(p) >= 0`, decided on
+    /// the signs of the edge cross products (no square root).
+    pub fn contains(&self, p: P2) -> bool {
+        let n = self.pts.len();
+        if n < 3 {
+            return self.inside_distance(p) >= 0.0;
+        }
+        (0..n).all(|i| {
+            let a = self.pts[i];
+            let e = sub(self.pts[(i + 1) % n], a);
+            dot(e, e) == 0.0 || cross(e, sub(p, a)) >= 0.0
+        })
+    }
+
     /// Smallest distance between two convex polygons (0 when they overlap).
     pub fn min_distance(&self, other: &ConvexPolygon) -> f64 {
         if self.pts.is_empty() || other.pts.is_empty() {
             return f64::INFINITY;
         }
-        if self.pts.iter().any(|&p| other.inside_distance(p) >= 0.0)
-            || other.pts.iter().any(|&p| self.inside_distance(p) >= 0.0)
+        if self.pts.iter().any(|&p| other.contains(p))
+            || other.pts.iter().any(|&p| self.contains(p))
             || self.edges_cross(other)
         {
             return 0.0;
@@ -293,11 +312,11 @@ impl ConvexPolygon {
             let n = b.pts.len();
             for &p in &a.pts {
                 for i in 0..n {
-                    best = best.min(point_segment_distance(p, b.pts[i], b.pts[(i + 1) % n]));
+                    best = best.min(point_segment_distance2(p, b.pts[i], b.pts[(i + 1) % n]));
                 }
             }
         }
-        best
+        best.sqrt()
     }
 
     fn edges_cross(&self, other: &ConvexPolygon) -> bool {
@@ -511,6 +530,34 @@ mod tests {
         assert!((s.min_distance(&t) - 3.0).abs() < 1e-12);
         assert!((s.max_distance(&t) - (36.0f64 + 4.0).sqrt()).abs() < 1e-12);
         assert_eq!(s.min_distance(&s.offset(-0.5)), 0.0);
+    }
+
+    /// `contains` is `inside_distance >= 0` on random polygons (points and segments
+    /// included) and points near and on their boundary.
+    #[test]
+    fn contains_is_the_sign_of_inside_distance() {
+        let mut seed = 9u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        let mut inside = 0;
+        for case in 0..2000 {
+            let pts: Vec<P2> = (0..1 + case % 8).map(|_| [next(), next()]).collect();
+            let poly = ConvexPolygon::hull_of(&pts);
+            let probes: Vec<P2> = (0..20)
+                .map(|_| [next(), next()])
+                .chain(poly.pts.iter().copied())
+                .collect();
+            for p in probes {
+                let want = poly.inside_distance(p) >= 0.0;
+                assert_eq!(poly.contains(p), want, "case {case}: {p:?} in {poly:?}");
+                inside += usize::from(want);
+            }
+        }
+        assert!(inside > 5000, "{inside}: too few points inside to test");
     }
 
     #[test]

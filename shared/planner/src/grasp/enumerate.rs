@@ -9,7 +9,7 @@
 
 use super::budget::{Budget, Meter, Partial};
 use super::feasibility::{self, PinsForCheck};
-use super::quadruple::{self, Discrete, Found, window_triples};
+use super::quadruple::{self, Discrete, Found, Radii, window_triples};
 use super::units::{Quadruple, WorkPlan};
 use super::{BottomSummary, Candidates, EnumerateOptions, Grasp, GraspSet, Pin, Rejections};
 use crate::gripper::Gripper;
@@ -160,6 +160,14 @@ impl<'a> Enumeration<'a> {
             bottom: unit.bottom,
             ..UnitResult::default()
         };
+        // The distance ranges from the unit's first face, once per partner face.
+        let first = &bottom.pin_faces[unit.first as usize].polygon;
+        let mut row: Vec<Option<Radii>> = vec![None; bottom.pin_faces.len()];
+        let mut radii_to = |f: u32| {
+            *row[f as usize].get_or_insert_with(|| {
+                quadruple::radii(first, &bottom.pin_faces[f as usize].polygon)
+            })
+        };
         for (n, &(j, k)) in triples.iter().enumerate() {
             if n % 16 == 0 && meter.should_stop() {
                 return None;
@@ -168,7 +176,8 @@ impl<'a> Enumeration<'a> {
                 bottom: unit.bottom,
                 faces: [unit.first, j, k],
             };
-            let r = quadruple::run(self.prep, q, d, self.opts.pruning);
+            let radii = [radii_to(j), radii_to(k)];
+            let r = quadruple::run_with(self.prep, q, d, self.opts.pruning, Some(radii));
             out.candidates.add(&r.candidates);
             out.rejections.add(&r.rejections);
             out.spanning += u64::from(r.mu.is_some());

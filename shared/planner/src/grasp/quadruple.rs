@@ -48,8 +48,20 @@ pub struct Discrete {
     pub step: f64,
 }
 
-/// Number of pin-position triples in the window (column N per quadruple).
+/// Number of pin-position triples in the window (column N per quadruple), in closed
+/// form: pin 3's window for offset `d2` of pin 2 is `(2m + 1 − |dq|) × (2m + 1 − |dr|)`
+/// with `m = K − 1`, less the two positions taken by pins 1 and 2. (It runs once per face
+/// triple; [`window_triples_by_walk`] is its twin.)
 pub fn window_triples(k: u32) -> u64 {
+    let m = u64::from(k.max(1)) - 1;
+    let side = 2 * m + 1;
+    // Σ over d in [−m, m] of (2m + 1 − |d|).
+    let line = side * side - m * (m + 1);
+    line * line - side * side - 2 * (side * side - 1)
+}
+
+/// [`window_triples`] by visiting every offset of pin 2.
+pub fn window_triples_by_walk(k: u32) -> u64 {
     let w2 = Window::second_pin(k);
     let mut n = 0;
     for r in w2.r0..=w2.r1 {
@@ -62,19 +74,31 @@ pub fn window_triples(k: u32) -> u64 {
     n
 }
 
-fn shell_between(a: &ConvexPolygon, b: &ConvexPolygon, centre: (i64, i64)) -> Shell {
+/// The distance range `[min, max]` between two grown faces, unwidened.
+pub type Radii = (f64, f64);
+
+/// The [`Radii`] of two face regions.
+pub fn radii(a: &ConvexPolygon, b: &ConvexPolygon) -> Radii {
+    (a.min_distance(b), a.max_distance(b))
+}
+
+fn shell_of(r: Radii, centre: (i64, i64)) -> Shell {
     Shell {
         centre,
-        rmin: (a.min_distance(b) - SLACK).max(0.0),
-        rmax: a.max_distance(b) + SLACK,
+        rmin: (r.0 - SLACK).max(0.0),
+        rmax: r.1 + SLACK,
     }
+}
+
+fn shell_between(a: &ConvexPolygon, b: &ConvexPolygon, centre: (i64, i64)) -> Shell {
+    shell_of(radii(a, b), centre)
 }
 
 /// Number of pin-position triples that survive shell pruning for face regions `g`: the
 /// count of [`for_each_shell_candidate`], by spans of rows.
-fn count_shell_candidates(g: [&ConvexPolygon; 3], k: u32) -> u64 {
-    let s12 = shell_between(g[0], g[1], (0, 0));
-    let s13 = shell_between(g[0], g[2], (0, 0));
+fn count_shell_candidates(g: [&ConvexPolygon; 3], k: u32, first: Option<[Radii; 2]>) -> u64 {
+    let [r12, r13] = first.unwrap_or_else(|| [radii(g[0], g[1]), radii(g[0], g[2])]);
+    let (s12, s13) = (shell_of(r12, (0, 0)), shell_of(r13, (0, 0)));
     let s23_radii = shell_between(g[1], g[2], (0, 0));
     let w2 = Window::second_pin(k);
     let mut n = 0;
@@ -140,6 +164,18 @@ pub(crate) fn for_each_window_candidate(k: u32, mut f: impl FnMut((i64, i64), (i
 
 /// Runs the planner on quadruple `q` of a prepared part.
 pub fn run(prep: &PreparedPart, q: Quadruple, d: Discrete, pruning: Pruning) -> QuadrupleResult {
+    run_with(prep, q, d, pruning, None)
+}
+
+/// [`run`], given the [`Radii`] of the grown first face with the second and with the
+/// third when the caller has them (a work unit shares its first face).
+pub fn run_with(
+    prep: &PreparedPart,
+    q: Quadruple,
+    d: Discrete,
+    pruning: Pruning,
+    first: Option<[Radii; 2]>,
+) -> QuadrupleResult {
     let (bottom, faces) = prep.faces(q);
     let mut res = QuadrupleResult::default();
     res.rejections.triples = 1;
@@ -150,7 +186,7 @@ pub fn run(prep: &PreparedPart, q: Quadruple, d: Discrete, pruning: Pruning) -> 
     res.mu = Some(mu);
     let grown = faces.map(|f| &f.polygon);
     res.candidates.none = window_triples(d.k);
-    res.candidates.shell = count_shell_candidates(grown, d.k);
+    res.candidates.shell = count_shell_candidates(grown, d.k, first);
     if res.candidates.shell == 0 && pruning != Pruning::None {
         // No pin triple of the grown faces fits the window: the shrunk faces (a subset)
         // give none either, so the equilibrium LPs are not needed.
@@ -163,7 +199,7 @@ pub fn run(prep: &PreparedPart, q: Quadruple, d: Discrete, pruning: Pruning) -> 
     };
     let shrunk = &eq.shrunk;
     if let Some(s) = shrunk {
-        res.candidates.projection_shell = count_shell_candidates([&s[0], &s[1], &s[2]], d.k);
+        res.candidates.projection_shell = count_shell_candidates([&s[0], &s[1], &s[2]], d.k, None);
     } else {
         res.rejections.no_equilibrium = 1;
     }
@@ -281,6 +317,16 @@ mod tests {
         ConvexPolygon::hull_of(&pts)
     }
 
+    #[test]
+    fn window_triples_closed_form_matches_the_walk() {
+        for k in 1..=40 {
+            assert_eq!(window_triples(k), window_triples_by_walk(k), "K = {k}");
+        }
+        let mut visited = 0u64;
+        for_each_window_candidate(4, |_, _| visited += 1);
+        assert_eq!(window_triples(4), visited);
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(2000))]
         /// The span count is the visiting walk's count, on random faces of every size
@@ -295,7 +341,9 @@ mod tests {
             let g = [&g[0], &g[1], &g[2]];
             let mut walked = 0u64;
             for_each_shell_candidate(g, k, |_, _| walked += 1);
-            prop_assert_eq!(count_shell_candidates(g, k), walked);
+            prop_assert_eq!(count_shell_candidates(g, k, None), walked);
+            let first = [radii(g[0], g[1]), radii(g[0], g[2])];
+            prop_assert_eq!(count_shell_candidates(g, k, Some(first)), walked);
         }
     }
 }
