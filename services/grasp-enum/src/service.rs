@@ -110,6 +110,13 @@ fn compute_shard(
     } else {
         pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts, false, None))
     };
+    if let Some(p) = &set.partial {
+        // Part of a shard's grasps would make a graph with missing edges: fail the job.
+        return Err(format!(
+            "the enumeration stopped at the {} after {:.1} s ({} of {} work units done)",
+            p.limit, p.seconds, p.units_done, p.units_total
+        ));
+    }
     debug!(
         job,
         grasps = set.grasps.len(),
