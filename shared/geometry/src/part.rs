@@ -87,6 +87,8 @@ pub struct LoadReport {
     /// Human-readable notes (each already names the file), one per repair made and per
     /// remark (several shells).
     pub notes: Vec<String>,
+    /// The notes that are not repairs (the repairs are counted in [`Self::repairs`]).
+    pub remarks: Vec<String>,
 }
 
 /// The repairs loading made, counted (all zero for a clean mesh).

@@ -97,9 +97,7 @@ fn obj_text(part: &pingrip_geometry::Part) -> Vec<u8> {
 pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let cell = args.gripper.resolve()?;
     let part = args.part.load(cell.coplanar_tolerance)?;
-    for note in &part.report.notes {
-        writeln!(out, "note:    {note}")?;
-    }
+    crate::report::table::write_part(out, &part)?;
     let bytes = obj_text(&part);
     let format = PartFormat::Obj;
     let name = args

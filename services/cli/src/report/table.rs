@@ -73,7 +73,7 @@ pub fn write_part(out: &mut dyn Write, part: &Part) -> io::Result<()> {
         part.hull.len()
     )?;
     writeln!(out, "repairs: {}", repairs_line(&r.repairs))?;
-    for note in &r.notes {
+    for note in &r.remarks {
         writeln!(out, "note:    {note}")?;
     }
     Ok(())

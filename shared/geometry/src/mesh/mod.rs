@@ -155,11 +155,13 @@ fn build_part(name: &str, raw: RawMesh, opts: &LoadOptions) -> Result<Part, Mesh
         adjacency = topology::check_topology(&mesh)?;
     }
     repairs.inverted_fixed = inverted_fixed;
-    let mut notes = repair::notes(name, &repairs);
+    let mut remarks = Vec::new();
     let shells = topology::shell_count(&adjacency);
     if shells > 1 {
-        notes.push(format!("{name}: the mesh has {shells} separate shells"));
+        remarks.push(format!("{name}: the mesh has {shells} separate shells"));
     }
+    let mut notes = repair::notes(name, &repairs);
+    notes.extend(remarks.iter().cloned());
 
     let (regions, region_of) = planar_regions::planar_regions(&mesh, &adjacency);
     let mut faces = Vec::new();
@@ -180,6 +182,7 @@ fn build_part(name: &str, raw: RawMesh, opts: &LoadOptions) -> Result<Part, Mesh
         inverted_fixed,
         repairs,
         notes,
+        remarks,
     };
     Ok(Part {
         name: name.to_owned(),
