@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use pingrip_geometry::Part;
-use pingrip_planner::PreparedPart;
+use pingrip_planner::{PreparedPart, build_graph};
 use pingrip_planner::artifact::ArtifactError;
 use pingrip_planner::graph::persist::{self, Provenance};
 use pingrip_planner::graph::{BuildTimes, ManipulationGraph};
@@ -114,28 +114,9 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
 
     let t = Instant::now();
     let set = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper).set;
-    if let Some(p) = &set.partial {
-        anyhow::bail!(
-            "the enumeration stopped early ({} after {:.1} s, {} of {} work units): a graph \
-             over part of the grasps would miss edges; raise the limit or use a smaller grid",
-            p.limit,
-            p.seconds,
-            p.units_done,
-            p.units_total
-        );
-    }
     times.enumeration = Some(t.elapsed());
     let enumerated = set.grasps.len();
-    let grasps: Vec<_> = set
-        .grasps
-        .into_iter()
-        .filter(|g| args.paper || g.feasibility.feasible)
-        .collect();
-    tracing::info!(
-        enumerated,
-        graph_grasps = grasps.len(),
-        "building the graph"
-    );
+    tracing::info!(enumerated, "building the graph");
     // The graph gets what the enumeration left of the time limit, and the same memory
     // limit.
     let mut budget = args.limits.budget();
@@ -143,7 +124,7 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
         .max_seconds
         .map(|s| (s - t.elapsed().as_secs_f64()).max(0.0));
     let graph = with_spinner("building the graph (ICS, nodes, edges)", || {
-        ManipulationGraph::build_within(&prep, grasps, &cell.gripper, budget)
+        build_graph(&prep, set, &cell.gripper, args.paper, budget)
     })
     .context("building the manipulation graph")?;
     times.build = Some(graph.times);

@@ -16,6 +16,7 @@ pub mod graph;
 pub mod grasp;
 pub mod gripper;
 pub mod ics;
+pub mod pipeline;
 pub mod plan;
 pub mod prepared;
 pub mod projection;
@@ -24,4 +25,5 @@ pub mod search;
 
 pub use grasp::{EnumerateOptions, Grasp, GraspSet, Pruning};
 pub use gripper::Gripper;
+pub use pipeline::{Objective, build_graph, plan};
 pub use prepared::PreparedPart;

@@ -5,8 +5,9 @@
 use std::io::Write;
 
 use anyhow::{anyhow, bail};
-use pingrip_planner::plan::{check_limits, plan_from_path, step_seconds};
-use pingrip_planner::search::{bfs_path, components, dijkstra_path, reachable_from};
+use pingrip_planner::Objective;
+use pingrip_planner::plan::check_limits;
+use pingrip_planner::search::{components, reachable_from};
 
 use crate::cli::PlanArgs;
 use crate::graph_source::{self, GraphRun};
@@ -48,18 +49,14 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow:
     };
     let (a, b) = (resolve("from", from)?, resolve("to", to)?);
     let (graph, gripper) = (&run.graph, &run.cell.gripper);
-    let path = if args.fastest {
-        dijkstra_path(&graph.edges, a, b, |s, t| {
-            step_seconds(graph, gripper, s, t)
-        })
-        .map(|(_, p)| p)
+    let objective = if args.fastest {
+        Objective::Fastest
     } else {
-        bfs_path(&graph.edges, a, b)
+        Objective::FewestRegrasps
     };
-    let Some(path) = path else {
+    let Some(plan) = pingrip_planner::plan(graph, gripper, a, b, objective) else {
         return Err(unreachable(&run, a, b, &labels));
     };
-    let plan = plan_from_path(graph, gripper, path);
     let limits = check_limits(&plan, gripper);
     tracing::info!(steps = plan.steps.len(), seconds = plan.seconds, "planned");
     let doc = PlanDoc::new(

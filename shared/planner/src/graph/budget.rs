@@ -50,6 +50,13 @@ pub enum GraphBuildError {
     /// A limit of the budget was reached.
     #[error(transparent)]
     OverBudget(#[from] OverBudget),
+    /// The grasps are those of a partial enumeration.
+    #[error(
+        "the enumeration stopped early ({} after {:.1} s, {} of {} work units): a graph over \
+         part of the grasps would miss edges; raise the limit or use a smaller grid",
+        .0.limit, .0.seconds, .0.units_done, .0.units_total
+    )]
+    Partial(crate::grasp::budget::Partial),
     /// More nodes than a 32-bit node index can name.
     #[error("the manipulation graph would have {0} nodes, more than 2^32 − 1")]
     TooManyNodes(u64),
