@@ -7,7 +7,7 @@
 //! support polygon. Eliminating the support weights λ this way gives the paper's
 //! 5-dimensional polytope as a polytope in the 6 contact coordinates.
 
-use crate::grasp::triples::spans;
+use crate::spanning::spans;
 use crate::prepared::PinFace;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{

@@ -22,6 +22,8 @@ pub mod prepared;
 pub mod projection;
 pub mod rank;
 pub mod search;
+pub mod shrunk;
+pub mod spanning;
 
 pub use grasp::{EnumerateOptions, Grasp, GraspSet, Pruning};
 pub use gripper::Gripper;

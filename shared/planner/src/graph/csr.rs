@@ -16,8 +16,6 @@
 //! # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
 //! ```
 
-use super::concat::Layout;
-use super::rows::RowBlock;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -165,39 +163,6 @@ impl Csr {
         Ok(Self { offsets, targets })
     }
 
-    /// Concatenates rows built by workers ([`RowBlock`]), each block holding the
-    /// canonical rows of its own source nodes. Nodes in no block have no successors. The
-    /// result is identical to [`Csr::from_edges`] on all the blocks' edges.
-    ///
-    /// # Errors
-    ///
-    /// [`CsrError::NodeOutOfRange`] for an edge with an endpoint `>= nodes`,
-    /// [`CsrError::Malformed`] if a node is the source of two blocks' rows or a block is
-    /// not canonical, [`CsrError::TooManyEdges`] beyond `u32::MAX` edges.
-    ///
-    /// ```
-    /// use pingrip_planner::graph::{csr::Csr, rows::RowBlock};
-    /// let blocks = [
-    ///     RowBlock::from_local_edges(vec![2], &[(0, 0), (0, 1)]),
-    ///     RowBlock::from_local_edges(vec![0], &[(0, 2)]),
-    /// ];
-    /// let g = Csr::from_row_blocks(3, &blocks)?;
-    /// assert_eq!(g, Csr::from_edges(3, &mut vec![(2, 0), (2, 1), (0, 2)])?);
-    /// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
-    /// ```
-    pub fn from_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
-        blocks.par_iter().try_for_each(|b| b.check(nodes))?;
-        Self::concat_row_blocks(nodes, blocks)
-    }
-
-    /// The rows of checked blocks, in node order. Nodes in no block get none.
-    fn concat_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
-        let layout = Layout::new(nodes, blocks)?;
-        let mut targets = vec![0u32; layout.num_edges()];
-        layout.copy_rows(blocks, &mut targets, |d, s| *d = s);
-        Ok(Self::from_canonical(layout.offsets, targets))
-    }
-
     /// A CSR from arrays already canonical (the planner's own concatenation).
     pub(crate) fn from_canonical(offsets: Vec<u32>, targets: Vec<u32>) -> Self {
         Self { offsets, targets }
@@ -335,6 +300,7 @@ impl Csr {
 mod tests {
     use super::*;
     use crate::graph::concat::EdgeRows;
+    use crate::graph::rows::RowBlock;
     use proptest::prelude::*;
 
     fn edge_lists() -> impl Strategy<Value = (u32, Vec<(u32, u32)>)> {

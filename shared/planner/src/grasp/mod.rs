@@ -93,7 +93,7 @@ pub struct Grasp {
 impl Grasp {
     /// The prototype: the normalised pin positions with their faces.
     pub fn prototype(&self) -> [(i32, i32, u32); 3] {
-        crate::graph::input::GraphGrasp::prototype(self)
+        self.pins.map(|p| (p.q, p.r, p.face))
     }
 
     /// The canonical identity of a grasp (docs/CONVENTIONS.md), independent of any
@@ -112,7 +112,9 @@ impl Grasp {
 
     /// Width and height of the prototype's bounding box in grid steps.
     pub fn extent(&self) -> (i32, i32) {
-        crate::graph::input::GraphGrasp::extent(self)
+        let w = self.pins.iter().map(|p| p.q).max().unwrap_or(0);
+        let h = self.pins.iter().map(|p| p.r).max().unwrap_or(0);
+        (w, h)
     }
 }
 

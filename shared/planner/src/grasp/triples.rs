@@ -14,19 +14,12 @@
 //! [`crate::equilibrium::positive_mu`] still decides on every triple listed.
 
 use super::reach::{Disc, PinReach};
+pub use crate::spanning::{SAME_DIRECTION, TINY, spans};
 use crate::prepared::Bottom;
 use std::f64::consts::{PI, TAU};
 
-/// Points closer than this to the origin are taken as the origin.
-pub const TINY: f64 = 1e-9;
-
 /// Widening of the opposite cone (radians), so rounding never drops a spanning triple.
 pub const ARC_SLACK: f64 = 1e-9;
-
-/// Directions this close (radians) are one direction in
-/// [`BottomTriples::spanning_count`] (and two this close to opposite are opposite: the
-/// origin then lies on the triangle, not inside it).
-pub const SAME_DIRECTION: f64 = 1e-12;
 
 /// What the triple search needs of one bottom: per pin face its angle (`None` for a
 /// point at the origin) and the disc of its grown polygon.
@@ -184,21 +177,6 @@ impl BottomTriples {
     fn angle_of(&self, j: u32) -> f64 {
         self.angle[j as usize].unwrap_or(0.0)
     }
-}
-
-/// True when the origin lies strictly inside the triangle of the three points, decided
-/// on their directions: none within [`TINY`] of the origin, and every counter-clockwise
-/// gap between consecutive directions more than [`SAME_DIRECTION`] and less than
-/// `π − SAME_DIRECTION` ([`BottomTriples::spanning_count`] counts exactly these).
-pub fn spans(p: [[f64; 2]; 3]) -> bool {
-    if p.iter().any(|q| q[0].hypot(q[1]) <= TINY) {
-        return false;
-    }
-    let mut a = p.map(|q| q[1].atan2(q[0]));
-    a.sort_by(f64::total_cmp);
-    let gaps = [a[1] - a[0], a[2] - a[1], a[0] + TAU - a[2]];
-    gaps.iter()
-        .all(|&g| g > SAME_DIRECTION && g < PI - SAME_DIRECTION)
 }
 
 /// The open arc `(start, start + len)` of directions strictly inside the cone opposite

@@ -9,17 +9,8 @@
 
 use super::reach::PinReach;
 use super::triples::BottomTriples;
+pub use crate::prepared::Quadruple;
 use crate::prepared::PreparedPart;
-
-/// One face quadruple: a bottom and three of its pin faces (indices into
-/// `Bottom::pin_faces`, increasing).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct Quadruple {
-    /// Bottom index.
-    pub bottom: u32,
-    /// Pin-face indices within the bottom.
-    pub faces: [u32; 3],
-}
 
 /// One work unit: a bottom and the first pin face of its triples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

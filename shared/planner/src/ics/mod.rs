@@ -22,6 +22,7 @@ pub mod critical;
 pub mod delta_star;
 pub mod input;
 pub mod line;
+mod pose;
 pub mod sample;
 pub mod segments;
 pub mod sinusoid;
