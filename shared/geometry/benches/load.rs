@@ -4,7 +4,7 @@
 //! with strict ones. Run with `cargo bench -p pingrip-geometry --bench load`.
 
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pingrip_geometry::mesh::{LoadOptions, load_part};
@@ -76,8 +76,7 @@ fn bench_file(c: &mut Criterion, label: &str, path: &Path) {
 }
 
 fn load(c: &mut Criterion) {
-    let shaft =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts/cad/turned_shaft.stl");
+    let shaft = pingrip_test_fixtures::cad_path("turned_shaft.stl");
     bench_file(c, "turned_shaft.stl", &shaft);
 
     let sphere =

@@ -11,7 +11,6 @@
 //! the plan lengths.
 
 use criterion::{Criterion, criterion_group};
-use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_planner::graph::ManipulationGraph;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::plan::{plan_from_path, step_seconds};
@@ -21,11 +20,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn graph() -> (ManipulationGraph, Gripper) {
-    let path = format!(
-        "{}/../../deploy/parts/tetrahedron.obj",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part loads");
+    let part = pingrip_test_fixtures::bundled("tetrahedron.obj");
     let g = Gripper {
         grid: 5,
         height_levels: 10,

@@ -43,7 +43,7 @@ pub(crate) fn start_cell(
 ) -> BenchCell {
     let domain = TestDomain::new(tag);
     let data = work.join("data");
-    let g = gripper4();
+    let g = pingrip_test_fixtures::gripper(4);
     let gripper_file = work.join("gripper.toml");
     std::fs::write(
         &gripper_file,

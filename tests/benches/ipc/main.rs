@@ -53,20 +53,6 @@ fn bin_dir() -> PathBuf {
     deps.parent().unwrap_or(deps).to_path_buf()
 }
 
-fn gripper4() -> Gripper {
-    Gripper {
-        grid: 4,
-        ..Gripper::default()
-    }
-}
-
-fn part_bytes() -> Vec<u8> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../deploy/parts")
-        .join(PART);
-    std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
-
 mod cell;
 mod floor;
 mod local;
@@ -112,8 +98,8 @@ fn main() {
     let work = pingrip_client::scratch_root().join(format!("pgt-bench-ipc-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&work);
     std::fs::create_dir_all(&work).expect("bench work dir");
-    let bytes = part_bytes();
-    let gripper = gripper4();
+    let bytes = pingrip_test_fixtures::part_bytes(PART);
+    let gripper = pingrip_test_fixtures::gripper(4);
     // The in-process planner runs job after job in this process, as the services do:
     // both with the services' allocator setting.
     pingrip_runtime::keep_freed_memory();

@@ -3,17 +3,12 @@
 #![allow(dead_code)] // each bench uses a subset
 
 use pingrip_geometry::Part;
-use pingrip_geometry::mesh::{LoadOptions, load_part};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 /// A bundled part (`deploy/parts/NAME.obj`), in mm.
 pub fn part(name: &str) -> Part {
-    let path = format!(
-        "{}/../../deploy/parts/{name}.obj",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part loads")
+    pingrip_test_fixtures::bundled(&format!("{name}.obj"))
 }
 
 /// Median wall time of `f` over up to `max_reps` runs lasting about `budget`.
