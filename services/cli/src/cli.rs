@@ -95,6 +95,9 @@ pub enum Command {
     /// Start a whole cell, take the bundled tetrahedron from job to executed plan,
     /// print each phase's time, shut down cleanly.
     Demo(DemoArgs),
+    /// Draw pictures to check a grasp by (SVG, PNG).
+    #[command(subcommand)]
+    Render(crate::render_args::RenderWhat),
 }
 
 /// Which running cell (`deploy/pingrip.toml` format).

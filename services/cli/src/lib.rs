@@ -24,6 +24,7 @@
 #![warn(missing_docs)]
 
 pub mod budget_args;
+pub mod render_args;
 pub mod cell;
 pub mod cli;
 pub mod commands;
@@ -68,6 +69,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Submit(args) => commands::online::submit(args, out),
         Command::Execute(args) => commands::online::execute(args, out),
         Command::Demo(args) => commands::online::demo(args),
+        Command::Render(what) => commands::render::run(what, out),
     }
 }
 

@@ -5,3 +5,4 @@ pub mod graph;
 pub mod grasps;
 pub mod online;
 pub mod plan;
+pub mod render;

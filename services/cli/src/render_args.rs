@@ -1,0 +1,48 @@
+//! `pingrip render`: pictures to check grasps by.
+
+use std::path::PathBuf;
+
+use clap::{Args, Subcommand};
+
+use crate::budget_args::BudgetArgs;
+use crate::gripper_args::GripperArgs;
+use crate::part_args::PartArgs;
+
+/// What to draw.
+#[derive(Debug, Subcommand)]
+pub enum RenderWhat {
+    /// One grasp: a top view of the plate (grid, the three pins with their extensions,
+    /// the part's outline at its pose, the contact points, the support polygon and the
+    /// centre of pressure) beside a side view (both plates, the pins at their lengths,
+    /// the part). SVG, and PNG with --png (the PNG leaves the text labels out).
+    Grasp(RenderGraspArgs),
+}
+
+/// `pingrip render grasp`.
+#[derive(Debug, Args)]
+pub struct RenderGraspArgs {
+    /// The part.
+    #[command(flatten)]
+    pub part: PartArgs,
+    /// The cell and gripper overrides.
+    #[command(flatten)]
+    pub gripper: GripperArgs,
+    /// The enumeration's limits.
+    #[command(flatten)]
+    pub limits: BudgetArgs,
+    /// Paper mode: Lemma 1 only, as `grasps --paper` (ids are the same either way).
+    #[arg(long)]
+    pub paper: bool,
+    /// The grasp: its `id` in `pingrip grasps --json`.
+    #[arg(long, value_name = "ID")]
+    pub grasp: usize,
+    /// The SVG to write; default `<part>-grasp-<ID>.svg` in the working directory.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Also write a PNG of the picture to FILE.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+    /// Pixels per millimetre of the PNG.
+    #[arg(long, value_name = "N", default_value_t = 8.0)]
+    pub px_per_mm: f32,
+}

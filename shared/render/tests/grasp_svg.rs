@@ -1,0 +1,131 @@
+//! The grasp picture against the grasp's own numbers: read back from the SVG, every pin
+//! is drawn at its grid cell, its contact point lies within a pin radius of the pin's
+//! axis and inside the part's outline, the centre of pressure inside the support
+//! polygon, the shafts reach the top plate at the jaw separation; and the PNG has the
+//! SVG's size.
+
+use pingrip_geometry::mesh::{LoadOptions, load_part};
+use pingrip_geometry::polygon::ConvexPolygon;
+use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
+use pingrip_render::{GraspScene, grasp_svg, svg_to_png};
+use std::collections::HashMap;
+use svg::node::element::tag::Type;
+use svg::parser::Event;
+
+/// Every element of `svg` as (tag, attributes), start and empty tags only.
+fn elements(svg: &str) -> Vec<(String, HashMap<String, String>)> {
+    svg::read(svg)
+        .expect("the SVG parses")
+        .filter_map(|e| match e {
+            Event::Tag(tag, Type::Start | Type::Empty, attrs) => Some((
+                tag.to_string(),
+                attrs
+                    .iter()
+                    .map(|(k, v)| (k.clone(), v.to_string()))
+                    .collect(),
+            )),
+            _ => None,
+        })
+        .collect()
+}
+
+fn num(a: &HashMap<String, String>, k: &str) -> f64 {
+    a[k].parse()
+        .unwrap_or_else(|_| panic!("{k} = {} is a number", a[k]))
+}
+
+fn polygon(a: &HashMap<String, String>) -> ConvexPolygon {
+    let pts = a["points"]
+        .split_whitespace()
+        .map(|p| {
+            let (x, y) = p.split_once(',').expect("x,y");
+            [x.parse::<f64>().unwrap(), -y.parse::<f64>().unwrap()]
+        })
+        .collect();
+    ConvexPolygon::new(pts)
+}
+
+#[test]
+fn drawn_pins_contacts_and_support_match_the_grasp() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../deploy/parts/tetrahedron.obj"
+    );
+    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    assert!(set.grasps.len() > 500, "{} grasps", set.grasps.len());
+    let mut checked = 0;
+    for grasp in set.grasps.iter().step_by(37) {
+        let scene = GraspScene::new(&part, &prep, &g, grasp);
+        let svg = grasp_svg(&scene, "tetrahedron");
+        let els = elements(&svg);
+        let class = |c: &str| -> Vec<&HashMap<String, String>> {
+            els.iter()
+                .filter(|(_, a)| a.get("class").is_some_and(|v| v == c))
+                .map(|(_, a)| a)
+                .collect()
+        };
+        let pins = class("pin");
+        assert_eq!(pins.len(), 3);
+        let outline = polygon(class("part")[0]);
+        for (i, p) in pins.iter().enumerate() {
+            let (q, r) = (num(p, "data-q"), num(p, "data-r"));
+            assert_eq!((q as i32, r as i32), (grasp.pins[i].q, grasp.pins[i].r));
+            assert!((num(p, "cx") - q * g.pitch).abs() < 1e-9);
+            assert!((num(p, "cy") + r * g.pitch).abs() < 1e-9);
+            let c = class("contact")[i];
+            let contact = [num(c, "cx"), -num(c, "cy")];
+            let axis = (contact[0] - q * g.pitch).hypot(contact[1] - r * g.pitch);
+            assert!(
+                axis <= g.pin_radius + 1e-6,
+                "pin {i}: contact {axis} mm off the axis"
+            );
+            assert!(
+                outline.inside_distance(contact) > -1e-6,
+                "pin {i}: contact outside the part"
+            );
+        }
+        let support = polygon(class("support")[0]);
+        let cop = class("cop")[0];
+        assert!(
+            support.inside_distance([num(cop, "cx"), -num(cop, "cy")]) > 0.0,
+            "cop outside"
+        );
+        let top = class("plate top")[0];
+        assert!((num(top, "data-z") - grasp.feasibility.jaw_mm).abs() < 1e-9);
+        for s in class("shaft") {
+            assert!((num(s, "y2") + grasp.feasibility.jaw_mm).abs() < 1e-9);
+            assert!(num(s, "data-tip") < grasp.feasibility.jaw_mm);
+        }
+        checked += 1;
+    }
+    assert!(checked > 10, "{checked} grasps checked");
+}
+
+#[test]
+fn the_png_has_the_svg_size() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/poly10.obj");
+    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let scene = GraspScene::new(&part, &prep, &g, &set.grasps[0]);
+    let svg = grasp_svg(&scene, "poly10");
+    let root = &elements(&svg)[0].1;
+    let png = svg_to_png(&svg, 4.0).expect("renders");
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |i: usize| u32::from_be_bytes(png[i..i + 4].try_into().unwrap());
+    assert_eq!(be(16), (num(root, "width") * 4.0).ceil() as u32);
+    assert_eq!(be(20), (num(root, "height") * 4.0).ceil() as u32);
+    // Not blank: some pixel is not white.
+    assert!(png.len() > 2000, "{} bytes", png.len());
+}
