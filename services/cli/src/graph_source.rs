@@ -6,10 +6,10 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use pingrip_geometry::Part;
-use pingrip_planner::{PreparedPart, build_graph};
 use pingrip_planner::artifact::ArtifactError;
 use pingrip_planner::graph::persist::{self, Provenance};
 use pingrip_planner::graph::{BuildTimes, ManipulationGraph};
+use pingrip_planner::{PreparedPart, build_graph};
 
 use crate::enumeration::enumerate_within;
 use crate::graph_args::GraphSourceArgs;

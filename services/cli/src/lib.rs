@@ -24,7 +24,6 @@
 #![warn(missing_docs)]
 
 pub mod budget_args;
-pub mod render_args;
 pub mod cell;
 pub mod cli;
 pub mod commands;
@@ -39,6 +38,7 @@ pub mod part_args;
 pub mod progress;
 pub mod ranking;
 pub mod reach;
+pub mod render_args;
 pub mod report;
 
 use std::io::Write;

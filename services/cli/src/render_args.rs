@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use crate::budget_args::BudgetArgs;
+use crate::graph_args::GraphSourceArgs;
 use crate::gripper_args::GripperArgs;
+use crate::node_spec::NodeSpec;
 use crate::part_args::PartArgs;
 
 /// What to draw.
@@ -16,6 +18,37 @@ pub enum RenderWhat {
     /// centre of pressure) beside a side view (both plates, the pins at their lengths,
     /// the part). SVG, and PNG with --png (the PNG leaves the text labels out).
     Grasp(RenderGraspArgs),
+    /// A manipulation plan: one frame per step (the pins set and the part at its pose
+    /// after the step, over the pins retracted and the part's outline before, dashed;
+    /// the jaw closed, and opened to δ*′ dashed), as step-N.svg (and step-N.png with
+    /// --png) in --out-dir.
+    Plan(RenderPlanArgs),
+}
+
+/// `pingrip render plan`.
+#[derive(Debug, Args)]
+pub struct RenderPlanArgs {
+    /// The part, the cell, the mode and the artifact.
+    #[command(flatten)]
+    pub source: GraphSourceArgs,
+    /// The start node.
+    #[arg(long, value_name = "NODE")]
+    pub from: NodeSpec,
+    /// The goal node.
+    #[arg(long, value_name = "NODE")]
+    pub to: NodeSpec,
+    /// Minimise the actuation time (Dijkstra) instead of the number of regrasps.
+    #[arg(long)]
+    pub fastest: bool,
+    /// The directory of the frames (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "plan-frames")]
+    pub out_dir: PathBuf,
+    /// Also write a PNG of each frame.
+    #[arg(long)]
+    pub png: bool,
+    /// Pixels per millimetre of the PNGs.
+    #[arg(long, value_name = "N", default_value_t = 8.0)]
+    pub px_per_mm: f32,
 }
 
 /// `pingrip render grasp`.

@@ -213,11 +213,22 @@ fn strict_refuses_what_the_default_accepts_and_reports() {
 #[test]
 fn graph_refuses_a_partial_enumeration() {
     let part = tetrahedron();
-    let out = pingrip(&["graph", part.to_str().unwrap(), "--grid", "4", "--max-grasps", "1"]);
+    let out = pingrip(&[
+        "graph",
+        part.to_str().unwrap(),
+        "--grid",
+        "4",
+        "--max-grasps",
+        "1",
+    ]);
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    for n in ["stopped early", "grasp limit (--max-grasps)", "would miss edges"] {
+    for n in [
+        "stopped early",
+        "grasp limit (--max-grasps)",
+        "would miss edges",
+    ] {
         assert!(err.contains(n), "`{n}` not in {err}");
     }
 }

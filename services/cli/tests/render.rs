@@ -43,8 +43,57 @@ fn render_grasp_writes_the_svg_and_png_with_the_grasps_pins() {
 #[test]
 fn render_grasp_names_the_ids_the_part_has() {
     let part = tetrahedron();
-    let out = pingrip(&["render", "grasp", part.to_str().unwrap(), "--grasp", "99999999"]);
+    let out = pingrip(&[
+        "render",
+        "grasp",
+        part.to_str().unwrap(),
+        "--grasp",
+        "99999999",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     let err = stderr(&out);
-    assert!(err.contains("--grasp 99999999") && err.contains("ids 0.."), "{err}");
+    assert!(
+        err.contains("--grasp 99999999") && err.contains("ids 0.."),
+        "{err}"
+    );
+}
+
+/// `render plan` writes one SVG (and PNG) frame per step of the plan `plan` prints.
+#[test]
+fn render_plan_writes_one_frame_per_step() {
+    let dir = temp_dir("render-plan");
+    let part = tetrahedron();
+    let p = part.to_str().unwrap();
+    let nodes = ["--grid", "4", "--from", "30000", "--to", "34436"];
+    let mut args = vec!["plan", p, "--json", "-"];
+    args.extend_from_slice(&nodes);
+    let doc = common::json_of(&args);
+    let steps = doc["steps"].as_array().expect("steps").len();
+    assert!(steps > 1, "{steps} steps");
+    let frames = dir.join("frames");
+    let mut args = vec![
+        "render",
+        "plan",
+        p,
+        "--out-dir",
+        frames.to_str().unwrap(),
+        "--png",
+    ];
+    args.extend_from_slice(&nodes);
+    let out = pingrip(&args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains(&format!("{steps} frames")),
+        "{}",
+        stdout(&out)
+    );
+    for i in 1..=steps {
+        let svg = std::fs::read_to_string(frames.join(format!("step-{i}.svg"))).expect("frame");
+        assert_eq!(svg.matches("class=\"pin\"").count(), 3, "step {i}");
+        assert!(
+            frames.join(format!("step-{i}.png")).is_file(),
+            "step {i} png"
+        );
+    }
+    assert!(!frames.join(format!("step-{}.svg", steps + 1)).exists());
 }

@@ -51,6 +51,30 @@ pub struct GraspScene {
 }
 
 impl GraspScene {
+    /// The scene moved by (sq, sr) grid cells: a node of the manipulation graph.
+    pub fn shifted(mut self, sq: u16, sr: u16) -> Self {
+        let (dq, dr) = (i32::from(sq), i32::from(sr));
+        let d = [f64::from(dq) * self.pitch, f64::from(dr) * self.pitch];
+        let mv = |p: &mut [f64; 2]| {
+            p[0] += d[0];
+            p[1] += d[1];
+        };
+        for p in &mut self.pins {
+            p.q += dq;
+            p.r += dr;
+            mv(&mut p.at);
+            p.contact[0] += d[0];
+            p.contact[1] += d[1];
+        }
+        self.outline.iter_mut().for_each(mv);
+        self.support.iter_mut().for_each(mv);
+        self.silhouette.iter_mut().for_each(|p| p[0] += d[0]);
+        mv(&mut self.cop);
+        self.pose[0] += d[0];
+        self.pose[1] += d[1];
+        self
+    }
+
     /// The scene of `grasp` (one of `prep`'s, prepared from `part` for `gripper`).
     pub fn new(part: &Part, prep: &PreparedPart, gripper: &Gripper, grasp: &Grasp) -> Self {
         let bottom = &prep.bottoms[grasp.bottom as usize];

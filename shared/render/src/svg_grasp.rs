@@ -50,6 +50,40 @@ fn bounds(pts: impl Iterator<Item = [f64; 2]>) -> [f64; 4] {
 
 /// The picture of `scene`, titled `title`, as an SVG document.
 pub fn grasp_svg(scene: &GraspScene, title: &str) -> String {
+    grasp_document(scene, title, 0.0).0.to_string()
+}
+
+/// Where the side view's plates lie: their X range in the document.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SideView {
+    pub x0: f64,
+    pub x1: f64,
+}
+
+/// A plate of the side view at height `z` (mm).
+pub(crate) fn plate(class: &str, side: SideView, z: f64) -> Rectangle {
+    Rectangle::new()
+        .set("class", class)
+        .set("data-z", z)
+        .set("x", side.x0 - PANEL_MARGIN * 0.5)
+        .set("y", -(z + if z > 0.0 { 1.5 } else { 0.0 }))
+        .set("width", side.x1 - side.x0 + PANEL_MARGIN)
+        .set("height", 1.5)
+        .set("fill", "#777")
+}
+
+/// `points` attribute of a polygon in the top view (y up).
+pub(crate) fn polygon_points(pts: &[[f64; 2]]) -> String {
+    points(pts)
+}
+
+/// The document of [`grasp_svg`] (with room above the side view for a jaw opened to
+/// `open_to` mm) and where its side view is.
+pub(crate) fn grasp_document(
+    scene: &GraspScene,
+    title: &str,
+    open_to: f64,
+) -> (Document, SideView) {
     let k = f64::from(scene.grid.max(1) - 1) * scene.pitch;
     let top = bounds(scene.outline.iter().copied().chain([[0.0, 0.0], [k, k]]));
     let side = bounds(
@@ -57,7 +91,7 @@ pub fn grasp_svg(scene: &GraspScene, title: &str) -> String {
             .silhouette
             .iter()
             .copied()
-            .chain([[top[0], 0.0], [top[1], scene.jaw]]),
+            .chain([[top[0], 0.0], [top[1], scene.jaw.max(open_to)]]),
     );
     let m = PANEL_MARGIN;
     let top_w = top[1] - top[0] + 2.0 * m;
@@ -160,17 +194,9 @@ pub fn grasp_svg(scene: &GraspScene, title: &str) -> String {
     let (sx0, sx1) = (side[0] + shift, side[1] + shift);
     let mut view = Group::new().set("id", "side-view");
     view = view.add(label(sx0, side[3] + m * 0.4 + 4.0, 4.0, "side view"));
+    let side_view = SideView { x0: sx0, x1: sx1 };
     for (class, z) in [("plate bottom", 0.0), ("plate top", scene.jaw)] {
-        view = view.add(
-            Rectangle::new()
-                .set("class", class)
-                .set("data-z", z)
-                .set("x", sx0 - m * 0.5)
-                .set("y", -(z + if z > 0.0 { 1.5 } else { 0.0 }))
-                .set("width", sx1 - sx0 + m)
-                .set("height", 1.5)
-                .set("fill", "#777"),
-        );
+        view = view.add(plate(class, side_view, z));
     }
     let shifted: Vec<[f64; 2]> = scene
         .silhouette
@@ -211,5 +237,5 @@ pub fn grasp_svg(scene: &GraspScene, title: &str) -> String {
         );
     }
     doc = doc.add(view);
-    doc.to_string()
+    (doc, side_view)
 }

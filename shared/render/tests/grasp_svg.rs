@@ -129,3 +129,70 @@ fn the_png_has_the_svg_size() {
     // Not blank: some pixel is not white.
     assert!(png.len() > 2000, "{} bytes", png.len());
 }
+
+/// Each frame of a plan shows the step's pins set where the plan sets them, the pins it
+/// retracts as rings, the jaw closed to δ′0 and opened to δ*′.
+#[test]
+fn plan_frames_show_each_steps_commands() {
+    use pingrip_planner::{Objective, build_graph, plan};
+    use pingrip_render::plan_frames;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../deploy/parts/tetrahedron.obj"
+    );
+    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    // A plan of several steps: from some node to one of its two-step successors.
+    let (a, b) = graph.edges.edges().next().expect("an edge");
+    let c = graph
+        .edges
+        .neighbors(b)
+        .iter()
+        .copied()
+        .find(|&c| c != a && !graph.edges.has_edge(a, c));
+    let to = c.unwrap_or(b);
+    let p = plan(&graph, &g, a, to, Objective::FewestRegrasps).expect("a plan");
+    assert!(!p.steps.is_empty());
+    let frames = plan_frames(&part, &prep, &g, &graph, &p, "tetrahedron");
+    assert_eq!(frames.len(), p.steps.len());
+    for (frame, step) in frames.iter().zip(&p.steps) {
+        let els = elements(frame);
+        let class = |c: &str| -> Vec<&HashMap<String, String>> {
+            els.iter()
+                .filter(|(_, a)| a.get("class").is_some_and(|v| v == c))
+                .map(|(_, a)| a)
+                .collect()
+        };
+        let mut set_drawn: Vec<(i32, i32, i32)> = class("pin")
+            .iter()
+            .map(|a| {
+                (
+                    num(a, "data-q") as i32,
+                    num(a, "data-r") as i32,
+                    num(a, "data-h") as i32,
+                )
+            })
+            .collect();
+        let mut set_planned: Vec<(i32, i32, i32)> =
+            step.set.iter().map(|c| (c.q, c.r, c.h)).collect();
+        set_drawn.sort_unstable();
+        set_planned.sort_unstable();
+        assert_eq!(set_drawn, set_planned);
+        let mut retract: Vec<[i32; 2]> = class("retract")
+            .iter()
+            .map(|a| [num(a, "data-q") as i32, num(a, "data-r") as i32])
+            .collect();
+        let mut planned = step.retract.clone();
+        retract.sort_unstable();
+        planned.sort_unstable();
+        assert_eq!(retract, planned);
+        assert!((num(class("plate top")[0], "data-z") - step.close_to).abs() < 1e-9);
+        assert!((num(class("plate open")[0], "data-z") - step.open_to).abs() < 1e-9);
+    }
+}

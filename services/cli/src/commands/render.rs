@@ -1,18 +1,22 @@
-//! `pingrip render grasp PART --grasp ID`: the picture of one grasp, SVG (and PNG).
+//! `pingrip render grasp PART --grasp ID`: the picture of one grasp, SVG (and PNG);
+//! `pingrip render plan PART --from NODE --to NODE`: one frame per step of a plan.
 
 use std::io::Write;
 
 use anyhow::{Context, bail};
+use pingrip_planner::Objective;
 use pingrip_planner::PreparedPart;
-use pingrip_render::{GraspScene, grasp_svg, svg_to_png};
+use pingrip_render::{GraspScene, grasp_svg, plan_frames, svg_to_png};
 
 use crate::enumeration::enumerate_within;
-use crate::render_args::{RenderGraspArgs, RenderWhat};
+use crate::graph_source;
+use crate::render_args::{RenderGraspArgs, RenderPlanArgs, RenderWhat};
 
 /// Runs `pingrip render …`.
 pub fn run(what: &RenderWhat, out: &mut dyn Write) -> anyhow::Result<()> {
     match what {
         RenderWhat::Grasp(args) => grasp(args, out),
+        RenderWhat::Plan(args) => plan(args, out),
     }
 }
 
@@ -53,7 +57,9 @@ fn grasp(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         std::fs::write(png, bytes).with_context(|| format!("--png {}", png.display()))?;
         writeln!(out, "wrote {}", png.display())?;
     }
-    let p = scene.pins.map(|p| format!("(q {}, r {}, h {})", p.q, p.r, p.h));
+    let p = scene
+        .pins
+        .map(|p| format!("(q {}, r {}, h {})", p.q, p.r, p.h));
     writeln!(
         out,
         "grasp {}: bottom {}, pins {} {} {}, jaw {:.3} mm, {}",
@@ -67,6 +73,49 @@ fn grasp(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             None => "feasible".to_owned(),
             Some(r) => format!("not feasible: {r}"),
         }
+    )?;
+    Ok(())
+}
+
+fn plan(args: &RenderPlanArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let run = graph_source::obtain(&args.source)?;
+    let (graph, gripper) = (&run.graph, &run.cell.gripper);
+    let k = gripper.grid;
+    let from = args
+        .from
+        .resolve(graph, k)
+        .map_err(|e| anyhow::anyhow!("--from {e}"))?;
+    let to = args
+        .to
+        .resolve(graph, k)
+        .map_err(|e| anyhow::anyhow!("--to {e}"))?;
+    let objective = if args.fastest {
+        Objective::Fastest
+    } else {
+        Objective::FewestRegrasps
+    };
+    let Some(plan) = pingrip_planner::plan(graph, gripper, from, to, objective) else {
+        bail!("node {to} cannot be reached from node {from}: no plan to draw");
+    };
+    std::fs::create_dir_all(&args.out_dir)
+        .with_context(|| format!("--out-dir {}", args.out_dir.display()))?;
+    let frames = plan_frames(&run.part, &run.prep, gripper, graph, &plan, &run.part.name);
+    for (i, svg) in frames.iter().enumerate() {
+        let path = args.out_dir.join(format!("step-{}.svg", i + 1));
+        std::fs::write(&path, svg).with_context(|| format!("writing {}", path.display()))?;
+        if args.png {
+            let png = path.with_extension("png");
+            let bytes = svg_to_png(svg, args.px_per_mm).context("rasterising a frame")?;
+            std::fs::write(&png, bytes).with_context(|| format!("writing {}", png.display()))?;
+        }
+    }
+    writeln!(
+        out,
+        "plan:    node {from} → node {to}: {} steps, {:.3} s; {} frames in {}",
+        plan.steps.len(),
+        plan.seconds,
+        frames.len(),
+        args.out_dir.display()
     )?;
     Ok(())
 }
