@@ -23,6 +23,10 @@ pub enum RenderWhat {
     /// the jaw closed, and opened to δ*′ dashed), as step-N.svg (and step-N.png with
     /// --png) in --out-dir.
     Plan(RenderPlanArgs),
+    /// The maximal inescapable region of one grasp: slices T(δ*, θ) across the range of
+    /// orientations in the (x, y) plane, and the (θ, δ) plane with the contact sinusoid,
+    /// the critical sinusoids, δ0 and δ*. Same flags as `render grasp`.
+    Ics(RenderGraspArgs),
 }
 
 /// `pingrip render plan`.

@@ -4,6 +4,26 @@
 mod common;
 
 use common::{grasps_json, pingrip, stderr, stdout, temp_dir, tetrahedron};
+use std::collections::HashMap;
+use svg::node::element::tag::Type;
+use svg::parser::Event;
+
+/// The attributes of every element of class `class` in `svg` (attribute order in the
+/// file is not fixed).
+fn of_class(svg: &str, class: &str) -> Vec<HashMap<String, String>> {
+    svg::read(svg)
+        .expect("the SVG parses")
+        .filter_map(|e| match e {
+            Event::Tag(_, Type::Start | Type::Empty, a) => Some(
+                a.iter()
+                    .map(|(k, v)| (k.clone(), v.to_string()))
+                    .collect::<HashMap<_, _>>(),
+            ),
+            _ => None,
+        })
+        .filter(|a| a.get("class").is_some_and(|c| c == class))
+        .collect()
+}
 
 #[test]
 fn render_grasp_writes_the_svg_and_png_with_the_grasps_pins() {
@@ -30,12 +50,19 @@ fn render_grasp_writes_the_svg_and_png_with_the_grasps_pins() {
     let doc = grasps_json(&[]);
     let grasp = &doc["grasps"][id];
     assert_eq!(grasp["id"], id);
-    for p in grasp["pins"].as_array().expect("pins") {
-        let (q, r) = (p["q"].as_i64().unwrap(), p["r"].as_i64().unwrap());
-        let needle = format!("data-q=\"{q}\" data-r=\"{r}\"");
-        assert!(text.contains(&needle), "{needle} not in the SVG");
-    }
-    assert_eq!(text.matches("class=\"pin\"").count(), 3);
+    let mut want: Vec<(String, String)> = grasp["pins"]
+        .as_array()
+        .expect("pins")
+        .iter()
+        .map(|p| (p["q"].to_string(), p["r"].to_string()))
+        .collect();
+    let mut drawn: Vec<(String, String)> = of_class(&text, "pin")
+        .into_iter()
+        .map(|a| (a["data-q"].clone(), a["data-r"].clone()))
+        .collect();
+    want.sort();
+    drawn.sort();
+    assert_eq!(drawn, want);
     let bytes = std::fs::read(&png).expect("the PNG was written");
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
 }
@@ -89,11 +116,41 @@ fn render_plan_writes_one_frame_per_step() {
     );
     for i in 1..=steps {
         let svg = std::fs::read_to_string(frames.join(format!("step-{i}.svg"))).expect("frame");
-        assert_eq!(svg.matches("class=\"pin\"").count(), 3, "step {i}");
+        assert_eq!(of_class(&svg, "pin").len(), 3, "step {i}");
         assert!(
             frames.join(format!("step-{i}.png")).is_file(),
             "step {i} png"
         );
     }
     assert!(!frames.join(format!("step-{}.svg", steps + 1)).exists());
+}
+
+/// `render ics` writes the region's picture with δ* marked at the value it prints.
+#[test]
+fn render_ics_marks_delta_star() {
+    let dir = temp_dir("render-ics");
+    let svg = dir.join("ics.svg");
+    let part = tetrahedron();
+    let out = pingrip(&[
+        "render",
+        "ics",
+        part.to_str().unwrap(),
+        "--grasp",
+        "19",
+        "--out",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    let star: f64 = text
+        .split("δ* ")
+        .nth(1)
+        .and_then(|s| s.split(" mm").next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no δ* in {text}"));
+    let drawn = std::fs::read_to_string(&svg).expect("the SVG was written");
+    let line = of_class(&drawn, "delta-star");
+    let value: f64 = line[0]["data-delta"].parse().expect("data-delta");
+    assert!((value - star).abs() < 1e-3, "{value} against {star}");
+    assert_eq!(of_class(&drawn, "slice").len(), 9);
 }

@@ -505,10 +505,16 @@ mod tests {
             assert!((got.area() - want.area()).abs() < 1e-9, "case {case}: area");
             if want.pts.len() >= 3 {
                 for p in &got.pts {
-                    assert!(want.inside_distance(*p) > -1e-9, "case {case}: {p:?} outside");
+                    assert!(
+                        want.inside_distance(*p) > -1e-9,
+                        "case {case}: {p:?} outside"
+                    );
                 }
                 for p in &want.pts {
-                    assert!(got.inside_distance(*p) > -1e-9, "case {case}: {p:?} not reached");
+                    assert!(
+                        got.inside_distance(*p) > -1e-9,
+                        "case {case}: {p:?} not reached"
+                    );
                 }
             }
         }

@@ -95,6 +95,9 @@ mod tests {
             close += usize::from(scan);
             assert_eq!(set.within(&a, &b, r), scan, "{a:?} {b:?} {r}");
         }
-        assert!(close > 100 && close < 2900, "{close} of 3000 close: not a test");
+        assert!(
+            close > 100 && close < 2900,
+            "{close} of 3000 close: not a test"
+        );
     }
 }

@@ -7,8 +7,8 @@
 //! support polygon. Eliminating the support weights λ this way gives the paper's
 //! 5-dimensional polytope as a polytope in the 6 contact coordinates.
 
-use crate::spanning::spans;
 use crate::prepared::PinFace;
+use crate::spanning::spans;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,

@@ -128,7 +128,6 @@ impl PreparedPart {
             .sum::<usize>() as u64
             + self.triangles.approx_bytes() as u64
     }
-
 }
 
 fn part_is_convex(part: &Part) -> bool {

@@ -134,7 +134,10 @@ fn facet_directions(summands: &[Vec<Vector3<f64>>; 3]) -> Option<Vec<Vector3<f64
     // W is flat exactly when every edge lies in a polygon summand's plane; it then needs
     // the in-plane normals too (a thin W has its side facets among the cross products).
     let n0 = normals[0];
-    let flat = edges.iter().flatten().all(|e| n0.dot(e).abs() <= 1e-9 * e.norm());
+    let flat = edges
+        .iter()
+        .flatten()
+        .all(|e| n0.dot(e).abs() <= 1e-9 * e.norm());
     for n in &normals {
         push(*n);
         if flat {

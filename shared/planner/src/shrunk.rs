@@ -55,8 +55,9 @@ impl PreparedPart {
                 // The polytope is empty exactly when a projection is; the widened ones
                 // are supersets, so an empty one proves it and no LP is needed.
                 let p = [a, b, c];
-                (!p.iter().any(|p| p.pts.is_empty()))
-                    .then(|| [0, 1, 2].map(|i| p[i].intersect(&faces[i].polygon.offset(SHRINK_SLACK))))
+                (!p.iter().any(|p| p.pts.is_empty())).then(|| {
+                    [0, 1, 2].map(|i| p[i].intersect(&faces[i].polygon.offset(SHRINK_SLACK)))
+                })
             } else {
                 let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
                 lp.feasible().map(|_| {

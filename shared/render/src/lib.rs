@@ -6,13 +6,16 @@
 //! [`GraspScene`] computes what is drawn, in millimetres on the plate, from the planner's
 //! numbers alone; [`grasp_svg`] draws it (every element carries its numbers as `data-`
 //! attributes, so a test can read them back), [`plan_frames`] draws each step of a
-//! manipulation plan, and [`svg_to_png`] rasterises an SVG.
+//! manipulation plan, [`ics_svg`] a grasp's inescapable region, and [`svg_to_png`]
+//! rasterises an SVG.
 
+mod ics_svg;
 mod plan_frames;
 mod png;
 mod scene;
 mod svg_grasp;
 
+pub use ics_svg::{SLICES, ics_svg, slice, slice_thetas};
 pub use plan_frames::{node_scene, plan_frames};
 pub use png::{RenderError, svg_to_png};
 pub use scene::{GraspScene, PinView};

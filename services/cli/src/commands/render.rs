@@ -1,31 +1,44 @@
 //! `pingrip render grasp PART --grasp ID`: the picture of one grasp, SVG (and PNG);
+//! `pingrip render ics PART --grasp ID`: its inescapable region;
 //! `pingrip render plan PART --from NODE --to NODE`: one frame per step of a plan.
 
 use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use pingrip_planner::Objective;
-use pingrip_planner::PreparedPart;
-use pingrip_render::{GraspScene, grasp_svg, plan_frames, svg_to_png};
+use pingrip_geometry::Part;
+use pingrip_planner::graph::nodes::ics_input;
+use pingrip_planner::{Grasp, Objective, PreparedPart};
+use pingrip_render::{GraspScene, grasp_svg, ics_svg, plan_frames, svg_to_png};
 
 use crate::enumeration::enumerate_within;
 use crate::graph_source;
+use crate::gripper_args::Cell;
 use crate::render_args::{RenderGraspArgs, RenderPlanArgs, RenderWhat};
 
 /// Runs `pingrip render …`.
 pub fn run(what: &RenderWhat, out: &mut dyn Write) -> anyhow::Result<()> {
     match what {
         RenderWhat::Grasp(args) => grasp(args, out),
+        RenderWhat::Ics(args) => ics(args, out),
         RenderWhat::Plan(args) => plan(args, out),
     }
 }
 
-fn grasp(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+/// The cell, the part, the prepared part and grasp `--grasp` of a render command.
+struct Chosen {
+    cell: Cell,
+    part: Part,
+    prep: PreparedPart,
+    grasp: Grasp,
+}
+
+fn choose(args: &RenderGraspArgs) -> anyhow::Result<Chosen> {
     let cell = args.gripper.resolve()?;
     let part = args.part.load(cell.coplanar_tolerance)?;
     let prep = PreparedPart::new(&part, &cell.gripper);
-    let set = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper).set;
-    let Some(grasp) = set.grasps.get(args.grasp) else {
+    let mut set = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper).set;
+    if args.grasp >= set.grasps.len() {
         let partial = if set.partial.is_some() {
             " (the enumeration stopped early: raise the limits)"
         } else {
@@ -37,42 +50,84 @@ fn grasp(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             set.grasps.len(),
             set.grasps.len().saturating_sub(1)
         );
-    };
-    let scene = GraspScene::new(&part, &prep, &cell.gripper, grasp);
+    }
+    let grasp = set.grasps.swap_remove(args.grasp);
+    Ok(Chosen {
+        cell,
+        part,
+        prep,
+        grasp,
+    })
+}
+
+/// `--out`, else `<part>-<what>-<ID>.svg`.
+fn out_path(args: &RenderGraspArgs, what: &str) -> PathBuf {
     let stem = args
         .part
         .part
         .file_stem()
         .map_or_else(|| "part".into(), |s| s.to_string_lossy().into_owned());
-    let title = format!("{} grasp {}", part.name, args.grasp);
-    let svg = grasp_svg(&scene, &title);
-    let path = args
-        .out
+    args.out
         .clone()
-        .unwrap_or_else(|| format!("{stem}-grasp-{}.svg", args.grasp).into());
-    std::fs::write(&path, &svg).with_context(|| format!("--out {}", path.display()))?;
+        .unwrap_or_else(|| format!("{stem}-{what}-{}.svg", args.grasp).into())
+}
+
+/// Writes `svg` to `path` and, with `--png`, its PNG.
+fn write_picture(
+    args: &RenderGraspArgs,
+    svg: &str,
+    path: &Path,
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
+    std::fs::write(path, svg).with_context(|| format!("--out {}", path.display()))?;
     writeln!(out, "wrote {}", path.display())?;
     if let Some(png) = &args.png {
-        let bytes = svg_to_png(&svg, args.px_per_mm).context("rasterising the picture")?;
+        let bytes = svg_to_png(svg, args.px_per_mm).context("rasterising the picture")?;
         std::fs::write(png, bytes).with_context(|| format!("--png {}", png.display()))?;
         writeln!(out, "wrote {}", png.display())?;
     }
+    Ok(())
+}
+
+fn grasp(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let c = choose(args)?;
+    let scene = GraspScene::new(&c.part, &c.prep, &c.cell.gripper, &c.grasp);
+    let title = format!("{} grasp {}", c.part.name, args.grasp);
+    write_picture(
+        args,
+        &grasp_svg(&scene, &title),
+        &out_path(args, "grasp"),
+        out,
+    )?;
     let p = scene
         .pins
         .map(|p| format!("(q {}, r {}, h {})", p.q, p.r, p.h));
+    let verdict = match &c.grasp.feasibility.reason {
+        None => "feasible".to_owned(),
+        Some(r) => format!("not feasible: {r}"),
+    };
     writeln!(
         out,
-        "grasp {}: bottom {}, pins {} {} {}, jaw {:.3} mm, {}",
+        "grasp {}: bottom {}, pins {} {} {}, jaw {:.3} mm, {verdict}",
+        args.grasp, c.grasp.bottom, p[0], p[1], p[2], scene.jaw
+    )?;
+    Ok(())
+}
+
+fn ics(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let c = choose(args)?;
+    let g = &c.cell.gripper;
+    let region = pingrip_planner::ics::compute(&ics_input(&c.prep, &c.grasp, g.step()));
+    let title = format!("{} grasp {}", c.part.name, args.grasp);
+    let svg = ics_svg(&region, c.grasp.x, c.grasp.y, g.pitch, &title);
+    write_picture(args, &svg, &out_path(args, "ics"), out)?;
+    writeln!(
+        out,
+        "grasp {}: δ0 {:.3} mm, δ* {:.3} mm (set by {:?})",
         args.grasp,
-        grasp.bottom,
-        p[0],
-        p[1],
-        p[2],
-        scene.jaw,
-        match &grasp.feasibility.reason {
-            None => "feasible".to_owned(),
-            Some(r) => format!("not feasible: {r}"),
-        }
+        region.delta0 * g.pitch,
+        region.delta_star * g.pitch,
+        region.critical.kind
     )?;
     Ok(())
 }

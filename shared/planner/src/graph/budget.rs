@@ -155,8 +155,8 @@ mod tests {
     use pingrip_geometry::mesh::{LoadOptions, load_part};
 
     fn grasps() -> (PreparedPart, Gripper, Vec<crate::grasp::Grasp>) {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("../../deploy/parts/poly10.obj");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/parts/poly10.obj");
         let part = load_part(&path, &LoadOptions::default()).expect("bundled part");
         let g = Gripper {
             grid: 5,
@@ -195,7 +195,10 @@ mod tests {
         let GraphBuildError::OverBudget(over) = err else {
             panic!("{err}")
         };
-        assert_eq!((over.limit, over.nodes, over.edges), (Limit::Memory, nodes, 0));
+        assert_eq!(
+            (over.limit, over.nodes, over.edges),
+            (Limit::Memory, nodes, 0)
+        );
 
         let half = fixed + edges / 2 * EDGE_BYTES;
         let err = ManipulationGraph::build_within(&prep, grasps, &g, memory(half))
@@ -218,7 +221,14 @@ mod tests {
         };
         let err = ManipulationGraph::build_within(&prep, grasps, &g, budget).expect_err("0 s");
         assert!(
-            matches!(err, GraphBuildError::OverBudget(OverBudget { limit: Limit::Time, edges: 0, .. })),
+            matches!(
+                err,
+                GraphBuildError::OverBudget(OverBudget {
+                    limit: Limit::Time,
+                    edges: 0,
+                    ..
+                })
+            ),
             "{err}"
         );
     }

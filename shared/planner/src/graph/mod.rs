@@ -23,10 +23,10 @@ pub mod rows;
 
 use crate::grasp::Grasp;
 use crate::grasp::budget::Budget;
-use budget::{GraphBuildError, GraphMeter};
 use crate::gripper::Gripper;
 use crate::ics::Ics;
 use crate::prepared::PreparedPart;
+use budget::{GraphBuildError, GraphMeter};
 use concat::EdgeRows;
 use csr::Csr;
 use input::GraphGrasp;
@@ -109,7 +109,12 @@ impl ManipulationGraph {
         grasps: &[G],
         gripper: &Gripper,
     ) -> Result<BuiltGraph, GraphBuildError> {
-        Self::build_metered(prep, grasps, gripper, &mut GraphMeter::new(Budget::UNLIMITED))
+        Self::build_metered(
+            prep,
+            grasps,
+            gripper,
+            &mut GraphMeter::new(Budget::UNLIMITED),
+        )
     }
 
     fn build_metered<G: GraphGrasp>(

@@ -52,7 +52,11 @@ impl NodeSet {
                 let (w, h) = g.extent();
                 let (w, h) = (u64::from(w as u32), u64::from(h as u32));
                 let k = u64::from(k);
-                if w >= k || h >= k { 0 } else { (k - w) * (k - h) }
+                if w >= k || h >= k {
+                    0
+                } else {
+                    (k - w) * (k - h)
+                }
             })
             .sum()
     }

@@ -14,8 +14,8 @@
 //! [`crate::equilibrium::positive_mu`] still decides on every triple listed.
 
 use super::reach::{Disc, PinReach};
-pub use crate::spanning::{SAME_DIRECTION, TINY, spans};
 use crate::prepared::Bottom;
+pub use crate::spanning::{SAME_DIRECTION, TINY, spans};
 use std::f64::consts::{PI, TAU};
 
 /// Widening of the opposite cone (radians), so rounding never drops a spanning triple.

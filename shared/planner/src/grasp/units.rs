@@ -9,8 +9,8 @@
 
 use super::reach::PinReach;
 use super::triples::BottomTriples;
-pub use crate::prepared::Quadruple;
 use crate::prepared::PreparedPart;
+pub use crate::prepared::Quadruple;
 
 /// One work unit: a bottom and the first pin face of its triples.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,7 +7,6 @@
 
 use serde::{Deserialize, Serialize};
 
-
 /// One grown pin face: its plane and its polygon projected to the (u, v) plane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PinFace {
