@@ -59,10 +59,6 @@ pub struct GraspEnumConfig {
     pub batch_size: usize,
     /// Largest part file accepted (bytes).
     pub max_part_bytes: usize,
-    /// Jaw speed of the cell (mm/s), recorded with the job.
-    pub jaw_speed: f64,
-    /// Pin speed of the cell (mm/s), recorded with the job.
-    pub pin_speed: f64,
     /// Enumeration threads of this instance; 0: the machine's cores shared evenly among
     /// the instances ([`GraspEnumConfig::enumeration_threads`]).
     pub threads: usize,
@@ -85,14 +81,11 @@ pub const PERSIST_AFTER: std::time::Duration = std::time::Duration::from_millis(
 impl GraspEnumConfig {
     /// Defaults for `service` storing under `data_dir`.
     pub fn new(service: ServiceConfig, data_dir: impl Into<std::path::PathBuf>) -> Self {
-        let g = pingrip_planner::Gripper::default();
         Self {
             service,
             common: CommonArgs::new(data_dir),
             batch_size: BATCH_SIZE,
             max_part_bytes: 16 << 20,
-            jaw_speed: g.jaw_speed,
-            pin_speed: g.pin_speed,
             threads: 0,
             persist_after: PERSIST_AFTER,
         }
@@ -125,12 +118,6 @@ pub struct Cli {
     /// Largest part file accepted (bytes).
     #[arg(long, default_value_t = 16 << 20)]
     max_part_bytes: usize,
-    /// Jaw speed of the cell (mm/s).
-    #[arg(long, default_value_t = 20.0)]
-    jaw_speed: f64,
-    /// Pin speed of the cell (mm/s).
-    #[arg(long, default_value_t = 10.0)]
-    pin_speed: f64,
     /// Enumeration threads; 0 shares the machine's cores evenly among the instances.
     #[arg(long, env = "PINGRIP_GRASP_THREADS", default_value_t = 0)]
     threads: usize,
@@ -147,8 +134,6 @@ impl From<Cli> for GraspEnumConfig {
             common: c.common,
             batch_size: c.batch_size,
             max_part_bytes: c.max_part_bytes,
-            jaw_speed: c.jaw_speed,
-            pin_speed: c.pin_speed,
             threads: c.threads,
             persist_after: std::time::Duration::from_millis(c.persist_after_ms),
         }

@@ -430,7 +430,7 @@ impl GraspEnum {
                 self.cfg.max_part_bytes
             )));
         }
-        let gripper = gripper_from_params(&header.gripper, self.cfg.jaw_speed, self.cfg.pin_speed);
+        let gripper = gripper_from_params(&header.gripper);
         gripper.validate().map_err(|e| bad(e.to_string()))?;
         let (mesh, fmt) = match format {
             PartFormat::Obj => (MeshFormat::Obj, "obj"),

@@ -1,10 +1,9 @@
-//! Gripper geometry: planner [`Gripper`] ↔ wire [`GripperParams`].
+//! The gripper: planner [`Gripper`] ↔ wire [`GripperParams`], field for field.
 use pingrip_planner::Gripper;
 use pingrip_wire::GripperParams;
 
-/// Gripper geometry of a job. The speeds are not on the wire: they only matter for plan
-/// timing, so they come from the cell (`jaw_speed`, `pin_speed`).
-pub fn gripper_from_params(p: &GripperParams, jaw_speed: f64, pin_speed: f64) -> Gripper {
+/// The gripper of a job.
+pub fn gripper_from_params(p: &GripperParams) -> Gripper {
     Gripper {
         grid: p.k,
         pitch: p.pitch,
@@ -13,12 +12,12 @@ pub fn gripper_from_params(p: &GripperParams, jaw_speed: f64, pin_speed: f64) ->
         height_step: p.height_step,
         jaw_min: p.jaw_min,
         jaw_max: p.jaw_max,
-        jaw_speed,
-        pin_speed,
+        jaw_speed: p.jaw_speed,
+        pin_speed: p.pin_speed,
     }
 }
 
-/// The wire form of a gripper's geometry.
+/// The wire form of a gripper.
 pub fn params_from_gripper(g: &Gripper) -> GripperParams {
     GripperParams {
         k: g.grid,
@@ -28,6 +27,8 @@ pub fn params_from_gripper(g: &Gripper) -> GripperParams {
         height_step: g.height_step,
         jaw_min: g.jaw_min,
         jaw_max: g.jaw_max,
+        jaw_speed: g.jaw_speed,
+        pin_speed: g.pin_speed,
     }
 }
 
@@ -36,8 +37,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_default_gripper_round_trips() {
-        let p = params_from_gripper(&Gripper::default());
-        assert_eq!(gripper_from_params(&p, 20.0, 10.0), Gripper::default());
+    fn a_gripper_round_trips_with_its_speeds() {
+        let g = Gripper {
+            jaw_speed: 7.5,
+            pin_speed: 3.25,
+            ..Gripper::default()
+        };
+        assert_eq!(gripper_from_params(&params_from_gripper(&g)), g);
     }
 }

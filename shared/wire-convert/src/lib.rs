@@ -10,7 +10,7 @@
 //!
 //! let g = Gripper::default();
 //! let wire = params_from_gripper(&g);
-//! assert_eq!(gripper_from_params(&wire, g.jaw_speed, g.pin_speed), g);
+//! assert_eq!(gripper_from_params(&wire), g);
 //! ```
 #![warn(missing_docs)]
 

@@ -4,8 +4,9 @@ use iceoryx2::prelude::ZeroCopySend;
 use crate::grasp::Pose2;
 use crate::header::WireHeader;
 
-/// Geometry of the pin-array gripper: a K×K grid of pins over a bare plate, lengths in
-/// millimetres (as in `deploy/cell.toml`). The speeds are not on the wire.
+/// The pin-array gripper a job is planned for: a K×K grid of pins over a bare plate,
+/// lengths in millimetres and speeds in mm/s (as in `deploy/cell.toml`). The speeds set
+/// the actuation time that a `fastest` plan minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
 #[repr(C)]
 #[type_name("pingrip::GripperParams")]
@@ -24,6 +25,10 @@ pub struct GripperParams {
     pub jaw_min: f64,
     /// Largest jaw separation the actuator reaches (mm).
     pub jaw_max: f64,
+    /// Jaw speed (mm/s).
+    pub jaw_speed: f64,
+    /// Pin extension speed (mm/s).
+    pub pin_speed: f64,
 }
 
 /// State of the (simulated) gripper, published by the actuator on

@@ -5,7 +5,7 @@ use crate::error::{ErrorResponse, WireError};
 
 /// Version of the wire format. Bump it on **any** layout or meaning change of a type in
 /// this crate; `tests::schema_is_pinned` fails until you do.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// Bit flags in [`WireHeader::flags`].
 pub mod flags {

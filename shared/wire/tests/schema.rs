@@ -8,7 +8,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 2);
+    assert_eq!(SCHEMA_VERSION, 3);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -65,8 +65,8 @@ fn schema_is_pinned() {
         ("WireHeader", 40, 8),
         ("ReplyHeader", 184, 8),
         ("ErrorResponse", 144, 8),
-        ("JobHeader", 144, 8),
-        ("GripperParams", 48, 8),
+        ("JobHeader", 160, 8),
+        ("GripperParams", 64, 8),
         ("GraspDetail", 296, 8),
         ("JobEvent", 208, 8),
         ("GraphNode", 16, 4),
