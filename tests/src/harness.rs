@@ -207,13 +207,13 @@ pub struct SupervisorProcess {
 }
 
 impl SupervisorProcess {
-    /// Starts `<binary> --config <cell> run`; `binary` is
+    /// Starts `<binary> --deploy <cell> run`; `binary` is
     /// `fixture!("fixture-supervisor")` (only integration tests see `CARGO_BIN_EXE_*`).
     /// Logs at `warn` unless `PINGRIP_TEST_LOG` sets a `RUST_LOG` filter.
     pub fn start(binary: &str, cell: &Path) -> Self {
         let log = std::env::var("PINGRIP_TEST_LOG").unwrap_or_else(|_| "warn".into());
         let child = Command::new(binary)
-            .arg("--config")
+            .arg("--deploy")
             .arg(cell)
             .arg("run")
             .env("RUST_LOG", log)

@@ -1,7 +1,7 @@
 //! The supervisor library driven in-process (`run(cell, shutdown)` in a thread): it
 //! supervises, stops on `Shutdown::request`, returns the final table and removes the
 //! domain; a missing binary is a clear error at start.
-use pingrip_deployment::CellConfig;
+use pingrip_deployment::DeployConfig;
 use pingrip_runtime::Shutdown;
 use pingrip_supervisor::run;
 use pingrip_tests::harness::{DEADLINE, TestDomain, ping, poll_until, row, status};
@@ -15,7 +15,7 @@ fn runs_in_a_thread_and_stops_on_request() {
         "",
         &[TestDomain::service("echo", fixture!("fixture-echo"), "")],
     );
-    let cell = CellConfig::load(&cell).unwrap();
+    let cell = DeployConfig::load(&cell).unwrap();
     let shutdown = Shutdown::new();
     let sup = {
         let shutdown = shutdown.clone();
@@ -57,7 +57,7 @@ fn a_missing_binary_is_a_clear_error_at_start() {
             "",
         )],
     );
-    let cell = CellConfig::load(&path).unwrap();
+    let cell = DeployConfig::load(&path).unwrap();
     let err = run(&cell, &Shutdown::new()).unwrap_err().to_string();
     assert!(err.starts_with(&path.display().to_string()), "{err}");
     assert!(

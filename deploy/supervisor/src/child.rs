@@ -88,14 +88,23 @@ impl Child {
         self.process.is_some()
     }
 
-    /// Spawns the binary in a new process group. On error the state is left to the
-    /// caller (it is reported as a `SpawnFailed` exit).
-    pub fn spawn(&mut self, svc: &ResolvedService) -> std::io::Result<()> {
+    /// The command line of this instance: the service's arguments, the runtime's
+    /// `PINGRIP_*` environment, and the service's own (the cell file), in a new process
+    /// group.
+    fn command(&self, svc: &ResolvedService) -> Command {
         let mut cmd = Command::new(&svc.binary);
         cmd.args(&svc.args)
             .envs(self.config.to_env())
+            .envs(svc.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))
             .stdin(Stdio::null())
             .process_group(0);
+        cmd
+    }
+
+    /// Spawns the binary in a new process group. On error the state is left to the
+    /// caller (it is reported as a `SpawnFailed` exit).
+    pub fn spawn(&mut self, svc: &ResolvedService) -> std::io::Result<()> {
+        let mut cmd = self.command(svc);
         // If the supervisor dies (crash, SIGKILL), its children die with it, so a
         // restarted supervisor never finds orphans holding the services.
         // SAFETY (pre_exec): only async-signal-safe calls (prctl, getppid, _exit)
@@ -267,5 +276,44 @@ impl Child {
             .map(|t| now.saturating_duration_since(t).as_millis() as u64)
             .unwrap_or(0);
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::ffi::OsStr;
+    use std::path::Path;
+
+    use pingrip_deployment::{CELL_ENV, DeployConfig, load_gripper};
+
+    use super::*;
+
+    #[test]
+    fn every_child_runs_on_the_deployments_cell_file() {
+        let dir = std::env::temp_dir().join(format!("pingrip-child-cell-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cell =
+            std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../cell.toml"))
+                .unwrap()
+                .replace("jaw-max = 120.0", "jaw-max = 55.0");
+        std::fs::write(dir.join("narrow.toml"), cell).unwrap();
+        std::fs::write(
+            dir.join("pingrip.toml"),
+            "cell = \"narrow.toml\"\n[[service]]\nname = \"actuator\"\nbinary = \"/bin/true\"\n",
+        )
+        .unwrap();
+        let deploy = DeployConfig::load(&dir.join("pingrip.toml")).unwrap();
+        let svc = &deploy.resolved_services()[0];
+        let child = Child::new(0, svc, 0, &deploy.iceoryx_settings());
+        let cmd = child.command(svc);
+        let named = cmd
+            .get_envs()
+            .find(|(k, _)| *k == OsStr::new(CELL_ENV))
+            .and_then(|(_, v)| v)
+            .map(Path::new)
+            .expect("the child is given the cell file");
+        // What the actuator does with `$PINGRIP_CELL` (no `--cell`): this gripper.
+        assert_eq!(load_gripper(Some(named)).unwrap().jaw_max, 55.0);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

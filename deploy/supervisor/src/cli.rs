@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Parser, Subcommand};
-use pingrip_deployment::CellConfig;
+use pingrip_deployment::DeployConfig;
 use pingrip_runtime::{Shutdown, StatusError, query_status, write_status_table};
 
 #[derive(Debug, Parser)]
@@ -13,14 +13,15 @@ use pingrip_runtime::{Shutdown, StatusError, query_status, write_status_table};
     about = "Starts, watches and restarts the pingrip cell"
 )]
 struct Cli {
-    /// Cell configuration file.
+    /// The deployment file (`deploy/pingrip.toml` format): the services, their restart
+    /// policy, the iceoryx2 domain and the cell file they run on.
     #[arg(
         long,
         short,
-        env = "PINGRIP_CONFIG",
+        env = "PINGRIP_DEPLOY",
         default_value = "/etc/pingrip/pingrip.toml"
     )]
-    config: PathBuf,
+    deploy: PathBuf,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -47,7 +48,7 @@ pub fn cli_main() -> ExitCode {
         eprintln!("pingrip-supervisor: {e}");
         ExitCode::FAILURE
     };
-    let cell = match CellConfig::load(&cli.config) {
+    let cell = match DeployConfig::load(&cli.deploy) {
         Ok(c) => c,
         Err(e) => return fail(&e),
     };
@@ -55,7 +56,7 @@ pub fn cli_main() -> ExitCode {
         Command::Check => {
             println!(
                 "{}: ok ({} services)",
-                cli.config.display(),
+                cli.deploy.display(),
                 cell.services.len()
             );
             ExitCode::SUCCESS

@@ -1,6 +1,6 @@
 //! pingrip supervisor: starts, watches, restarts and stops the cell's services.
 //!
-//! * [`CellConfig::load`](pingrip_deployment::CellConfig::load) reads
+//! * [`DeployConfig::load`](pingrip_deployment::DeployConfig::load) reads
 //!   `deploy/pingrip.toml` (format documented on the types of `pingrip_deployment`).
 //! * [`run`] supervises until a stop request (SIGTERM/SIGINT through
 //!   [`Shutdown::with_signals`](pingrip_runtime::Shutdown::with_signals), or an
@@ -11,7 +11,8 @@
 //! * [`cli_main`] is the whole `pingrip-supervisor` binary.
 //!
 //! Per child: spawned in its own process group with `PINGRIP_*` environment
-//! ([`pingrip_runtime::ServiceConfig::to_env`]); exits are seen by `try_wait` on every
+//! ([`pingrip_runtime::ServiceConfig::to_env`], and `$PINGRIP_CELL`, the deployment's
+//! cell file, checked at load); exits are seen by `try_wait` on every
 //! tick; heartbeats arrive on `pingrip/heartbeat/<name>/<i>` (created here with a
 //! deadline and attached with `attach_deadline`); a child silent past its deadline is
 //! SIGKILLed and restarted; dead nodes are cleaned after every exit; restarts follow the

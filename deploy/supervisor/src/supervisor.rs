@@ -5,7 +5,7 @@ use iceoryx2::config::Config;
 use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use pingrip_deployment::{CellConfig, ConfigError, ResolvedService};
+use pingrip_deployment::{ConfigError, DeployConfig, ResolvedService};
 use pingrip_runtime::catalog::{self, Catalog};
 use pingrip_runtime::{Ipc, RuntimeError, Shutdown, create_node, iox_err, remove_domain_leftovers};
 use pingrip_wire::services as names;
@@ -37,7 +37,7 @@ pub enum SupervisorError {
 /// Then dead nodes are cleaned, the supervisor's own ports/services/node are dropped,
 /// and the per-prefix `global_mgmt` segment plus the empty root directories are removed
 /// (only if no other node of the domain is alive).
-pub fn run(cell: &CellConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>, SupervisorError> {
+pub fn run(cell: &DeployConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>, SupervisorError> {
     let services = cell.resolved_services();
     for s in &services {
         if !s.binary.is_file() {
@@ -83,7 +83,7 @@ fn cleanup_dead_nodes(node: &Node<Ipc>) {
 }
 
 fn supervise(
-    cell: &CellConfig,
+    cell: &DeployConfig,
     services: &[ResolvedService],
     iox: &Config,
     shutdown: &Shutdown,

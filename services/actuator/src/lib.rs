@@ -16,13 +16,12 @@ pub mod journal;
 mod service;
 pub mod sim;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Parser;
 use pingrip_planner::Gripper;
 use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
-use serde::Deserialize;
 
 pub use service::Actuator;
 
@@ -39,37 +38,6 @@ pub struct ActuatorConfig {
     pub time_scale: f64,
 }
 
-/// A cell file (`deploy/cell.toml` format) failed to load.
-#[derive(Debug, thiserror::Error)]
-#[error("{path}: {message}")]
-pub struct CellError {
-    /// The file.
-    pub path: PathBuf,
-    /// What is wrong (TOML errors name line and key).
-    pub message: String,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "kebab-case")]
-struct CellFile {
-    gripper: Gripper,
-    #[serde(default)]
-    planner: Option<toml::Table>,
-}
-
-/// Reads the `[gripper]` of a cell file and validates it.
-pub fn load_cell(path: &Path) -> Result<Gripper, CellError> {
-    let err = |message: String| CellError {
-        path: path.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-    let cell: CellFile = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
-    let _ = cell.planner;
-    cell.gripper.validate().map_err(|e| err(e.to_string()))?;
-    Ok(cell.gripper)
-}
-
 /// Command line of `pingrip-actuator`.
 #[derive(Debug, Parser)]
 #[command(
@@ -81,9 +49,10 @@ pub struct Cli {
     service: ServiceArgs,
     #[command(flatten)]
     common: CommonArgs,
-    /// Cell file with the gripper's limits (`deploy/cell.toml` format); default: the
-    /// default cell.
-    #[arg(long, env = "PINGRIP_CELL")]
+    /// Cell file with the gripper's limits and speeds (`deploy/cell.toml` format);
+    /// default: $PINGRIP_CELL (the supervisor sets it to the deployment's cell), else
+    /// the built-in cell.
+    #[arg(long)]
     cell: Option<PathBuf>,
     /// Simulated time per second of actuation.
     #[arg(long, default_value_t = 1.0)]
@@ -99,8 +68,8 @@ pub fn run(config: &ActuatorConfig, shutdown: &Shutdown) -> Result<StopReason, R
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     pingrip_runtime::init_tracing();
-    let cell = match cli.cell.as_deref().map(load_cell).transpose() {
-        Ok(c) => c.unwrap_or_default(),
+    let cell = match pingrip_deployment::load_gripper(cli.cell.as_deref()) {
+        Ok(g) => g,
         Err(e) => {
             tracing::error!("{e}");
             return ExitCode::FAILURE;
@@ -120,8 +89,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_default_cell_file_loads() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml");
-        assert_eq!(load_cell(&path).unwrap(), Gripper::default());
+    fn the_deployed_cell_file_loads() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml");
+        let g = pingrip_deployment::load_gripper(Some(&path)).unwrap();
+        assert_eq!(g, Gripper::default());
     }
 }

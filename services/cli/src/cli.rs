@@ -84,9 +84,9 @@ pub enum Command {
     /// Print the cell in force (file or built-in, with flag overrides) as TOML.
     Cell(CellArgs),
     /// Run the supervisor of a cell in the foreground (Ctrl-C stops every service).
-    Up(CellConfigArg),
+    Up(DeployArg),
     /// Show every service of the running cell: state, pid, restarts, last exit.
-    Status(CellConfigArg),
+    Status(DeployArg),
     /// Submit a part to the running cell and wait for its grasps and graph.
     Submit(SubmitArgs),
     /// Plan between two nodes of a submitted job through path-search, then execute the
@@ -97,18 +97,22 @@ pub enum Command {
     Demo(DemoArgs),
 }
 
-/// Which running cell (`deploy/pingrip.toml` format).
+/// Which running cell: its deployment file (`deploy/pingrip.toml` format).
 #[derive(Debug, Args)]
-pub struct CellConfigArg {
-    /// The cell's supervisor configuration; default $PINGRIP_CONFIG, else
-    /// deploy/pingrip.toml in the working directory.
+#[command(next_help_heading = "Deployment")]
+pub struct DeployArg {
+    /// The cell's deployment file (services, iceoryx2 domain, cell file); default
+    /// $PINGRIP_DEPLOY, else deploy/pingrip.toml in the working directory.
     #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
+    pub deploy: Option<PathBuf>,
 }
 
 /// `pingrip submit`.
 #[derive(Debug, Args)]
 pub struct SubmitArgs {
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 120)]
+    pub timeout_s: u64,
     /// The part, read and repaired here as by the offline commands (any format, --unit,
     /// --strict, --weld-*); the cell receives it as an OBJ in mm.
     #[command(flatten)]
@@ -118,10 +122,7 @@ pub struct SubmitArgs {
     pub gripper: GripperArgs,
     /// Which running cell.
     #[command(flatten)]
-    pub cell: CellConfigArg,
-    /// Give up after this many seconds.
-    #[arg(long, default_value_t = 120)]
-    pub timeout_s: u64,
+    pub deploy: DeployArg,
 }
 
 /// `pingrip execute`.
@@ -142,12 +143,12 @@ pub struct ExecuteArgs {
     /// Print the plan, do not execute it.
     #[arg(long)]
     pub plan_only: bool,
-    /// Which running cell.
-    #[command(flatten)]
-    pub cell: CellConfigArg,
     /// Give up after this many seconds.
     #[arg(long, default_value_t = 60)]
     pub timeout_s: u64,
+    /// Which running cell.
+    #[command(flatten)]
+    pub deploy: DeployArg,
 }
 
 /// `pingrip demo`.

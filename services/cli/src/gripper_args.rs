@@ -7,7 +7,7 @@ use clap::Args;
 use pingrip_planner::Gripper;
 use thiserror::Error;
 
-use crate::cell::{self, CellError, CellFile, CellSource};
+use pingrip_deployment::{self as cell, CellError, CellFile, CellSource};
 
 /// `--cell` and the gripper overrides.
 #[derive(Debug, Clone, Default, Args)]

@@ -4,8 +4,8 @@
 //! so tests can drive it in-process.
 //!
 //! - [`cli`]: the clap types (`pingrip <SUBCOMMAND>`).
-//! - [`cell`]: the cell file (`deploy/cell.toml`) and where it is found.
-//! - [`gripper_args`]: `--cell` and the gripper flags every subcommand shares.
+//! - [`gripper_args`]: `--cell` (the cell file, read by [`pingrip_deployment`]) and the
+//!   gripper flags every subcommand shares.
 //! - [`part_args`]: `PART` and `--unit`.
 //! - [`graph_args`]: `PART`, the gripper flags, `--paper` and `--artifact` of the graph
 //!   subcommands; [`graph_source`] loads or builds the graph they name.
@@ -24,7 +24,6 @@
 #![warn(missing_docs)]
 
 pub mod budget_args;
-pub mod cell;
 pub mod cli;
 pub mod commands;
 pub mod enumeration;

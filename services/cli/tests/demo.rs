@@ -48,7 +48,7 @@ fn status_without_a_cell_is_a_clear_error() {
     )
     .expect("writes config");
     let out = Command::new(env!("CARGO_BIN_EXE_pingrip"))
-        .args(["status", "--config"])
+        .args(["status", "--deploy"])
         .arg(&cfg)
         .output()
         .expect("runs");

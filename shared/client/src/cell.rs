@@ -5,7 +5,7 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use iceoryx2::config::Config;
-use pingrip_deployment::CellConfig;
+use pingrip_deployment::DeployConfig;
 use pingrip_runtime::signal_group;
 
 use crate::error::{ClientError, ClientResult};
@@ -29,19 +29,19 @@ pub struct CellOptions {
 pub struct Cell {
     child: Option<Child>,
     /// The cell configuration.
-    pub config: CellConfig,
+    pub config: DeployConfig,
     /// The iceoryx2 config of the cell's domain (what [`Client::connect`](crate::Client::connect) takes).
     pub iox: Config,
 }
 
 impl Cell {
-    /// Validates the config and spawns `<supervisor> --config <config> run`.
+    /// Validates the config and spawns `<supervisor> --deploy <config> run`.
     pub fn start(opts: &CellOptions) -> ClientResult<Self> {
         let config =
-            CellConfig::load(&opts.config).map_err(|e| ClientError::Cell(e.to_string()))?;
+            DeployConfig::load(&opts.config).map_err(|e| ClientError::Cell(e.to_string()))?;
         let iox = config.iceoryx_settings().to_config()?;
         let mut cmd = Command::new(&opts.supervisor);
-        cmd.arg("--config")
+        cmd.arg("--deploy")
             .arg(&opts.config)
             .arg("run")
             .envs(opts.env.iter().map(|(k, v)| (k.as_str(), v.as_str())))

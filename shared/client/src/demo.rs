@@ -64,30 +64,28 @@ fn write_cell(opts: &DemoOptions) -> ClientResult<(PathBuf, PathBuf)> {
     let io = |e: std::io::Error| ClientError::Cell(format!("{}: {e}", opts.work_dir.display()));
     std::fs::create_dir_all(&opts.work_dir).map_err(io)?;
     let data = opts.work_dir.join("data");
-    let g = &opts.gripper;
     let cell_file = opts.work_dir.join("cell.toml");
-    std::fs::write(
-        &cell_file,
-        format!(
-            "[gripper]\ngrid = {}\npitch = {:?}\npin-radius = {:?}\nheight-levels = {}\nheight-step = {:?}\n\
-             jaw-min = {:?}\njaw-max = {:?}\njaw-speed = {:?}\npin-speed = {:?}\n",
-            g.grid, g.pitch, g.pin_radius, g.height_levels, g.height_step, g.jaw_min, g.jaw_max, g.jaw_speed, g.pin_speed
-        ),
-    )
-    .map_err(io)?;
+    let cell = pingrip_deployment::CellFile {
+        gripper: opts.gripper.clone(),
+        planner: pingrip_deployment::PlannerSection::default(),
+    };
+    let cell_text = cell
+        .to_toml()
+        .map_err(|e| ClientError::Cell(format!("formatting the demo's cell: {e}")))?;
+    std::fs::write(&cell_file, cell_text).map_err(io)?;
     let prefix = format!("pgdemo{}_", std::process::id() % 100_000);
     let d = data.display();
     let args = format!("args = [\"--data-dir\", \"{d}\"]");
     let config = format!(
-        "[iceoryx2]\nprefix = \"{prefix}\"\nroot-path = \"{}\"\n\n[supervisor]\nbin-dir = \"{}\"\n\n\
+        "cell = \"{}\"\n\n[iceoryx2]\nprefix = \"{prefix}\"\nroot-path = \"{}\"\n\n[supervisor]\nbin-dir = \"{}\"\n\n\
          [[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = 2\n{args}\n\n\
          [[service]]\nname = \"graph-build\"\nbinary = \"pingrip-graph-build\"\n{args}\n\n\
          [[service]]\nname = \"path-search\"\nbinary = \"pingrip-path-search\"\ninstances = 2\nspin-budget-us = 200\n{args}\n\n\
          [[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\n\
-         args = [\"--data-dir\", \"{d}\", \"--cell\", \"{}\", \"--time-scale\", \"{}\"]\n",
+         args = [\"--data-dir\", \"{d}\", \"--time-scale\", \"{}\"]\n",
+        cell_file.display(),
         opts.work_dir.join("iox").display(),
         opts.bin_dir.display(),
-        cell_file.display(),
         opts.time_scale,
     );
     let path = opts.work_dir.join("pingrip.toml");

@@ -1,28 +1,44 @@
-//! The deployment file (`deploy/pingrip.toml`): which services the supervisor runs, how
-//! it restarts and stops them, and the iceoryx2 domain of the cell. Read by the
-//! supervisor, the CLI and the client library alike.
+//! The cell's two configuration files, read by the supervisor, the CLI, the client
+//! library and the services alike:
 //!
-//! [`CellConfig::load`] reads, parses and validates the file; a bad file is a
-//! [`ConfigError`] naming the file, line and field. Every type is serde with
-//! `deny_unknown_fields` and `kebab-case`, every default explicit.
+//! - the deployment file (`deploy/pingrip.toml`, [`DeployConfig`]): which services the
+//!   supervisor runs, how it restarts and stops them, the iceoryx2 domain, and which
+//!   cell file the services run on. [`DeployConfig::load`] reads, parses and validates
+//!   it; a bad file is a [`ConfigError`] naming the file, line and field;
+//! - the cell file (`deploy/cell.toml`, [`CellFile`]): the gripper and the planner's
+//!   load options. [`locate`] finds it (`--cell`, `$PINGRIP_CELL`, the built-in copy),
+//!   [`load`] reads it, [`load_gripper`] gives its validated gripper; errors
+//!   ([`CellError`]) name the file, line and key.
+//!
+//! Every type is serde with `deny_unknown_fields` and `kebab-case`, every default
+//! explicit.
 //!
 //! ```
-//! let cell = pingrip_deployment::CellConfig::parse(
+//! let deploy = pingrip_deployment::DeployConfig::parse(
 //!     "[[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = 2\n",
 //! )
 //! .unwrap();
-//! assert_eq!(cell.resolved_services()[0].instances, 2);
-//! assert_eq!(cell.iceoryx2.prefix, "pingrip_");
+//! assert_eq!(deploy.resolved_services()[0].instances, 2);
+//! assert_eq!(deploy.iceoryx2.prefix, "pingrip_");
+//!
+//! let cell = pingrip_deployment::parse(pingrip_deployment::EMBEDDED_CELL).unwrap();
+//! assert_eq!(cell.gripper, pingrip_planner::Gripper::default());
 //! ```
 #![warn(missing_docs)]
 
-mod cell;
+mod cell_file;
+mod cell_source;
+mod deploy_config;
 mod error;
 mod policy;
 mod sections;
 mod service;
 
-pub use cell::CellConfig;
+pub use cell_file::{CellFile, DEFAULT_COPLANAR_TOLERANCE, PlannerSection, parse};
+pub use cell_source::{
+    CELL_ENV, CellError, CellSource, EMBEDDED_CELL, LoadedCell, load, load_gripper, locate,
+};
+pub use deploy_config::DeployConfig;
 pub use error::ConfigError;
 pub use policy::{Backoff, Policy, RestartPolicy};
 pub use sections::{IceoryxSection, SupervisorSection};

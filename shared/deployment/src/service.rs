@@ -56,6 +56,9 @@ pub struct ResolvedService {
     pub binary: PathBuf,
     /// Arguments.
     pub args: Vec<String>,
+    /// Environment besides the runtime's (`$PINGRIP_CELL` when the deployment names a
+    /// cell).
+    pub env: Vec<(String, String)>,
     /// Instances.
     pub instances: u32,
     /// Effective policy.

@@ -33,7 +33,7 @@ pub enum StatusError {
 
 /// Asks the supervisor of the iceoryx2 domain `cfg` for the status of every child.
 ///
-/// `cfg` is the cell's iceoryx2 config (e.g. `CellConfig::iceoryx_settings().to_config()`
+/// `cfg` is the cell's iceoryx2 config (e.g. `DeployConfig::iceoryx_settings().to_config()`
 /// of `pingrip_deployment`).
 pub fn query_status(cfg: &Config, timeout: Duration) -> Result<Vec<ChildStatus>, StatusError> {
     let node = create_node(&format!("pingrip-status-{}", std::process::id()), cfg)?;

@@ -4,8 +4,8 @@ use std::io::Write;
 
 use anyhow::Context;
 
-use crate::cell::{CellFile, PlannerSection};
 use crate::cli::CellArgs;
+use pingrip_deployment::{CellFile, PlannerSection};
 
 /// Resolves the cell (file, environment or built-in, with overrides) and prints it.
 pub fn run(args: &CellArgs, out: &mut dyn Write) -> anyhow::Result<()> {

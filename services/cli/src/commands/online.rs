@@ -7,31 +7,31 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use pingrip_client::{Client, ConnectOptions, DemoOptions, JobSpec, exe_dir};
-use pingrip_deployment::CellConfig;
+use pingrip_deployment::DeployConfig;
 use pingrip_runtime::{StatusError, query_status, write_status_table};
 use pingrip_wire::PartFormat;
 
-use crate::cli::{CellConfigArg, DemoArgs, ExecuteArgs, SubmitArgs};
+use crate::cli::{DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
 
-/// The cell configuration in force: `--config`, else `$PINGRIP_CONFIG`, else
+/// The deployment file in force: `--deploy`, else `$PINGRIP_DEPLOY`, else
 /// `deploy/pingrip.toml` (relative to the working directory).
-pub fn config_path(arg: &CellConfigArg) -> PathBuf {
-    arg.config
+pub fn deploy_path(arg: &DeployArg) -> PathBuf {
+    arg.deploy
         .clone()
         .or_else(|| {
-            std::env::var_os("PINGRIP_CONFIG")
+            std::env::var_os("PINGRIP_DEPLOY")
                 .filter(|v| !v.is_empty())
                 .map(PathBuf::from)
         })
         .unwrap_or_else(|| PathBuf::from("deploy/pingrip.toml"))
 }
 
-fn load_cell(arg: &CellConfigArg) -> anyhow::Result<CellConfig> {
-    let path = config_path(arg);
-    CellConfig::load(&path).map_err(|e| anyhow::anyhow!("{e}"))
+fn load_cell(arg: &DeployArg) -> anyhow::Result<DeployConfig> {
+    let path = deploy_path(arg);
+    DeployConfig::load(&path).map_err(|e| anyhow::anyhow!("{e}"))
 }
 
-fn connect(arg: &CellConfigArg) -> anyhow::Result<Client> {
+fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
     let cell = load_cell(arg)?;
     let iox = cell
         .iceoryx_settings()
@@ -48,7 +48,7 @@ fn connect(arg: &CellConfigArg) -> anyhow::Result<Client> {
 }
 
 /// `pingrip up`: the supervisor in the foreground (this process becomes it).
-pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
+pub fn up(arg: &DeployArg) -> anyhow::Result<()> {
     use std::os::unix::process::CommandExt;
     let cell = load_cell(arg)?;
     let supervisor = exe_dir().join("pingrip-supervisor");
@@ -59,7 +59,7 @@ pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
         );
     }
     let e = std::process::Command::new(&supervisor)
-        .arg("--config")
+        .arg("--deploy")
         .arg(&cell.path)
         .arg("run")
         .exec();
@@ -67,7 +67,7 @@ pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
 }
 
 /// `pingrip status`: every child of the running supervisor.
-pub fn status(arg: &CellConfigArg, out: &mut dyn Write) -> anyhow::Result<()> {
+pub fn status(arg: &DeployArg, out: &mut dyn Write) -> anyhow::Result<()> {
     let cell = load_cell(arg)?;
     let rows = cell
         .iceoryx_settings()
@@ -107,7 +107,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .part
         .file_name()
         .map_or_else(|| "part".into(), |n| n.to_string_lossy().into_owned());
-    let mut client = connect(&args.cell)?;
+    let mut client = connect(&args.deploy)?;
     let t = Instant::now();
     let spec = JobSpec {
         name: &name,
@@ -145,7 +145,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
 
 /// `pingrip execute`: plan through path-search and execute on the actuator.
 pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
-    let mut client = connect(&args.cell)?;
+    let mut client = connect(&args.deploy)?;
     let timeout = Duration::from_secs(args.timeout_s);
     let t = Instant::now();
     let steps = client

@@ -1,20 +1,8 @@
-//! The cell file (`deploy/cell.toml`): the gripper and the planner's load options.
-//!
-//! Found through `--cell FILE`, else `$PINGRIP_CELL`, else the copy of
-//! `deploy/cell.toml` compiled into the binary, so `pingrip` runs from any directory.
-
-use std::fmt;
-use std::path::{Path, PathBuf};
+//! The cell file (`deploy/cell.toml`): the gripper and the planner's load options, as
+//! parsed ([`CellFile`], [`parse`]); where it is found and read is [`crate::locate`].
 
 use pingrip_planner::Gripper;
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
-
-/// The environment variable naming a cell file when `--cell` is not given.
-pub const CELL_ENV: &str = "PINGRIP_CELL";
-
-/// `deploy/cell.toml` as it was when the binary was built.
-pub const EMBEDDED_CELL: &str = include_str!("../../../deploy/cell.toml");
 
 /// The default coplanarity tolerance (relative to the bounding-box diagonal).
 pub const DEFAULT_COPLANAR_TOLERANCE: f64 = 1e-6;
@@ -49,110 +37,6 @@ impl Default for PlannerSection {
             coplanar_tolerance: DEFAULT_COPLANAR_TOLERANCE,
         }
     }
-}
-
-/// Where the cell came from (for messages and the summary).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum CellSource {
-    /// `--cell FILE`.
-    Flag(PathBuf),
-    /// `$PINGRIP_CELL`.
-    Env(PathBuf),
-    /// The copy compiled into the binary.
-    Embedded,
-}
-
-impl CellSource {
-    /// `file:line (from $PINGRIP_CELL)`: the source with a line, for messages.
-    pub fn at(&self, line: Option<usize>) -> String {
-        let line = line.map(|l| format!(":{l}")).unwrap_or_default();
-        match self {
-            CellSource::Flag(p) => format!("{}{line}", p.display()),
-            CellSource::Env(p) => format!("{}{line} (from ${CELL_ENV})", p.display()),
-            CellSource::Embedded => format!("built-in deploy/cell.toml{line}"),
-        }
-    }
-}
-
-impl fmt::Display for CellSource {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.at(None))
-    }
-}
-
-/// Why the cell could not be read.
-#[derive(Debug, Error)]
-pub enum CellError {
-    /// The file could not be read.
-    #[error("cell file {source_name}: cannot read it: {error}")]
-    Read {
-        /// Where it was looked for.
-        source_name: CellSource,
-        /// The I/O failure.
-        error: std::io::Error,
-    },
-    /// The TOML is malformed, a key is unknown or missing, or a value has the wrong type.
-    #[error("cell file {}: {message}", source_name.at(*line))]
-    Parse {
-        /// Which file.
-        source_name: CellSource,
-        /// 1-based line of the problem, when TOML gives a position.
-        line: Option<usize>,
-        /// What is wrong, with the key when it can be told.
-        message: String,
-    },
-    /// A value parses but makes no sense (a gripper parameter, a tolerance).
-    #[error("cell file {source_name}: {message}")]
-    Invalid {
-        /// Which file.
-        source_name: CellSource,
-        /// What is wrong, naming the key.
-        message: String,
-    },
-}
-
-/// A cell read from its source, before flag overrides.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadedCell {
-    /// The parsed file.
-    pub file: CellFile,
-    /// Where it came from.
-    pub source: CellSource,
-}
-
-/// Finds the cell: `flag`, else `$PINGRIP_CELL` (when set and not empty), else the
-/// embedded copy.
-pub fn locate(flag: Option<&Path>) -> CellSource {
-    if let Some(p) = flag {
-        return CellSource::Flag(p.to_path_buf());
-    }
-    match std::env::var_os(CELL_ENV) {
-        Some(p) if !p.is_empty() => CellSource::Env(PathBuf::from(p)),
-        _ => CellSource::Embedded,
-    }
-}
-
-/// Reads and parses the cell from `source`. Values are not validated here: flags may
-/// still override them (see [`crate::gripper_args`]).
-pub fn load(source: CellSource) -> Result<LoadedCell, CellError> {
-    let text = match &source {
-        CellSource::Flag(p) | CellSource::Env(p) => match std::fs::read_to_string(p) {
-            Ok(t) => t,
-            Err(error) => {
-                return Err(CellError::Read {
-                    source_name: source,
-                    error,
-                });
-            }
-        },
-        CellSource::Embedded => EMBEDDED_CELL.to_owned(),
-    };
-    let file = parse(&text).map_err(|(line, message)| CellError::Parse {
-        source_name: source.clone(),
-        line,
-        message,
-    })?;
-    Ok(LoadedCell { file, source })
 }
 
 /// Parses cell TOML; an error is the 1-based line (when known) and the message, which
@@ -230,6 +114,7 @@ impl CellFile {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EMBEDDED_CELL;
 
     #[test]
     fn embedded_cell_is_the_planner_default() {

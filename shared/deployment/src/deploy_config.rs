@@ -1,5 +1,5 @@
-//! The whole deployment file (`deploy/pingrip.toml`), [`CellConfig`]: serde,
-//! kebab-case, unknown fields rejected, every default explicit. [`CellConfig::load`]
+//! The whole deployment file (`deploy/pingrip.toml`), [`DeployConfig`]: serde,
+//! kebab-case, unknown fields rejected, every default explicit. [`DeployConfig::load`]
 //! reports a bad file as an error naming the file and the field.
 use std::path::{Path, PathBuf};
 
@@ -14,7 +14,12 @@ use crate::service::{ResolvedService, ServiceSpec};
 /// The whole file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "kebab-case")]
-pub struct CellConfig {
+pub struct DeployConfig {
+    /// The cell file (`deploy/cell.toml` format) whose gripper every service runs on,
+    /// relative to this file; given to each child as `$PINGRIP_CELL`. None: the
+    /// children's own default (the built-in cell).
+    #[serde(default)]
+    pub cell: Option<PathBuf>,
     /// iceoryx2 domain of the cell.
     #[serde(default)]
     pub iceoryx2: IceoryxSection,
@@ -35,7 +40,7 @@ pub struct CellConfig {
     pub path: PathBuf,
 }
 
-impl CellConfig {
+impl DeployConfig {
     /// Reads, parses and validates `path`.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         let err = |message: String| ConfigError {
@@ -49,6 +54,9 @@ impl CellConfig {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
+        if let Some(cell) = cfg.cell_file() {
+            crate::load_gripper(Some(&cell)).map_err(|e| err(format!("cell: {e}")))?;
+        }
         Ok(cfg)
     }
 
@@ -58,7 +66,7 @@ impl CellConfig {
             path: PathBuf::from("<config>"),
             message,
         };
-        let cfg: CellConfig = toml::from_str(text).map_err(|e| err(e.to_string()))?;
+        let cfg: DeployConfig = toml::from_str(text).map_err(|e| err(e.to_string()))?;
         cfg.validate().map_err(err)?;
         Ok(cfg)
     }
@@ -109,6 +117,11 @@ impl CellConfig {
         Ok(())
     }
 
+    /// The cell file, resolved against this file's directory.
+    pub fn cell_file(&self) -> Option<PathBuf> {
+        self.cell.as_ref().map(|c| self.base_dir.join(c))
+    }
+
     /// The services with defaults applied and binaries resolved.
     pub fn resolved_services(&self) -> Vec<ResolvedService> {
         let bin_dir = self
@@ -122,6 +135,11 @@ impl CellConfig {
                     .and_then(|p| p.parent().map(Path::to_path_buf))
                     .unwrap_or_else(|| PathBuf::from("."))
             });
+        let env: Vec<(String, String)> = self
+            .cell_file()
+            .map(|c| (crate::CELL_ENV.to_owned(), c.display().to_string()))
+            .into_iter()
+            .collect();
         self.services
             .iter()
             .map(|s| {
@@ -136,6 +154,7 @@ impl CellConfig {
                     name: s.name.clone(),
                     binary,
                     args: s.args.clone(),
+                    env: env.clone(),
                     instances: s.instances,
                     policy: s.policy(&self.defaults),
                 }
@@ -166,9 +185,9 @@ mod tests {
     use pingrip_runtime::IceoryxSettings;
 
     #[test]
-    fn the_production_cell_config_parses() {
+    fn the_production_deployment_parses() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/pingrip.toml");
-        let cfg = CellConfig::load(&path).unwrap();
+        let cfg = DeployConfig::load(&path).unwrap();
         let names: Vec<(String, u32)> = cfg
             .services
             .iter()
@@ -196,6 +215,24 @@ mod tests {
                 .unwrap()
                 .ends_with("iceoryx2.toml")
         );
+        let cell = path.parent().unwrap().join("cell.toml");
+        for s in &r {
+            let env = [(crate::CELL_ENV.to_owned(), cell.display().to_string())];
+            assert_eq!(s.env, env, "{} runs on deploy/cell.toml", s.name);
+        }
+    }
+
+    #[test]
+    fn a_bad_cell_file_is_an_error_at_load() {
+        let dir = std::env::temp_dir().join(format!("pingrip-deploy-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("cell.toml"), "[gripper]\ngrid = 8\n").unwrap();
+        std::fs::write(dir.join("pingrip.toml"), "cell = \"cell.toml\"\n").unwrap();
+        let e = DeployConfig::load(&dir.join("pingrip.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("pingrip.toml") && e.contains("cell"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -213,7 +250,7 @@ mod tests {
 
     #[test]
     fn unknown_field_names_field_and_line() {
-        let e = CellConfig::parse("[defaults]\nmax-restart = 3\n").unwrap_err();
+        let e = DeployConfig::parse("[defaults]\nmax-restart = 3\n").unwrap_err();
         let m = e.to_string();
         assert!(m.contains("unknown field `max-restart`"), "{m}");
         assert!(m.contains("line 2"), "{m}");
@@ -221,7 +258,7 @@ mod tests {
 
     #[test]
     fn invalid_values_name_the_service_and_field() {
-        let e = CellConfig::parse(
+        let e = DeployConfig::parse(
             "[[service]]\nname = \"x\"\nbinary = \"b\"\nheartbeat-deadline-ms = 100\nheartbeat-period-ms = 200\n",
         )
         .unwrap_err();
@@ -229,16 +266,16 @@ mod tests {
             e.to_string().contains("service `x`: heartbeat-deadline-ms"),
             "{e}"
         );
-        let e = CellConfig::parse("[[service]]\nname = \"x\"\nbinary = \"b\"\ninstances = 0\n")
+        let e = DeployConfig::parse("[[service]]\nname = \"x\"\nbinary = \"b\"\ninstances = 0\n")
             .unwrap_err();
         assert!(e.to_string().contains("instances must be >= 1"), "{e}");
-        let e = CellConfig::parse("[defaults]\nrestart = \"sometimes\"\n").unwrap_err();
+        let e = DeployConfig::parse("[defaults]\nrestart = \"sometimes\"\n").unwrap_err();
         assert!(e.to_string().contains("sometimes"), "{e}");
     }
 
     #[test]
     fn service_overrides_defaults() {
-        let c = CellConfig::parse(
+        let c = DeployConfig::parse(
             "[defaults]\nmax-restarts = 7\n[[service]]\nname = \"a\"\nbinary = \"/bin/a\"\nrestart = \"always\"\n",
         )
         .unwrap();
