@@ -149,11 +149,11 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
         "4x4 plate",
     );
     let mut bad = WireHeader::new(MessageKind::Execute, got.job);
-    bad.schema_version = 3;
+    bad.schema_version = 8;
     refused(
         client.execute_raw(bad, &steps, REQUEST),
         ErrorCode::SchemaMismatch,
-        "schema version 3",
+        "schema version 8",
     );
     let last = client
         .execute(got.job, &steps, REQUEST, |_| {})
