@@ -5,7 +5,9 @@
 use std::time::{Duration, Instant};
 
 use iceoryx2::prelude::*;
-use pingrip_runtime::{ServiceConfig, Shutdown, create_node, run, service_name, spin_then_wait};
+use pingrip_runtime::{
+    NoConfig, ServiceConfig, Shutdown, create_node, run, service_name, spin_then_wait,
+};
 use pingrip_tests::echo_service;
 use pingrip_tests::fixtures::Echo;
 use pingrip_tests::harness::{DEADLINE, TestDomain, ping, poll_until};
@@ -19,7 +21,7 @@ fn measure(spin: Duration, rounds: usize) -> Vec<Duration> {
     let shutdown = Shutdown::new();
     let server = {
         let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
-        std::thread::spawn(move || run::<Echo<false>>(&cfg, &shutdown))
+        std::thread::spawn(move || run::<Echo<false>>(&cfg, NoConfig {}, &shutdown))
     };
     let name = echo_service("echo");
     poll_until(DEADLINE, "echo", || {

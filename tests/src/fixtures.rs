@@ -1,7 +1,7 @@
 //! Handlers the fixture binaries are built from.
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
-use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, Setup, Work, service_name};
+use pingrip_runtime::{Context, Handler, HandlerResult, Ipc, NoConfig, Setup, Work, service_name};
 use tracing::warn;
 
 use crate::{HANG_REQUEST, echo_service};
@@ -16,7 +16,9 @@ pub struct Echo<const HANGS: bool> {
 }
 
 impl<const HANGS: bool> Handler for Echo<HANGS> {
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
+    type Config = NoConfig;
+
+    fn setup(_: NoConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let name = echo_service(&setup.config().name);
         let node = setup.node();
         let svc = node

@@ -25,9 +25,10 @@ fn missing_batches_are_completed_from_the_store() {
     let want = reference(name, &bytes, &g);
 
     let shutdown = Shutdown::new();
-    let cfg = GraphBuildConfig::new(in_process_service(&domain, "graph-build", 0, 1), &data);
+    let service = in_process_service(&domain, "graph-build", 0, 1);
+    let cfg = GraphBuildConfig::with_data_dir(&data);
     let s = shutdown.clone();
-    let builder = std::thread::spawn(move || pingrip_graph_build::run(&cfg, &s));
+    let builder = std::thread::spawn(move || pingrip_graph_build::run(&service, cfg, &s));
 
     let mut client = Client::connect(&domain.config).expect("client");
     let node = create_node("lossy-shards", &domain.config).expect("node");

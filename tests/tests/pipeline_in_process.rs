@@ -1,4 +1,4 @@
-//! The four services driven in-process through their library `run(config)` (one thread
+//! The four services driven in-process through their library `run(service, config)` (one thread
 //! each, no supervisor): the job still gives the in-process planner's result, and every
 //! service stops on `Shutdown::request`.
 mod pipeline_support;
@@ -26,19 +26,19 @@ fn services_run_in_process_threads() {
         |name: &str, instance: u32, count: u32| in_process_service(&domain, name, instance, count);
     let mut threads = spawn_grasp_enums(&domain, &data, &shutdown, |cfg| cfg.batch_size = 64);
     // One finished job kept: the second job's graph removes the first job.
-    let mut gb = GraphBuildConfig::new(service("graph-build", 0, 1), &data);
+    let gb_service = service("graph-build", 0, 1);
+    let mut gb = GraphBuildConfig::with_data_dir(&data);
     gb.keep_jobs = 1;
     // Every job merged and built on the build thread, as a large one is (the other
     // pipeline tests merge on the loop, the last batch straight from its sample).
     gb.loop_merge_max = 0;
     let s = shutdown.clone();
     threads.push(std::thread::spawn(move || {
-        pingrip_graph_build::run(&gb, &s)
+        pingrip_graph_build::run(&gb_service, gb, &s)
     }));
     let mut ps_service = service("path-search", 0, 1);
     ps_service.spin_budget = Duration::from_micros(200);
     let ps = PathSearchConfig {
-        service: ps_service,
         common: CommonArgs::new(&data),
         max_graphs: 4,
         // Replies of at most 4 steps: the plans below stream in several slices.
@@ -46,16 +46,18 @@ fn services_run_in_process_threads() {
     };
     let s = shutdown.clone();
     threads.push(std::thread::spawn(move || {
-        pingrip_path_search::run(&ps, &s)
+        pingrip_path_search::run(&ps_service, ps, &s)
     }));
+    let act_service = service("actuator", 0, 1);
     let act = ActuatorConfig {
-        service: service("actuator", 0, 1),
         common: CommonArgs::new(&data),
-        cell: gripper4(),
+        cell: Some(gripper4()),
         time_scale: 0.001,
     };
     let s = shutdown.clone();
-    threads.push(std::thread::spawn(move || pingrip_actuator::run(&act, &s)));
+    threads.push(std::thread::spawn(move || {
+        pingrip_actuator::run(&act_service, act, &s)
+    }));
 
     {
         let mut client = Client::connect(&domain.config).expect("connect");

@@ -28,17 +28,18 @@ fn with_services(
     let data = domain.dir.join("data");
     let shutdown = Shutdown::new();
     let mut threads = spawn_grasp_enums(&domain, &data, &shutdown, |cfg| {
-        cfg.persist_after = persist_after;
+        cfg.persist_after_ms = persist_after.as_millis() as u64;
     });
     if graph {
-        let mut gb = GraphBuildConfig::new(in_process_service(&domain, "graph-build", 0, 1), &data);
+        let gb_service = in_process_service(&domain, "graph-build", 0, 1);
+        let mut gb = GraphBuildConfig::with_data_dir(&data);
         // Merged on the loop, built on the build thread: the other pipeline tests build
         // their small jobs on the loop, in place (`pipeline_in_process` merges on the
         // build thread too).
         gb.loop_build_max = 0;
         let s = shutdown.clone();
         threads.push(std::thread::spawn(move || {
-            pingrip_graph_build::run(&gb, &s)
+            pingrip_graph_build::run(&gb_service, gb, &s)
         }));
     }
     {

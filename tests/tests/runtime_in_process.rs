@@ -3,7 +3,7 @@
 use std::time::Duration;
 
 use iceoryx2::prelude::*;
-use pingrip_runtime::{ServiceConfig, Shutdown, StopReason, catalog, create_node, run};
+use pingrip_runtime::{NoConfig, ServiceConfig, Shutdown, StopReason, catalog, create_node, run};
 use pingrip_tests::echo_service;
 use pingrip_tests::fixtures::Echo;
 use pingrip_tests::harness::{DEADLINE, TestDomain, ping, poll_until};
@@ -29,7 +29,7 @@ fn serves_heartbeats_and_stops_on_request() {
     let shutdown = Shutdown::new();
     let worker = {
         let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
-        std::thread::spawn(move || run::<Echo<false>>(&cfg, &shutdown))
+        std::thread::spawn(move || run::<Echo<false>>(&cfg, NoConfig {}, &shutdown))
     };
     poll_until(DEADLINE, "an echo", || {
         ping(
@@ -63,7 +63,7 @@ fn stops_on_the_supervisor_stop_event() {
     let shutdown = Shutdown::new();
     let worker = {
         let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
-        std::thread::spawn(move || run::<Echo<false>>(&cfg, &shutdown))
+        std::thread::spawn(move || run::<Echo<false>>(&cfg, NoConfig {}, &shutdown))
     };
     poll_until(DEADLINE, "an echo", || {
         ping(
@@ -83,7 +83,7 @@ fn stops_on_the_supervisor_stop_event() {
 fn invalid_config_is_a_clear_error() {
     let mut cfg = ServiceConfig::new("echo");
     cfg.instance = 2;
-    let err = run::<Echo<false>>(&cfg, &Shutdown::new()).unwrap_err();
+    let err = run::<Echo<false>>(&cfg, NoConfig {}, &Shutdown::new()).unwrap_err();
     assert!(
         err.to_string().contains("instance 2 of 1 is out of range"),
         "{err}"
@@ -98,7 +98,12 @@ struct FailsOn13 {
 }
 
 impl pingrip_runtime::Handler for FailsOn13 {
-    fn setup(setup: &mut pingrip_runtime::Setup<'_>) -> pingrip_runtime::HandlerResult<Self> {
+    type Config = NoConfig;
+
+    fn setup(
+        _: NoConfig,
+        setup: &mut pingrip_runtime::Setup<'_>,
+    ) -> pingrip_runtime::HandlerResult<Self> {
         let name = echo_service(&setup.config().name);
         let svc = setup
             .node()
@@ -139,7 +144,7 @@ fn a_failing_request_is_logged_and_the_service_keeps_serving() {
     let shutdown = Shutdown::new();
     let worker = {
         let (cfg, shutdown) = (cfg.clone(), shutdown.clone());
-        std::thread::spawn(move || run::<FailsOn13>(&cfg, &shutdown))
+        std::thread::spawn(move || run::<FailsOn13>(&cfg, NoConfig {}, &shutdown))
     };
     let svc = echo_service("flaky");
     poll_until(DEADLINE, "an echo", || {

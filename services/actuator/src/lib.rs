@@ -16,82 +16,105 @@ pub mod journal;
 mod service;
 pub mod sim;
 
-use std::path::PathBuf;
+use std::path::Path;
 use std::process::ExitCode;
 
-use clap::Parser;
 use pingrip_planner::Gripper;
-use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::Actuator;
 
-/// Configuration of the actuator.
-#[derive(Debug, Clone, PartialEq)]
+/// Configuration of the actuator (its command line). [`Default`]: the defaults below.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct ActuatorConfig {
-    /// Runtime configuration.
-    pub service: ServiceConfig,
     /// Journal directory and test hook.
+    #[command(flatten)]
     pub common: CommonArgs,
-    /// The cell's gripper (limits and speeds).
-    pub cell: Gripper,
+    /// The gripper's limits and speeds: `--cell FILE` (`deploy/cell.toml` format), read
+    /// and checked at once. None: the cell file named by $PINGRIP_CELL (the supervisor
+    /// sets it to the deployment's `cell`), else the built-in cell, read at start.
+    #[arg(long = "cell", value_name = "FILE", value_parser = cell_file)]
+    pub cell: Option<Gripper>,
     /// Simulated time per second of actuation (1.0: real time).
+    #[arg(long, default_value_t = 1.0)]
     pub time_scale: f64,
 }
 
-/// Command line of `pingrip-actuator`.
-#[derive(Debug, Parser)]
-#[command(
-    name = "pingrip-actuator",
-    about = "pingrip gripper actuator (simulated)"
-)]
-pub struct Cli {
-    #[command(flatten)]
-    service: ServiceArgs,
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Cell file with the gripper's limits and speeds (`deploy/cell.toml` format);
-    /// default: $PINGRIP_CELL (the supervisor sets it to the deployment's cell), else
-    /// the built-in cell.
-    #[arg(long)]
-    cell: Option<PathBuf>,
-    /// Simulated time per second of actuation.
-    #[arg(long, default_value_t = 1.0)]
-    time_scale: f64,
+fn cell_file(path: &str) -> Result<Gripper, String> {
+    pingrip_deployment::load_gripper(Some(Path::new(path))).map_err(|e| e.to_string())
+}
+
+impl Default for ActuatorConfig {
+    fn default() -> Self {
+        pingrip_runtime::defaults()
+    }
+}
+
+impl ActuatorConfig {
+    /// The gripper the actuator runs on: `cell`, else the cell file of $PINGRIP_CELL,
+    /// else the built-in cell.
+    pub fn gripper(&self) -> Result<Gripper, pingrip_deployment::CellError> {
+        match &self.cell {
+            Some(g) => Ok(g.clone()),
+            None => pingrip_deployment::load_gripper(None),
+        }
+    }
 }
 
 /// Runs the service until a stop.
-pub fn run(config: &ActuatorConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_runtime::run_with::<Actuator, _>(config.clone(), &config.service, shutdown)
+pub fn run(
+    service: &ServiceConfig,
+    config: ActuatorConfig,
+    shutdown: &Shutdown,
+) -> Result<StopReason, RuntimeError> {
+    pingrip_runtime::run::<Actuator>(service, config, shutdown)
 }
 
 /// The whole `main` of `pingrip-actuator`.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    pingrip_runtime::init_tracing();
-    let cell = match pingrip_deployment::load_gripper(cli.cell.as_deref()) {
-        Ok(g) => g,
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let config = ActuatorConfig {
-        service: cli.service.into(),
-        common: cli.common,
-        cell,
-        time_scale: cli.time_scale,
-    };
-    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
+    pingrip_runtime::service_main::<Actuator>(
+        "pingrip-actuator",
+        "pingrip gripper actuator (simulated)",
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    use clap::{Args, FromArgMatches};
+
+    fn parse(args: &[&str]) -> Result<ActuatorConfig, clap::Error> {
+        let cmd = ActuatorConfig::augment_args(clap::Command::new("pingrip-actuator"));
+        cmd.try_get_matches_from(["pingrip-actuator"].iter().chain(args))
+            .and_then(|m| ActuatorConfig::from_arg_matches(&m))
+    }
+
     #[test]
-    fn the_deployed_cell_file_loads() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml");
-        let g = pingrip_deployment::load_gripper(Some(&path)).unwrap();
-        assert_eq!(g, Gripper::default());
+    fn the_deployed_cell_file_is_the_default_gripper() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml");
+        let cfg = parse(&["--cell", path.to_str().unwrap()]).unwrap();
+        assert_eq!(cfg.gripper().unwrap(), Gripper::default());
+    }
+
+    #[test]
+    fn the_actuator_runs_on_the_cell_file_it_is_given() {
+        let dir =
+            std::env::temp_dir().join(format!("pingrip-actuator-cell-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("cell.toml");
+        let text = pingrip_deployment::EMBEDDED_CELL
+            .replace("jaw-max = 120.0", "jaw-max = 55.0")
+            .replace("jaw-speed = 20.0", "jaw-speed = 7.5");
+        std::fs::write(&path, text).unwrap();
+        let cfg = parse(&["--cell", path.to_str().unwrap()]).unwrap();
+        let g = cfg.gripper().unwrap();
+        assert_eq!((g.jaw_max, g.jaw_speed), (55.0, 7.5));
+        std::fs::write(&path, "[gripper]\ngrid = 8\n").unwrap();
+        let e = parse(&["--cell", path.to_str().unwrap()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cell.toml"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -47,9 +47,11 @@ pub struct Actuator {
 }
 
 impl Handler for Actuator {
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: ActuatorConfig = pingrip_runtime::take_config()?;
-        cfg.cell.validate()?;
+    type Config = ActuatorConfig;
+
+    fn setup(cfg: ActuatorConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
+        let cell = cfg.gripper()?;
+        cell.validate()?;
         let node = setup.node();
         let server = catalog::execute(node)?
             .server_builder()
@@ -64,7 +66,7 @@ impl Handler for Actuator {
         let journal = Journal::open(&cfg.common.data_dir, config.instance)?;
         let gripper = journal.read().map(|p| p.gripper).unwrap_or_default();
         let me = Self {
-            cell: cfg.cell.clone(),
+            cell,
             time_scale: cfg.time_scale.max(0.0),
             server,
             wake: setup.notifier(names::EXECUTE)?,

@@ -38,32 +38,34 @@ mod service;
 
 use std::process::ExitCode;
 
-use clap::Parser;
-use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::GraphBuild;
 
-/// Configuration of graph-build.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Configuration of graph-build (its command line). [`Default`] is the defaults below.
+#[derive(Debug, Clone, PartialEq, Eq, clap::Args)]
 pub struct GraphBuildConfig {
-    /// Runtime configuration.
-    pub service: ServiceConfig,
     /// Store and test hook.
+    #[command(flatten)]
     pub common: CommonArgs,
-    /// Finished jobs kept in the store ([`JobStore::prune`] after each saved artifact;
-    /// 0 keeps every job).
+    /// Finished jobs (graph published, every shard stored) kept in the job store; older
+    /// ones are removed after each new graph is saved ([`JobStore::prune`]). 0 keeps
+    /// every job.
     ///
     /// [`JobStore::prune`]: pingrip_store::JobStore::prune
+    #[arg(long, env = "PINGRIP_KEEP_JOBS", default_value_t = KEEP_JOBS)]
     pub keep_jobs: usize,
     /// The largest job (grasps, feasible or not) whose shards are merged on the service
     /// loop, the job's last batch straight from its sample; larger ones are merged on
     /// the build thread, so the loop keeps heartbeating.
+    #[arg(long, env = "PINGRIP_LOOP_MERGE_MAX", default_value_t = LOOP_MERGE_MAX)]
     pub loop_merge_max: usize,
     /// The largest graph built on the service loop, right after the merge and followed
     /// at once by its publish, as a bound of its nodes: grasps × K² (each grasp has at
     /// most K² shifts). Larger ones (and jobs merged on the build thread) are built on
     /// the build thread, so the loop keeps heartbeating. 0 builds every graph on the
     /// build thread.
+    #[arg(long, env = "PINGRIP_LOOP_BUILD_MAX", default_value_t = LOOP_BUILD_MAX)]
     pub loop_build_max: usize,
 }
 
@@ -80,61 +82,51 @@ pub const LOOP_MERGE_MAX: usize = 1 << 16;
 /// whose builds stay far inside any heartbeat deadline.
 pub const LOOP_BUILD_MAX: usize = 1 << 20;
 
+impl Default for GraphBuildConfig {
+    fn default() -> Self {
+        pingrip_runtime::defaults()
+    }
+}
+
 impl GraphBuildConfig {
-    /// Defaults for `service` storing under `data_dir`.
-    pub fn new(service: ServiceConfig, data_dir: impl Into<std::path::PathBuf>) -> Self {
+    /// The defaults, storing under `data_dir`.
+    pub fn with_data_dir(data_dir: impl Into<std::path::PathBuf>) -> Self {
         Self {
-            service,
             common: CommonArgs::new(data_dir),
-            keep_jobs: KEEP_JOBS,
-            loop_merge_max: LOOP_MERGE_MAX,
-            loop_build_max: LOOP_BUILD_MAX,
+            ..Self::default()
         }
     }
 }
 
-/// Command line of `pingrip-graph-build`.
-#[derive(Debug, Parser)]
-#[command(
-    name = "pingrip-graph-build",
-    about = "pingrip manipulation-graph builder"
-)]
-pub struct Cli {
-    #[command(flatten)]
-    service: ServiceArgs,
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Finished jobs (graph published, every shard stored) kept in the job store; older
-    /// ones are removed after each new graph is saved. 0 keeps every job.
-    #[arg(long, env = "PINGRIP_KEEP_JOBS", default_value_t = KEEP_JOBS)]
-    keep_jobs: usize,
-    /// Jobs of up to this many grasps are merged on the service loop (their last batch
-    /// straight from shared memory); larger ones on the build thread, so the loop keeps
-    /// heartbeating.
-    #[arg(long, env = "PINGRIP_LOOP_MERGE_MAX", default_value_t = LOOP_MERGE_MAX)]
-    loop_merge_max: usize,
-    /// Graphs whose node bound (grasps × K²) is at most this (of jobs merged on the
-    /// loop) are built on the service loop and published at once; larger ones on the
-    /// build thread, so the loop keeps heartbeating. 0: always on the build thread.
-    #[arg(long, env = "PINGRIP_LOOP_BUILD_MAX", default_value_t = LOOP_BUILD_MAX)]
-    loop_build_max: usize,
-}
-
 /// Runs the service until a stop.
-pub fn run(config: &GraphBuildConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_runtime::run_with::<GraphBuild, _>(config.clone(), &config.service, shutdown)
+pub fn run(
+    service: &ServiceConfig,
+    config: GraphBuildConfig,
+    shutdown: &Shutdown,
+) -> Result<StopReason, RuntimeError> {
+    pingrip_runtime::run::<GraphBuild>(service, config, shutdown)
 }
 
 /// The whole `main` of `pingrip-graph-build`.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let config = GraphBuildConfig {
-        service: cli.service.into(),
-        common: cli.common,
-        keep_jobs: cli.keep_jobs,
-        loop_merge_max: cli.loop_merge_max,
-        loop_build_max: cli.loop_build_max,
-    };
+    let (service, config) = pingrip_runtime::parse_args::<GraphBuildConfig>(
+        "pingrip-graph-build",
+        "pingrip manipulation-graph builder",
+    );
     pingrip_runtime::keep_freed_memory();
-    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
+    pingrip_runtime::serve(|shutdown| run(&service, config, shutdown))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_defaults_are_the_command_lines() {
+        let cfg = GraphBuildConfig::default();
+        assert_eq!(
+            (cfg.keep_jobs, cfg.loop_merge_max, cfg.loop_build_max),
+            (KEEP_JOBS, LOOP_MERGE_MAX, LOOP_BUILD_MAX)
+        );
+    }
 }

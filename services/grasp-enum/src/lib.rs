@@ -42,30 +42,36 @@ mod service;
 pub mod stepper;
 
 use std::process::ExitCode;
+use std::time::Duration;
 
-use clap::Parser;
-use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::GraspEnum;
 
-/// Configuration of a grasp-enum instance.
-#[derive(Debug, Clone, PartialEq)]
+/// Configuration of a grasp-enum instance (its command line; the shard is the
+/// runtime's instance). [`Default`] is the defaults below.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct GraspEnumConfig {
-    /// Runtime configuration (name, instance = shard, iceoryx2 domain).
-    pub service: ServiceConfig,
     /// Store and test hook.
+    #[command(flatten)]
     pub common: CommonArgs,
-    /// Grasps per published batch.
+    /// Grasps per published batch, 296 bytes each (fewer, larger batches wake the
+    /// receivers less; each batch is one shared-memory sample).
+    #[arg(long, env = "PINGRIP_BATCH_SIZE", default_value_t = BATCH_SIZE)]
     pub batch_size: usize,
     /// Largest part file accepted (bytes).
+    #[arg(long, default_value_t = 16 << 20)]
     pub max_part_bytes: usize,
-    /// Enumeration threads of this instance; 0: the machine's cores shared evenly among
+    /// Enumeration threads of this instance; 0 shares the machine's cores evenly among
     /// the instances ([`GraspEnumConfig::enumeration_threads`]).
+    #[arg(long, env = "PINGRIP_GRASP_THREADS", default_value_t = 0)]
     pub threads: usize,
-    /// Longest wait, after publishing a shard, for its graph before writing the shard
-    /// file anyway (the loop checks at least once a heartbeat period). Until it is
-    /// written, a restarted graph-build waits for it (its sweep reads it then).
-    pub persist_after: std::time::Duration,
+    /// Write a published shard's file once its graph is out, or after this long at the
+    /// latest (ms; 0: at once). The loop checks at least once a heartbeat period; until
+    /// the file is written, a restarted graph-build waits for it (its sweep reads it
+    /// then).
+    #[arg(long, env = "PINGRIP_PERSIST_AFTER_MS", default_value_t = PERSIST_AFTER_MS)]
+    pub persist_after_ms: u64,
 }
 
 /// Default of [`GraspEnumConfig::batch_size`]: 4 096 grasps, 1.2 MB, so that a shard of
@@ -75,81 +81,59 @@ pub struct GraspEnumConfig {
 /// samples first, so only the batches in flight occupy memory.
 pub const BATCH_SIZE: usize = 4096;
 
-/// Default of [`GraspEnumConfig::persist_after`].
-pub const PERSIST_AFTER: std::time::Duration = std::time::Duration::from_millis(250);
+/// Default of [`GraspEnumConfig::persist_after_ms`].
+pub const PERSIST_AFTER_MS: u64 = 250;
+
+impl Default for GraspEnumConfig {
+    fn default() -> Self {
+        pingrip_runtime::defaults()
+    }
+}
 
 impl GraspEnumConfig {
-    /// Defaults for `service` storing under `data_dir`.
-    pub fn new(service: ServiceConfig, data_dir: impl Into<std::path::PathBuf>) -> Self {
+    /// The defaults, storing under `data_dir`.
+    pub fn with_data_dir(data_dir: impl Into<std::path::PathBuf>) -> Self {
         Self {
-            service,
             common: CommonArgs::new(data_dir),
-            batch_size: BATCH_SIZE,
-            max_part_bytes: 16 << 20,
-            threads: 0,
-            persist_after: PERSIST_AFTER,
+            ..Self::default()
         }
     }
 
+    /// The longest wait for a shard's graph before its file is written anyway.
+    pub fn persist_after(&self) -> Duration {
+        Duration::from_millis(self.persist_after_ms)
+    }
+
     /// The enumeration threads: `threads`, or for 0 the available cores divided by the
-    /// instance count (at least one). N instances on one machine then use its cores
+    /// `instances` (at least one). N instances on one machine then use its cores
     /// once, instead of N thread pools of every core competing for them.
-    pub fn enumeration_threads(&self) -> usize {
+    pub fn enumeration_threads(&self, instances: u32) -> usize {
         if self.threads > 0 {
             return self.threads;
         }
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        (cores / self.service.instance_count.max(1) as usize).max(1)
+        (cores / instances.max(1) as usize).max(1)
     }
 }
 
-/// Command line of `pingrip-grasp-enum`.
-#[derive(Debug, Parser)]
-#[command(name = "pingrip-grasp-enum", about = "pingrip grasp enumeration shard")]
-pub struct Cli {
-    #[command(flatten)]
-    service: ServiceArgs,
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Grasps per published batch, 296 bytes each (fewer, larger batches wake the
-    /// receivers less; each batch is one shared-memory sample).
-    #[arg(long, env = "PINGRIP_BATCH_SIZE", default_value_t = BATCH_SIZE)]
-    batch_size: usize,
-    /// Largest part file accepted (bytes).
-    #[arg(long, default_value_t = 16 << 20)]
-    max_part_bytes: usize,
-    /// Enumeration threads; 0 shares the machine's cores evenly among the instances.
-    #[arg(long, env = "PINGRIP_GRASP_THREADS", default_value_t = 0)]
-    threads: usize,
-    /// Write a published shard's file once its graph is out, or after this long at the
-    /// latest (ms; 0: at once).
-    #[arg(long, env = "PINGRIP_PERSIST_AFTER_MS", default_value_t = PERSIST_AFTER.as_millis() as u64)]
-    persist_after_ms: u64,
-}
-
-impl From<Cli> for GraspEnumConfig {
-    fn from(c: Cli) -> Self {
-        Self {
-            service: c.service.into(),
-            common: c.common,
-            batch_size: c.batch_size,
-            max_part_bytes: c.max_part_bytes,
-            threads: c.threads,
-            persist_after: std::time::Duration::from_millis(c.persist_after_ms),
-        }
-    }
-}
-
-/// Runs the service until a stop (signal, stop event, `shutdown.request()`).
-pub fn run(config: &GraspEnumConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_runtime::run_with::<GraspEnum, _>(config.clone(), &config.service, shutdown)
+/// Runs shard `service.instance` until a stop (signal, stop event,
+/// `shutdown.request()`).
+pub fn run(
+    service: &ServiceConfig,
+    config: GraspEnumConfig,
+    shutdown: &Shutdown,
+) -> Result<StopReason, RuntimeError> {
+    pingrip_runtime::run::<GraspEnum>(service, config, shutdown)
 }
 
 /// The whole `main` of `pingrip-grasp-enum`.
 pub fn main() -> ExitCode {
-    let config: GraspEnumConfig = Cli::parse().into();
+    let (service, config) = pingrip_runtime::parse_args::<GraspEnumConfig>(
+        "pingrip-grasp-enum",
+        "pingrip grasp enumeration shard",
+    );
     pingrip_runtime::keep_freed_memory();
-    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
+    pingrip_runtime::serve(|shutdown| run(&service, config, shutdown))
 }
 
 #[cfg(test)]
@@ -159,15 +143,22 @@ mod tests {
     #[test]
     fn instances_share_the_cores_and_an_explicit_count_wins() {
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let mut service = ServiceConfig::new("grasp-enum");
-        service.instance_count = 2;
-        let mut cfg = GraspEnumConfig::new(service, "/nonexistent");
-        assert_eq!(cfg.enumeration_threads(), (cores / 2).max(1));
-        cfg.service.instance_count = 64;
-        assert_eq!(cfg.enumeration_threads(), 1, "never zero threads");
-        cfg.service.instance_count = 1;
-        assert_eq!(cfg.enumeration_threads(), cores);
+        let mut cfg = GraspEnumConfig::with_data_dir("/nonexistent");
+        assert_eq!(cfg.enumeration_threads(2), (cores / 2).max(1));
+        assert_eq!(cfg.enumeration_threads(64), 1, "never zero threads");
+        assert_eq!(cfg.enumeration_threads(1), cores);
         cfg.threads = 3;
-        assert_eq!(cfg.enumeration_threads(), 3);
+        assert_eq!(cfg.enumeration_threads(1), 3);
+    }
+
+    #[test]
+    fn the_defaults_are_the_command_lines() {
+        let cfg = GraspEnumConfig::default();
+        assert_eq!(cfg.batch_size, BATCH_SIZE);
+        assert_eq!(cfg.persist_after(), Duration::from_millis(PERSIST_AFTER_MS));
+        assert_eq!(
+            cfg.common.data_dir,
+            std::path::Path::new("/var/tmp/pingrip")
+        );
     }
 }

@@ -143,8 +143,9 @@ fn persist_shard(
 }
 
 impl Handler for GraspEnum {
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: GraspEnumConfig = pingrip_runtime::take_config()?;
+    type Config = GraspEnumConfig;
+
+    fn setup(cfg: GraspEnumConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
         let jobs = catalog::jobs(node)?
@@ -172,7 +173,7 @@ impl Handler for GraspEnum {
         if !queue.is_empty() {
             info!(jobs = ?queue, "resuming unfinished jobs of this shard");
         }
-        let threads = cfg.enumeration_threads();
+        let threads = cfg.enumeration_threads(config.instance_count);
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .thread_name(|i| format!("enumerate-{i}"))
@@ -373,7 +374,7 @@ impl GraspEnum {
         match result.and_then(|c| self.publish_shard(c)) {
             Ok(Some(write)) => self
                 .to_persist
-                .push_back((Instant::now() + self.cfg.persist_after, write)),
+                .push_back((Instant::now() + self.cfg.persist_after(), write)),
             Ok(None) => {}
             Err(e) => self.shard_failed(job, &e),
         }

@@ -15,75 +15,74 @@ mod service;
 
 use std::process::ExitCode;
 
-use clap::Parser;
-use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::PathSearch;
 
 /// Steps per reply slice, by default.
 pub const STEPS_PER_REPLY: usize = 64;
 
-/// Configuration of a path-search replica.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Configuration of a path-search replica (its command line; the spin-then-block
+/// budget is the runtime's `spin_budget`). [`Default`] is the defaults below.
+#[derive(Debug, Clone, PartialEq, Eq, clap::Args)]
 pub struct PathSearchConfig {
-    /// Runtime configuration (its `spin_budget` is the spin-then-block budget).
-    pub service: ServiceConfig,
     /// Store and test hook.
+    #[command(flatten)]
     pub common: CommonArgs,
     /// Graphs held in memory.
+    #[arg(long, default_value_t = 8)]
     pub max_graphs: usize,
-    /// Most steps in one reply slice (longer plans stream several; at least 1).
+    /// Most plan steps in one reply slice; longer plans stream several slices.
+    #[arg(long, default_value_t = STEPS_PER_REPLY, value_parser = at_least_one)]
     pub steps_per_reply: usize,
 }
 
-/// Command line of `pingrip-path-search`.
-#[derive(Debug, Parser)]
-#[command(name = "pingrip-path-search", about = "pingrip plan queries")]
-pub struct Cli {
-    #[command(flatten)]
-    service: ServiceArgs,
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Graphs held in memory.
-    #[arg(long, default_value_t = 8)]
-    max_graphs: usize,
-    /// Most plan steps in one reply slice; longer plans stream several slices.
-    #[arg(long, default_value_t = STEPS_PER_REPLY as u32, value_parser = clap::value_parser!(u32).range(1..))]
-    steps_per_reply: u32,
+fn at_least_one(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+impl Default for PathSearchConfig {
+    fn default() -> Self {
+        pingrip_runtime::defaults()
+    }
 }
 
 /// Runs the service until a stop.
-pub fn run(config: &PathSearchConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_runtime::run_with::<PathSearch, _>(config.clone(), &config.service, shutdown)
+pub fn run(
+    service: &ServiceConfig,
+    config: PathSearchConfig,
+    shutdown: &Shutdown,
+) -> Result<StopReason, RuntimeError> {
+    pingrip_runtime::run::<PathSearch>(service, config, shutdown)
 }
 
 /// The whole `main` of `pingrip-path-search`.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let config = PathSearchConfig {
-        service: cli.service.into(),
-        common: cli.common,
-        max_graphs: cli.max_graphs,
-        steps_per_reply: cli.steps_per_reply as usize,
-    };
-    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
+    pingrip_runtime::service_main::<PathSearch>("pingrip-path-search", "pingrip plan queries")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const ARGV0: &str = "pingrip-path-search";
+    use clap::{Args, FromArgMatches};
 
     #[test]
     fn steps_per_reply_defaults_to_the_constant_and_refuses_zero() {
         let parse = |extra: &[&str]| {
-            Cli::try_parse_from([ARGV0, "--service-name", "ps"].iter().chain(extra))
+            let cmd = PathSearchConfig::augment_args(clap::Command::new("pingrip-path-search"));
+            cmd.try_get_matches_from(["pingrip-path-search"].iter().chain(extra))
+                .and_then(|m| PathSearchConfig::from_arg_matches(&m))
         };
-        let cli = parse(&[]).expect("defaults");
-        assert_eq!(cli.steps_per_reply as usize, STEPS_PER_REPLY);
-        let cli = parse(&["--steps-per-reply", "4"]).expect("4 steps");
-        assert_eq!(cli.steps_per_reply, 4);
+        let cfg = parse(&[]).expect("defaults");
+        assert_eq!(cfg.steps_per_reply, STEPS_PER_REPLY);
+        assert_eq!(PathSearchConfig::default(), cfg);
+        let cfg = parse(&["--steps-per-reply", "4"]).expect("4 steps");
+        assert_eq!(cfg.steps_per_reply, 4);
         let err = parse(&["--steps-per-reply", "0"]).expect_err("0 steps");
         assert!(err.to_string().contains("steps-per-reply"), "{err}");
     }

@@ -43,8 +43,9 @@ pub struct PathSearch {
 }
 
 impl Handler for PathSearch {
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: PathSearchConfig = pingrip_runtime::take_config()?;
+    type Config = PathSearchConfig;
+
+    fn setup(cfg: PathSearchConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let steps_per_reply = cfg.steps_per_reply.max(1);
         let server = catalog::plan(setup.node())?
             .server_builder()

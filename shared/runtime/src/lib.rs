@@ -7,16 +7,26 @@
 //! # use pingrip_runtime::{Context, Handler, HandlerResult, Setup, Work};
 //! # #[derive(Debug)] struct MyService;
 //! # impl Handler for MyService {
-//! #     fn setup(_: &mut Setup<'_>) -> HandlerResult<Self> { Ok(MyService) }
+//! #     type Config = MyConfig;
+//! #     fn setup(_: MyConfig, _: &mut Setup<'_>) -> HandlerResult<Self> { Ok(MyService) }
 //! #     fn poll(&mut self, _: &Context<'_>) -> HandlerResult<Work> { Ok(Work::Idle) }
 //! # }
+//! /// The service's own options: one struct, its defaults on the attributes.
+//! #[derive(Debug, clap::Args)]
+//! struct MyConfig {
+//!     /// Things per batch.
+//!     #[arg(long, default_value_t = 64)]
+//!     batch: usize,
+//! }
+//!
 //! fn main() -> std::process::ExitCode {
-//!     pingrip_runtime::service_main::<MyService>()
+//!     pingrip_runtime::service_main::<MyService>("my-service", "does my thing")
 //! }
 //! ```
 //!
 //! [`service_main`] parses [`ServiceArgs`] (CLI flags or the `PINGRIP_*` environment the
-//! supervisor sets), sets up tracing ([`init_tracing`]), installs the SIGTERM/SIGINT
+//! supervisor sets) and the handler's [`Handler::Config`] from one command line, sets
+//! up tracing ([`init_tracing`]), installs the SIGTERM/SIGINT
 //! handlers ([`Shutdown::with_signals`]) and calls [`run`], which tests call in-process.
 //!
 //! The loop ([`run`]): create the node with an explicit iceoryx2 `Config` (no global
@@ -31,8 +41,8 @@
 //! `trace` = per poll. `RUST_LOG` selects; iceoryx2's own logs go to the same subscriber.
 //!
 //! What the pipeline services share besides the loop lives here too: their common
-//! options ([`CommonArgs`]), the hand-over of a service's own configuration to its
-//! handler ([`run_with`], [`take_config`]), the background [`Worker`], the
+//! options ([`CommonArgs`]), the defaults of a service's own configuration
+//! ([`defaults`]), the background [`Worker`], the
 //! fault-injection test [`Hook`], and the ports every pipeline process uses alike
 //! ([`JobEventSender`], [`bounded_backpressure`]). So does what a client of the
 //! supervisor needs: [`query_status`], [`write_status_table`] and [`signal_group`].
@@ -42,7 +52,6 @@ pub mod catalog;
 mod common_args;
 mod config;
 mod error;
-mod handover;
 mod hook;
 mod iox;
 mod logging;
@@ -52,6 +61,7 @@ mod ports;
 mod priority;
 mod process_group;
 mod service;
+mod service_main;
 mod shutdown;
 mod spin;
 mod status_query;
@@ -62,7 +72,6 @@ mod worker;
 pub use common_args::CommonArgs;
 pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
-pub use handover::{run_with, take_config};
 pub use hook::Hook;
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
@@ -73,9 +82,8 @@ pub use ports::{
 };
 pub use priority::lower_this_thread;
 pub use process_group::signal_group;
-pub use service::{
-    Context, Handler, PENDING_POLL, Setup, StopReason, Work, run, serve, service_main,
-};
+pub use service::{Context, Handler, PENDING_POLL, Setup, StopReason, Work, run};
+pub use service_main::{NoConfig, defaults, parse_args, serve, service_main};
 pub use shutdown::Shutdown;
 pub use spin::{drain, spin_then_wait, wait_any};
 pub use status_query::{StatusError, is_remote_error, query_status};

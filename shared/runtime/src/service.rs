@@ -1,5 +1,4 @@
 //! The service loop: setup, heartbeat, spin-then-block, graceful stop.
-use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use iceoryx2::port::listener::Listener;
@@ -10,8 +9,7 @@ use pingrip_wire::services as names;
 use tracing::{debug, error, info, info_span, warn};
 
 use crate::{
-    HandlerResult, Ipc, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, Waker, catalog,
-    create_node, iox_err,
+    HandlerResult, Ipc, RuntimeError, ServiceConfig, Shutdown, Waker, catalog, create_node, iox_err,
 };
 
 /// What a [`Handler::poll`] call achieved.
@@ -117,9 +115,14 @@ impl<'a> Context<'a> {
 
 /// A pingrip service: ports opened once, work done in non-blocking polls.
 pub trait Handler: Sized {
+    /// The service's own configuration, besides the runtime's [`ServiceConfig`]. A
+    /// service binary parses it from its command line ([`service_main`] needs it to be
+    /// `clap::Args`); tests build it in-process.
+    type Config;
+
     /// Opens the ports (via [`catalog`] and `setup.node()`) and registers wake-ups
     /// with [`Setup::wake_on`]. An error ends [`run`] with [`RuntimeError::Setup`].
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self>;
+    fn setup(config: Self::Config, setup: &mut Setup<'_>) -> HandlerResult<Self>;
 
     /// Processes everything that is available **without blocking**. An error is logged
     /// with context and the service keeps serving.
@@ -171,12 +174,14 @@ impl Heartbeat {
     }
 }
 
-/// Runs the service `H` until a stop (signal, stop event, or `shutdown.request()`).
+/// Runs the service `H` with its own configuration `own` until a stop (signal, stop
+/// event, or `shutdown.request()`).
 ///
 /// Tests call this in a thread with [`Shutdown::new`]; `main` goes through
 /// [`service_main`].
 pub fn run<H: Handler>(
     config: &ServiceConfig,
+    own: H::Config,
     shutdown: &Shutdown,
 ) -> Result<StopReason, RuntimeError> {
     config.validate()?;
@@ -211,7 +216,7 @@ pub fn run<H: Handler>(
         wake: Vec::new(),
         waker: &waker,
     };
-    let mut handler = H::setup(&mut setup).map_err(RuntimeError::Setup)?;
+    let mut handler = H::setup(own, &mut setup).map_err(RuntimeError::Setup)?;
     let wake = setup.wake;
     let ctx = Context {
         node: &node,
@@ -337,34 +342,5 @@ fn stop_reason(shutdown: &Shutdown, stop_event: bool) -> Option<StopReason> {
         Some(StopReason::Requested)
     } else {
         None
-    }
-}
-
-#[derive(Debug, clap::Parser)]
-struct Cli {
-    #[command(flatten)]
-    service: ServiceArgs,
-}
-
-/// The whole `main` of a service binary: parse [`ServiceArgs`], set up tracing and the
-/// signal handlers, [`run`], map the result to an exit code (0 on a graceful stop).
-pub fn service_main<H: Handler>() -> ExitCode {
-    use clap::Parser;
-    let cli = Cli::parse();
-    let config: ServiceConfig = cli.service.into();
-    serve(|shutdown| run::<H>(&config, shutdown))
-}
-
-/// The tail of every service `main`: tracing, signal-driven [`Shutdown`], `run`, and the
-/// exit status (the error logged).
-pub fn serve(run: impl FnOnce(&Shutdown) -> Result<StopReason, RuntimeError>) -> ExitCode {
-    crate::init_tracing();
-    let shutdown = Shutdown::with_signals();
-    match run(&shutdown) {
-        Ok(_) => ExitCode::SUCCESS,
-        Err(e) => {
-            error!("{e}");
-            ExitCode::FAILURE
-        }
     }
 }

@@ -2,5 +2,8 @@
 //! fixture until it receives the ping `HANG_REQUEST`; it answers that one, then stops
 //! heartbeating and answering but stays alive (only SIGKILL ends it quickly).
 fn main() -> std::process::ExitCode {
-    pingrip_runtime::service_main::<pingrip_tests::fixtures::Echo<true>>()
+    pingrip_runtime::service_main::<pingrip_tests::fixtures::Echo<true>>(
+        "fixture-hang",
+        "echo that hangs on request",
+    )
 }

@@ -109,11 +109,11 @@ pub fn spawn_grasp_enums(
 ) -> Vec<ServiceThread> {
     (0..2)
         .map(|i| {
-            let mut cfg =
-                GraspEnumConfig::new(in_process_service(domain, "grasp-enum", i, 2), data);
+            let service = in_process_service(domain, "grasp-enum", i, 2);
+            let mut cfg = GraspEnumConfig::with_data_dir(data);
             tweak(&mut cfg);
             let s = shutdown.clone();
-            std::thread::spawn(move || pingrip_grasp_enum::run(&cfg, &s))
+            std::thread::spawn(move || pingrip_grasp_enum::run(&service, cfg, &s))
         })
         .collect()
 }

@@ -78,8 +78,9 @@ pub struct GraphBuild {
 const SWEEP_PERIOD: Duration = Duration::from_secs(1);
 
 impl Handler for GraphBuild {
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: GraphBuildConfig = pingrip_runtime::take_config()?;
+    type Config = GraphBuildConfig;
+
+    fn setup(cfg: GraphBuildConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
         let batches = catalog::grasp_details(node)?
