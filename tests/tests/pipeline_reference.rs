@@ -2,15 +2,24 @@
 //! shards, graph-build, 2 path-search replicas, actuator) gives exactly the grasp set,
 //! graph and plans of the in-process planner, for the tetrahedron and poly10 at K = 4,
 //! and executes the plan; a client without grasp batches gets the same graph.
+//!
+//! The job's gripper has speeds other than the defaults: before they travelled with the
+//! job (wire schema 3), the online plans were timed with grasp-enum's default speeds
+//! and their step times differed from the in-process ones.
 mod pipeline_support;
 
+use pingrip_planner::Gripper;
 use pipeline_support::{CellSpec, REQUEST, TestCell, gripper4, part, reference, run_job};
 
 #[test]
 fn pipeline_matches_the_in_process_planner() {
     let cell = TestCell::start("pipeline_reference", &CellSpec::default());
     let mut client = cell.client();
-    let g = gripper4();
+    let g = Gripper {
+        jaw_speed: 7.5,
+        pin_speed: 3.25,
+        ..gripper4()
+    };
     for name in ["tetrahedron.obj", "poly10.obj"] {
         let bytes = part(name);
         let want = reference(name, &bytes, &g);
