@@ -16,12 +16,16 @@ pub mod graph;
 pub mod grasp;
 pub mod gripper;
 pub mod ics;
+pub mod pipeline;
 pub mod plan;
 pub mod prepared;
 pub mod projection;
 pub mod rank;
 pub mod search;
+pub mod shrunk;
+pub mod spanning;
 
 pub use grasp::{EnumerateOptions, Grasp, GraspSet, Pruning};
 pub use gripper::Gripper;
+pub use pipeline::{Objective, build_graph, plan};
 pub use prepared::PreparedPart;
