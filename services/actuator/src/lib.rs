@@ -16,112 +16,105 @@ pub mod journal;
 mod service;
 pub mod sim;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
-use clap::Parser;
 use pingrip_planner::Gripper;
-use pingrip_runtime::{CommonArgs, RuntimeError, ServiceArgs, ServiceConfig, Shutdown, StopReason};
-use serde::Deserialize;
+use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::Actuator;
 
-/// Configuration of the actuator.
-#[derive(Debug, Clone, PartialEq)]
+/// Configuration of the actuator (its command line). [`Default`]: the defaults below.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct ActuatorConfig {
-    /// Runtime configuration.
-    pub service: ServiceConfig,
     /// Journal directory and test hook.
+    #[command(flatten)]
     pub common: CommonArgs,
-    /// The cell's gripper (limits and speeds).
-    pub cell: Gripper,
+    /// The gripper's limits and speeds: `--cell FILE` (`deploy/cell.toml` format), read
+    /// and checked at once. None: the cell file named by $PINGRIP_CELL (the supervisor
+    /// sets it to the deployment's `cell`), else the built-in cell, read at start.
+    #[arg(long = "cell", value_name = "FILE", value_parser = cell_file)]
+    pub cell: Option<Gripper>,
     /// Simulated time per second of actuation (1.0: real time).
+    #[arg(long, default_value_t = 1.0)]
     pub time_scale: f64,
 }
 
-/// A cell file (`deploy/cell.toml` format) failed to load.
-#[derive(Debug, thiserror::Error)]
-#[error("{path}: {message}")]
-pub struct CellError {
-    /// The file.
-    pub path: PathBuf,
-    /// What is wrong (TOML errors name line and key).
-    pub message: String,
+fn cell_file(path: &str) -> Result<Gripper, String> {
+    pingrip_deployment::load_gripper(Some(Path::new(path))).map_err(|e| e.to_string())
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "kebab-case")]
-struct CellFile {
-    gripper: Gripper,
-    #[serde(default)]
-    planner: Option<toml::Table>,
+impl Default for ActuatorConfig {
+    fn default() -> Self {
+        pingrip_runtime::defaults()
+    }
 }
 
-/// Reads the `[gripper]` of a cell file and validates it.
-pub fn load_cell(path: &Path) -> Result<Gripper, CellError> {
-    let err = |message: String| CellError {
-        path: path.to_path_buf(),
-        message,
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-    let cell: CellFile = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
-    let _ = cell.planner;
-    cell.gripper.validate().map_err(|e| err(e.to_string()))?;
-    Ok(cell.gripper)
-}
-
-/// Command line of `pingrip-actuator`.
-#[derive(Debug, Parser)]
-#[command(
-    name = "pingrip-actuator",
-    about = "pingrip gripper actuator (simulated)"
-)]
-pub struct Cli {
-    #[command(flatten)]
-    service: ServiceArgs,
-    #[command(flatten)]
-    common: CommonArgs,
-    /// Cell file with the gripper's limits (`deploy/cell.toml` format); default: the
-    /// default cell.
-    #[arg(long, env = "PINGRIP_CELL")]
-    cell: Option<PathBuf>,
-    /// Simulated time per second of actuation.
-    #[arg(long, default_value_t = 1.0)]
-    time_scale: f64,
+impl ActuatorConfig {
+    /// The gripper the actuator runs on: `cell`, else the cell file of $PINGRIP_CELL,
+    /// else the built-in cell.
+    pub fn gripper(&self) -> Result<Gripper, pingrip_deployment::CellError> {
+        match &self.cell {
+            Some(g) => Ok(g.clone()),
+            None => pingrip_deployment::load_gripper(None),
+        }
+    }
 }
 
 /// Runs the service until a stop.
-pub fn run(config: &ActuatorConfig, shutdown: &Shutdown) -> Result<StopReason, RuntimeError> {
-    pingrip_runtime::run_with::<Actuator, _>(config.clone(), &config.service, shutdown)
+pub fn run(
+    service: &ServiceConfig,
+    config: ActuatorConfig,
+    shutdown: &Shutdown,
+) -> Result<StopReason, RuntimeError> {
+    pingrip_runtime::run::<Actuator>(service, config, shutdown)
 }
 
 /// The whole `main` of `pingrip-actuator`.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
-    pingrip_runtime::init_tracing();
-    let cell = match cli.cell.as_deref().map(load_cell).transpose() {
-        Ok(c) => c.unwrap_or_default(),
-        Err(e) => {
-            tracing::error!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
-    let config = ActuatorConfig {
-        service: cli.service.into(),
-        common: cli.common,
-        cell,
-        time_scale: cli.time_scale,
-    };
-    pingrip_runtime::serve(|shutdown| run(&config, shutdown))
+    pingrip_runtime::service_main::<Actuator>(
+        "pingrip-actuator",
+        "pingrip gripper actuator (simulated)",
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    use clap::{Args, FromArgMatches};
+
+    fn parse(args: &[&str]) -> Result<ActuatorConfig, clap::Error> {
+        let cmd = ActuatorConfig::augment_args(clap::Command::new("pingrip-actuator"));
+        cmd.try_get_matches_from(["pingrip-actuator"].iter().chain(args))
+            .and_then(|m| ActuatorConfig::from_arg_matches(&m))
+    }
+
     #[test]
-    fn the_default_cell_file_loads() {
+    fn the_deployed_cell_file_is_the_default_gripper() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../deploy/cell.toml");
-        assert_eq!(load_cell(&path).unwrap(), Gripper::default());
+        let cfg = parse(&["--cell", path.to_str().unwrap()]).unwrap();
+        assert_eq!(cfg.gripper().unwrap(), Gripper::default());
+    }
+
+    #[test]
+    fn the_actuator_runs_on_the_cell_file_it_is_given() {
+        let dir =
+            std::env::temp_dir().join(format!("pingrip-actuator-cell-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("cell.toml");
+        let text = pingrip_deployment::EMBEDDED_CELL
+            .replace("jaw-max = 120.0", "jaw-max = 55.0")
+            .replace("jaw-speed = 20.0", "jaw-speed = 7.5");
+        std::fs::write(&path, text).unwrap();
+        let cfg = parse(&["--cell", path.to_str().unwrap()]).unwrap();
+        let g = cfg.gripper().unwrap();
+        assert_eq!((g.jaw_max, g.jaw_speed), (55.0, 7.5));
+        std::fs::write(&path, "[gripper]\ngrid = 8\n").unwrap();
+        let e = parse(&["--cell", path.to_str().unwrap()])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cell.toml"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
