@@ -98,6 +98,10 @@ pub enum Command {
     /// Draw pictures to check a grasp by (SVG, PNG).
     #[command(subcommand)]
     Render(crate::render_args::RenderWhat),
+    /// Write one self-contained HTML page about a part: counts per bottom, a gallery of
+    /// grasps, an inescapable region, the graph's statistics, a plan with its frames and
+    /// the timings.
+    Report(crate::render_args::ReportArgs),
 }
 
 /// Which running cell: its deployment file (`deploy/pingrip.toml` format).

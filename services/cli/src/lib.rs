@@ -69,6 +69,7 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Execute(args) => commands::online::execute(args, out),
         Command::Demo(args) => commands::online::demo(args),
         Command::Render(what) => commands::render::run(what, out),
+        Command::Report(args) => commands::report::run(args, out),
     }
 }
 

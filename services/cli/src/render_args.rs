@@ -83,3 +83,23 @@ pub struct RenderGraspArgs {
     #[arg(long, value_name = "N", default_value_t = 8.0)]
     pub px_per_mm: f32,
 }
+
+/// `pingrip report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The part.
+    #[command(flatten)]
+    pub part: PartArgs,
+    /// The cell and gripper overrides.
+    #[command(flatten)]
+    pub gripper: GripperArgs,
+    /// The limits of the enumeration and of the graph.
+    #[command(flatten)]
+    pub limits: BudgetArgs,
+    /// Paper mode: Lemma 1 only, skip the physical checks.
+    #[arg(long)]
+    pub paper: bool,
+    /// The page to write.
+    #[arg(long, value_name = "FILE.html")]
+    pub out: PathBuf,
+}

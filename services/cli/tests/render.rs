@@ -154,3 +154,102 @@ fn render_ics_marks_delta_star() {
     assert!((value - star).abs() < 1e-3, "{value} against {star}");
     assert_eq!(of_class(&drawn, "slice").len(), 9);
 }
+
+/// The headless browser, if one is installed (`.ci/run` installs Debian's chromium).
+fn chromium() -> Option<&'static str> {
+    ["chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|b| {
+            std::process::Command::new(b)
+                .arg("--version")
+                .output()
+                .is_ok_and(|o| o.status.success())
+        })
+}
+
+/// `report` writes one page with the part's counts, six grasps, a region and a plan's
+/// frames, all inline; headless Chromium renders it (a screenshot that is not blank, and
+/// a DOM with the title and every picture).
+#[test]
+fn report_page_renders_in_a_browser() {
+    let dir = temp_dir("report");
+    let page = dir.join("tetrahedron.html");
+    let part = tetrahedron();
+    let out = pingrip(&[
+        "report",
+        part.to_str().unwrap(),
+        "--grid",
+        "4",
+        "--out",
+        page.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let html = std::fs::read_to_string(&page).expect("the page was written");
+    assert!(html.contains("<title>pingrip report: tetrahedron.obj</title>"));
+    let figures = |class: &str| html.matches(&format!("<figure class=\"{class}\">")).count();
+    assert_eq!(figures("grasp"), 6);
+    assert_eq!(figures("ics"), 1);
+    let steps = figures("step");
+    assert!(steps >= 2, "{steps} plan frames");
+    let svgs = html.matches("<svg").count();
+    assert_eq!(svgs, 6 + 1 + steps);
+    assert!(
+        !html.contains("http://") || html.matches("http://").count() == svgs,
+        "no link but the SVG namespace"
+    );
+
+    let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("PINGRIP_REQUIRE_CHROMIUM").is_none(),
+            "PINGRIP_REQUIRE_CHROMIUM is set and no chromium is installed"
+        );
+        eprintln!("no chromium installed: the browser half of this test is skipped");
+        return;
+    };
+    let url = format!("file://{}", page.display());
+    let shot = dir.join("shot.png");
+    let common = [
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--hide-scrollbars",
+    ];
+    let run = |extra: &[&str]| {
+        std::process::Command::new("timeout")
+            .arg("120")
+            .arg(browser)
+            .args(common)
+            .args(extra)
+            .arg(&url)
+            .output()
+            .expect("chromium runs")
+    };
+    let o = run(&[
+        "--window-size=1280,2400",
+        &format!("--screenshot={}", shot.display()),
+    ]);
+    assert!(
+        o.status.success(),
+        "chromium: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let png = std::fs::read(&shot).expect("a screenshot");
+    let colours = pingrip_render::png_colours(&png, 64).expect("a PNG");
+    assert!(colours > 8, "the screenshot has {colours} colours: blank");
+    let o = run(&["--dump-dom"]);
+    assert!(
+        o.status.success(),
+        "chromium: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let dom = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        dom.contains("<title>pingrip report: tetrahedron.obj</title>"),
+        "title"
+    );
+    assert_eq!(
+        dom.matches("<svg").count(),
+        svgs,
+        "every picture is in the rendered page"
+    );
+}

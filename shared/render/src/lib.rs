@@ -17,6 +17,6 @@ mod svg_grasp;
 
 pub use ics_svg::{SLICES, ics_svg, slice, slice_thetas};
 pub use plan_frames::{node_scene, plan_frames};
-pub use png::{RenderError, svg_to_png};
+pub use png::{RenderError, png_colours, svg_to_png};
 pub use scene::{GraspScene, PinView};
 pub use svg_grasp::{PANEL_MARGIN, grasp_svg};

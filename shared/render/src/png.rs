@@ -39,3 +39,17 @@ pub fn svg_to_png(svg: &str, px_per_mm: f32) -> Result<Vec<u8>, RenderError> {
         .encode_png()
         .map_err(|e| RenderError::Encode(e.to_string()))
 }
+
+/// How many distinct colours a PNG has, counting up to `cap` (a blank picture has one).
+pub fn png_colours(png: &[u8], cap: usize) -> Result<usize, RenderError> {
+    let pixmap =
+        resvg::tiny_skia::Pixmap::decode_png(png).map_err(|e| RenderError::Parse(e.to_string()))?;
+    let mut seen = std::collections::HashSet::new();
+    for p in pixmap.pixels() {
+        seen.insert((p.red(), p.green(), p.blue(), p.alpha()));
+        if seen.len() >= cap {
+            break;
+        }
+    }
+    Ok(seen.len())
+}

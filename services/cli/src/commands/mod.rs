@@ -6,3 +6,4 @@ pub mod grasps;
 pub mod online;
 pub mod plan;
 pub mod render;
+pub mod report;
