@@ -21,7 +21,7 @@ pub enum RenderWhat {
     /// A manipulation plan: one frame per step (the pins set and the part at its pose
     /// after the step, over the pins retracted and the part's outline before, dashed;
     /// the jaw closed, and opened to δ*′ dashed), as step-N.svg (and step-N.png with
-    /// --png) in --out-dir.
+    /// --png) in --out-dir, and plan.svg playing them in turn (1.5 s each).
     Plan(RenderPlanArgs),
     /// The maximal inescapable region of one grasp: slices T(δ*, θ) across the range of
     /// orientations in the (x, y) plane, and the (θ, δ) plane with the contact sinusoid,

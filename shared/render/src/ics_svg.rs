@@ -18,6 +18,9 @@ use svg::node::element::{Circle, Group, Line, Polygon, Polyline, Text};
 /// Slices drawn across the range of orientations at δ*.
 pub const SLICES: usize = 9;
 
+/// Size of each panel of the picture (SVG units).
+const PANEL: f64 = 60.0;
+
 /// Orientations of the slices: evenly across the arc at δ* (both ends included), or
 /// around the full turn when every orientation is in range.
 pub fn slice_thetas(ics: &Ics) -> Vec<f64> {
@@ -92,35 +95,28 @@ pub fn ics_svg(ics: &Ics, x0: f64, y0: f64, pitch: f64, title: &str) -> String {
             ]
         },
     );
-    // The (θ, δ) panel: θ in degrees over one turn centred on θ0, δ in mm, scaled to the
-    // slice panel's height.
+    // The slices are drawn magnified to a PANEL-wide square; their points stay in mm.
+    let scale = PANEL / (b[1] - b[0]).max(b[3] - b[2]).max(1e-9);
+    // The (θ, δ) panel: θ in degrees over one turn centred on θ0, δ in mm.
     let (d_lo, d_hi) = (
         ics.delta0 * pitch,
         (ics.delta_star + 0.5 * (ics.delta_star - ics.delta0).max(0.05)) * pitch,
     );
-    let height = (b[3] - b[2]).max(20.0);
-    let dy = height / (d_hi - d_lo);
-    let left = b[1] + 3.0 * m;
-    let width_deg = 120.0;
+    let dy = PANEL / (d_hi - d_lo);
+    let left = PANEL + 3.0 * m;
+    let width_deg = 2.0 * PANEL;
     let to_plot = |theta: f64, delta_mm: f64| {
         let dt = pingrip_planner::ics::sinusoid::wrap_angle(theta - ics.theta0).to_degrees();
         [
             left + (dt + 180.0) / 360.0 * width_deg,
-            b[2] + (delta_mm - d_lo) * dy,
+            (delta_mm - d_lo) * dy,
         ]
     };
+    let (w, h) = (left + width_deg + 2.0 * m, PANEL + 4.0 * m);
     let mut doc = Document::new()
-        .set(
-            "viewBox",
-            (
-                b[0] - m,
-                -(b[3] + 2.0 * m),
-                left + width_deg + m - (b[0] - m),
-                b[3] - b[2] + 3.0 * m,
-            ),
-        )
-        .set("width", left + width_deg + m - (b[0] - m))
-        .set("height", b[3] - b[2] + 3.0 * m)
+        .set("viewBox", (-m, -(PANEL + 2.5 * m), w, h))
+        .set("width", w)
+        .set("height", h)
         .add(svg::node::element::Title::new(title));
     let text = |x: f64, y: f64, s: String| {
         Text::new(s)
@@ -129,12 +125,26 @@ pub fn ics_svg(ics: &Ics, x0: f64, y0: f64, pitch: f64, title: &str) -> String {
             .set("font-size", 3.5)
             .set("font-family", "sans-serif")
     };
-    let mut g = Group::new().set("id", "slices");
-    g = g.add(text(
-        b[0],
-        b[3] + m,
-        format!("{title}: T(δ*, θ), δ* = {:.3} mm", ics.delta_star * pitch),
+    doc = doc.add(text(
+        0.0,
+        PANEL + m,
+        format!(
+            "{title}: T(δ*, θ), δ* = {:.3} mm; the panel is {:.3} mm wide",
+            ics.delta_star * pitch,
+            (b[1] - b[0]).max(b[3] - b[2])
+        ),
     ));
+    let mut g = Group::new()
+        .set("id", "slices")
+        .set("data-scale", scale)
+        .set(
+            "transform",
+            format!(
+                "translate({:.6},{:.6}) scale({scale:.6})",
+                -b[0] * scale,
+                b[2] * scale
+            ),
+        );
     for (k, (t, p)) in slices.iter().enumerate() {
         let hue = 240.0 * k as f64 / SLICES.max(2) as f64;
         g = g.add(
@@ -144,7 +154,7 @@ pub fn ics_svg(ics: &Ics, x0: f64, y0: f64, pitch: f64, title: &str) -> String {
                 .set("points", pts(p))
                 .set("fill", "none")
                 .set("stroke", format!("hsl({hue:.0},70%,40%)"))
-                .set("stroke-width", 0.25),
+                .set("stroke-width", 0.4 / scale),
         );
     }
     g = g.add(
@@ -152,7 +162,7 @@ pub fn ics_svg(ics: &Ics, x0: f64, y0: f64, pitch: f64, title: &str) -> String {
             .set("class", "immobilizing")
             .set("cx", x0 * pitch)
             .set("cy", -y0 * pitch)
-            .set("r", 0.5)
+            .set("r", 0.6 / scale)
             .set("fill", "#000"),
     );
     doc = doc.add(g);
@@ -160,8 +170,8 @@ pub fn ics_svg(ics: &Ics, x0: f64, y0: f64, pitch: f64, title: &str) -> String {
     let mut g = Group::new().set("id", "theta-delta");
     g = g.add(text(
         left,
-        b[3] + m,
-        "(θ, δ): contact sinusoid, critical sinusoids".into(),
+        PANEL + m,
+        "(θ, δ): contact sinusoid (blue), critical sinusoids (red)".into(),
     ));
     let curve = |class: &str, colour: &str, samples: Vec<(f64, f64)>| {
         let p: Vec<[f64; 2]> = samples

@@ -9,12 +9,14 @@
 //! manipulation plan, [`ics_svg`] a grasp's inescapable region, and [`svg_to_png`]
 //! rasterises an SVG.
 
+mod animate;
 mod ics_svg;
 mod plan_frames;
 mod png;
 mod scene;
 mod svg_grasp;
 
+pub use animate::animated_svg;
 pub use ics_svg::{SLICES, ics_svg, slice, slice_thetas};
 pub use plan_frames::{node_scene, plan_frames};
 pub use png::{RenderError, png_colours, svg_to_png};

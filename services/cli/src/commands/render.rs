@@ -164,9 +164,12 @@ fn plan(args: &RenderPlanArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             std::fs::write(&png, bytes).with_context(|| format!("writing {}", png.display()))?;
         }
     }
+    let animation = args.out_dir.join("plan.svg");
+    std::fs::write(&animation, pingrip_render::animated_svg(&frames, 1.5))
+        .with_context(|| format!("writing {}", animation.display()))?;
     writeln!(
         out,
-        "plan:    node {from} → node {to}: {} steps, {:.3} s; {} frames in {}",
+        "plan:    node {from} → node {to}: {} steps, {:.3} s; {} frames and plan.svg (animated) in {}",
         plan.steps.len(),
         plan.seconds,
         frames.len(),
