@@ -82,6 +82,10 @@ pub struct RenderGraspArgs {
     /// Pixels per millimetre of the PNG.
     #[arg(long, value_name = "N", default_value_t = 8.0)]
     pub px_per_mm: f32,
+    /// `render ics` only: also write the region as a 3-D surface in (x, y, θ), binary
+    /// glTF (x, y in mm; height θ − θ0 in radians times the pitch).
+    #[arg(long, value_name = "FILE.glb")]
+    pub glb: Option<PathBuf>,
 }
 
 /// `pingrip report`.

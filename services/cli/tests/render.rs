@@ -131,7 +131,7 @@ fn render_plan_writes_one_frame_per_step() {
 #[test]
 fn render_ics_marks_delta_star() {
     let dir = temp_dir("render-ics");
-    let svg = dir.join("ics.svg");
+    let (svg, glb) = (dir.join("ics.svg"), dir.join("ics.glb"));
     let part = tetrahedron();
     let out = pingrip(&[
         "render",
@@ -141,8 +141,12 @@ fn render_ics_marks_delta_star() {
         "19",
         "--out",
         svg.to_str().unwrap(),
+        "--glb",
+        glb.to_str().unwrap(),
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
+    let bytes = std::fs::read(&glb).expect("the glTF was written");
+    assert_eq!(&bytes[..4], b"glTF", "binary glTF");
     let text = stdout(&out);
     let star: f64 = text
         .split("δ* ")

@@ -10,6 +10,7 @@
 //! rasterises an SVG.
 
 mod animate;
+mod gltf_ics;
 mod ics_svg;
 mod plan_frames;
 mod png;
@@ -17,6 +18,7 @@ mod scene;
 mod svg_grasp;
 
 pub use animate::animated_svg;
+pub use gltf_ics::{RING, RINGS, ics_glb, ics_surface};
 pub use ics_svg::{SLICES, ics_svg, slice, slice_thetas};
 pub use plan_frames::{node_scene, plan_frames};
 pub use png::{RenderError, png_colours, svg_to_png};

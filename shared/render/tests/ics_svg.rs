@@ -84,3 +84,60 @@ fn slices_and_curves_agree_with_the_region() {
     }
     assert!(checked > 20, "{checked} regions checked");
 }
+
+/// The glTF surface loads with the gltf crate as one triangle mesh, and every ring
+/// vertex lies on the boundary of its slice: inside T(δ*, θ) and on one contact line (or
+/// on the drawing box).
+#[test]
+fn the_gltf_surface_loads_and_lies_on_the_slices() {
+    use pingrip_render::{RING, ics_glb};
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/poly10.obj");
+    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let mut checked = 0;
+    for (grasp, ics) in graph.grasps.iter().zip(&graph.regions).step_by(41) {
+        if ics.delta_star <= ics.delta0 {
+            continue;
+        }
+        let glb = ics_glb(ics, grasp.x, grasp.y, g.pitch).expect("a surface");
+        let doc = gltf::Gltf::from_slice(&glb).expect("the GLB loads");
+        assert_eq!(doc.meshes().count(), 1);
+        let mesh = doc.meshes().next().unwrap();
+        let prim = mesh.primitives().next().expect("a primitive");
+        assert_eq!(prim.mode(), gltf::mesh::Mode::Triangles);
+        let blob = doc.blob.as_deref().expect("the binary chunk");
+        let reader = prim.reader(|_| Some(blob));
+        let pos: Vec<[f32; 3]> = reader.read_positions().expect("positions").collect();
+        let idx: Vec<u32> = reader.read_indices().expect("indices").into_u32().collect();
+        assert_eq!(idx.len() % 3, 0);
+        assert!(idx.iter().all(|&i| (i as usize) < pos.len()));
+        let rings = (pos.len() - 2) / RING;
+        assert_eq!(
+            pos.len(),
+            rings * RING + 2,
+            "rings of RING points and two cap centres"
+        );
+        for v in &pos[..rings * RING] {
+            let (x, y) = (f64::from(v[0]) / g.pitch, f64::from(v[1]) / g.pitch);
+            let theta = ics.theta0 + f64::from(v[2]) / g.pitch;
+            let c = ics.contacts(x, y, theta, ics.delta_star);
+            assert!(
+                c.iter().all(|&v| v > -1e-4),
+                "({x}, {y}, {theta}) outside: {c:?}"
+            );
+            let on_box = (x - grasp.x).abs() > 1.999 || (y - grasp.y).abs() > 1.999;
+            assert!(
+                on_box || c.iter().any(|v| v.abs() < 1e-4),
+                "inside the slice: {c:?}"
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 10, "{checked} surfaces checked");
+}

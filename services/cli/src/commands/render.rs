@@ -121,6 +121,12 @@ fn ics(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let title = format!("{} grasp {}", c.part.name, args.grasp);
     let svg = ics_svg(&region, c.grasp.x, c.grasp.y, g.pitch, &title);
     write_picture(args, &svg, &out_path(args, "ics"), out)?;
+    if let Some(path) = &args.glb {
+        let glb = pingrip_render::ics_glb(&region, c.grasp.x, c.grasp.y, g.pitch)
+            .context("the region's surface")?;
+        std::fs::write(path, glb).with_context(|| format!("--glb {}", path.display()))?;
+        writeln!(out, "wrote {}", path.display())?;
+    }
     writeln!(
         out,
         "grasp {}: δ0 {:.3} mm, δ* {:.3} mm (set by {:?})",
