@@ -21,7 +21,8 @@ pub enum RenderWhat {
     /// A manipulation plan: one frame per step (the pins set and the part at its pose
     /// after the step, over the pins retracted and the part's outline before, dashed;
     /// the jaw closed, and opened to δ*′ dashed), as step-N.svg (and step-N.png with
-    /// --png) in --out-dir, and plan.svg playing them in turn (1.5 s each).
+    /// --png) in --out-dir, plan.svg playing them in turn (1.5 s each) and plan.glb, a
+    /// 3-D scene (binary glTF) with the part and pins of each step.
     Plan(RenderPlanArgs),
     /// The maximal inescapable region of one grasp: slices T(δ*, θ) across the range of
     /// orientations in the (x, y) plane, and the (θ, δ) plane with the contact sinusoid,

@@ -125,6 +125,8 @@ fn render_plan_writes_one_frame_per_step() {
     assert!(!frames.join(format!("step-{}.svg", steps + 1)).exists());
     let animation = std::fs::read_to_string(frames.join("plan.svg")).expect("the animation");
     assert_eq!(of_class(&animation, "frame").len(), steps);
+    let scene = std::fs::read(frames.join("plan.glb")).expect("the 3-D scene");
+    assert_eq!(&scene[..4], b"glTF");
 }
 
 /// `render ics` writes the region's picture with δ* marked at the value it prints.

@@ -4,14 +4,10 @@
 //! both ends. x and y are in mm; the height is θ − θ0 in radians times the pitch (mm), so
 //! one radian reads as one pin pitch. Written as binary glTF (`.glb`).
 
+use crate::glb::GlbBuilder;
 use crate::ics_svg::slice;
 use crate::png::RenderError;
-use gltf::json;
-use gltf::json::validation::Checked::Valid;
-use gltf::json::validation::USize64;
 use pingrip_planner::ics::{Ics, OrientationRange};
-use std::borrow::Cow;
-use std::collections::BTreeMap;
 use std::f64::consts::PI;
 
 /// Slices (rings) across the range of orientations.
@@ -113,121 +109,7 @@ pub fn ics_glb(ics: &Ics, x0: f64, y0: f64, pitch: f64) -> Result<Vec<u8>, Rende
     if verts.is_empty() {
         return Err(RenderError::Parse("the region has no slice to draw".into()));
     }
-    let mut bin: Vec<u8> = verts
-        .iter()
-        .flatten()
-        .flat_map(|f| f.to_le_bytes())
-        .collect();
-    let vbytes = bin.len();
-    bin.extend(tris.iter().flat_map(|i| i.to_le_bytes()));
-    let (lo, hi) = verts
-        .iter()
-        .fold(([f32::MAX; 3], [f32::MIN; 3]), |(lo, hi), v| {
-            (
-                [lo[0].min(v[0]), lo[1].min(v[1]), lo[2].min(v[2])],
-                [hi[0].max(v[0]), hi[1].max(v[1]), hi[2].max(v[2])],
-            )
-        });
-    let mut root = json::Root::default();
-    let buffer = root.push(json::Buffer {
-        byte_length: USize64::from(bin.len()),
-        name: None,
-        uri: None,
-        extensions: Default::default(),
-        extras: Default::default(),
-    });
-    let view = |root: &mut json::Root, offset: usize, length: usize, target| {
-        root.push(json::buffer::View {
-            buffer,
-            byte_length: USize64::from(length),
-            byte_offset: Some(USize64::from(offset)),
-            byte_stride: None,
-            name: None,
-            target: Some(Valid(target)),
-            extensions: Default::default(),
-            extras: Default::default(),
-        })
-    };
-    let positions_view = view(&mut root, 0, vbytes, json::buffer::Target::ArrayBuffer);
-    let indices_view = view(
-        &mut root,
-        vbytes,
-        bin.len() - vbytes,
-        json::buffer::Target::ElementArrayBuffer,
-    );
-    let accessor = |root: &mut json::Root,
-                    view,
-                    count: usize,
-                    kind,
-                    ty,
-                    bounds: Option<([f32; 3], [f32; 3])>| {
-        root.push(json::Accessor {
-            buffer_view: Some(view),
-            byte_offset: Some(USize64(0)),
-            count: USize64::from(count),
-            component_type: Valid(json::accessor::GenericComponentType(kind)),
-            type_: Valid(ty),
-            min: bounds.map(|b| json::Value::from(b.0.to_vec())),
-            max: bounds.map(|b| json::Value::from(b.1.to_vec())),
-            name: None,
-            normalized: false,
-            sparse: None,
-            extensions: Default::default(),
-            extras: Default::default(),
-        })
-    };
-    let positions = accessor(
-        &mut root,
-        positions_view,
-        verts.len(),
-        json::accessor::ComponentType::F32,
-        json::accessor::Type::Vec3,
-        Some((lo, hi)),
-    );
-    let indices = accessor(
-        &mut root,
-        indices_view,
-        tris.len(),
-        json::accessor::ComponentType::U32,
-        json::accessor::Type::Scalar,
-        None,
-    );
-    let primitive = json::mesh::Primitive {
-        attributes: BTreeMap::from([(Valid(json::mesh::Semantic::Positions), positions)]),
-        indices: Some(indices),
-        material: None,
-        mode: Valid(json::mesh::Mode::Triangles),
-        targets: None,
-        extensions: Default::default(),
-        extras: Default::default(),
-    };
-    let mesh = root.push(json::Mesh {
-        name: Some("inescapable region".into()),
-        primitives: vec![primitive],
-        weights: None,
-        extensions: Default::default(),
-        extras: Default::default(),
-    });
-    let node = root.push(json::Node {
-        mesh: Some(mesh),
-        ..Default::default()
-    });
-    let scene = root.push(json::Scene {
-        name: None,
-        nodes: vec![node],
-        extensions: Default::default(),
-        extras: Default::default(),
-    });
-    root.scene = Some(scene);
-    let text = json::serialize::to_vec(&root).map_err(|e| RenderError::Encode(e.to_string()))?;
-    let glb = gltf::binary::Glb {
-        header: gltf::binary::Header {
-            magic: *b"glTF",
-            version: 2,
-            length: 0, // to_vec writes the real length
-        },
-        json: Cow::Owned(text),
-        bin: Some(Cow::Owned(bin)),
-    };
-    glb.to_vec().map_err(|e| RenderError::Encode(e.to_string()))
+    let mut glb = GlbBuilder::default();
+    glb.mesh("inescapable region", &verts, &tris);
+    glb.finish()
 }

@@ -10,7 +10,9 @@
 //! rasterises an SVG.
 
 mod animate;
+mod glb;
 mod gltf_ics;
+mod gltf_plan;
 mod ics_svg;
 mod plan_frames;
 mod png;
@@ -19,6 +21,7 @@ mod svg_grasp;
 
 pub use animate::animated_svg;
 pub use gltf_ics::{RING, RINGS, ics_glb, ics_surface};
+pub use gltf_plan::{node_mesh, plan_glb};
 pub use ics_svg::{SLICES, ics_svg, slice, slice_thetas};
 pub use plan_frames::{node_scene, plan_frames};
 pub use png::{RenderError, png_colours, svg_to_png};

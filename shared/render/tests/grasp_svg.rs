@@ -196,3 +196,68 @@ fn plan_frames_show_each_steps_commands() {
         assert!((num(class("plate open")[0], "data-z") - step.open_to).abs() < 1e-9);
     }
 }
+
+/// The plan's glTF scene loads with the gltf crate: one node per step, each holding the
+/// part resting on the bottom plate and the three pins set where the step sets them,
+/// reaching up to the top plate at δ′0.
+#[test]
+fn plan_scene_has_each_step_with_its_pins() {
+    use pingrip_planner::{Objective, build_graph, plan};
+    use pingrip_render::plan_glb;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../deploy/parts/tetrahedron.obj"
+    );
+    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let prep = PreparedPart::new(&part, &g);
+    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let p = plan(&graph, &g, 30000, 34436, Objective::FewestRegrasps).expect("the README's plan");
+    let glb = plan_glb(&part, &prep, &g, &graph, &p).expect("a scene");
+    let doc = gltf::Gltf::from_slice(&glb).expect("the GLB loads");
+    let blob = doc.blob.as_deref().expect("the binary chunk");
+    let nodes: Vec<_> = doc.nodes().collect();
+    assert_eq!(nodes.len(), p.steps.len());
+    let nv = part.vertices.len();
+    for (node, step) in nodes.iter().zip(&p.steps) {
+        let prim = node
+            .mesh()
+            .expect("a mesh")
+            .primitives()
+            .next()
+            .expect("a primitive");
+        let pos: Vec<[f32; 3]> = prim
+            .reader(|_| Some(blob))
+            .read_positions()
+            .unwrap()
+            .collect();
+        assert_eq!(pos.len(), nv + 3 * 8);
+        let low = pos[..nv].iter().map(|v| v[2]).fold(f32::MAX, f32::min);
+        assert!(
+            low.abs() < 1e-3,
+            "the part rests on the bottom plate (lowest {low})"
+        );
+        let mut drawn: Vec<(i32, i32)> = (0..3)
+            .map(|k| {
+                let b = &pos[nv + 8 * k..nv + 8 * k + 8];
+                let (cx, cy) = ((b[0][0] + b[2][0]) / 2.0, (b[0][1] + b[2][1]) / 2.0);
+                assert!(
+                    (b[4][2] as f64 - step.close_to).abs() < 1e-3,
+                    "the pin reaches δ′0"
+                );
+                (
+                    (cx as f64 / g.pitch).round() as i32,
+                    (cy as f64 / g.pitch).round() as i32,
+                )
+            })
+            .collect();
+        let mut set: Vec<(i32, i32)> = step.set.iter().map(|c| (c.q, c.r)).collect();
+        drawn.sort_unstable();
+        set.sort_unstable();
+        assert_eq!(drawn, set, "pins of {}", node.name().unwrap_or("?"));
+    }
+}

@@ -170,12 +170,16 @@ fn plan(args: &RenderPlanArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             std::fs::write(&png, bytes).with_context(|| format!("writing {}", png.display()))?;
         }
     }
+    let scene = args.out_dir.join("plan.glb");
+    let glb = pingrip_render::plan_glb(&run.part, &run.prep, gripper, graph, &plan)
+        .context("the plan's 3-D scene")?;
+    std::fs::write(&scene, glb).with_context(|| format!("writing {}", scene.display()))?;
     let animation = args.out_dir.join("plan.svg");
     std::fs::write(&animation, pingrip_render::animated_svg(&frames, 1.5))
         .with_context(|| format!("writing {}", animation.display()))?;
     writeln!(
         out,
-        "plan:    node {from} → node {to}: {} steps, {:.3} s; {} frames and plan.svg (animated) in {}",
+        "plan:    node {from} → node {to}: {} steps, {:.3} s; {} frames, plan.svg (animated) and plan.glb (3-D) in {}",
         plan.steps.len(),
         plan.seconds,
         frames.len(),
