@@ -28,7 +28,7 @@ pub fn deploy_path(arg: &DeployArg) -> PathBuf {
 
 fn load_cell(arg: &DeployArg) -> anyhow::Result<DeployConfig> {
     let path = deploy_path(arg);
-    DeployConfig::load(&path).map_err(|e| anyhow::anyhow!("{e}"))
+    Ok(DeployConfig::load(&path)?)
 }
 
 fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
@@ -36,7 +36,7 @@ fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
     let iox = cell
         .iceoryx_settings()
         .to_config()
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("the deployment's iceoryx2 settings")?;
     // No command here shows single grasps: the batches stay with graph-build.
     Client::connect_with(
         &iox,
@@ -115,7 +115,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let job = client
         .submit(&spec, Duration::from_secs(args.timeout_s))
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("submitting the job")?;
     writeln!(
         out,
         "job {job} accepted ({:.1} ms)",
@@ -125,7 +125,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .wait_graph(job, Duration::from_secs(args.timeout_s), |p| {
             tracing::info!(job = p.job, phase = ?p.phase, count = p.count, total = p.total, "progress");
         })
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("waiting for the job's graph")?;
     writeln!(
         out,
         "job {job}: {} grasps, graph of {} nodes and {} edges ({:.1} ms)",
@@ -148,7 +148,7 @@ pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let t = Instant::now();
     let steps = client
         .plan(args.job, args.from, args.to, args.fastest, timeout)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("planning through path-search")?;
     writeln!(
         out,
         "plan {} -> {}: {} steps ({:.2} ms)",
@@ -177,7 +177,7 @@ pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .execute(args.job, &steps, timeout, |s| {
             tracing::info!(step = s.step, jaw = s.jaw_opening, "gripper");
         })
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("executing the plan")?;
     writeln!(
         out,
         "executed {} steps ({:.1} ms): jaw {:.3} mm, part at ({:.3}, {:.3}) mm {:.2}°",
