@@ -4,8 +4,8 @@
 //! so tests can drive it in-process.
 //!
 //! - [`cli`]: the clap types (`pingrip <SUBCOMMAND>`).
-//! - [`cell`]: the cell file (`deploy/cell.toml`) and where it is found.
-//! - [`gripper_args`]: `--cell` and the gripper flags every subcommand shares.
+//! - [`gripper_args`]: `--cell` (the cell file, read by [`pingrip_deployment`]) and the
+//!   gripper flags every subcommand shares.
 //! - [`part_args`]: `PART` and `--unit`.
 //! - [`graph_args`]: `PART`, the gripper flags, `--paper` and `--artifact` of the graph
 //!   subcommands; [`graph_source`] loads or builds the graph they name.
@@ -24,7 +24,6 @@
 #![warn(missing_docs)]
 
 pub mod budget_args;
-pub mod cell;
 pub mod cli;
 pub mod commands;
 pub mod enumeration;
@@ -38,6 +37,7 @@ pub mod part_args;
 pub mod progress;
 pub mod ranking;
 pub mod reach;
+pub mod render_args;
 pub mod report;
 
 use std::io::Write;
@@ -68,6 +68,8 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Submit(args) => commands::online::submit(args, out),
         Command::Execute(args) => commands::online::execute(args, out),
         Command::Demo(args) => commands::online::demo(args),
+        Command::Render(what) => commands::render::run(what, out),
+        Command::Report(args) => commands::report::run(args, out),
     }
 }
 

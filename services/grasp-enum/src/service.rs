@@ -150,8 +150,9 @@ fn persist_shard(
 }
 
 impl Handler for GraspEnum {
-    fn setup(setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cfg: GraspEnumConfig = pingrip_runtime::take_config()?;
+    type Config = GraspEnumConfig;
+
+    fn setup(cfg: GraspEnumConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
         let jobs = catalog::jobs(node)?
@@ -179,7 +180,7 @@ impl Handler for GraspEnum {
         if !queue.is_empty() {
             info!(jobs = ?queue, "resuming unfinished jobs of this shard");
         }
-        let threads = cfg.enumeration_threads();
+        let threads = cfg.enumeration_threads(config.instance_count);
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .thread_name(|i| format!("enumerate-{i}"))
@@ -380,7 +381,7 @@ impl GraspEnum {
         match result.and_then(|c| self.publish_shard(c)) {
             Ok(Some(write)) => self
                 .to_persist
-                .push_back((Instant::now() + self.cfg.persist_after, write)),
+                .push_back((Instant::now() + self.cfg.persist_after(), write)),
             Ok(None) => {}
             Err(e) => self.shard_failed(job, &e),
         }
@@ -437,7 +438,7 @@ impl GraspEnum {
                 self.cfg.max_part_bytes
             )));
         }
-        let gripper = gripper_from_params(&header.gripper, self.cfg.jaw_speed, self.cfg.pin_speed);
+        let gripper = gripper_from_params(&header.gripper);
         gripper.validate().map_err(|e| bad(e.to_string()))?;
         let (mesh, fmt) = match format {
             PartFormat::Obj => (MeshFormat::Obj, "obj"),

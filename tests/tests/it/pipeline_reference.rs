@@ -2,6 +2,11 @@
 //! shards, graph-build, 2 path-search replicas, actuator) gives exactly the grasp set,
 //! graph and plans of the in-process planner, for the tetrahedron and poly10 at K = 4,
 //! and executes the plan; a client without grasp batches gets the same graph.
+//!
+//! The job's gripper has speeds other than the defaults: before they travelled with the
+//! job (wire schema 3), the online plans were timed with grasp-enum's default speeds
+//! and their step times differed from the in-process ones.
+use pingrip_planner::Gripper;
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
 
@@ -9,7 +14,11 @@ use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
 fn pipeline_matches_the_in_process_planner() {
     let cell = TestCell::start("pipeline_reference", &CellSpec::default());
     let mut client = cell.client();
-    let g = gripper(4);
+    let g = Gripper {
+        jaw_speed: 7.5,
+        pin_speed: 3.25,
+        ..gripper(4)
+    };
     for name in ["tetrahedron.obj", "poly10.obj"] {
         let bytes = part_bytes(name);
         let want = reference(name, &bytes, &g);

@@ -7,36 +7,36 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use pingrip_client::{Client, ConnectOptions, DemoOptions, JobSpec, exe_dir};
-use pingrip_deployment::CellConfig;
+use pingrip_deployment::DeployConfig;
 use pingrip_runtime::{StatusError, query_status, write_status_table};
 use pingrip_wire::PartFormat;
 
-use crate::cli::{CellConfigArg, DemoArgs, ExecuteArgs, SubmitArgs};
+use crate::cli::{DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
 
-/// The cell configuration in force: `--config`, else `$PINGRIP_CONFIG`, else
+/// The deployment file in force: `--deploy`, else `$PINGRIP_DEPLOY`, else
 /// `deploy/pingrip.toml` (relative to the working directory).
-pub fn config_path(arg: &CellConfigArg) -> PathBuf {
-    arg.config
+pub fn deploy_path(arg: &DeployArg) -> PathBuf {
+    arg.deploy
         .clone()
         .or_else(|| {
-            std::env::var_os("PINGRIP_CONFIG")
+            std::env::var_os("PINGRIP_DEPLOY")
                 .filter(|v| !v.is_empty())
                 .map(PathBuf::from)
         })
         .unwrap_or_else(|| PathBuf::from("deploy/pingrip.toml"))
 }
 
-fn load_cell(arg: &CellConfigArg) -> anyhow::Result<CellConfig> {
-    let path = config_path(arg);
-    CellConfig::load(&path).map_err(|e| anyhow::anyhow!("{e}"))
+fn load_cell(arg: &DeployArg) -> anyhow::Result<DeployConfig> {
+    let path = deploy_path(arg);
+    Ok(DeployConfig::load(&path)?)
 }
 
-fn connect(arg: &CellConfigArg) -> anyhow::Result<Client> {
+fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
     let cell = load_cell(arg)?;
     let iox = cell
         .iceoryx_settings()
         .to_config()
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("the deployment's iceoryx2 settings")?;
     // No command here shows single grasps: the batches stay with graph-build.
     Client::connect_with(
         &iox,
@@ -48,7 +48,7 @@ fn connect(arg: &CellConfigArg) -> anyhow::Result<Client> {
 }
 
 /// `pingrip up`: the supervisor in the foreground (this process becomes it).
-pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
+pub fn up(arg: &DeployArg) -> anyhow::Result<()> {
     use std::os::unix::process::CommandExt;
     let cell = load_cell(arg)?;
     let supervisor = exe_dir().join("pingrip-supervisor");
@@ -59,7 +59,7 @@ pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
         );
     }
     let e = std::process::Command::new(&supervisor)
-        .arg("--config")
+        .arg("--deploy")
         .arg(&cell.path)
         .arg("run")
         .exec();
@@ -67,7 +67,7 @@ pub fn up(arg: &CellConfigArg) -> anyhow::Result<()> {
 }
 
 /// `pingrip status`: every child of the running supervisor.
-pub fn status(arg: &CellConfigArg, out: &mut dyn Write) -> anyhow::Result<()> {
+pub fn status(arg: &DeployArg, out: &mut dyn Write) -> anyhow::Result<()> {
     let cell = load_cell(arg)?;
     let rows = cell
         .iceoryx_settings()
@@ -105,7 +105,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .part
         .file_name()
         .map_or_else(|| "part".into(), |n| n.to_string_lossy().into_owned());
-    let mut client = connect(&args.cell)?;
+    let mut client = connect(&args.deploy)?;
     let t = Instant::now();
     let spec = JobSpec {
         name: &name,
@@ -115,7 +115,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     };
     let job = client
         .submit(&spec, Duration::from_secs(args.timeout_s))
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("submitting the job")?;
     writeln!(
         out,
         "job {job} accepted ({:.1} ms)",
@@ -125,7 +125,7 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .wait_graph(job, Duration::from_secs(args.timeout_s), |p| {
             tracing::info!(job = p.job, phase = ?p.phase, count = p.count, total = p.total, "progress");
         })
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("waiting for the job's graph")?;
     writeln!(
         out,
         "job {job}: {} grasps, graph of {} nodes and {} edges ({:.1} ms)",
@@ -143,12 +143,12 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
 
 /// `pingrip execute`: plan through path-search and execute on the actuator.
 pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
-    let mut client = connect(&args.cell)?;
+    let mut client = connect(&args.deploy)?;
     let timeout = Duration::from_secs(args.timeout_s);
     let t = Instant::now();
     let steps = client
         .plan(args.job, args.from, args.to, args.fastest, timeout)
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("planning through path-search")?;
     writeln!(
         out,
         "plan {} -> {}: {} steps ({:.2} ms)",
@@ -177,7 +177,7 @@ pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .execute(args.job, &steps, timeout, |s| {
             tracing::info!(step = s.step, jaw = s.jaw_opening, "gripper");
         })
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+        .context("executing the plan")?;
     writeln!(
         out,
         "executed {} steps ({:.1} ms): jaw {:.3} mm, part at ({:.3}, {:.3}) mm {:.2}°",

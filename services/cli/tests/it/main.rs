@@ -13,3 +13,4 @@ mod grasps_json;
 mod help_and_cell;
 mod in_process;
 mod plan;
+mod render;
