@@ -266,35 +266,3 @@ proptest! {
         prop_assert_eq!(back.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), bits);
     }
 }
-
-/// Not a timing assertion: prints how long a 10 M element `u32` section takes to load.
-/// Run with `cargo test -p pingrip-planner --release --lib load_speed -- --ignored --nocapture`.
-#[test]
-#[ignore = "measurement, run by hand"]
-fn load_speed_of_a_10m_u32_section() {
-    let dir = TempDir::new("speed");
-    let path = dir.file("big");
-    let values: Vec<u32> = (0..10_000_000u32)
-        .map(|i| i.wrapping_mul(2_654_435_761))
-        .collect();
-    let bytes = u32s_to_bytes(&values);
-    write_artifact(&path, &KEY, &[("targets", &bytes)]).unwrap();
-    for _ in 0..3 {
-        let start = std::time::Instant::now();
-        let loaded = ArtifactFile::open(&path, &KEY)
-            .unwrap()
-            .read_u32s("targets")
-            .unwrap();
-        let streamed = start.elapsed();
-        let start = std::time::Instant::now();
-        let sections = read_artifact(&path, &KEY).unwrap();
-        let read = start.elapsed();
-        let decoded = bytes_to_u32s("targets", &sections[0].1).unwrap();
-        let total = start.elapsed();
-        assert_eq!(loaded, values);
-        assert_eq!(decoded, values);
-        println!(
-            "10 M u32: ArtifactFile::read_u32s {streamed:?}; read_artifact {read:?} + bytes_to_u32s = {total:?}"
-        );
-    }
-}
