@@ -12,6 +12,7 @@ use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, pick_endpoin
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_grasp_enum::GraspEnumConfig;
 use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::grasp::budget::Budget;
 use pingrip_planner::grasp::enumerate::enumerate;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, plan};
@@ -335,12 +336,8 @@ pub fn reference(name: &str, bytes: &[u8], gripper: &Gripper) -> Reference {
     };
     let set = enumerate(&prep, gripper, &opts, false, None);
     let grasps = set.grasps.iter().map(to_detail).collect();
-    let feasible = set
-        .grasps
-        .into_iter()
-        .filter(|g| g.feasibility.feasible)
-        .collect();
-    let graph = ManipulationGraph::build(&prep, feasible, gripper).expect("build the graph");
+    let graph = pingrip_planner::build_graph(&prep, set, gripper, false, Budget::UNLIMITED)
+        .expect("build the graph");
     Reference {
         gripper: gripper.clone(),
         grasps,

@@ -29,12 +29,14 @@ pub(crate) fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Loc
     let enumerate = t.elapsed();
     let grasps = set.grasps.len();
     let t_build = Instant::now();
-    let feasible = set
-        .grasps
-        .into_iter()
-        .filter(|g| g.feasibility.feasible)
-        .collect();
-    let graph = ManipulationGraph::build(&prep, feasible, gripper).expect("build the graph");
+    let graph = pingrip_planner::build_graph(
+        &prep,
+        set,
+        gripper,
+        false,
+        pingrip_planner::grasp::budget::Budget::UNLIMITED,
+    )
+    .expect("build the graph");
     let (total, build) = (t.elapsed(), t_build.elapsed());
     let t_save = Instant::now();
     let key = persist::artifact_key(&part, gripper, false);
