@@ -4,73 +4,19 @@
 //! polygon, the shafts reach the top plate at the jaw separation; and the PNG has the
 //! SVG's size.
 
-use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_geometry::polygon::ConvexPolygon;
-use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
+use crate::common::{self, elements, num, polygon};
 use pingrip_render::{GraspScene, grasp_svg, svg_to_png};
-use std::collections::HashMap;
-use svg::node::element::tag::Type;
-use svg::parser::Event;
-
-/// Every element of `svg` as (tag, attributes), start and empty tags only.
-fn elements(svg: &str) -> Vec<(String, HashMap<String, String>)> {
-    svg::read(svg)
-        .expect("the SVG parses")
-        .filter_map(|e| match e {
-            Event::Tag(tag, Type::Start | Type::Empty, attrs) => Some((
-                tag.to_string(),
-                attrs
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.to_string()))
-                    .collect(),
-            )),
-            _ => None,
-        })
-        .collect()
-}
-
-fn num(a: &HashMap<String, String>, k: &str) -> f64 {
-    a[k].parse()
-        .unwrap_or_else(|_| panic!("{k} = {} is a number", a[k]))
-}
-
-fn polygon(a: &HashMap<String, String>) -> ConvexPolygon {
-    let pts = a["points"]
-        .split_whitespace()
-        .map(|p| {
-            let (x, y) = p.split_once(',').expect("x,y");
-            [x.parse::<f64>().unwrap(), -y.parse::<f64>().unwrap()]
-        })
-        .collect();
-    ConvexPolygon::new(pts)
-}
 
 #[test]
 fn drawn_pins_contacts_and_support_match_the_grasp() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../deploy/parts/tetrahedron.obj"
-    );
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
-    let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let (part, g, prep, set) = common::grasps("tetrahedron.obj", 4);
     assert!(set.grasps.len() > 500, "{} grasps", set.grasps.len());
     let mut checked = 0;
     for grasp in set.grasps.iter().step_by(37) {
         let scene = GraspScene::new(&part, &prep, &g, grasp);
         let svg = grasp_svg(&scene, "tetrahedron");
         let els = elements(&svg);
-        let class = |c: &str| -> Vec<&HashMap<String, String>> {
-            els.iter()
-                .filter(|(_, a)| a.get("class").is_some_and(|v| v == c))
-                .map(|(_, a)| a)
-                .collect()
-        };
+        let class = |c: &str| common::of_class(&els, c);
         let pins = class("pin");
         assert_eq!(pins.len(), 3);
         let outline = polygon(class("part")[0]);
@@ -110,14 +56,7 @@ fn drawn_pins_contacts_and_support_match_the_grasp() {
 
 #[test]
 fn the_png_has_the_svg_size() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/poly10.obj");
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
-    let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let (part, g, prep, set) = common::grasps("poly10.obj", 4);
     let scene = GraspScene::new(&part, &prep, &g, &set.grasps[0]);
     let svg = grasp_svg(&scene, "poly10");
     let root = &elements(&svg)[0].1;
@@ -134,20 +73,9 @@ fn the_png_has_the_svg_size() {
 /// retracts as rings, the jaw closed to δ′0 and opened to δ*′.
 #[test]
 fn plan_frames_show_each_steps_commands() {
-    use pingrip_planner::{Objective, build_graph, plan};
+    use pingrip_planner::{Objective, plan};
     use pingrip_render::plan_frames;
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../deploy/parts/tetrahedron.obj"
-    );
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
-    let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
-    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let (part, g, prep, graph) = common::graph("tetrahedron.obj", 4);
     // A plan of several steps: from some node to one of its two-step successors.
     let (a, b) = graph.edges.edges().next().expect("an edge");
     let c = graph
@@ -163,12 +91,7 @@ fn plan_frames_show_each_steps_commands() {
     assert_eq!(frames.len(), p.steps.len());
     for (frame, step) in frames.iter().zip(&p.steps) {
         let els = elements(frame);
-        let class = |c: &str| -> Vec<&HashMap<String, String>> {
-            els.iter()
-                .filter(|(_, a)| a.get("class").is_some_and(|v| v == c))
-                .map(|(_, a)| a)
-                .collect()
-        };
+        let class = |c: &str| common::of_class(&els, c);
         let mut set_drawn: Vec<(i32, i32, i32)> = class("pin")
             .iter()
             .map(|a| {
@@ -202,20 +125,9 @@ fn plan_frames_show_each_steps_commands() {
 /// reaching up to the top plate at δ′0.
 #[test]
 fn plan_scene_has_each_step_with_its_pins() {
-    use pingrip_planner::{Objective, build_graph, plan};
+    use pingrip_planner::{Objective, plan};
     use pingrip_render::plan_glb;
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../deploy/parts/tetrahedron.obj"
-    );
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
-    let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
-    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let (part, g, prep, graph) = common::graph("tetrahedron.obj", 4);
     let p = plan(&graph, &g, 30000, 34436, Objective::FewestRegrasps).expect("the README's plan");
     let glb = plan_glb(&part, &prep, &g, &graph, &p).expect("a scene");
     let doc = gltf::Gltf::from_slice(&glb).expect("the GLB loads");

@@ -3,24 +3,14 @@
 //! the immobilizing position is in the middle slice, the contact sinusoid's samples lie
 //! on it, and δ0 and δ* are marked at their values.
 
-use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, build_graph};
+use crate::common;
 use pingrip_render::{SLICES, ics_svg};
 use svg::node::element::tag::Type;
 use svg::parser::Event;
 
 #[test]
 fn slices_and_curves_agree_with_the_region() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/poly10.obj");
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
-    let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
-    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let (_, g, _, graph) = common::graph("poly10.obj", 4);
     let mut checked = 0;
     for (grasp, ics) in graph.grasps.iter().zip(&graph.regions).step_by(29) {
         if ics.delta_star <= ics.delta0 {
@@ -91,15 +81,7 @@ fn slices_and_curves_agree_with_the_region() {
 #[test]
 fn the_gltf_surface_loads_and_lies_on_the_slices() {
     use pingrip_render::{RING, ics_glb};
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/poly10.obj");
-    let part = load_part(path.as_ref(), &LoadOptions::default()).expect("bundled part");
-    let g = Gripper {
-        grid: 4,
-        ..Gripper::default()
-    };
-    let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
-    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let (_, g, _, graph) = common::graph("poly10.obj", 4);
     let mut checked = 0;
     for (grasp, ics) in graph.grasps.iter().zip(&graph.regions).step_by(41) {
         if ics.delta_star <= ics.delta0 {
