@@ -25,55 +25,53 @@ pub struct QuadEquilibrium {
 const SHRINK_SLACK: f64 = 1e-7;
 
 impl PreparedPart {
-    /// Step (1) of quadruple `q`: the μ test, the equilibrium feasibility LP (clarabel,
-    /// after the cheap bound of [`may_balance`])
-    /// and the projection of the equilibrium polytope on each face (exact, by
-    /// [`exact_projection`]; the clarabel support-function projection where W is flat).
-    /// Computed on each call: nothing is kept per quadruple.
+    /// Step (1) of quadruple `q`: the μ test, the cheap bound of [`may_balance`], and the
+    /// projection of the equilibrium polytope on each face (exact, by
+    /// [`exact_projection`]; clarabel's feasibility LP and support-function projection
+    /// where no summand of W is a polygon). Computed on each call: nothing is kept per
+    /// quadruple.
     pub fn equilibrium(&self, q: Quadruple) -> QuadEquilibrium {
-        {
-            let (bottom, faces) = self.faces(q);
-            let Some(mu) = positive_mu(faces) else {
-                return QuadEquilibrium {
-                    mu: None,
-                    map: None,
-                    shrunk: None,
-                };
+        let (bottom, faces) = self.faces(q);
+        let Some(mu) = positive_mu(faces) else {
+            return QuadEquilibrium {
+                mu: None,
+                map: None,
+                shrunk: None,
             };
-            let map = EquilibriumMap::new(faces, mu);
-            if !may_balance(&bottom.support, faces, &map) {
-                return QuadEquilibrium {
-                    mu: Some(mu),
-                    map: Some(map),
-                    shrunk: None,
-                };
-            }
+        };
+        let map = EquilibriumMap::new(faces, mu);
+        let shrunk = if may_balance(&bottom.support, faces, &map) {
             let grown = faces.map(|f| &f.polygon);
-            let exact = [0, 1, 2]
+            let mut exact = [0, 1, 2]
                 .map(|i| exact_projection(&bottom.support, grown, &map, i, PROJECTION_SLACK));
-            let shrunk = if let [Some(a), Some(b), Some(c)] = &exact {
-                // The polytope is empty exactly when a projection is; the widened ones
-                // are supersets, so an empty one proves it and no LP is needed.
-                let p = [a, b, c];
-                (!p.iter().any(|p| p.pts.is_empty())).then(|| {
-                    [0, 1, 2].map(|i| p[i].intersect(&faces[i].polygon.offset(SHRINK_SLACK)))
-                })
-            } else {
-                let mut lp = EquilibriumLp::new(&bottom.support, faces, &map);
-                lp.feasible().map(|_| {
-                    let [a, b, c] = exact;
-                    let mut exact = [a, b, c];
-                    [0, 1, 2].map(|i| {
-                        let p = exact[i].take().unwrap_or_else(|| lp.project(i));
-                        p.intersect(&faces[i].polygon.offset(SHRINK_SLACK))
-                    })
-                })
+            // The polytope is empty exactly when a projection is; the widened ones are
+            // supersets, so an empty one proves it and no LP is needed. The LP is made
+            // only when some exact projection is missing.
+            let mut lp = exact
+                .iter()
+                .any(Option::is_none)
+                .then(|| EquilibriumLp::new(&bottom.support, faces, &map));
+            let feasible = match lp.as_mut() {
+                None => exact.iter().flatten().all(|p| !p.pts.is_empty()),
+                Some(lp) => lp.feasible().is_some(),
             };
-            QuadEquilibrium {
-                mu: Some(mu),
-                map: Some(map),
-                shrunk,
-            }
+            feasible.then(|| {
+                [0, 1, 2].map(|i| {
+                    let p = match (exact[i].take(), lp.as_mut()) {
+                        (Some(p), _) => p,
+                        (None, Some(lp)) => lp.project(i),
+                        (None, None) => unreachable!("the LP is made when a projection is missing"),
+                    };
+                    p.intersect(&faces[i].polygon.offset(SHRINK_SLACK))
+                })
+            })
+        } else {
+            None
+        };
+        QuadEquilibrium {
+            mu: Some(mu),
+            map: Some(map),
+            shrunk,
         }
     }
 }

@@ -51,27 +51,13 @@ pub struct Discrete {
 /// Number of pin-position triples in the window (column N per quadruple), in closed
 /// form: pin 3's window for offset `d2` of pin 2 is `(2m + 1 − |dq|) × (2m + 1 − |dr|)`
 /// with `m = K − 1`, less the two positions taken by pins 1 and 2. (It runs once per face
-/// triple; [`window_triples_by_walk`] is its twin.)
+/// triple; the tests' walk over every offset is its twin.)
 pub fn window_triples(k: u32) -> u64 {
     let m = u64::from(k.max(1)) - 1;
     let side = 2 * m + 1;
     // Σ over d in [−m, m] of (2m + 1 − |d|).
     let line = side * side - m * (m + 1);
     line * line - side * side - 2 * (side * side - 1)
-}
-
-/// [`window_triples`] by visiting every offset of pin 2.
-pub fn window_triples_by_walk(k: u32) -> u64 {
-    let w2 = Window::second_pin(k);
-    let mut n = 0;
-    for r in w2.r0..=w2.r1 {
-        for q in w2.q0..=w2.q1 {
-            if (q, r) != (0, 0) {
-                n += Window::third_pin(k, (q, r)).count() - 2;
-            }
-        }
-    }
-    n
 }
 
 /// The distance range `[min, max]` between two grown faces, unwidened.
@@ -315,6 +301,20 @@ mod tests {
     fn polygon(c: (f64, f64), pts: &[(f64, f64)]) -> ConvexPolygon {
         let pts: Vec<[f64; 2]> = pts.iter().map(|p| [c.0 + p.0, c.1 + p.1]).collect();
         ConvexPolygon::hull_of(&pts)
+    }
+
+    /// [`window_triples`] by visiting every offset of pin 2.
+    fn window_triples_by_walk(k: u32) -> u64 {
+        let w2 = Window::second_pin(k);
+        let mut n = 0;
+        for r in w2.r0..=w2.r1 {
+            for q in w2.q0..=w2.q1 {
+                if (q, r) != (0, 0) {
+                    n += Window::third_pin(k, (q, r)).count() - 2;
+                }
+            }
+        }
+        n
     }
 
     #[test]
