@@ -11,16 +11,15 @@ use crate::harness::{DEADLINE, TestDomain, poll_until, status};
 use pingrip_client::{Cell, CellOptions, Client, JobResult, JobSpec, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_grasp_enum::GraspEnumConfig;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::grasp::budget::Budget;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::Budget;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::enumerate;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, plan};
+use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use pingrip_runtime::{RuntimeError, ServiceConfig, Shutdown, StopReason};
 use pingrip_test_fixtures::gripper;
-use pingrip_wire::pipeline::GraspDetail;
+use pingrip_wire::pipeline::Grasp;
 use pingrip_wire::{ChildStatus, GraphNode, PartFormat, PlanStep};
-use pingrip_wire_convert::to_detail;
 
 /// The directory holding `pingrip-supervisor`'s stand-in (`fixture-supervisor`) and,
 /// after [`service_bin_dir`], the four service binaries: the profile directory of the
@@ -248,9 +247,7 @@ impl TestCell {
     pub fn client_without_grasps(&self) -> Client {
         Client::connect_with(
             &self.domain.config,
-            pingrip_client::ConnectOptions {
-                grasp_details: false,
-            },
+            pingrip_client::ConnectOptions { grasps: false },
         )
         .expect("connect a client")
     }
@@ -319,7 +316,7 @@ pub struct Reference {
     /// The gripper planned with.
     pub gripper: Gripper,
     /// Every grasp, feasible or not, as wire records.
-    pub grasps: Vec<GraspDetail>,
+    pub grasps: Vec<Grasp>,
     /// The graph of the feasible grasps.
     pub graph: ManipulationGraph,
 }
@@ -334,9 +331,9 @@ pub fn reference(name: &str, bytes: &[u8], gripper: &Gripper) -> Reference {
         shard: None,
         ..EnumerateOptions::default()
     };
-    let set = enumerate(&prep, gripper, &opts, false, None);
-    let grasps = set.grasps.iter().map(to_detail).collect();
-    let graph = pingrip_planner::build_graph(&prep, set, gripper, false, Budget::UNLIMITED)
+    let set = enumerate(&prep, gripper, &opts);
+    let grasps = set.grasps.clone();
+    let graph = pingrip_planner::build_graph(&prep, set, gripper, Budget::UNLIMITED)
         .expect("build the graph");
     Reference {
         gripper: gripper.clone(),
@@ -351,14 +348,14 @@ impl Reference {
         let g = &self.graph;
         let path = if fastest {
             dijkstra_path(&g.edges, from, to, |a, b| {
-                plan::step_seconds(g, &self.gripper, a, b)
+                pingrip_planner::step_seconds(g, &self.gripper, a, b)
             })
             .map(|(_, p)| p)
         } else {
             TreeCache::new(&g.edges, 16).path(from, to)
         }
         .expect("a reference path");
-        plan::plan_from_path(g, &self.gripper, path)
+        pingrip_planner::plan_from_path(g, &self.gripper, path)
             .steps
             .iter()
             .map(|s| pingrip_wire_convert::steps::to_wire(s).expect("wire step"))

@@ -1,6 +1,6 @@
 //! actuator service: owns the (simulated) gripper. Takes a plan on `pingrip/execute`
 //! (request `[PlanStep]`, job in the header), validates it against the cell's limits
-//! (`pingrip_planner::plan::check_limits`: jaw range, plate, extension range) and
+//! (`pingrip_planner::check_limits`: jaw range, plate, extension range) and
 //! executes it step by step: every step takes its actuation time (the planner's model:
 //! retract, jaw to δ*′, set, close) multiplied by `time-scale` (1 = real time; tests
 //! use a tiny scale). After each step it publishes the gripper state on

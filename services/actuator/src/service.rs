@@ -5,7 +5,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
 use pingrip_planner::Gripper;
-use pingrip_planner::plan::{self, Plan, PlanStep as Step};
+use pingrip_planner::{Plan, PlanStep as Step};
 use pingrip_runtime::{Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_wire::services as names;
 use pingrip_wire::{
@@ -154,7 +154,7 @@ impl Actuator {
             steps,
             seconds: 0.0,
         };
-        if let Err(e) = plan::check_limits(&plan, &self.cell) {
+        if let Err(e) = pingrip_planner::check_limits(&plan, &self.cell) {
             return Err((
                 active,
                 ErrorCode::BadRequest,

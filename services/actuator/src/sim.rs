@@ -1,9 +1,9 @@
 //! The simulated gripper: pin extensions, jaw separation, part pose, and the
-//! actuation time of a step (the same model as `pingrip_planner::plan::step_seconds`).
+//! actuation time of a step (the same model as `pingrip_planner::step_seconds`).
 use std::collections::BTreeMap;
 
 use pingrip_planner::Gripper;
-use pingrip_planner::plan::PlanStep;
+use pingrip_planner::PlanStep;
 use serde::{Deserialize, Serialize};
 
 /// State of the simulated gripper.

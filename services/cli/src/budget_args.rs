@@ -3,7 +3,7 @@
 //! its results marked partial, and a graph build ends with an error saying which limit.
 
 use clap::Args;
-use pingrip_planner::grasp::budget::Budget;
+use pingrip_planner::Budget;
 
 /// `--max-seconds`, `--max-grasps`, `--max-memory`.
 #[derive(Debug, Clone, Args)]

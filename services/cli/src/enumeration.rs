@@ -2,10 +2,9 @@
 //! run), a progress bar over the estimated cost, the budget, and what to say when the
 //! run ended early.
 
-use pingrip_planner::grasp::enumerate::Enumeration;
-use pingrip_planner::grasp::estimate::{Estimate, estimate};
-use pingrip_planner::grasp::units::WorkPlan;
-use pingrip_planner::{EnumerateOptions, GraspSet, Gripper, PreparedPart};
+use pingrip_planner::{
+    EnumerateOptions, Enumeration, Estimate, GraspSet, Gripper, PreparedPart, WorkPlan, estimate,
+};
 
 use crate::budget_args::BudgetArgs;
 use crate::progress::with_progress;
@@ -29,10 +28,11 @@ pub fn enumerate_within(
     let plan = WorkPlan::new(prep, gripper.grid);
     let opts = EnumerateOptions {
         budget: limits.budget(),
+        paper,
         ..EnumerateOptions::default()
     };
     let threads = rayon::current_num_threads();
-    let estimate = estimate(prep, gripper, &plan, &opts, paper, threads);
+    let estimate = estimate(prep, gripper, &plan, &opts, threads);
     tracing::info!(
         units = estimate.units,
         quadruples = estimate.quadruples,
@@ -45,7 +45,7 @@ pub fn enumerate_within(
     if let Some(over) = estimate.exceeds(&opts.budget) {
         tracing::warn!("the estimate exceeds a limit ({over}): the results may be partial");
     }
-    let run = Enumeration::new(prep, gripper, &plan, &opts, paper);
+    let run = Enumeration::new(prep, gripper, &plan, &opts);
     let set = with_progress(plan.total_cost(), "grasps", |done| {
         run.progress(Some(done)).run(true)
     });

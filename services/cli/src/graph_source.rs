@@ -7,8 +7,8 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use pingrip_geometry::Part;
 use pingrip_planner::artifact::ArtifactError;
-use pingrip_planner::graph::persist::{self, Provenance};
-use pingrip_planner::graph::{BuildTimes, ManipulationGraph};
+use pingrip_planner::persist::{self, Provenance};
+use pingrip_planner::{BuildTimes, ManipulationGraph};
 use pingrip_planner::{PreparedPart, build_graph};
 
 use crate::enumeration::enumerate_within;
@@ -124,7 +124,7 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
         .max_seconds
         .map(|s| (s - t.elapsed().as_secs_f64()).max(0.0));
     let graph = with_spinner("building the graph (ICS, nodes, edges)", || {
-        build_graph(&prep, set, &cell.gripper, args.paper, budget)
+        build_graph(&prep, set, &cell.gripper, budget)
     })
     .context("building the manipulation graph")?;
     times.build = Some(graph.times);

@@ -4,7 +4,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::ManipulationGraph;
 use thiserror::Error;
 
 /// A node as the operator names it.

@@ -1,7 +1,7 @@
 //! `grasps --best N --by METRIC`: the inescapable region of every rankable grasp (in
 //! parallel), its scores, and the N best.
 
-use pingrip_planner::graph::nodes::ics_input;
+use pingrip_planner::ics_input;
 use pingrip_planner::rank::{self, Scores};
 use pingrip_planner::{GraspSet, Gripper, PreparedPart, ics};
 use rayon::prelude::*;
@@ -42,9 +42,9 @@ pub fn rank_best(
     metric: MetricArg,
 ) -> Ranking {
     let ids: Vec<usize> = (0..set.grasps.len())
-        .filter(|&i| paper || set.grasps[i].feasibility.feasible)
+        .filter(|&i| paper || set.grasps[i].feasible())
         .collect();
-    let grasps: Vec<_> = ids.iter().map(|&i| set.grasps[i].clone()).collect();
+    let grasps: Vec<_> = ids.iter().map(|&i| set.grasps[i]).collect();
     let step = gripper.step();
     let regions: Vec<ics::Ics> = grasps
         .par_iter()

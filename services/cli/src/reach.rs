@@ -3,8 +3,8 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::nodes::node_pose;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::node_pose;
 use pingrip_planner::search::reachable_from;
 use serde::Serialize;
 

@@ -142,11 +142,9 @@ mod tests {
 
     #[test]
     fn a_placeholder_is_filled_in_place() {
-        let g = |quadruple| {
-            pingrip_wire_convert::from_detail(&pingrip_wire::pipeline::GraspDetail {
-                quadruple,
-                ..Default::default()
-            })
+        let g = |quadruple| pingrip_wire::pipeline::Grasp {
+            quadruple,
+            ..Default::default()
         };
         let mut j = JobShards::new(2);
         assert_eq!(j.add(0, 0, 2, false, vec![]), Added::New);

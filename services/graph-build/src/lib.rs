@@ -1,16 +1,15 @@
-//! graph-build service: collects every shard of a job from `pingrip/grasp-details`
+//! graph-build service: collects every shard of a job from `pingrip/grasps`
 //! (deduplicated by job, shard and seq, so a restarted grasp-enum republishing a shard
-//! changes nothing), merges them into the unsharded order (earlier batches are converted
-//! as they arrive, while the other shards still run; the batch that completes a job of
-//! up to `--loop-merge-max` grasps is merged on the loop, straight from its
-//! shared-memory sample, larger jobs on the build thread), computes the ICS/δ* of every
-//! feasible grasp and the dominance graph, marks the job `built` and publishes the
-//! graph: CSR offsets and targets on `pingrip/graph`, node records on
-//! `pingrip/graph-nodes`, then the `pingrip/graph-ready` event and a `Ready`
+//! changes nothing), copying each batch's feasible grasps out of its sample as it
+//! arrives, while the other shards still run. Once every shard is in, the build thread
+//! merges them into the unsharded order, computes the ICS/δ* of every grasp and the
+//! dominance graph, and marks the job `built`; the loop publishes the graph: CSR offsets
+//! and targets on `pingrip/graph`, node records on `pingrip/graph-nodes`, then the
+//! `pingrip/graph-ready` event and a `Ready`
 //! [`JobEvent`](pingrip_wire::pipeline::JobEvent). Only then does a second thread save
 //! the artifact to the job store and mark the job `published`, off the job's critical
 //! path (path-search, asked for a `built` graph whose artifact is not there yet, waits
-//! for it).
+//! for it). The loop itself never builds, so it keeps heartbeating and collecting.
 //!
 //! **Restart.** Batches live in memory only, but every shard also reaches the job store:
 //! grasp-enum writes its file once the job's graph is published, or `--persist-after-ms`
@@ -19,18 +18,10 @@
 //! jobs (a shard not yet written is picked up by the sweep below once its file is in),
 //! republishes a graph whose artifact is saved but not marked published, rebuilds (and
 //! republishes) one that was published but not yet saved, and ignores batches of jobs
-//! marked published. Batches that never arrive (discarded
-//! while this service was slow) are recovered the same way: a shard whose last batch
-//! came with gaps, or that finished publishing (no `pending-<i>` mark) without all its
-//! batches arriving, is read from its shard file (swept once a second).
-//!
-//! A small job's graph (of a job merged on the loop, with a node bound of at most
-//! `--loop-build-max`) is built on the loop as soon as its last batch is in, reading
-//! that batch's wire records in their sample and the earlier batches as converted on
-//! arrival, and published right after: no thread to start, no wake-up to wait for, no
-//! copy before the build. The grasps are copied into the graph's own list (for its
-//! artifact) after the publish. A larger graph is built on a worker thread, so the loop
-//! keeps heartbeating and collecting while it runs.
+//! marked published. Batches that never arrive (discarded while this service was slow)
+//! are recovered the same way: a shard whose last batch came with gaps, or that
+//! finished publishing (no `pending-<i>` mark) without all its batches arriving, is read
+//! from its shard file (swept once a second).
 #![warn(missing_docs)]
 
 pub mod collect;
@@ -55,32 +46,10 @@ pub struct GraphBuildConfig {
     /// [`JobStore::prune`]: pingrip_store::JobStore::prune
     #[arg(long, env = "PINGRIP_KEEP_JOBS", default_value_t = KEEP_JOBS)]
     pub keep_jobs: usize,
-    /// The largest job (grasps, feasible or not) whose shards are merged on the service
-    /// loop, the job's last batch straight from its sample; larger ones are merged on
-    /// the build thread, so the loop keeps heartbeating.
-    #[arg(long, env = "PINGRIP_LOOP_MERGE_MAX", default_value_t = LOOP_MERGE_MAX)]
-    pub loop_merge_max: usize,
-    /// The largest graph built on the service loop, right after the merge and followed
-    /// at once by its publish, as a bound of its nodes: grasps × K² (each grasp has at
-    /// most K² shifts). Larger ones (and jobs merged on the build thread) are built on
-    /// the build thread, so the loop keeps heartbeating. 0 builds every graph on the
-    /// build thread.
-    #[arg(long, env = "PINGRIP_LOOP_BUILD_MAX", default_value_t = LOOP_BUILD_MAX)]
-    pub loop_build_max: usize,
 }
 
 /// Default of [`GraphBuildConfig::keep_jobs`].
 pub const KEEP_JOBS: usize = 32;
-
-/// Default of [`GraphBuildConfig::loop_merge_max`]: 64 Ki grasps (20 MB, a merge of a
-/// few milliseconds).
-pub const LOOP_MERGE_MAX: usize = 1 << 16;
-
-/// Default of [`GraphBuildConfig::loop_build_max`]: a bound of 1 Mi nodes. It takes in
-/// the IPC bench's job (the tetrahedron's 4 244 grasps on a 4×4 plate: bound 68 Ki,
-/// 35 Ki nodes) and the demo's (the deployed 8×8 plate: bound 272 Ki, 200 Ki nodes),
-/// whose builds stay far inside any heartbeat deadline.
-pub const LOOP_BUILD_MAX: usize = 1 << 20;
 
 impl Default for GraphBuildConfig {
     fn default() -> Self {
@@ -124,9 +93,6 @@ mod tests {
     #[test]
     fn the_defaults_are_the_command_lines() {
         let cfg = GraphBuildConfig::default();
-        assert_eq!(
-            (cfg.keep_jobs, cfg.loop_merge_max, cfg.loop_build_max),
-            (KEEP_JOBS, LOOP_MERGE_MAX, LOOP_BUILD_MAX)
-        );
+        assert_eq!(cfg.keep_jobs, KEEP_JOBS);
     }
 }

@@ -6,9 +6,9 @@
 //! [`JobEvent`](pingrip_wire::pipeline::JobEvent)), stores it in the job store
 //! (`pingrip_store`), enumerates its share of the work units (a bottom and the first pin
 //! face of its triples, dealt out to the shards by estimated cost:
-//! `pingrip_planner::grasp::units::WorkPlan::shard`; on a worker: started as soon as the
+//! `pingrip_planner::WorkPlan::shard`; on a worker: started as soon as the
 //! job is validated, overlapping the store writes; on the loop: once stored), publishes
-//! them as zero-copy `[GraspDetail]` batches on `pingrip/grasp-details` (header: job,
+//! them as zero-copy `[Grasp]` batches on `pingrip/grasps` (header: job,
 //! shard, seq/total, `LAST` on the last batch; a shard without grasps sends one empty
 //! batch),
 //! and then writes the shard file on a second thread: once the job's graph is

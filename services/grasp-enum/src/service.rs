@@ -7,17 +7,17 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_planner::grasp::enumerate::{enumerate, enumerate_here};
 use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
+use pingrip_planner::{Enumeration, WorkPlan, enumerate};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
 };
 use pingrip_store::{JobMeta, JobStore, StoreError, StoredJob};
-use pingrip_wire::pipeline::{GraspDetail, JobEvent, JobPhase};
+use pingrip_wire::pipeline::{JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader};
-use pingrip_wire_convert::{gripper_from_params, to_detail};
+use pingrip_wire_convert::gripper_from_params;
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
@@ -31,7 +31,7 @@ pub struct GraspEnum {
     shards: u32,
     store: JobStore,
     jobs: Subscriber<Ipc, [u8], JobHeader>,
-    batches: Publisher<Ipc, [GraspDetail], WireHeader>,
+    batches: Publisher<Ipc, [Grasp], WireHeader>,
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
     /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
@@ -106,9 +106,15 @@ fn compute_shard(
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.
     let set = if pool.current_num_threads() == 1 {
-        enumerate_here(&prep, &stored.meta.gripper, &opts, false, None)
+        Enumeration::new(
+            &prep,
+            &stored.meta.gripper,
+            &WorkPlan::new(&prep, stored.meta.gripper.grid),
+            &opts,
+        )
+        .run(false)
     } else {
-        pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts, false, None))
+        pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts))
     };
     if let Some(p) = &set.partial {
         // Part of a shard's grasps would make a graph with missing edges: fail the job.
@@ -159,14 +165,14 @@ impl Handler for GraspEnum {
             .subscriber_builder()
             .create()
             .map_err(iox_err("create jobs subscriber"))?;
-        let batches = catalog::grasp_details(node)?
+        let batches = catalog::grasps(node)?
             .publisher_builder()
             .initial_max_slice_len(cfg.batch_size.max(1))
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
             .set_backpressure_handler(pingrip_runtime::bounded_backpressure())
             .create()
-            .map_err(iox_err("create grasp-details publisher"))?;
-        let batches_wake = setup.notifier(pingrip_wire::pipeline::GRASP_DETAILS)?;
+            .map_err(iox_err("create grasps publisher"))?;
+        let batches_wake = setup.notifier(pingrip_wire::pipeline::GRASPS)?;
         let events = JobEventSender::create(node)?;
         setup.wake_on(names::JOBS)?;
         // A built graph makes its shards' files due soon (see `persist_imminent`).
@@ -499,11 +505,11 @@ impl GraspEnum {
                 .with_shard(self.shard, shards)
                 .with_seq(seq, total);
             sample
-                .write_from_fn(|i| to_detail(&chunk[i]))
+                .write_from_slice(chunk)
                 .send()
                 .map_err(|e| format!("send batch {seq}: {e:?}"))?;
             if let Err(e) = self.batches_wake.notify() {
-                debug!(error = ?e, "grasp-details notify failed");
+                debug!(error = ?e, "grasps notify failed");
             }
             if seq == 0 {
                 self.hook.point("batch");

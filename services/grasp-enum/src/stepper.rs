@@ -12,8 +12,8 @@
 //! design choice bought").
 use std::time::{Duration, Instant};
 
-use pingrip_planner::grasp::enumerate::Enumeration;
-use pingrip_planner::grasp::units::WorkPlan;
+use pingrip_planner::Enumeration;
+use pingrip_planner::WorkPlan;
 use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
 
 use pingrip_store::StoredJob;
@@ -66,10 +66,10 @@ impl Stepper {
         let (prep, plan, picked) = self.prep.get_or_insert_with(|| {
             let prep = PreparedPart::new(&self.stored.part, gripper);
             let plan = WorkPlan::new(&prep, gripper.grid);
-            let picked = Enumeration::new(&prep, gripper, &plan, &opts, false).units();
+            let picked = Enumeration::new(&prep, gripper, &plan, &opts).units();
             (prep, plan, picked)
         });
-        let run = Enumeration::new(prep, gripper, plan, &opts, false);
+        let run = Enumeration::new(prep, gripper, plan, &opts);
         while let Some(&u) = picked.get(self.next) {
             self.grasps.extend(run.unit_grasps(u));
             self.next += 1;
@@ -92,7 +92,7 @@ mod tests {
     use super::*;
     use pingrip_geometry::mesh::{LoadOptions, load_part};
     use pingrip_planner::Gripper;
-    use pingrip_planner::grasp::enumerate::enumerate_here;
+    use pingrip_planner::WorkPlan;
     use pingrip_store::JobMeta;
 
     #[test]
@@ -128,9 +128,12 @@ mod tests {
                 shard: Some((shard, shards)),
                 ..EnumerateOptions::default()
             };
-            let want = enumerate_here(&prep, &gripper, &opts, false, None).grasps;
+            let want =
+                Enumeration::new(&prep, &gripper, &WorkPlan::new(&prep, gripper.grid), &opts)
+                    .run(false)
+                    .grasps;
             let plan = WorkPlan::new(&prep, gripper.grid);
-            let units = Enumeration::new(&prep, &gripper, &plan, &opts, false).units();
+            let units = Enumeration::new(&prep, &gripper, &plan, &opts).units();
             assert_eq!(count, shards);
             assert_eq!(steps, units.len().max(1));
             assert!(steps > 1, "shard {shard}/{shards}: several steps");

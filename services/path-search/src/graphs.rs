@@ -3,8 +3,8 @@
 use std::collections::HashMap;
 
 use pingrip_planner::Gripper;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::plan::{self, Plan};
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::Plan;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
 use pingrip_store::{JobStore, StoreError};
 use pingrip_wire::ErrorCode;
@@ -43,7 +43,10 @@ pub fn plan(l: &mut Loaded, from: u32, to: u32, fastest: bool) -> Result<Plan, Q
     }
     let path = if fastest {
         let (g, gr) = (&l.graph, &l.gripper);
-        dijkstra_path(&g.edges, from, to, |a, b| plan::step_seconds(g, gr, a, b)).map(|(_, p)| p)
+        dijkstra_path(&g.edges, from, to, |a, b| {
+            pingrip_planner::step_seconds(g, gr, a, b)
+        })
+        .map(|(_, p)| p)
     } else {
         l.cache.path(from, to)
     };
@@ -53,7 +56,7 @@ pub fn plan(l: &mut Loaded, from: u32, to: u32, fastest: bool) -> Result<Plan, Q
             format!("no plan from node {from} to node {to}"),
         )
     })?;
-    Ok(plan::plan_from_path(&l.graph, &l.gripper, path))
+    Ok(pingrip_planner::plan_from_path(&l.graph, &l.gripper, path))
 }
 
 impl Graphs {

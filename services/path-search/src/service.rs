@@ -6,7 +6,7 @@ use iceoryx2::port::ReceiveError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_planner::plan::Plan;
+use pingrip_planner::Plan;
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, Worker, catalog, iox_err, unwoken,
 };

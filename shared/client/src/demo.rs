@@ -185,12 +185,7 @@ pub fn demo(opts: &DemoOptions) -> ClientResult<DemoReport> {
         env: Vec::new(),
         log: Some("warn".into()),
     })?;
-    let mut client = Client::connect_with(
-        &cell.iox,
-        ConnectOptions {
-            grasp_details: false,
-        },
-    )?;
+    let mut client = Client::connect_with(&cell.iox, ConnectOptions { grasps: false })?;
     wait_running(&client, 6, Duration::from_secs(30))?;
     phase("cell started", t, &mut report);
 

@@ -12,7 +12,7 @@
 //! ratio per size.
 
 use criterion::{BenchmarkId, Criterion, criterion_group};
-use pingrip_planner::dominance::{dominance_pairs, dominance_pairs_brute};
+use pingrip_planner::twins::{dominance_pairs, dominance_pairs_brute};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 

@@ -16,13 +16,14 @@ mod common;
 use common::{median_time, ms, part};
 use criterion::{Criterion, criterion_group};
 use pingrip_geometry::Part;
-use pingrip_planner::graph::build::{build_edges, build_edges_brute};
-use pingrip_planner::graph::nodes::{self, NodeSet};
-use pingrip_planner::graph::{ManipulationGraph, persist};
-use pingrip_planner::grasp::Grasp;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::Grasp;
+use pingrip_planner::NodeSet;
+use pingrip_planner::enumerate;
 use pingrip_planner::ics::Ics;
+use pingrip_planner::twins;
+use pingrip_planner::twins::{build_edges, build_edges_brute};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
+use pingrip_planner::{ManipulationGraph, persist};
 use std::hint::black_box;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -48,11 +49,18 @@ fn case(name: &str, k: u32, feasible_only: bool) -> Case {
     };
     let paper = !feasible_only;
     let prep = PreparedPart::new(&part, &gripper);
-    let set = enumerate(&prep, &gripper, &EnumerateOptions::default(), paper, None);
+    let set = enumerate(
+        &prep,
+        &gripper,
+        &EnumerateOptions {
+            paper,
+            ..Default::default()
+        },
+    );
     let grasps = set
         .grasps
         .into_iter()
-        .filter(|g| paper || g.feasibility.feasible)
+        .filter(|g| paper || g.feasible())
         .collect();
     let which = if feasible_only { "feasible" } else { "all" };
     Case {
@@ -77,7 +85,7 @@ fn cases() -> Vec<Case> {
 
 fn regions(c: &Case) -> Vec<Ics> {
     let step = c.gripper.step();
-    nodes::regions(&c.prep, &c.grasps, step)
+    twins::regions(&c.prep, &c.grasps, step)
 }
 
 fn build(c: &Case) -> ManipulationGraph {

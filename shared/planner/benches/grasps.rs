@@ -14,9 +14,9 @@ mod common;
 use common::{median_time, ms, part};
 use criterion::{BenchmarkId, Criterion, criterion_group};
 use pingrip_geometry::Part;
-use pingrip_planner::grasp::brute::enumerate_brute;
-use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::grasp::{Candidates, GraspSet};
+use pingrip_planner::enumerate;
+use pingrip_planner::twins::enumerate_brute;
+use pingrip_planner::{Candidates, GraspSet};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -45,11 +45,8 @@ fn run(prep: &PreparedPart, g: &Gripper, pruning: Pruning) -> GraspSet {
         g,
         &EnumerateOptions {
             pruning,
-            shard: None,
-            ..EnumerateOptions::default()
+            ..EnumerateOptions::paper()
         },
-        true,
-        None,
     )
 }
 
@@ -311,7 +308,14 @@ fn report_scaling(parts: &[(&str, Part)]) {
         };
         let t = Instant::now();
         let prep = PreparedPart::new(&p, &g);
-        let set = enumerate(&prep, &g, &opts, true, None);
+        let set = enumerate(
+            &prep,
+            &g,
+            &EnumerateOptions {
+                paper: true,
+                ..opts
+            },
+        );
         let el = t.elapsed();
         let sampled = quads.div_ceil(m as u64);
         println!(

@@ -11,11 +11,11 @@
 //! the plan lengths.
 
 use criterion::{Criterion, criterion_group};
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::plan::{plan_from_path, step_seconds};
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::enumerate;
 use pingrip_planner::search::{GoalTree, TreeCache, bfs_path, components, dijkstra_path};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
+use pingrip_planner::{plan_from_path, step_seconds};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -27,7 +27,7 @@ fn graph() -> (ManipulationGraph, Gripper) {
         ..Gripper::default()
     };
     let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+    let set = enumerate(&prep, &g, &EnumerateOptions::paper());
     let graph = ManipulationGraph::build(&prep, set.grasps, &g).expect("graph builds");
     (graph, g)
 }

@@ -1,7 +1,7 @@
 //! Prints graph sizes and phase times (quick look; benches measure).
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
 use std::time::Instant;
 
@@ -21,9 +21,10 @@ fn main() {
     let set = enumerate(
         &prep,
         &g,
-        &EnumerateOptions::default(),
-        std::env::var("PAPER").is_ok(),
-        None,
+        &EnumerateOptions {
+            paper: std::env::var("PAPER").is_ok(),
+            ..EnumerateOptions::default()
+        },
     );
     println!("feasible {}", set.feasible());
     println!(

@@ -1,7 +1,7 @@
 //! Rough cost of the equilibrium LPs (quick look; benches measure).
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
-use pingrip_planner::grasp::units::all_quadruples;
+use pingrip_planner::twins::all_quadruples;
+use pingrip_planner::twins::{EquilibriumLp, EquilibriumMap, positive_mu};
 use pingrip_planner::{Gripper, PreparedPart};
 use std::time::Instant;
 
@@ -34,7 +34,7 @@ fn main() {
     }
     println!(
         "LPs solved: {}",
-        pingrip_planner::equilibrium::LP_COUNT.load(std::sync::atomic::Ordering::Relaxed)
+        pingrip_planner::twins::LP_COUNT.load(std::sync::atomic::Ordering::Relaxed)
     );
     println!(
         "{n} spanning quadruples, {feas} feasible, LPs {:?}",

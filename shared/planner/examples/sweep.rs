@@ -1,6 +1,6 @@
 //! Prints Table-1 style counts for a part over K = 3..7 (quick look; benches measure).
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
 use std::time::Instant;
 
@@ -16,9 +16,9 @@ fn main() {
         };
         let t = Instant::now();
         let prep = PreparedPart::new(&part, &g);
-        let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+        let set = enumerate(&prep, &g, &EnumerateOptions::paper());
         let el = t.elapsed();
-        let mut c = pingrip_planner::grasp::Candidates::default();
+        let mut c = pingrip_planner::Candidates::default();
         for b in &set.per_bottom {
             c.add(&b.candidates);
         }
@@ -34,7 +34,7 @@ fn main() {
         );
         if k == 5 {
             let t = Instant::now();
-            let b = pingrip_planner::grasp::brute::enumerate_brute(&prep, &g, true);
+            let b = pingrip_planner::twins::enumerate_brute(&prep, &g, true);
             println!("  brute grasps={} t={:?}", b.grasps.len(), t.elapsed());
         }
     }

@@ -18,7 +18,7 @@
 //! is false), so such inputs simply take part in no pair.
 //!
 //! ```
-//! use pingrip_planner::dominance::{dominance_pairs, dominance_pairs_brute};
+//! use pingrip_planner::twins::{dominance_pairs, dominance_pairs_brute};
 //!
 //! let points = [[1.0, 1.0, 1.0], [0.0, 2.0, 0.0]];
 //! let thresholds = [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [0.0, 2.0, 0.5]];

@@ -4,28 +4,59 @@
 //!
 //! Internally every length is in grid units (pin pitch = 1); units, frames, what is
 //! counted and when two grasps are the same are in `docs/CONVENTIONS.md`.
+//!
+//! The API is at the root; each entry point has an example:
+//! - a part on a gripper: [`PreparedPart::new`] (with a [`Gripper`]);
+//! - its grasps: [`enumerate`] (or an [`Enumeration`] with progress and cancel), within
+//!   a [`Budget`], with an [`estimate`] first for large parts;
+//! - the graph: [`build_graph`] ([`ManipulationGraph`], its edges a [`Csr`]), saved and
+//!   loaded by [`persist`];
+//! - a plan between two nodes: [`plan`] by an [`Objective`], checked by [`check_limits`].
+//!
+//! Four modules stay namespaces of their own: [`ics`] (the inescapable regions of one
+//! grasp), [`search`] (graph searches and the goal-tree cache), [`rank`] (grasp
+//! scores) and [`artifact`] (the checksummed file format the graph is saved in).
 #![warn(missing_docs)]
 
 pub mod artifact;
-pub mod clearance;
-pub mod dominance;
-pub mod equilibrium;
-pub mod equilibrium_bound;
-pub mod frame;
-pub mod graph;
-pub mod grasp;
-pub mod gripper;
+mod clearance;
+mod dominance;
+mod equilibrium;
+mod equilibrium_bound;
+mod frame;
+mod graph;
+mod grasp;
+mod gripper;
 pub mod ics;
-pub mod pipeline;
-pub mod plan;
-pub mod prepared;
-pub mod projection;
+mod pipeline;
+mod plan;
+mod prepared;
+mod projection;
 pub mod rank;
 pub mod search;
-pub mod shrunk;
-pub mod spanning;
+mod shrunk;
+mod spanning;
+#[doc(hidden)]
+pub mod twins;
 
-pub use grasp::{EnumerateOptions, Grasp, GraspSet, Pruning};
-pub use gripper::Gripper;
+pub use graph::budget::{GraphBuildError, OverBudget};
+pub use graph::csr::{Csr, CsrError};
+pub use graph::nodes::{Layer, Node, NodeSet, ics_input, node_pose};
+pub use graph::persist;
+pub use graph::{BuildTimes, ManipulationGraph};
+pub use grasp::budget::{Budget, Limit, Partial};
+pub use grasp::enumerate::{Enumeration, enumerate};
+pub use grasp::estimate::{Estimate, estimate};
+pub use grasp::feasibility::{Feasibility, Reason};
+pub use grasp::units::WorkPlan;
+pub use grasp::{
+    BottomSummary, Candidates, CanonicalKey, EnumerateOptions, Grasp, GraspSet, Pin, Pruning,
+    Rejections,
+};
+pub use gripper::{Gripper, GripperError};
 pub use pipeline::{Objective, build_graph, plan};
+pub use plan::{
+    LimitError, PinCommand, Plan, PlanStep, check_limits, node_placement, plan_from_path,
+    step_seconds,
+};
 pub use prepared::PreparedPart;

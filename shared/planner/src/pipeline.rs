@@ -4,8 +4,8 @@
 
 use crate::graph::ManipulationGraph;
 use crate::graph::budget::GraphBuildError;
-use crate::grasp::GraspSet;
 use crate::grasp::budget::Budget;
+use crate::grasp::{Grasp, GraspSet};
 use crate::gripper::Gripper;
 use crate::plan::{Plan, plan_from_path, step_seconds};
 use crate::prepared::PreparedPart;
@@ -21,21 +21,21 @@ pub enum Objective {
     Fastest,
 }
 
-/// The manipulation graph of `set`: its physically feasible grasps (all of them when
-/// `paper`), built within `budget`. A partial enumeration is refused: a graph over part
+/// The manipulation graph of `set`: its feasible grasps (all of them when `set` was
+/// enumerated in the paper's model), built within `budget`. A partial enumeration is refused: a graph over part
 /// of the grasps would miss edges.
 ///
 /// ```
 /// use pingrip_geometry::mesh::{LoadOptions, load_part};
-/// use pingrip_planner::grasp::{budget::Budget, enumerate::enumerate};
+/// use pingrip_planner::{Budget, enumerate};
 /// use pingrip_planner::{EnumerateOptions, Gripper, Objective, PreparedPart, build_graph, plan};
 ///
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/tetrahedron.obj");
 /// let part = load_part(path.as_ref(), &LoadOptions::default()).unwrap();
 /// let gripper = Gripper { grid: 4, ..Gripper::default() };
 /// let prep = PreparedPart::new(&part, &gripper);
-/// let set = enumerate(&prep, &gripper, &EnumerateOptions::default(), false, None);
-/// let graph = build_graph(&prep, set, &gripper, false, Budget::UNLIMITED).unwrap();
+/// let set = enumerate(&prep, &gripper, &EnumerateOptions::default());
+/// let graph = build_graph(&prep, set, &gripper, Budget::UNLIMITED).unwrap();
 /// let (from, to) = graph.edges.edges().next().unwrap(); // an edge: a one-step plan
 /// let p = plan(&graph, &gripper, from, to, Objective::FewestRegrasps).unwrap();
 /// assert_eq!(p.nodes, vec![from, to]);
@@ -45,17 +45,12 @@ pub fn build_graph(
     prep: &PreparedPart,
     set: GraspSet,
     gripper: &Gripper,
-    paper: bool,
     budget: Budget,
 ) -> Result<ManipulationGraph, GraphBuildError> {
     if let Some(p) = set.partial {
         return Err(GraphBuildError::Partial(p));
     }
-    let grasps = set
-        .grasps
-        .into_iter()
-        .filter(|g| paper || g.feasibility.feasible)
-        .collect();
+    let grasps = set.grasps.into_iter().filter(Grasp::feasible).collect();
     ManipulationGraph::build_within(prep, grasps, gripper, budget)
 }
 

@@ -149,6 +149,24 @@ pub fn plan_from_path(graph: &ManipulationGraph, gripper: &Gripper, path: Vec<u3
 }
 
 /// Checks every step against the cell: jaw range, plate and extension range.
+///
+/// ```
+/// use pingrip_planner::{Budget, EnumerateOptions, Gripper, LimitError, Objective, PreparedPart};
+/// use pingrip_planner::{build_graph, check_limits, enumerate, plan};
+/// use pingrip_geometry::mesh::{LoadOptions, load_part};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/tetrahedron.obj");
+/// let part = load_part(path.as_ref(), &LoadOptions::default()).unwrap();
+/// let gripper = Gripper { grid: 4, ..Gripper::default() };
+/// let prep = PreparedPart::new(&part, &gripper);
+/// let set = enumerate(&prep, &gripper, &EnumerateOptions::default());
+/// let graph = build_graph(&prep, set, &gripper, Budget::UNLIMITED).unwrap();
+/// let (from, to) = graph.edges.edges().next().unwrap();
+/// let p = plan(&graph, &gripper, from, to, Objective::FewestRegrasps).unwrap();
+/// assert!(check_limits(&p, &gripper).is_ok());
+/// // A cell whose jaw cannot open that far refuses the plan.
+/// let narrow = Gripper { jaw_max: p.steps[0].open_to - 1.0, ..gripper };
+/// assert!(matches!(check_limits(&p, &narrow), Err(LimitError::Jaw { .. })));
+/// ```
 pub fn check_limits(plan: &Plan, gripper: &Gripper) -> Result<(), LimitError> {
     for (i, s) in plan.steps.iter().enumerate() {
         for jaw in [s.open_to, s.close_to] {

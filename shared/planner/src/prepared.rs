@@ -90,6 +90,17 @@ pub struct PreparedPart {
 
 impl PreparedPart {
     /// Prepares `part` for pins of `gripper` (pitch and pin radius are used).
+    ///
+    /// ```
+    /// use pingrip_planner::{Gripper, PreparedPart};
+    /// use pingrip_geometry::mesh::{LoadOptions, load_part};
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/tetrahedron.obj");
+    /// let part = load_part(path.as_ref(), &LoadOptions::default()).unwrap();
+    /// let gripper = Gripper { grid: 4, ..Gripper::default() };
+    /// let prep = PreparedPart::new(&part, &gripper);
+    /// // A tetrahedron rests on each of its four faces.
+    /// assert_eq!(prep.bottoms.len(), 4);
+    /// ```
     pub fn new(part: &Part, gripper: &Gripper) -> Self {
         let rho = gripper.rho();
         let bottoms = part

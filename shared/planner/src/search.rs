@@ -12,7 +12,7 @@
 //! discovery order, itself fixed by node ids.
 //!
 //! ```
-//! use pingrip_planner::graph::csr::Csr;
+//! use pingrip_planner::Csr;
 //! use pingrip_planner::search::{TreeCache, bfs_path};
 //!
 //! let g = Csr::from_edges(4, &mut vec![(0, 1), (1, 2), (0, 2), (2, 3)])?;
@@ -20,7 +20,7 @@
 //! let mut cache = TreeCache::new(&g, 4);
 //! assert_eq!(cache.path(1, 3), Some(vec![1, 2, 3]));
 //! assert_eq!(cache.path(3, 0), None);
-//! # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+//! # Ok::<(), pingrip_planner::CsrError>(())
 //! ```
 
 mod bfs;

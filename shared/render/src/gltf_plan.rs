@@ -8,8 +8,8 @@ use crate::glb::GlbBuilder;
 use crate::png::RenderError;
 use nalgebra::Vector3;
 use pingrip_geometry::Part;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::plan::Plan;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::Plan;
 use pingrip_planner::{Gripper, PreparedPart};
 
 /// The part's triangles at the pose of graph node `n`, and its pins, as one mesh.

@@ -6,8 +6,8 @@
 use crate::scene::GraspScene;
 use crate::svg_grasp::{grasp_document, plate, polygon_points};
 use pingrip_geometry::Part;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::plan::Plan;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::Plan;
 use pingrip_planner::{Gripper, PreparedPart};
 use svg::node::element::{Circle, Group, Polygon};
 

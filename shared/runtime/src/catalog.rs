@@ -15,7 +15,7 @@ use std::time::Duration;
 
 use iceoryx2::prelude::*;
 use iceoryx2::service::port_factory::{event, publish_subscribe as ps, request_response as rr};
-use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent};
+use pingrip_wire::pipeline::{GRASPS, Grasp, JOB_EVENTS, JobEvent};
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ChildStatus, GraphNode, GripperState, JobHeader, PlanRequest, PlanStep, ReplyHeader,
@@ -26,8 +26,8 @@ use crate::{Ipc, RuntimeError, iox_err, service_name};
 
 /// `pingrip/jobs`: part bytes with a [`JobHeader`].
 pub type JobsService = ps::PortFactory<Ipc, [u8], JobHeader>;
-/// `pingrip/grasp-details`: batches of full grasps from the grasp-enum shards.
-pub type GraspDetailsService = ps::PortFactory<Ipc, [GraspDetail], WireHeader>;
+/// `pingrip/grasps`: batches of full grasps from the grasp-enum shards.
+pub type GraspsService = ps::PortFactory<Ipc, [Grasp], WireHeader>;
 /// `pingrip/job-events`: progress and errors of jobs.
 pub type JobEventsService = ps::PortFactory<Ipc, JobEvent, ()>;
 /// `pingrip/graph`: CSR offsets/targets.
@@ -70,25 +70,25 @@ pub fn jobs(node: &Node<Ipc>) -> Result<JobsService, RuntimeError> {
         .map_err(iox_err(ctx(names::JOBS)))
 }
 
-/// Queue depth of a grasp-details subscriber, in batches. The service has no safe
+/// Queue depth of a grasps subscriber, in batches. The service has no safe
 /// overflow: a publisher waits for a full queue (grasp-enum's `bounded_backpressure`).
 /// A batch that is still discarded is not lost to graph-build, which then reads the
 /// shard file.
-pub const GRASP_DETAILS_BUFFER: usize = 32;
+pub const GRASPS_BUFFER: usize = 32;
 
-/// Opens/creates `pingrip/grasp-details`.
-pub fn grasp_details(node: &Node<Ipc>) -> Result<GraspDetailsService, RuntimeError> {
-    node.service_builder(&service_name(GRASP_DETAILS)?)
-        .publish_subscribe::<[GraspDetail]>()
+/// Opens/creates `pingrip/grasps`.
+pub fn grasps(node: &Node<Ipc>) -> Result<GraspsService, RuntimeError> {
+    node.service_builder(&service_name(GRASPS)?)
+        .publish_subscribe::<[Grasp]>()
         .user_header::<WireHeader>()
         .max_publishers(8)
         .max_subscribers(4)
-        .subscriber_max_buffer_size(GRASP_DETAILS_BUFFER)
+        .subscriber_max_buffer_size(GRASPS_BUFFER)
         .subscriber_max_borrowed_samples(2)
         .enable_safe_overflow(false)
         .max_nodes(MAX_NODES)
         .open_or_create()
-        .map_err(iox_err(ctx(GRASP_DETAILS)))
+        .map_err(iox_err(ctx(GRASPS)))
 }
 
 /// Queue depth of a job-events subscriber.
@@ -236,8 +236,8 @@ pub fn heartbeat(
 pub struct Catalog {
     /// `pingrip/jobs`.
     pub jobs: JobsService,
-    /// `pingrip/grasp-details`.
-    pub grasp_details: GraspDetailsService,
+    /// `pingrip/grasps`.
+    pub grasps: GraspsService,
     /// `pingrip/job-events`.
     pub job_events: JobEventsService,
     /// `pingrip/graph`.
@@ -262,7 +262,7 @@ impl Catalog {
         let mut events = Vec::new();
         for name in [
             names::JOBS,
-            GRASP_DETAILS,
+            GRASPS,
             JOB_EVENTS,
             names::GRAPH,
             names::GRAPH_NODES,
@@ -277,7 +277,7 @@ impl Catalog {
         }
         Ok(Self {
             jobs: jobs(node)?,
-            grasp_details: grasp_details(node)?,
+            grasps: grasps(node)?,
             job_events: job_events(node)?,
             graph: graph(node)?,
             graph_nodes: graph_nodes(node)?,

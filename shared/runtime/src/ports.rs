@@ -1,6 +1,6 @@
 //! The ports of the pipeline services ([`pingrip_wire::pipeline`], opened through
 //! [`catalog`](crate::catalog)) that every pipeline process uses alike: the bounded
-//! backpressure of grasp-details publishers and the job-event sender.
+//! backpressure of grasps publishers and the job-event sender.
 use std::collections::HashSet;
 use std::sync::Mutex;
 use std::time::Duration;
@@ -17,7 +17,7 @@ pub const BACKPRESSURE_WAIT: Duration = Duration::from_millis(250);
 /// subscriber's port stays until the supervisor cleans its node).
 pub const BACKPRESSURE_WAIT_STALLED: Duration = Duration::from_millis(5);
 
-/// A backpressure handler for [`catalog::grasp_details`] publishers: retry for
+/// A backpressure handler for [`catalog::grasps`] publishers: retry for
 /// [`BACKPRESSURE_WAIT`], then discard for that subscriber and from then on wait only
 /// [`BACKPRESSURE_WAIT_STALLED`] for it.
 pub fn bounded_backpressure() -> impl Fn(&BackpressureInfo) -> BackpressureAction + Send + 'static {
@@ -36,7 +36,7 @@ pub fn bounded_backpressure() -> impl Fn(&BackpressureInfo) -> BackpressureActio
             if stalled.insert(info.receiver_port_id) {
                 tracing::warn!(
                     receiver = info.receiver_port_id,
-                    "a grasp-details subscriber does not drain; discarding for it"
+                    "a grasps subscriber does not drain; discarding for it"
                 );
             }
             BackpressureAction::DiscardData

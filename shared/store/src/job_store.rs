@@ -2,8 +2,8 @@
 use std::path::{Path, PathBuf};
 
 use pingrip_geometry::mesh::{LoadOptions, parse_part};
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::persist;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::persist;
 use pingrip_planner::{Grasp, PreparedPart};
 
 use crate::atomic::write_atomic;

@@ -7,7 +7,7 @@
 //! | `pending-<i>` | grasp-enum shard `i` | shard `i` accepted the job and has not yet published and stored its shard |
 //! | `shard-<i>-of-<n>.bin` | grasp-enum shard `i` | the complete shard (postcard), written on a background thread once the job is `published`, or `--persist-after-ms` (250 ms) after publishing the shard at the latest; `pending-<i>` goes after it |
 //! | `built` | graph-build | the graph is built and about to go out; its artifact follows |
-//! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::graph::persist`), saved after publishing |
+//! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::persist`), saved after publishing |
 //! | `published` | graph-build | the graph went out on `pingrip/graph` and its artifact is saved |
 //!
 //! Every file is written to a temporary name and renamed, so a reader never sees half a

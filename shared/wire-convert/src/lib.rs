@@ -1,8 +1,8 @@
 //! Conversions between the planner's types (`pingrip_planner`) and the wire records
-//! (`pingrip_wire`), which know nothing of each other: grasps ([`to_detail`],
-//! [`from_detail`]), the gripper ([`params_from_gripper`], [`gripper_from_params`]),
-//! plan steps ([`steps`]), and the merge of a job's shards into the unsharded grasp
-//! order ([`merge_feasible`], [`merged_items`]).
+//! (`pingrip_wire`), which know nothing of each other: the gripper
+//! ([`params_from_gripper`], [`gripper_from_params`]), plan steps ([`steps`]), and the
+//! merge of a job's shards into the unsharded grasp order ([`merge_feasible`]). Grasps
+//! need no conversion: the planner and the wire share `pingrip_types::Grasp`.
 //!
 //! ```
 //! use pingrip_planner::Gripper;
@@ -14,11 +14,9 @@
 //! ```
 #![warn(missing_docs)]
 
-mod grasp;
 mod gripper;
 mod merge;
 pub mod steps;
 
-pub use grasp::{from_detail, to_detail};
 pub use gripper::{gripper_from_params, params_from_gripper};
-pub use merge::{Item, Piece, merge_feasible, merged_items, to_grasps, to_grasps_here};
+pub use merge::merge_feasible;

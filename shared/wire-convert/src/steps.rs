@@ -1,5 +1,5 @@
 //! Plan steps: planner form ↔ wire form.
-use pingrip_planner::plan::{PinCommand, PlanStep as Step};
+use pingrip_planner::{PinCommand, PlanStep as Step};
 use pingrip_wire::{MAX_STEP_PINS, PinRef, PinSetting, PlanStep, Pose2};
 
 /// Whether [`to_wire`] takes `s` (checked before a reply slice is loaned).

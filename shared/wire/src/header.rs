@@ -5,7 +5,7 @@ use crate::error::{ErrorResponse, WireError};
 
 /// Version of the wire format. Bump it on **any** layout or meaning change of a type in
 /// this crate; `tests::schema_is_pinned` fails until you do.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// Bit flags in [`WireHeader::flags`].
 pub mod flags {
@@ -21,7 +21,7 @@ pub mod flags {
 pub enum MessageKind {
     /// A job request on `pingrip/jobs` (part bytes + [`JobHeader`](crate::JobHeader)).
     Job = 1,
-    /// A batch of [`GraspDetail`](crate::pipeline::GraspDetail)s on `pingrip/grasp-details`.
+    /// A batch of [`Grasp`](crate::pipeline::Grasp)s on `pingrip/grasps`.
     GraspBatch = 2,
     /// CSR offsets (`[u32]`, one per node + 1) on `pingrip/graph`.
     GraphOffsets = 3,
@@ -41,10 +41,6 @@ pub enum MessageKind {
     StatusQuery = 10,
     /// A status reply (`[ChildStatus]`).
     StatusReply = 11,
-    /// A [`Heartbeat`](crate::Heartbeat) record.
-    Heartbeat = 12,
-    /// A test/diagnostic ping.
-    Ping = 13,
 }
 
 impl MessageKind {
@@ -63,8 +59,6 @@ impl MessageKind {
             9 => GripperState,
             10 => StatusQuery,
             11 => StatusReply,
-            12 => Heartbeat,
-            13 => Ping,
             _ => return None,
         })
     }

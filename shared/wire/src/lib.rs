@@ -4,7 +4,7 @@
 //! `#[repr(C)]`, derives [`ZeroCopySend`](iceoryx2::prelude::ZeroCopySend), carries a stable
 //! `#[type_name("pingrip::...")]` and owns no heap memory. Variable-length data
 //! (part files, grasp batches, graph slices, plans, status tables) travels as
-//! loaned slices (`[u8]`, `[GraspDetail]`, ...) written in place, never serialised.
+//! loaned slices (`[u8]`, `[Grasp]`, ...) written in place, never serialised.
 //!
 //! Every message carries a [`WireHeader`] (directly or inside a bigger header); a
 //! receiver calls [`WireHeader::check`] first and rejects an unknown
@@ -35,10 +35,10 @@ mod text;
 
 pub use error::{ErrorCode, ErrorResponse, WireError};
 pub use graph::GraphNode;
-pub use grasp::{Pose2, ReasonCode};
+pub use grasp::Pose2;
 pub use gripper::{GripperParams, GripperState};
 pub use header::{MessageKind, ReplyHeader, SCHEMA_VERSION, WireHeader, flags};
 pub use job::{JobHeader, PartFormat};
 pub use plan::{MAX_STEP_PINS, PinRef, PinSetting, PlanRequest, PlanStep};
-pub use supervisor::{ChildState, ChildStatus, ExitKind, Heartbeat, StatusQuery};
+pub use supervisor::{ChildState, ChildStatus, ExitKind, StatusQuery};
 pub use text::{ChildName, Message, child_name, message};

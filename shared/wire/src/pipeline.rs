@@ -1,10 +1,11 @@
-//! Messages of the job pipeline: the full grasp (what graph-build needs to rebuild the
-//! in-process graph bit for bit) and the per-job progress and error events. The
+//! Messages of the job pipeline: the grasps (the planner's own [`Grasp`] record, so
+//! graph-build builds the in-process graph bit for bit from what it receives) and the
+//! per-job progress and error events. The
 //! services are in the catalogue (`pingrip_runtime::catalog`) like the others.
 //!
 //! | name | pattern | payload / header |
 //! |---|---|---|
-//! | [`GRASP_DETAILS`] | pub-sub | `[GraspDetail]` / [`WireHeader`] (kind `GraspBatch`) |
+//! | [`GRASPS`] | pub-sub | `[Grasp]` / [`WireHeader`] (kind `GraspBatch`) |
 //! | [`JOB_EVENTS`] | pub-sub | [`JobEvent`] / none |
 //!
 //! Both have a paired event service of the same name (notify
@@ -12,74 +13,17 @@
 use iceoryx2::prelude::ZeroCopySend;
 
 use crate::error::{ErrorResponse, WireError};
-use crate::grasp::ReasonCode;
 use crate::header::{SCHEMA_VERSION, WireHeader};
+pub use pingrip_types::{Feasibility, Grasp, Pin, Reason};
 
-/// Batches of full grasps from the grasp-enum shards.
-pub const GRASP_DETAILS: &str = "pingrip/grasp-details";
+/// Batches of grasps from the grasp-enum shards.
+pub const GRASPS: &str = "pingrip/grasps";
 /// Progress and errors of jobs (accepted, shard done, building, ready, failed).
 pub const JOB_EVENTS: &str = "pingrip/job-events";
 
 /// Raw [`WireHeader::kind`] of a [`JobEvent`] (outside the catalogue's
 /// [`MessageKind`](crate::MessageKind) range).
 pub const JOB_EVENT_KIND: u32 = 100;
-
-/// One pin of a [`GraspDetail`] (same meaning as the planner's `grasp::Pin`).
-#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
-#[repr(C)]
-#[type_name("pingrip::PinDetail")]
-pub struct PinDetail {
-    /// Grid column (prototype normalised).
-    pub q: i32,
-    /// Grid row (prototype normalised).
-    pub r: i32,
-    /// Extension in steps (normalised).
-    pub h: i32,
-    /// Index of the touched part face.
-    pub face: u32,
-    /// Tip centre, object frame of the bottom (grid units).
-    pub centre: [f64; 3],
-    /// Contact point, mesh frame (mm).
-    pub contact: [f64; 3],
-}
-
-/// A grasp with every field of the planner's `Grasp` (bit-exact floats), so the
-/// receiver rebuilds the identical graph. The infeasibility text is reduced to
-/// [`ReasonCode::Other`].
-#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
-#[repr(C)]
-#[type_name("pingrip::GraspDetail")]
-pub struct GraspDetail {
-    /// Bottom support index.
-    pub bottom: u32,
-    /// Index of the work unit (bottom and first pin face) that found it: the shard
-    /// merge key, as the planner's `Grasp::quadruple`.
-    pub quadruple: u32,
-    /// The three pins.
-    pub pins: [PinDetail; 3],
-    /// μ of the face triple.
-    pub mu: [f64; 3],
-    /// Orientation θ0 (rad).
-    pub theta: f64,
-    /// Position x (grid units).
-    pub x: f64,
-    /// Position y (grid units).
-    pub y: f64,
-    /// Jaw separation δ0 (grid units).
-    pub delta: f64,
-    /// Centre of pressure (grid units).
-    pub cop: [f64; 2],
-    /// Jaw separation with the absolute heights (mm).
-    pub jaw_mm: f64,
-    /// Added to the normalised extensions for execution (most clearance).
-    pub height_offset: i32,
-    /// 1 when feasible.
-    pub feasible: u32,
-    /// Why not feasible.
-    pub reason: ReasonCode,
-    /// Zero.
-    pub reserved: u32,
-}
 
 /// Phase of a job (raw `u32` in [`JobEvent::phase`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -177,11 +121,6 @@ mod tests {
 
     #[test]
     fn layouts_are_pinned() {
-        assert_eq!(core::mem::size_of::<PinDetail>(), 64);
-        assert_eq!(
-            core::mem::size_of::<GraspDetail>(),
-            8 + 3 * 64 + 24 + 32 + 16 + 8 + 16
-        );
         assert_eq!(core::mem::size_of::<JobEvent>(), 208);
     }
 

@@ -4,7 +4,7 @@
 //! | name | pattern | payload / header |
 //! |---|---|---|
 //! | [`JOBS`] | pub-sub | `[u8]` / [`JobHeader`](crate::JobHeader) |
-//! | [`GRASP_DETAILS`](crate::pipeline::GRASP_DETAILS) | pub-sub | `[GraspDetail]` / [`WireHeader`](crate::WireHeader) |
+//! | [`GRASPS`](crate::pipeline::GRASPS) | pub-sub | `[Grasp]` / [`WireHeader`](crate::WireHeader) |
 //! | [`JOB_EVENTS`](crate::pipeline::JOB_EVENTS) | pub-sub | `JobEvent` / none |
 //! | [`GRAPH`] | pub-sub | `[u32]` CSR offsets or targets / `WireHeader` |
 //! | [`GRAPH_NODES`] | pub-sub | `[GraphNode]` / `WireHeader` |
@@ -56,7 +56,7 @@ pub fn heartbeat(service: &str, instance: u32) -> String {
 /// All fixed service names (not the per-instance heartbeats), for listings.
 pub const ALL: &[&str] = &[
     JOBS,
-    crate::pipeline::GRASP_DETAILS,
+    crate::pipeline::GRASPS,
     crate::pipeline::JOB_EVENTS,
     GRAPH,
     GRAPH_NODES,

@@ -90,22 +90,3 @@ pub struct StatusQuery {
     /// Service name to filter on; empty for all.
     pub name: ChildName,
 }
-
-/// Heartbeat record of a service instance (for diagnostics publishers; the liveness
-/// contract itself is the heartbeat *event* with a deadline, see
-/// [`services::heartbeat`](crate::services::heartbeat)).
-#[derive(Debug, Clone, Copy, Default, ZeroCopySend)]
-#[repr(C)]
-#[type_name("pingrip::Heartbeat")]
-pub struct Heartbeat {
-    /// Service name.
-    pub name: ChildName,
-    /// Instance index.
-    pub instance: u32,
-    /// Process id.
-    pub pid: u32,
-    /// Heartbeat counter.
-    pub seq: u64,
-    /// Milliseconds since the service started.
-    pub uptime_ms: u64,
-}

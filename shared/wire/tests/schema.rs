@@ -2,13 +2,13 @@
 use core::mem::{align_of, size_of};
 
 use iceoryx2::prelude::ZeroCopySend;
-use pingrip_wire::pipeline::{GraspDetail, JobEvent};
+use pingrip_wire::pipeline::{Grasp, JobEvent};
 use pingrip_wire::*;
 
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 3);
+    assert_eq!(SCHEMA_VERSION, 4);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -31,11 +31,7 @@ fn schema_is_pinned() {
             size_of::<GripperParams>(),
             align_of::<GripperParams>(),
         ),
-        (
-            "GraspDetail",
-            size_of::<GraspDetail>(),
-            align_of::<GraspDetail>(),
-        ),
+        ("Grasp", size_of::<Grasp>(), align_of::<Grasp>()),
         ("JobEvent", size_of::<JobEvent>(), align_of::<JobEvent>()),
         ("GraphNode", size_of::<GraphNode>(), align_of::<GraphNode>()),
         (
@@ -59,7 +55,6 @@ fn schema_is_pinned() {
             size_of::<StatusQuery>(),
             align_of::<StatusQuery>(),
         ),
-        ("Heartbeat", size_of::<Heartbeat>(), align_of::<Heartbeat>()),
     ];
     let expected: &[(&str, usize, usize)] = &[
         ("WireHeader", 40, 8),
@@ -67,7 +62,7 @@ fn schema_is_pinned() {
         ("ErrorResponse", 144, 8),
         ("JobHeader", 160, 8),
         ("GripperParams", 64, 8),
-        ("GraspDetail", 296, 8),
+        ("Grasp", 320, 8),
         ("JobEvent", 208, 8),
         ("GraphNode", 16, 4),
         ("PlanRequest", 24, 8),
@@ -75,7 +70,6 @@ fn schema_is_pinned() {
         ("GripperState", 80, 8),
         ("ChildStatus", 88, 8),
         ("StatusQuery", 48, 8),
-        ("Heartbeat", 72, 8),
     ];
     assert_eq!(layout, expected);
 }
@@ -90,7 +84,7 @@ fn type_names_are_stable() {
     let names = unsafe {
         [
             WireHeader::type_name(),
-            GraspDetail::type_name(),
+            Grasp::type_name(),
             PlanStep::type_name(),
             ChildStatus::type_name(),
         ]
@@ -99,7 +93,7 @@ fn type_names_are_stable() {
         names,
         [
             "pingrip::WireHeader",
-            "pingrip::GraspDetail",
+            "pingrip::Grasp",
             "pingrip::PlanStep",
             "pingrip::ChildStatus"
         ]
@@ -171,9 +165,10 @@ fn seq_marks_last_and_messages_truncate() {
     );
     let long = "é".repeat(300);
     assert_eq!(message(&long).len(), 120);
-    assert_eq!(
-        MessageKind::from_raw(MessageKind::Ping as u32),
-        Some(MessageKind::Ping)
-    );
+    for raw in 1..=11 {
+        let kind = MessageKind::from_raw(raw).expect("kinds 1 to 11 exist");
+        assert_eq!(kind as u32, raw);
+    }
+    assert_eq!(MessageKind::from_raw(12), None);
     assert_eq!(ErrorCode::from_raw(99), ErrorCode::Unknown);
 }

@@ -106,9 +106,7 @@ impl BenchCell {
     pub(crate) fn client(&self) -> Client {
         Client::connect_with(
             &self.cell.iox,
-            pingrip_client::ConnectOptions {
-                grasp_details: false,
-            },
+            pingrip_client::ConnectOptions { grasps: false },
         )
         .expect("connect a client")
     }

@@ -25,18 +25,13 @@ pub(crate) fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Loc
         shard: None,
         ..EnumerateOptions::default()
     };
-    let set = enumerate(&prep, gripper, &opts, false, None);
+    let set = enumerate(&prep, gripper, &opts);
     let enumerate = t.elapsed();
     let grasps = set.grasps.len();
     let t_build = Instant::now();
-    let graph = pingrip_planner::build_graph(
-        &prep,
-        set,
-        gripper,
-        false,
-        pingrip_planner::grasp::budget::Budget::UNLIMITED,
-    )
-    .expect("build the graph");
+    let graph =
+        pingrip_planner::build_graph(&prep, set, gripper, pingrip_planner::Budget::UNLIMITED)
+            .expect("build the graph");
     let (total, build) = (t.elapsed(), t_build.elapsed());
     let t_save = Instant::now();
     let key = persist::artifact_key(&part, gripper, false);

@@ -23,11 +23,11 @@ use std::time::{Duration, Instant};
 
 use pingrip_client::{Cell, CellOptions, Client, JobSpec, binaries_present, pick_endpoints};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_planner::graph::{ManipulationGraph, persist};
-use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::plan::plan_from_path;
+use pingrip_planner::enumerate;
+use pingrip_planner::plan_from_path;
 use pingrip_planner::search::TreeCache;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
+use pingrip_planner::{ManipulationGraph, persist};
 use pingrip_runtime::{catalog, create_node};
 use pingrip_store::JobStore;
 use pingrip_tests::harness::TestDomain;

@@ -6,8 +6,8 @@ use iceoryx2::prelude::*;
 use pingrip_runtime::catalog::{self, Catalog};
 use pingrip_runtime::create_node;
 use pingrip_tests::harness::TestDomain;
-use pingrip_wire::pipeline::GraspDetail;
-use pingrip_wire::{MessageKind, ReasonCode, WireHeader};
+use pingrip_wire::pipeline::{Grasp, Reason};
+use pingrip_wire::{MessageKind, WireHeader};
 
 #[test]
 fn supervisor_creates_and_children_open_every_service() {
@@ -28,7 +28,7 @@ fn supervisor_creates_and_children_open_every_service() {
 fn grasp_batches_travel_as_loaned_slices() {
     let d = TestDomain::new("slices");
     let node = create_node("shard", &d.config).unwrap();
-    let svc = catalog::grasp_details(&node).unwrap();
+    let svc = catalog::grasps(&node).unwrap();
     let publisher = svc
         .publisher_builder()
         .initial_max_slice_len(64)
@@ -40,15 +40,15 @@ fn grasp_batches_travel_as_loaned_slices() {
     *batch.user_header_mut() = WireHeader::new(MessageKind::GraspBatch, 9)
         .with_shard(1, 2)
         .with_seq(0, 1);
-    let batch = batch.write_from_fn(|i| GraspDetail {
-        quadruple: i as u32,
-        feasible: (i % 2) as u32,
-        reason: if i % 2 == 1 {
-            ReasonCode::Feasible
-        } else {
-            ReasonCode::Other
-        },
-        ..GraspDetail::default()
+    let batch = batch.write_from_fn(|i| {
+        let mut g = Grasp {
+            quadruple: i as u32,
+            ..Grasp::default()
+        };
+        if i % 2 == 0 {
+            g.feasibility.reason = Reason::PinHitsPart { pin: 3 };
+        }
+        g
     });
     batch.send().unwrap();
     let sample = subscriber.receive().unwrap().expect("a batch");
@@ -56,5 +56,10 @@ fn grasp_batches_travel_as_loaned_slices() {
     assert!(sample.user_header().is_last());
     assert_eq!(sample.payload().len(), 100);
     assert_eq!(sample.payload()[99].quadruple, 99);
-    assert_eq!(sample.payload()[99].feasible, 1);
+    assert!(sample.payload()[99].feasible());
+    // The reason, with its values, travels too: online clients see why.
+    assert_eq!(
+        sample.payload()[98].feasibility.reason,
+        Reason::PinHitsPart { pin: 3 }
+    );
 }

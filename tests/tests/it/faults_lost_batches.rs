@@ -6,7 +6,7 @@ use iceoryx2::prelude::*;
 use pingrip_client::{Client, new_job_id};
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
 use pingrip_graph_build::GraphBuildConfig;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 use pingrip_runtime::{Shutdown, catalog, create_node};
 use pingrip_store::{JobMeta, JobStore};
@@ -14,7 +14,6 @@ use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
 use pingrip_tests::pipeline::{in_process_service, reference};
 use pingrip_wire::{MessageKind, WireHeader};
-use pingrip_wire_convert::to_detail;
 
 #[test]
 fn missing_batches_are_completed_from_the_store() {
@@ -31,7 +30,7 @@ fn missing_batches_are_completed_from_the_store() {
 
     let mut client = Client::connect(&domain.config).expect("client");
     let node = create_node("lossy-shards", &domain.config).expect("node");
-    let details = catalog::grasp_details(&node).expect("grasp-details");
+    let details = catalog::grasps(&node).expect("grasps");
     let publisher = details
         .publisher_builder()
         .initial_max_slice_len(8192)
@@ -61,7 +60,7 @@ fn missing_batches_are_completed_from_the_store() {
                 shard: Some((s, 2)),
                 ..EnumerateOptions::default()
             };
-            let set = enumerate(&prep, &g, &opts, false, None);
+            let set = enumerate(&prep, &g, &opts);
             store
                 .write_shard(job, s, 2, &set.grasps)
                 .expect("write a shard");
@@ -78,10 +77,7 @@ fn missing_batches_are_completed_from_the_store() {
         *sample.user_header_mut() = WireHeader::new(MessageKind::GraspBatch, job)
             .with_shard(shard, 2)
             .with_seq(seq, total);
-        sample
-            .write_from_fn(|i| to_detail(&grasps[i]))
-            .send()
-            .expect("send");
+        sample.write_from_slice(grasps).send().expect("send");
     }
 
     let got = client.wait_graph(job, DEADLINE, |_| {}).expect("the graph");

@@ -28,9 +28,6 @@ fn services_run_in_process_threads() {
     let gb_service = service("graph-build", 0, 1);
     let mut gb = GraphBuildConfig::with_data_dir(&data);
     gb.keep_jobs = 1;
-    // Every job merged and built on the build thread, as a large one is (the other
-    // pipeline tests merge on the loop, the last batch straight from its sample).
-    gb.loop_merge_max = 0;
     let s = shutdown.clone();
     threads.push(std::thread::spawn(move || {
         pingrip_graph_build::run(&gb_service, gb, &s)

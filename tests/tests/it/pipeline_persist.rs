@@ -31,11 +31,7 @@ fn with_services(
     });
     if graph {
         let gb_service = in_process_service(&domain, "graph-build", 0, 1);
-        let mut gb = GraphBuildConfig::with_data_dir(&data);
-        // Merged on the loop, built on the build thread: the other pipeline tests build
-        // their small jobs on the loop, in place (`pipeline_in_process` merges on the
-        // build thread too).
-        gb.loop_build_max = 0;
+        let gb = GraphBuildConfig::with_data_dir(&data);
         let s = shutdown.clone();
         threads.push(std::thread::spawn(move || {
             pingrip_graph_build::run(&gb_service, gb, &s)
@@ -47,7 +43,7 @@ fn with_services(
             // graph-build must get the batches: a shard published before it subscribed
             // is only read from its file, which then comes first (by design).
             let node = create_node("persist-test", &domain.config).expect("node");
-            let details = catalog::grasp_details(&node).expect("grasp-details");
+            let details = catalog::grasps(&node).expect("grasps");
             poll_until(DEADLINE, "graph-build and the client subscribed", || {
                 (details.dynamic_config().number_of_subscribers() >= 2).then_some(())
             });

@@ -38,13 +38,8 @@ fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
         .to_config()
         .context("the deployment's iceoryx2 settings")?;
     // No command here shows single grasps: the batches stay with graph-build.
-    Client::connect_with(
-        &iox,
-        ConnectOptions {
-            grasp_details: false,
-        },
-    )
-    .map_err(|e| anyhow::anyhow!("connecting to the cell of {}: {e}", cell.path.display()))
+    Client::connect_with(&iox, ConnectOptions { grasps: false })
+        .map_err(|e| anyhow::anyhow!("connecting to the cell of {}: {e}", cell.path.display()))
 }
 
 /// `pingrip up`: the supervisor in the foreground (this process becomes it).

@@ -6,7 +6,7 @@ use std::io::Write;
 
 use anyhow::{anyhow, bail};
 use pingrip_planner::Objective;
-use pingrip_planner::plan::check_limits;
+use pingrip_planner::check_limits;
 use pingrip_planner::search::{components, reachable_from};
 
 use crate::cli::PlanArgs;

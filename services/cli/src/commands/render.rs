@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use pingrip_geometry::Part;
-use pingrip_planner::graph::nodes::ics_input;
+use pingrip_planner::Reason;
+use pingrip_planner::ics_input;
 use pingrip_planner::{Grasp, Objective, PreparedPart};
 use pingrip_render::{GraspScene, grasp_svg, ics_svg, plan_frames, svg_to_png};
 
@@ -102,9 +103,9 @@ fn grasp(args: &RenderGraspArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let p = scene
         .pins
         .map(|p| format!("(q {}, r {}, h {})", p.q, p.r, p.h));
-    let verdict = match &c.grasp.feasibility.reason {
-        None => "feasible".to_owned(),
-        Some(r) => format!("not feasible: {r}"),
+    let verdict = match c.grasp.feasibility.reason {
+        Reason::Feasible => "feasible".to_owned(),
+        r => format!("not feasible: {r}"),
     };
     writeln!(
         out,

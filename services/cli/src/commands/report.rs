@@ -9,8 +9,8 @@ use std::io::Write;
 use std::time::Instant;
 
 use anyhow::Context;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::nodes::ics_input;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::ics_input;
 use pingrip_planner::search::components;
 use pingrip_planner::{Objective, PreparedPart, build_graph};
 use pingrip_render::{GraspScene, grasp_svg, ics_svg, plan_frames};
@@ -56,7 +56,7 @@ pub fn run(args: &ReportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let set = run.set;
     let shown: Vec<usize> = {
         let pool: Vec<usize> = (0..set.grasps.len())
-            .filter(|&i| args.paper || set.grasps[i].feasibility.feasible)
+            .filter(|&i| args.paper || set.grasps[i].feasible())
             .collect();
         let pool = if pool.is_empty() {
             (0..set.grasps.len()).collect()
@@ -85,7 +85,7 @@ pub fn run(args: &ReportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     });
 
     let t = Instant::now();
-    let graph = build_graph(&prep, set, g, args.paper, args.limits.budget());
+    let graph = build_graph(&prep, set, g, args.limits.budget());
     let graph_time = t.elapsed();
 
     let mut html = String::new();

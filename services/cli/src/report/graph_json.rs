@@ -6,7 +6,7 @@
 //! which differs from its `pingrip grasps` id when infeasible grasps were left out.
 //! Fields may be added, never renamed.
 
-use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::ManipulationGraph;
 use serde::Serialize;
 use serde::ser::Serializer;
 

@@ -3,7 +3,7 @@
 use std::io::{self, Write};
 use std::time::Duration;
 
-use pingrip_planner::graph::persist::Provenance;
+use pingrip_planner::persist::Provenance;
 
 use super::table::{write_cell, write_part};
 use crate::graph_source::GraphRun;

@@ -9,8 +9,8 @@
 
 use std::io::{self, Write};
 
-use pingrip_planner::grasp::{BottomSummary, Rejections};
 use pingrip_planner::rank::Scores;
+use pingrip_planner::{BottomSummary, Rejections};
 use pingrip_planner::{Grasp, GraspSet, Gripper};
 use serde::Serialize;
 use serde::ser::Serializer;
@@ -72,7 +72,7 @@ pub struct SummaryJson {
     pub per_bottom: Vec<BottomJson>,
     /// `null`, or which limit ended the run early and how much of it was done (the
     /// grasps and counts are then those of the finished work units).
-    pub partial: Option<pingrip_planner::grasp::budget::Partial>,
+    pub partial: Option<pingrip_planner::Partial>,
 }
 
 /// Counts of one bottom support.
@@ -232,8 +232,8 @@ impl GraspJson {
                 y: g.y * pitch,
                 theta: g.theta,
             },
-            feasible: g.feasibility.feasible,
-            infeasible_reason: g.feasibility.reason.clone(),
+            feasible: g.feasible(),
+            infeasible_reason: (!g.feasible()).then(|| g.feasibility.reason.to_string()),
             execution: ExecutionJson {
                 height_offset: g.feasibility.height_offset,
                 jaw: g.feasibility.jaw_mm,

@@ -5,7 +5,7 @@
 //! [x mm, y mm, θ rad], `seconds`) and `seconds`. Extra fields: `part`,
 //! `nodes` (the node path) and `violation` (the limit check's message, or `null`).
 
-use pingrip_planner::plan::{Plan, PlanStep};
+use pingrip_planner::{Plan, PlanStep};
 use serde::Serialize;
 
 /// The schema name and version.

@@ -3,8 +3,8 @@
 use std::io::{self, Write};
 
 use pingrip_planner::Gripper;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::plan::{LimitError, Plan};
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::{LimitError, Plan};
 
 use super::columns::mm;
 use crate::node_spec::node_label;

@@ -5,8 +5,8 @@ use std::io::{self, Write};
 use std::time::Duration;
 
 use pingrip_geometry::{Part, Repairs};
+use pingrip_planner::Estimate;
 use pingrip_planner::GraspSet;
-use pingrip_planner::grasp::estimate::Estimate;
 
 use crate::enumeration::estimate_line;
 
@@ -163,7 +163,7 @@ fn write_table(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
             ]
         })
         .collect();
-    let sum = |f: &dyn Fn(&pingrip_planner::grasp::BottomSummary) -> u64| -> String {
+    let sum = |f: &dyn Fn(&pingrip_planner::BottomSummary) -> u64| -> String {
         s.set.per_bottom.iter().map(f).sum::<u64>().to_string()
     };
     let total = [
@@ -225,8 +225,10 @@ fn write_diagnostics(out: &mut dyn Write, s: &Summary<'_>) -> io::Result<()> {
                 .grasps
                 .iter()
                 .find(|x| x.bottom == b.bottom)
-                .and_then(|x| x.feasibility.reason.as_deref())
-                .unwrap_or("unknown");
+                .map_or_else(
+                    || "unknown".to_owned(),
+                    |x| x.feasibility.reason.to_string(),
+                );
             writeln!(
                 out,
                 "bottom {}: {} grasps, none physically feasible (first: {first})",

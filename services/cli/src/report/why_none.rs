@@ -1,7 +1,7 @@
 //! Why a bottom support has no grasp, in words, from the planner's rejection counts.
 
 use pingrip_planner::Gripper;
-use pingrip_planner::grasp::{BottomSummary, Rejections};
+use pingrip_planner::{BottomSummary, Rejections};
 
 /// The headline reason and the detailed counts for a bottom with no Lemma-1 grasp.
 pub fn why_no_grasp(b: &BottomSummary, g: &Gripper) -> String {

@@ -6,29 +6,27 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::nodes::NodeSet;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::NodeSet;
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
 };
 use pingrip_store::{JobStore, StoredJob};
-use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JobEvent, JobPhase};
+use pingrip_wire::pipeline::{GRASPS, Grasp, JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{ErrorCode, ErrorResponse, GraphNode, MessageKind, WireHeader};
-use pingrip_wire_convert::{from_detail, merged_items, to_grasps};
 use tracing::{debug, error, info, warn};
 
 use crate::GraphBuildConfig;
 use crate::collect::{Added, JobShards};
 
-mod in_place;
 mod publish;
 mod work;
 
 use publish::Edges;
 
-use work::{Built, Grasps, Merged, build_graph, pieces_of, prune_jobs, save_graph};
+use work::{Built, Merged, build_graph, prune_jobs, save_graph};
 
 /// The graph-build service (see the crate docs).
 #[derive(Debug)]
@@ -36,11 +34,7 @@ pub struct GraphBuild {
     store: JobStore,
     /// Finished jobs kept in the store ([`GraphBuildConfig::keep_jobs`]).
     keep_jobs: usize,
-    /// [`GraphBuildConfig::loop_merge_max`].
-    loop_merge_max: usize,
-    /// [`GraphBuildConfig::loop_build_max`].
-    loop_build_max: usize,
-    batches: Subscriber<Ipc, [GraspDetail], WireHeader>,
+    batches: Subscriber<Ipc, [Grasp], WireHeader>,
     graph: Publisher<Ipc, [u32], WireHeader>,
     graph_wake: Notifier<Ipc>,
     nodes: Publisher<Ipc, [GraphNode], WireHeader>,
@@ -83,10 +77,10 @@ impl Handler for GraphBuild {
     fn setup(cfg: GraphBuildConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let node = setup.node();
         let store = JobStore::open(&cfg.common.data_dir)?;
-        let batches = catalog::grasp_details(node)?
+        let batches = catalog::grasps(node)?
             .subscriber_builder()
             .create()
-            .map_err(iox_err("create grasp-details subscriber"))?;
+            .map_err(iox_err("create grasps subscriber"))?;
         let graph = catalog::graph(node)?
             .publisher_builder()
             .initial_max_slice_len(4096)
@@ -99,7 +93,7 @@ impl Handler for GraphBuild {
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
             .create()
             .map_err(iox_err("create graph-nodes publisher"))?;
-        setup.wake_on(GRASP_DETAILS)?;
+        setup.wake_on(GRASPS)?;
         let config = setup.config();
         let mut me = Self {
             graph_wake: setup.notifier(names::GRAPH)?,
@@ -113,8 +107,6 @@ impl Handler for GraphBuild {
             ),
             store,
             keep_jobs: cfg.keep_jobs,
-            loop_merge_max: cfg.loop_merge_max,
-            loop_build_max: cfg.loop_build_max,
             batches,
             graph,
             nodes,
@@ -162,19 +154,18 @@ impl Handler for GraphBuild {
                 continue;
             }
             let job = h.job_id;
-            if self.jobs.get(&job).is_some_and(|(s, _)| s.done()) {
-                // The job's last batch: merged straight from shared memory, so its grasps
-                // are converted once, into the merged list.
-                self.merge(job, Some((h.shard, h.seq, sample.payload())));
-            } else if let Some((shards, _)) = self.jobs.get_mut(&job) {
-                // Only feasible grasps enter the graph: convert just those.
+            if let Some((shards, _)) = self.jobs.get_mut(&job) {
+                // Only feasible grasps enter the graph: copy just those out of the sample.
                 let grasps = sample
                     .payload()
                     .iter()
-                    .filter(|d| d.feasible != 0)
-                    .map(from_detail)
+                    .filter(|g| g.feasible())
+                    .copied()
                     .collect();
                 shards.fill(h.shard, h.seq, grasps);
+                if shards.done() {
+                    self.merge(job);
+                }
             }
         }
         if self.swept.elapsed() >= SWEEP_PERIOD {
@@ -294,7 +285,7 @@ impl GraphBuild {
                     self.jobs.insert(job, (shards, Instant::now()));
                     self.stored.insert(job, stored);
                     if self.jobs.get(&job).is_some_and(|(s, _)| s.done()) {
-                        self.merge(job, None);
+                        self.merge(job);
                     }
                 }
                 Err(e) => warn!(job, error = %e, "cannot resume a stored job"),
@@ -330,7 +321,7 @@ impl GraphBuild {
             }
         }
         for job in done {
-            self.merge(job, None);
+            self.merge(job);
         }
     }
 
@@ -427,70 +418,22 @@ impl GraphBuild {
             self.events.send(ev);
         }
         if added == Added::Gap && shards.done() {
-            self.merge(job, None);
+            self.merge(job);
         }
         Some(added)
     }
 
-    /// Merges the feasible grasps of a job whose shards are all in and makes it due:
-    /// here, when its pieces hold at most [`GraphBuildConfig::loop_merge_max`] grasps,
-    /// else on the worker. A job merged here whose graph is small enough
-    /// ([`GraphBuildConfig::loop_build_max`]) is built and published here at once, from
-    /// its grasps in place ([`GraphBuild::build_here`]). `last` is the batch that
-    /// completed the job, still in its sample: (shard, seq, records), in place of its
-    /// placeholder.
-    fn merge(&mut self, job: u64, last: Option<(u32, u32, &[GraspDetail])>) {
+    /// Hands the shards of a job whose shards are all in to the build (the worker
+    /// merges them into the unsharded order) and makes it due.
+    fn merge(&mut self, job: u64) {
         let Some((shards, _)) = self.jobs.remove(&job) else {
             return;
-        };
-        let at = Instant::now();
-        let shard_count = shards.shard_count;
-        let mut owned = shards.take();
-        let size = owned.iter().flatten().map(Vec::len).sum::<usize>()
-            + last.map_or(0, |(_, _, r)| r.len());
-        let grasps = if size <= self.loop_merge_max {
-            let items = merged_items(&pieces_of(&owned, last));
-            if self
-                .stored
-                .get(&job)
-                .is_some_and(|s| self.builds_here(s, items.len()))
-                && let Some(stored) = self.stored.remove(&job)
-            {
-                debug!(
-                    job,
-                    grasps = items.len(),
-                    us = at.elapsed().as_micros() as u64,
-                    "shards ordered"
-                );
-                return self.build_here(job, shard_count, &items, &stored);
-            }
-            let grasps = to_grasps(&items);
-            debug!(
-                job,
-                grasps = grasps.len(),
-                us = at.elapsed().as_micros() as u64,
-                "shards merged"
-            );
-            Grasps::Merged(grasps)
-        } else {
-            if let Some((shard, seq, records)) = last
-                && let Some(p) = owned
-                    .get_mut(shard as usize)
-                    .and_then(|s| s.get_mut(seq as usize))
-            {
-                *p = records
-                    .iter()
-                    .filter(|d| d.feasible != 0)
-                    .map(from_detail)
-                    .collect();
-            }
-            Grasps::Pieces(owned)
         };
         self.merged.insert(
             job,
             Merged {
-                grasps,
-                shard_count,
+                shard_count: shards.shard_count,
+                shards: shards.take(),
                 stored: self.stored.remove(&job),
             },
         );

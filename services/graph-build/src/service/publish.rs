@@ -2,9 +2,9 @@
 //! `pingrip/graph-nodes`, written in place in their loaned samples, then the wake-ups.
 use std::mem::MaybeUninit;
 
-use pingrip_planner::graph::concat::EdgeRows;
-use pingrip_planner::graph::csr::Csr;
-use pingrip_planner::graph::nodes::NodeSet;
+use pingrip_planner::Csr;
+use pingrip_planner::NodeSet;
+use pingrip_planner::twins::EdgeRows;
 use pingrip_wire::{GraphNode, MessageKind, WireHeader};
 use tracing::debug;
 

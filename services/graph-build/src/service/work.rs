@@ -2,64 +2,33 @@
 //! merged grasps (or load it), save its artifact, prune the store.
 use std::time::Instant;
 
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::persist;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::persist;
 use pingrip_planner::{Grasp, PreparedPart};
 use pingrip_store::{JobStore, StoredJob};
-use pingrip_wire::pipeline::GraspDetail;
-use pingrip_wire_convert::{Piece, merge_feasible};
+use pingrip_wire_convert::merge_feasible;
 use tracing::{debug, warn};
 
-/// The feasible grasps of a job's shards, merged in the unsharded order.
+/// A job whose shards are all in: their feasible grasps, batch by batch, for the worker
+/// to merge into the unsharded order and build.
 #[derive(Debug)]
 pub(super) struct Merged {
-    pub(super) grasps: Grasps,
+    /// Per shard, its batches' feasible grasps in order.
+    pub(super) shards: Vec<Vec<Vec<Grasp>>>,
     pub(super) shard_count: u32,
     /// The job as read from the store, if it was (else the build reads it).
     pub(super) stored: Option<StoredJob>,
 }
 
-/// The feasible grasps of a job whose shards are all in.
-#[derive(Debug)]
-pub(super) enum Grasps {
-    /// Merged on the loop thread (a job of at most
-    /// [`GraphBuildConfig::loop_merge_max`] grasps).
-    Merged(Vec<Grasp>),
-    /// The shards' pieces, for the worker to merge (a larger job: merged on the loop,
-    /// it would hold up the heartbeat).
-    Pieces(Vec<Vec<Vec<Grasp>>>),
-}
-
-impl Grasps {
-    fn merged(self) -> Vec<Grasp> {
-        match self {
-            Grasps::Merged(g) => g,
-            Grasps::Pieces(shards) => merge_feasible(&pieces_of(&shards, None)),
-        }
+impl Merged {
+    fn grasps(&self) -> Vec<Grasp> {
+        let pieces: Vec<Vec<&[Grasp]>> = self
+            .shards
+            .iter()
+            .map(|s| s.iter().map(Vec::as_slice).collect())
+            .collect();
+        merge_feasible(&pieces)
     }
-}
-
-/// The merge's view of a job's shards; `last` = (shard, seq, records) stands for the
-/// placeholder of the batch that completed the job, still in its sample.
-pub(super) fn pieces_of<'a>(
-    shards: &'a [Vec<Vec<Grasp>>],
-    last: Option<(u32, u32, &'a [GraspDetail])>,
-) -> Vec<Vec<Piece<'a>>> {
-    shards
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            s.iter()
-                .enumerate()
-                .map(|(k, p)| match last {
-                    Some((shard, seq, records)) if shard as usize == i && seq as usize == k => {
-                        Piece::Wire(records)
-                    }
-                    _ => Piece::Grasps(p),
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// A graph the worker built (to publish, then save) or loaded from its artifact (built
@@ -81,20 +50,14 @@ pub(super) fn build_graph(
     merged: Option<Merged>,
 ) -> Result<Built, String> {
     let started = Instant::now();
-    let (merged, stored) = match merged {
-        Some(Merged {
-            grasps,
-            stored: Some(stored),
-            ..
-        }) => (Some(grasps.merged()), stored),
-        m => (
-            m.map(|m| m.grasps.merged()),
-            store.read_job(job).map_err(|e| e.to_string())?,
-        ),
+    let grasps = merged.as_ref().map(Merged::grasps);
+    let stored = match merged.and_then(|m| m.stored) {
+        Some(stored) => stored,
+        None => store.read_job(job).map_err(|e| e.to_string())?,
     };
     let read_us = started.elapsed().as_micros() as u64;
     let gripper = &stored.meta.gripper;
-    let Some(grasps) = merged else {
+    let Some(grasps) = grasps else {
         return Ok(Built {
             graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
             unsaved: None,

@@ -12,7 +12,7 @@ use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::*;
 use pingrip_planner::Gripper;
 use pingrip_runtime::{Ipc, catalog, create_node, iox_err};
-use pingrip_wire::pipeline::{GRASP_DETAILS, GraspDetail, JOB_EVENTS, JobEvent, JobPhase};
+use pingrip_wire::pipeline::{GRASPS, Grasp, JOB_EVENTS, JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ChildStatus, GraphNode, GripperState, JobHeader, MessageKind, PartFormat, PlanRequest,
@@ -52,9 +52,9 @@ pub struct JobResult {
     /// The job id (= graph id).
     pub job: u64,
     /// Every grasp the shards published, in the unsharded order.
-    pub grasps: Vec<GraspDetail>,
+    pub grasps: Vec<Grasp>,
     /// Whether every batch of every shard arrived (else `grasps` is partial; always
-    /// false for a client connected without [`ConnectOptions::grasp_details`]).
+    /// false for a client connected without [`ConnectOptions::grasps`]).
     pub grasps_complete: bool,
     /// Number of grasps the shards reported (their `ShardDone` events), received or not.
     pub grasp_count: u64,
@@ -85,21 +85,19 @@ pub struct ConnectOptions {
     /// Receive every grasp batch of a job ([`JobResult::grasps`]). The batches of the
     /// tetrahedron are ≈ 2 MB: a client that only needs the graph (the demo, plan
     /// and execute) leaves them to graph-build and spares the cell the copy.
-    pub grasp_details: bool,
+    pub grasps: bool,
 }
 
 impl Default for ConnectOptions {
     fn default() -> Self {
-        Self {
-            grasp_details: true,
-        }
+        Self { grasps: true }
     }
 }
 
 #[derive(Debug, Default)]
 struct Collected {
     events: Vec<JobEvent>,
-    batches: BTreeMap<(u32, u32), Vec<GraspDetail>>,
+    batches: BTreeMap<(u32, u32), Vec<Grasp>>,
     batch_totals: BTreeMap<u32, u32>,
     shard_count: u32,
     offsets: Option<Received<u32>>,
@@ -107,7 +105,7 @@ struct Collected {
     nodes: Option<Received<GraphNode>>,
 }
 
-type DetailsSubscriber = Subscriber<Ipc, [GraspDetail], WireHeader>;
+type GraspsSubscriber = Subscriber<Ipc, [Grasp], WireHeader>;
 
 /// A connection to a cell's services. Not `Send` (iceoryx2 ports).
 #[derive(Debug)]
@@ -118,8 +116,8 @@ pub struct Client {
     jobs_wake: Notifier<Ipc>,
     events: Subscriber<Ipc, JobEvent, ()>,
     events_wake: Listener<Ipc>,
-    /// `None` without [`ConnectOptions::grasp_details`].
-    details: Option<(DetailsSubscriber, Listener<Ipc>)>,
+    /// `None` without [`ConnectOptions::grasps`].
+    details: Option<(GraspsSubscriber, Listener<Ipc>)>,
     graph: Subscriber<Ipc, [u32], WireHeader>,
     graph_nodes: Subscriber<Ipc, [GraphNode], WireHeader>,
     /// Graph and node samples held in results and collected jobs.
@@ -199,13 +197,13 @@ impl Client {
             .buffer_size(catalog::JOB_EVENTS_BUFFER)
             .create()
             .map_err(iox_err("create job-events subscriber"))?;
-        let details = if opts.grasp_details {
-            let sub = catalog::grasp_details(&node)?
+        let details = if opts.grasps {
+            let sub = catalog::grasps(&node)?
                 .subscriber_builder()
-                .buffer_size(catalog::GRASP_DETAILS_BUFFER)
+                .buffer_size(catalog::GRASPS_BUFFER)
                 .create()
-                .map_err(iox_err("create grasp-details subscriber"))?;
-            Some((sub, listener(&node, GRASP_DETAILS)?))
+                .map_err(iox_err("create grasps subscriber"))?;
+            Some((sub, listener(&node, GRASPS)?))
         } else {
             None
         };
@@ -497,7 +495,7 @@ fn assemble(job: u64, c: Collected) -> JobResult {
             done.insert(e.wire.shard, u64::from(e.count));
         }
     }
-    let mut grasps: Vec<GraspDetail> = c.batches.into_values().flatten().collect();
+    let mut grasps: Vec<Grasp> = c.batches.into_values().flatten().collect();
     grasps.sort_by_key(|g| g.quadruple);
     JobResult {
         job,

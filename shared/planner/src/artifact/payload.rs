@@ -30,7 +30,7 @@ pub trait Payload: Sized {
 ///
 /// ```
 /// use pingrip_planner::artifact::{ArtifactKey, load_payload, save_payload};
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 ///
 /// let path = std::env::temp_dir().join(format!("pingrip-payload-doc-{}", std::process::id()));
 /// let key = ArtifactKey { part_hash: 1, gripper_hash: 2, algorithm_version: 3 };

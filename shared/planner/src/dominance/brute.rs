@@ -11,7 +11,7 @@
 /// If either slice has more than `u32::MAX` elements (indices are reported as `u32`).
 ///
 /// ```
-/// use pingrip_planner::dominance::dominance_pairs_brute;
+/// use pingrip_planner::twins::dominance_pairs_brute;
 ///
 /// let mut out = Vec::new();
 /// dominance_pairs_brute(&[[2.0, 2.0, 2.0]], &[[2.0, 2.0, 2.0], [3.0, 0.0, 0.0]], &mut out);

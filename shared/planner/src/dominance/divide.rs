@@ -36,7 +36,7 @@ fn brute_is_faster(n: usize, m: usize) -> bool {
 /// If `points.len() + thresholds.len() > 2^31 - 1`.
 ///
 /// ```
-/// use pingrip_planner::dominance::dominance_pairs;
+/// use pingrip_planner::twins::dominance_pairs;
 ///
 /// // A pose on an edge of a triangle is inside it: ties count.
 /// let mut out = vec![(7, 7)];

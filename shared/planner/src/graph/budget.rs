@@ -163,7 +163,7 @@ mod tests {
             ..Gripper::default()
         };
         let prep = PreparedPart::new(&part, &g);
-        let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+        let set = enumerate(&prep, &g, &EnumerateOptions::paper());
         (prep, g, set.grasps)
     }
 

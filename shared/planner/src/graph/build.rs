@@ -10,10 +10,10 @@ use super::budget::{GraphBuildError, GraphMeter};
 use super::concat::EdgeRows;
 use super::csr::{Csr, CsrError};
 use super::hits::{Hit, rows_from_hits};
-use super::input::GraphGrasp;
 use super::nodes::{Layer, NodeSet, node_pose};
 use super::rows::RowBlock;
 use crate::dominance::dominance_pairs;
+use crate::grasp::Grasp;
 use crate::grasp::budget::Budget;
 use crate::ics::sinusoid::RANGE_EPS;
 use crate::ics::{Ics, POSE_EPS};
@@ -99,8 +99,8 @@ struct Scratch {
 }
 
 /// What the edges of one point layer need.
-struct GraphInput<'a, G> {
-    grasps: &'a [G],
+struct GraphInput<'a> {
+    grasps: &'a [Grasp],
     regions: &'a [Ics],
     nodes: &'a NodeSet,
 }
@@ -115,18 +115,13 @@ struct GraphInput<'a, G> {
 /// thresholds the grasps of the family at their prototype placement, and every
 /// dominance pair ((g, Δ), g′) stands for the block of node pairs (σ, σ − Δ) that fit
 /// the plate: the dominance works on O(grasps·K²) items whatever the number of nodes.
-fn layer_family_edges<G: GraphGrasp>(
-    input: &GraphInput<'_, G>,
-    a: &Layer,
-    family: &Family<'_>,
-    sc: &mut Scratch,
-) {
+fn layer_family_edges(input: &GraphInput<'_>, a: &Layer, family: &Family<'_>, sc: &mut Scratch) {
     let GraphInput {
         grasps,
         regions,
         nodes,
     } = *input;
-    let theta = grasps[a.grasps[0] as usize].theta();
+    let theta = grasps[a.grasps[0] as usize].theta;
     let dir = {
         let (s, c) = theta.sin_cos();
         [c, s]
@@ -156,7 +151,7 @@ fn layer_family_edges<G: GraphGrasp>(
         if nodes.of_grasp(g).is_empty() {
             continue;
         }
-        let (gx, gy) = (grasps[g as usize].x(), grasps[g as usize].y());
+        let (gx, gy) = (grasps[g as usize].x, grasps[g as usize].y);
         for dr in -(k - 1)..k {
             let Some((q0, q1)) = shift_window(gx, gy + dr as f64, &normals, lo, k) else {
                 continue;
@@ -226,8 +221,8 @@ fn shift_window(
 }
 
 /// The rows of every node of layer `a`: its edges to the layers of its bottom.
-fn layer_rows<G: GraphGrasp>(
-    input: &GraphInput<'_, G>,
+fn layer_rows(
+    input: &GraphInput<'_>,
     fams: &[Family<'_>],
     a: &Layer,
     sc: &mut Scratch,
@@ -248,20 +243,13 @@ fn layer_rows<G: GraphGrasp>(
 type FamilyKey = (u32, [u32; 3]);
 
 /// Layers grouped by bottom and face triple, with their region grasps.
-fn families<'a, G: GraphGrasp>(
-    grasps: &[G],
-    regions: &[Ics],
-    nodes: &'a NodeSet,
-) -> Vec<Family<'a>> {
+fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Family<'a>> {
     let mut keyed: Vec<(FamilyKey, &Layer)> = nodes
         .layers
         .iter()
         .map(|l| {
             (
-                (
-                    l.bottom,
-                    grasps[l.grasps[0] as usize].cells().map(|p| p.face),
-                ),
+                (l.bottom, grasps[l.grasps[0] as usize].pins.map(|p| p.face)),
                 l,
             )
         })
@@ -294,8 +282,8 @@ fn families<'a, G: GraphGrasp>(
 /// Every edge of the graph, in parallel over point layers: each layer's canonical rows,
 /// laid out in node order ([`EdgeRows`]: concatenated into the caller's buffer or into
 /// the graph's CSR).
-pub fn build_rows<G: GraphGrasp>(
-    grasps: &[G],
+pub fn build_rows(
+    grasps: &[Grasp],
     regions: &[Ics],
     nodes: &NodeSet,
     meter: &GraphMeter,
@@ -332,11 +320,7 @@ pub fn build_rows<G: GraphGrasp>(
 }
 
 /// Every edge of the graph, in parallel over point layers; deterministic CSR.
-pub fn build_edges<G: GraphGrasp>(
-    grasps: &[G],
-    regions: &[Ics],
-    nodes: &NodeSet,
-) -> Result<Csr, CsrError> {
+pub fn build_edges(grasps: &[Grasp], regions: &[Ics], nodes: &NodeSet) -> Result<Csr, CsrError> {
     let unlimited = GraphMeter::new(Budget::UNLIMITED);
     match build_rows(grasps, regions, nodes, &unlimited) {
         Ok(rows) => Ok(rows.into_csr()),
@@ -347,8 +331,8 @@ pub fn build_edges<G: GraphGrasp>(
 
 /// The brute-force reference: every ordered node pair of a bottom, tested with
 /// [`Ics::contains_pose`] on the shifted region. O(V²); for tests at small K.
-pub fn build_edges_brute<G: GraphGrasp>(
-    grasps: &[G],
+pub fn build_edges_brute(
+    grasps: &[Grasp],
     regions: &[Ics],
     nodes: &NodeSet,
 ) -> Result<Csr, CsrError> {
@@ -362,7 +346,7 @@ pub fn build_edges_brute<G: GraphGrasp>(
             let mut out = Vec::new();
             for s in 0..n {
                 let sn = nodes.nodes[s as usize];
-                if s == t || grasps[sn.grasp as usize].bottom() != g.bottom() {
+                if s == t || grasps[sn.grasp as usize].bottom != g.bottom {
                     continue;
                 }
                 let [x, y, th] = node_pose(grasps, &sn);

@@ -157,14 +157,14 @@ impl Csr {
     /// not canonical, [`CsrError::TooManyEdges`] beyond `u32::MAX` edges.
     ///
     /// ```
-    /// use pingrip_planner::graph::{csr::Csr, rows::RowBlock};
+    /// use pingrip_planner::{Csr, twins::RowBlock};
     /// let blocks = [
     ///     RowBlock::from_local_edges(vec![2], &[(0, 0), (0, 1)]),
     ///     RowBlock::from_local_edges(vec![0], &[(0, 2)]),
     /// ];
     /// let g = Csr::from_row_blocks(3, &blocks)?;
     /// assert_eq!(g, Csr::from_edges(3, &mut vec![(2, 0), (2, 1), (0, 2)])?);
-    /// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+    /// # Ok::<(), pingrip_planner::CsrError>(())
     /// ```
     pub fn from_row_blocks(nodes: u32, blocks: &[RowBlock]) -> Result<Self, CsrError> {
         blocks.par_iter().try_for_each(|b| b.check(nodes))?;

@@ -6,14 +6,14 @@
 //! they were built: sequentially, in parallel, or loaded from disk.
 //!
 //! ```
-//! use pingrip_planner::graph::csr::Csr;
+//! use pingrip_planner::Csr;
 //!
 //! let mut edges = vec![(0, 2), (0, 1), (2, 0), (0, 1)];
 //! let g = Csr::from_edges(3, &mut edges)?;
 //! assert_eq!(g.neighbors(0), &[1, 2]);
 //! assert_eq!(g.num_edges(), 3);
 //! assert_eq!(g.transpose().neighbors(0), &[2]);
-//! # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+//! # Ok::<(), pingrip_planner::CsrError>(())
 //! ```
 
 use rayon::prelude::*;
@@ -91,12 +91,12 @@ impl Csr {
     /// As [`Csr::from_edges`].
     ///
     /// ```
-    /// use pingrip_planner::graph::csr::Csr;
+    /// use pingrip_planner::Csr;
     ///
     /// let chunks = vec![vec![(1, 0), (0, 1)], vec![(0, 1), (1, 1)]];
     /// let g = Csr::from_edge_chunks(2, &chunks)?;
     /// assert_eq!(g, Csr::from_edges(2, &mut chunks.concat())?);
-    /// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+    /// # Ok::<(), pingrip_planner::CsrError>(())
     /// ```
     pub fn from_edge_chunks<C>(nodes: u32, chunks: &[C]) -> Result<Self, CsrError>
     where

@@ -1,9 +1,9 @@
 //! From dominance pairs to rows: each pair (a point grasp shifted by Δ, a region grasp)
 //! stands for a block of edges, one per shift σ that puts both nodes on the plate.
 
-use super::input::GraphGrasp;
 use super::nodes::{Layer, NodeSet};
 use super::rows::RowBlock;
+use crate::grasp::Grasp;
 
 /// A dominance pair: the grasp at position `pos` of the point layer, shifted by
 /// Δ = (dq, dr) relative to grasp `h`, lies in the ICS of `h`. It stands for the edges
@@ -29,7 +29,7 @@ struct Block {
 impl Block {
     /// The block of `hit` for the point grasp `g`, `None` for the self-loop (same grasp,
     /// Δ = 0) and for blocks without a shift.
-    fn new<G: GraphGrasp>(grasps: &[G], nodes: &NodeSet, g: u32, hit: &Hit) -> Option<Block> {
+    fn new(grasps: &[Grasp], nodes: &NodeSet, g: u32, hit: &Hit) -> Option<Block> {
         let k = nodes.k as i64;
         let (dq, dr) = (hit.dq as i64, hit.dr as i64);
         if g == hit.h && dq == 0 && dr == 0 {
@@ -62,8 +62,8 @@ impl Block {
 /// targets in increasing order (h first, then σ − Δ row-major), and two hits never give
 /// the same edge (h and Δ fix the target of a source). So each row is written once, in
 /// order, node after node: no counting pass, no scatter, no sort of the rows.
-pub(super) fn rows_from_hits<G: GraphGrasp>(
-    grasps: &[G],
+pub(super) fn rows_from_hits(
+    grasps: &[Grasp],
     nodes: &NodeSet,
     a: &Layer,
     sources: Vec<u32>,

@@ -2,7 +2,6 @@
 //! edge s → s′ means the pose of s lies in the maximal ICS of s′, so opening to δ*′,
 //! swapping the pins and closing to δ′0 moves the part from s to s′.
 //!
-//! - [`input`]: what the build reads of a grasp ([`input::GraphGrasp`]).
 //! - [`nodes`]: node layout and layers, ICS of every grasp.
 //! - [`build`]: edges by 3-D dominance, and the brute-force reference; `hits`: the
 //!   edge blocks of the dominance pairs, written as rows.
@@ -16,7 +15,6 @@ pub mod build;
 pub mod concat;
 pub mod csr;
 mod hits;
-pub mod input;
 pub mod nodes;
 pub mod persist;
 pub mod rows;
@@ -27,9 +25,7 @@ use crate::gripper::Gripper;
 use crate::ics::Ics;
 use crate::prepared::PreparedPart;
 use budget::{GraphBuildError, GraphMeter};
-use concat::EdgeRows;
 use csr::Csr;
-use input::GraphGrasp;
 use nodes::NodeSet;
 use std::time::{Duration, Instant};
 
@@ -42,20 +38,6 @@ pub struct BuildTimes {
     pub nodes: Duration,
     /// Dominance and CSR.
     pub edges: Duration,
-}
-
-/// What [`ManipulationGraph::build_from`] computes: the graph without its grasp list,
-/// its edges not yet concatenated into a CSR.
-#[derive(Debug, Clone)]
-pub struct BuiltGraph {
-    /// The maximal ICS of each grasp.
-    pub regions: Vec<Ics>,
-    /// Nodes and layers.
-    pub nodes: NodeSet,
-    /// Edges s → s′, as rows.
-    pub edges: EdgeRows,
-    /// Phase times of the build.
-    pub times: BuildTimes,
 }
 
 /// The manipulation graph of a grasp set on one gripper.
@@ -93,38 +75,9 @@ impl ManipulationGraph {
         budget: Budget,
     ) -> Result<Self, GraphBuildError> {
         let mut meter = GraphMeter::new(budget);
-        let built = Self::build_metered(prep, &grasps, gripper, &mut meter)?;
-        let t = Instant::now();
-        let mut graph = Self::from_built(grasps, built);
-        graph.times.edges += t.elapsed();
-        Ok(graph)
-    }
-
-    /// [`ManipulationGraph::build`] from grasps in any form the build can read (see
-    /// [`GraphGrasp`]): the regions, nodes and edge rows of the grasps in their order.
-    /// [`ManipulationGraph::from_built`] then adds the grasp list and concatenates the
-    /// rows.
-    pub fn build_from<G: GraphGrasp>(
-        prep: &PreparedPart,
-        grasps: &[G],
-        gripper: &Gripper,
-    ) -> Result<BuiltGraph, GraphBuildError> {
-        Self::build_metered(
-            prep,
-            grasps,
-            gripper,
-            &mut GraphMeter::new(Budget::UNLIMITED),
-        )
-    }
-
-    fn build_metered<G: GraphGrasp>(
-        prep: &PreparedPart,
-        grasps: &[G],
-        gripper: &Gripper,
-        meter: &mut GraphMeter,
-    ) -> Result<BuiltGraph, GraphBuildError> {
+        let list = &grasps[..];
         let step = gripper.step();
-        let count = NodeSet::count(grasps, gripper.grid);
+        let count = NodeSet::count(list, gripper.grid);
         if count > u64::from(u32::MAX) {
             return Err(GraphBuildError::TooManyNodes(count));
         }
@@ -133,46 +86,28 @@ impl ManipulationGraph {
         let ((regions, t_ics), (nodes, t_nodes)) = rayon::join(
             || {
                 let t = Instant::now();
-                let regions = nodes::regions(prep, grasps, step);
+                let regions = nodes::regions(prep, list, step);
                 (regions, t.elapsed())
             },
             || {
                 let t = Instant::now();
-                (NodeSet::new(grasps, gripper.grid), t.elapsed())
+                (NodeSet::new(list, gripper.grid), t.elapsed())
             },
         );
         let t = Instant::now();
-        let edges = build::build_rows(grasps, &regions, &nodes, meter)?;
+        let edges = build::build_rows(list, &regions, &nodes, &meter)?.into_csr();
         let times = BuildTimes {
             ics: t_ics,
             nodes: t_nodes,
             edges: t.elapsed(),
         };
-        Ok(BuiltGraph {
+        Ok(ManipulationGraph {
+            grasps,
             regions,
             nodes,
             edges,
             times,
         })
-    }
-
-    /// The graph of `built` and `grasps`: the grasps it was built from, in the same order,
-    /// in their [`Grasp`] form. Concatenates the edge rows into the CSR.
-    pub fn from_built(grasps: Vec<Grasp>, built: BuiltGraph) -> Self {
-        debug_assert_eq!(grasps.len(), built.regions.len());
-        let BuiltGraph {
-            regions,
-            nodes,
-            edges,
-            times,
-        } = built;
-        ManipulationGraph {
-            grasps,
-            regions,
-            nodes,
-            edges: edges.into_csr(),
-            times,
-        }
     }
 
     /// Number of nodes.

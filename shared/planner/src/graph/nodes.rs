@@ -1,7 +1,7 @@
 //! Nodes of the manipulation graph: every grasp shifted over the K×K plate, grouped in
 //! layers (one per bottom and prototype: a layer shares one orientation θ).
 
-use super::input::GraphGrasp;
+use crate::grasp::Grasp;
 use crate::ics::{self, Ics, IcsInput};
 use crate::prepared::PreparedPart;
 use rayon::prelude::*;
@@ -45,7 +45,7 @@ pub struct NodeSet {
 
 impl NodeSet {
     /// Number of nodes [`NodeSet::new`] lays out, without laying them out.
-    pub fn count<G: GraphGrasp>(grasps: &[G], k: u32) -> u64 {
+    pub fn count(grasps: &[Grasp], k: u32) -> u64 {
         grasps
             .iter()
             .map(|g| {
@@ -62,7 +62,7 @@ impl NodeSet {
     }
 
     /// Lays out every shift of every grasp on a K×K plate.
-    pub fn new<G: GraphGrasp>(grasps: &[G], k: u32) -> Self {
+    pub fn new(grasps: &[Grasp], k: u32) -> Self {
         let mut nodes = Vec::new();
         let mut first = Vec::with_capacity(grasps.len() + 1);
         for (gi, g) in grasps.iter().enumerate() {
@@ -86,7 +86,7 @@ impl NodeSet {
         let mut keyed: Vec<(LayerKey, u32)> = grasps
             .iter()
             .enumerate()
-            .map(|(i, g)| ((g.bottom(), g.prototype()), i as u32))
+            .map(|(i, g)| ((g.bottom, g.prototype()), i as u32))
             .collect();
         keyed.sort();
         let mut layers: Vec<Layer> = Vec::new();
@@ -133,13 +133,13 @@ impl NodeSet {
 }
 
 /// The pose of a node in the gripper frame (grid units): (x, y, θ).
-pub fn node_pose<G: GraphGrasp>(grasps: &[G], node: &Node) -> [f64; 3] {
+pub fn node_pose(grasps: &[Grasp], node: &Node) -> [f64; 3] {
     let g = &grasps[node.grasp as usize];
-    [g.x() + node.sq as f64, g.y() + node.sr as f64, g.theta()]
+    [g.x + node.sq as f64, g.y + node.sr as f64, g.theta]
 }
 
 /// The ICS input of a grasp (its pins at the prototype placement).
-pub fn ics_input<G: GraphGrasp>(prep: &PreparedPart, grasp: &G, step: f64) -> IcsInput {
+pub fn ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64) -> IcsInput {
     let empty = || ics::PinFace {
         a: 0.0,
         b: 0.0,
@@ -161,14 +161,9 @@ pub fn ics_input<G: GraphGrasp>(prep: &PreparedPart, grasp: &G, step: f64) -> Ic
 }
 
 /// [`ics_input`] written over `input`, reusing its polygon buffers.
-pub fn fill_ics_input<G: GraphGrasp>(
-    prep: &PreparedPart,
-    grasp: &G,
-    step: f64,
-    input: &mut IcsInput,
-) {
-    let bottom = &prep.bottoms[grasp.bottom() as usize];
-    let cells = grasp.cells();
+pub fn fill_ics_input(prep: &PreparedPart, grasp: &Grasp, step: f64, input: &mut IcsInput) {
+    let bottom = &prep.bottoms[grasp.bottom as usize];
+    let cells = grasp.pins;
     for (face, p) in input.faces.iter_mut().zip(&cells) {
         let f = bottom
             .pin_faces
@@ -181,15 +176,15 @@ pub fn fill_ics_input<G: GraphGrasp>(
     }
     input.pins = cells.map(|p| [p.q as f64, p.r as f64]);
     input.heights = cells.map(|p| p.h as f64 * step);
-    input.mu = grasp.mu();
-    input.theta0 = grasp.theta();
-    input.x0 = grasp.x();
-    input.y0 = grasp.y();
-    input.delta0 = grasp.delta();
+    input.mu = grasp.mu;
+    input.theta0 = grasp.theta;
+    input.x0 = grasp.x;
+    input.y0 = grasp.y;
+    input.delta0 = grasp.delta;
 }
 
 /// The maximal ICS of every grasp, in parallel (each worker reuses one input buffer).
-pub fn regions<G: GraphGrasp>(prep: &PreparedPart, grasps: &[G], step: f64) -> Vec<Ics> {
+pub fn regions(prep: &PreparedPart, grasps: &[Grasp], step: f64) -> Vec<Ics> {
     grasps
         .par_iter()
         .map_init(

@@ -20,8 +20,9 @@ use crate::prepared::PreparedPart;
 use pingrip_geometry::Part;
 use std::path::Path;
 
-/// Bumped whenever the planner's output for the same inputs may change.
-pub const ALGORITHM_VERSION: u32 = 5;
+/// Bumped whenever the planner's output for the same inputs, or the encoding of its
+/// grasps in the artifact, may change (6: the infeasibility reason became a value).
+pub const ALGORITHM_VERSION: u32 = 6;
 
 /// The key of a part + gripper (+ `--paper`) graph.
 pub fn artifact_key(part: &Part, gripper: &Gripper, paper: bool) -> ArtifactKey {
@@ -43,7 +44,24 @@ pub fn artifact_key(part: &Part, gripper: &Gripper, paper: bool) -> ArtifactKey 
     }
 }
 
-/// Writes the graph (atomically).
+/// Writes the graph (atomically); [`load`] reads it back for the same key.
+///
+/// ```
+/// use pingrip_planner::{Budget, EnumerateOptions, Gripper, PreparedPart, build_graph, enumerate, persist};
+/// use pingrip_geometry::mesh::{LoadOptions, load_part};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/tetrahedron.obj");
+/// let part = load_part(path.as_ref(), &LoadOptions::default()).unwrap();
+/// let gripper = Gripper { grid: 4, ..Gripper::default() };
+/// let prep = PreparedPart::new(&part, &gripper);
+/// let set = enumerate(&prep, &gripper, &EnumerateOptions::default());
+/// let graph = build_graph(&prep, set, &gripper, Budget::UNLIMITED).unwrap();
+/// let key = persist::artifact_key(&part, &gripper, false);
+/// let file = std::env::temp_dir().join(format!("pingrip-doc-{}.graph", std::process::id()));
+/// persist::save(&graph, &file, &key).unwrap();
+/// let back = persist::load(&file, &key, &prep, &gripper).unwrap();
+/// assert_eq!((back.grasps, back.edges), (graph.grasps, graph.edges));
+/// std::fs::remove_file(&file).unwrap();
+/// ```
 pub fn save(
     graph: &ManipulationGraph,
     path: &Path,

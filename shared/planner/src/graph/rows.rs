@@ -27,7 +27,7 @@ impl RowBlock {
     /// If a local index is not below `sources.len()` (a bug of the caller, not input).
     ///
     /// ```
-    /// use pingrip_planner::graph::rows::RowBlock;
+    /// use pingrip_planner::twins::RowBlock;
     /// let b = RowBlock::from_local_edges(vec![7, 3], &[(1, 5), (0, 2), (1, 4), (1, 5)]);
     /// assert_eq!((b.offsets, b.targets), (vec![0, 1, 3], vec![2, 4, 5]));
     /// ```

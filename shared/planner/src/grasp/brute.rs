@@ -111,7 +111,7 @@ pub fn enumerate_every_triple(
                 s.candidates.add(&c);
                 s.rejections.add(&r);
                 s.grasps += g.len() as u64;
-                s.feasible_grasps += g.iter().filter(|x| x.feasibility.feasible).count() as u64;
+                s.feasible_grasps += g.iter().filter(|x| x.feasible()).count() as u64;
                 grasps.extend(g);
             }
         }

@@ -18,36 +18,28 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
-/// Enumerates the grasps, in parallel over the units on the current rayon pool.
-/// `progress`, when given, advances by each finished unit's cost (out of
-/// [`WorkPlan::total_cost`]).
-pub fn enumerate(
-    prep: &PreparedPart,
-    gripper: &Gripper,
-    opts: &EnumerateOptions,
-    paper: bool,
-    progress: Option<&AtomicU64>,
-) -> GraspSet {
+/// Every grasp of `prep` on `gripper` with `opts`, in parallel over the units on the
+/// current rayon pool, in a deterministic order. [`Enumeration`] runs the same with a
+/// progress counter, a cancel flag, on one thread or unit by unit.
+///
+/// ```
+/// use pingrip_geometry::mesh::{LoadOptions, load_part};
+/// use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, enumerate};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/tetrahedron.obj");
+/// let part = load_part(path.as_ref(), &LoadOptions::default()).unwrap();
+/// let gripper = Gripper { grid: 4, ..Gripper::default() };
+/// let prep = PreparedPart::new(&part, &gripper);
+/// let set = enumerate(&prep, &gripper, &EnumerateOptions::default());
+/// assert!(set.partial.is_none());
+/// assert!(set.feasible() > 0 && set.feasible() <= set.grasps.len());
+/// // The paper's model skips the physical checks: every grasp is feasible.
+/// let paper = enumerate(&prep, &gripper, &EnumerateOptions::paper());
+/// assert_eq!(paper.feasible(), paper.grasps.len());
+/// ```
+pub fn enumerate(prep: &PreparedPart, gripper: &Gripper, opts: &EnumerateOptions) -> GraspSet {
     let plan = WorkPlan::new(prep, gripper.grid);
-    Enumeration::new(prep, gripper, &plan, opts, paper)
-        .progress(progress)
-        .run(true)
-}
-
-/// [`enumerate`] on the calling thread alone, without handing the work to a rayon pool
-/// (a grasp-enum instance that has one core's share of the machine). The same grasps in
-/// the same order.
-pub fn enumerate_here(
-    prep: &PreparedPart,
-    gripper: &Gripper,
-    opts: &EnumerateOptions,
-    paper: bool,
-    progress: Option<&AtomicU64>,
-) -> GraspSet {
-    let plan = WorkPlan::new(prep, gripper.grid);
-    Enumeration::new(prep, gripper, &plan, opts, paper)
-        .progress(progress)
-        .run(false)
+    Enumeration::new(prep, gripper, &plan, opts).run(true)
 }
 
 /// One enumeration: the part, the gripper, the work plan and what watches the run.
@@ -57,7 +49,6 @@ pub struct Enumeration<'a> {
     gripper: &'a Gripper,
     plan: &'a WorkPlan,
     opts: &'a EnumerateOptions,
-    paper: bool,
     progress: Option<&'a AtomicU64>,
     cancel: Option<&'a AtomicBool>,
 }
@@ -80,14 +71,12 @@ impl<'a> Enumeration<'a> {
         gripper: &'a Gripper,
         plan: &'a WorkPlan,
         opts: &'a EnumerateOptions,
-        paper: bool,
     ) -> Self {
         Enumeration {
             prep,
             gripper,
             plan,
             opts,
-            paper,
             progress: None,
             cancel: None,
         }
@@ -192,7 +181,7 @@ impl<'a> Enumeration<'a> {
                     u as u32,
                     mu,
                     f,
-                    self.paper,
+                    self.opts.paper,
                 )
             }));
             if !meter.add_grasps((out.grasps.len() - before) as u64) {
@@ -220,7 +209,7 @@ impl<'a> Enumeration<'a> {
             s.candidates.add(&r.candidates);
             s.rejections.add(&r.rejections);
             s.grasps += r.grasps.len() as u64;
-            s.feasible_grasps += r.grasps.iter().filter(|g| g.feasibility.feasible).count() as u64;
+            s.feasible_grasps += r.grasps.iter().filter(|g| g.feasible()).count() as u64;
             examined_spanning[r.bottom as usize] += r.spanning;
             grasps.extend(r.grasps);
         }

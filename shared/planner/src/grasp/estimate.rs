@@ -61,17 +61,31 @@ impl Estimate {
     }
 }
 
-/// Estimates the enumeration of `prep` over `plan` with `opts` (and `paper`, as the run
-/// will) on `threads` threads.
+/// Estimates the enumeration of `prep` over `plan` with `opts`, as the run will do it, on
+/// `threads` threads.
+///
+/// ```
+/// use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, WorkPlan, enumerate, estimate};
+/// use pingrip_geometry::mesh::{LoadOptions, load_part};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../deploy/parts/tetrahedron.obj");
+/// let part = load_part(path.as_ref(), &LoadOptions::default()).unwrap();
+/// let gripper = Gripper { grid: 4, ..Gripper::default() };
+/// let prep = PreparedPart::new(&part, &gripper);
+/// let plan = WorkPlan::new(&prep, gripper.grid);
+/// let opts = EnumerateOptions::default();
+/// let e = estimate(&prep, &gripper, &plan, &opts, 1);
+/// assert_eq!(e.units as usize, plan.units.len());
+/// assert!(e.exceeds(&opts.budget).is_none()); // no limit set
+/// assert!(e.grasps > 0 && enumerate(&prep, &gripper, &opts).grasps.len() > 0);
+/// ```
 pub fn estimate(
     prep: &PreparedPart,
     gripper: &Gripper,
     plan: &WorkPlan,
     opts: &EnumerateOptions,
-    paper: bool,
     threads: usize,
 ) -> Estimate {
-    let run = Enumeration::new(prep, gripper, plan, opts, paper);
+    let run = Enumeration::new(prep, gripper, plan, opts);
     let units = run.units();
     let cost: u64 = units.iter().map(|&u| plan.units[u].cost).sum();
     let samples = (units.len() as u64).div_ceil(SAMPLE_SHARE).max(1);

@@ -7,20 +7,8 @@
 use crate::gripper::Gripper;
 use crate::prepared::{Bottom, PreparedPart};
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
-/// The verdict on one grasp and how it would be executed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Feasibility {
-    /// True when every physical check passed (or `--paper` skipped them).
-    pub feasible: bool,
-    /// The first failed check, in words, when not feasible.
-    pub reason: Option<String>,
-    /// Added to the normalised heights for execution.
-    pub height_offset: i32,
-    /// Jaw separation with the absolute heights (mm).
-    pub jaw_mm: f64,
-}
+pub use pingrip_types::{Feasibility, Reason};
 
 /// The three pins as the checks see them: tip centres in the object frame and the
 /// normalised extensions.
@@ -47,28 +35,27 @@ pub fn assess(
     let offset = top_level - pins.steps.iter().copied().max().unwrap_or(0);
     let delta_abs = pins.delta + offset as f64 * g.step();
     let jaw_mm = delta_abs * g.pitch;
-    let verdict = |reason: Option<String>| Feasibility {
-        feasible: reason.is_none(),
+    let verdict = |reason: Reason| Feasibility {
         reason,
         height_offset: offset,
         jaw_mm,
     };
     if paper {
-        return verdict(None);
+        return verdict(Reason::Feasible);
     }
     if jaw_mm < g.jaw_min - 1e-9 || jaw_mm > g.jaw_max + 1e-9 {
-        return verdict(Some(format!(
-            "jaw separation {jaw_mm:.3} mm is outside the actuator range [{}, {}] mm",
-            g.jaw_min, g.jaw_max
-        )));
+        return verdict(Reason::JawOutOfRange {
+            jaw_mm,
+            min_mm: g.jaw_min,
+            max_mm: g.jaw_max,
+        });
     }
     let rho = prep.rho;
     if bottom.top >= delta_abs - rho {
-        return verdict(Some(format!(
-            "the part reaches {:.3} mm, not below the retracted pin tips at {:.3} mm",
-            bottom.top * g.pitch,
-            (delta_abs - rho) * g.pitch
-        )));
+        return verdict(Reason::PartReachesPins {
+            top_mm: bottom.top * g.pitch,
+            tips_mm: (delta_abs - rho) * g.pitch,
+        });
     }
     if !prep.convex {
         // In the mesh frame (mm), where the part's triangles are.
@@ -77,9 +64,9 @@ pub fn assess(
             let tip = bottom.frame.to_mesh(&Vector3::new(c[0], c[1], c[2]));
             let plate = bottom.frame.to_mesh(&Vector3::new(c[0], c[1], delta_abs));
             if prep.triangles.within(&tip, &plate, clear) {
-                return verdict(Some(format!("pin {} (tip or shaft) hits the part", i + 1)));
+                return verdict(Reason::PinHitsPart { pin: i as u32 + 1 });
             }
         }
     }
-    verdict(None)
+    verdict(Reason::Feasible)
 }

@@ -38,6 +38,9 @@ pub enum Pruning {
 pub struct EnumerateOptions {
     /// The pruning used for the candidates actually examined.
     pub pruning: Pruning,
+    /// The paper's model: skip the physical checks (plate, shafts, jaw range), so every
+    /// grasp is feasible.
+    pub paper: bool,
     /// Only shard `index` of `count` (one grasp-enum instance of a job): the work units
     /// shared out by their estimated cost ([`units::WorkPlan::shard`]).
     pub shard: Option<(u32, u32)>,
@@ -45,87 +48,17 @@ pub struct EnumerateOptions {
     pub budget: budget::Budget,
 }
 
-/// One pin of a grasp.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Pin {
-    /// Grid column, prototype normalised (min q = 0).
-    pub q: i32,
-    /// Grid row, prototype normalised (min r = 0).
-    pub r: i32,
-    /// Extension in steps, normalised (min h = 0).
-    pub h: i32,
-    /// Index of the part face it touches.
-    pub face: u32,
-    /// Pin tip centre in the object frame of the bottom (grid units).
-    pub centre: [f64; 3],
-    /// Contact point on the real part, mesh frame (mm).
-    pub contact: [f64; 3],
-}
-
-/// An immobilizing grasp: bottom support + prototype + normalised heights, with the
-/// continuous parameters they determine.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Grasp {
-    /// Index of the bottom support (hull facet).
-    pub bottom: u32,
-    /// Index of the work unit (bottom and first pin face, [`units::WorkPlan::units`])
-    /// that found it: grasps merged from shards by this index, stably, come out in the
-    /// order of one unsharded run.
-    pub quadruple: u32,
-    /// The three pins, in increasing face index.
-    pub pins: [Pin; 3],
-    /// μ of the face triple (`n = −Σ μ_i n_i`).
-    pub mu: [f64; 3],
-    /// Object orientation θ0 = α + π (radians).
-    pub theta: f64,
-    /// Object position in the gripper frame (grid units), prototype normalised.
-    pub x: f64,
-    /// See `x`.
-    pub y: f64,
-    /// Jaw separation δ0 for the normalised heights (grid units).
-    pub delta: f64,
-    /// Centre of pressure on the support, object frame (grid units).
-    pub cop: [f64; 2],
-    /// The physical-feasibility verdict (see [`feasibility`]).
-    pub feasibility: feasibility::Feasibility,
-}
-
-impl Grasp {
-    /// The prototype: the normalised pin positions with their faces.
-    pub fn prototype(&self) -> [(i32, i32, u32); 3] {
-        self.pins.map(|p| (p.q, p.r, p.face))
-    }
-
-    /// The canonical identity of a grasp (docs/CONVENTIONS.md), independent of any
-    /// indexing: the bottom's outward normal and the sorted (q, r, h, contact point) of
-    /// the pins, with lengths quantised to 1e-6 (normal) and 1e-6 mm (contacts) so equal
-    /// grasps compare equal.
-    pub fn canonical_key(&self, bottom_normal: [f64; 3]) -> CanonicalKey {
-        let qz = |x: f64| (x * 1e6).round() as i64;
-        let mut pins = self.pins.map(|p| (p.q, p.r, p.h, p.contact.map(qz)));
-        pins.sort_unstable();
-        CanonicalKey {
-            normal: bottom_normal.map(qz),
-            pins,
+impl EnumerateOptions {
+    /// The defaults in the paper's model ([`EnumerateOptions::paper`] set).
+    pub fn paper() -> Self {
+        EnumerateOptions {
+            paper: true,
+            ..EnumerateOptions::default()
         }
     }
-
-    /// Width and height of the prototype's bounding box in grid steps.
-    pub fn extent(&self) -> (i32, i32) {
-        let w = self.pins.iter().map(|p| p.q).max().unwrap_or(0);
-        let h = self.pins.iter().map(|p| p.r).max().unwrap_or(0);
-        (w, h)
-    }
 }
 
-/// See [`Grasp::canonical_key`].
-#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub struct CanonicalKey {
-    /// Quantised outward normal of the bottom.
-    pub normal: [i64; 3],
-    /// Sorted pins: (q, r, h, quantised contact).
-    pub pins: [(i32, i32, i32, [i64; 3]); 3],
-}
+pub use pingrip_types::{CanonicalKey, Grasp, Pin};
 
 /// Candidate counts (pin-position triples examined), as the paper's Table 1.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -270,9 +203,6 @@ impl GraspSet {
 
     /// Number of physically feasible grasps.
     pub fn feasible(&self) -> usize {
-        self.grasps
-            .iter()
-            .filter(|g| g.feasibility.feasible)
-            .count()
+        self.grasps.iter().filter(|g| g.feasible()).count()
     }
 }

@@ -48,7 +48,8 @@ impl Window {
         }
     }
 
-    /// Number of integer points.
+    /// Number of integer points (the column-N twin counts with it).
+    #[cfg(test)]
     pub fn count(&self) -> u64 {
         let w = (self.q1 - self.q0 + 1).max(0) as u64;
         let h = (self.r1 - self.r0 + 1).max(0) as u64;

@@ -15,7 +15,7 @@
 
 use super::reach::{Disc, PinReach};
 use crate::prepared::Bottom;
-pub use crate::spanning::{SAME_DIRECTION, TINY, spans};
+pub use crate::spanning::{SAME_DIRECTION, TINY};
 use std::f64::consts::{PI, TAU};
 
 /// Widening of the opposite cone (radians), so rounding never drops a spanning triple.

@@ -11,14 +11,14 @@ use std::collections::VecDeque;
 /// paths the one found first is returned (successors in increasing id order).
 ///
 /// ```
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 /// use pingrip_planner::search::bfs_path;
 ///
 /// let g = Csr::from_edges(3, &mut vec![(0, 1), (1, 2), (2, 0)])?;
 /// assert_eq!(bfs_path(&g, 2, 1), Some(vec![2, 0, 1]));
 /// assert_eq!(bfs_path(&g, 1, 1), Some(vec![1]));
 /// assert_eq!(bfs_path(&g, 0, 7), None);
-/// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+/// # Ok::<(), pingrip_planner::CsrError>(())
 /// ```
 pub fn bfs_path(g: &Csr, from: u32, to: u32) -> Option<Vec<u32>> {
     let n = g.num_nodes();

@@ -8,12 +8,12 @@ use crate::graph::csr::Csr;
 /// `O((V + E) log V)` worst case and close to linear in practice, `O(V)` extra space.
 ///
 /// ```
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 /// use pingrip_planner::search::components;
 ///
 /// let g = Csr::from_edges(5, &mut vec![(1, 0), (3, 2)])?;
 /// assert_eq!(components(&g), (3, vec![0, 0, 1, 1, 2]));
-/// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+/// # Ok::<(), pingrip_planner::CsrError>(())
 /// ```
 pub fn components(g: &Csr) -> (u32, Vec<u32>) {
     let n = g.num_nodes();
@@ -58,12 +58,12 @@ fn find(parent: &mut [u32], mut v: u32) -> u32 {
 /// increasingly; empty if `start` is not a node. `O(V + E)`.
 ///
 /// ```
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 /// use pingrip_planner::search::reachable_from;
 ///
 /// let g = Csr::from_edges(4, &mut vec![(2, 0), (0, 3), (1, 2)])?;
 /// assert_eq!(reachable_from(&g, 2), vec![0, 2, 3]);
-/// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+/// # Ok::<(), pingrip_planner::CsrError>(())
 /// ```
 pub fn reachable_from(g: &Csr, start: u32) -> Vec<u32> {
     if start >= g.num_nodes() {

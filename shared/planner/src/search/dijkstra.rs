@@ -50,13 +50,13 @@ impl Eq for Entry {}
 /// If `cost` returns a negative value for an edge the search examines.
 ///
 /// ```
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 /// use pingrip_planner::search::dijkstra_path;
 ///
 /// let g = Csr::from_edges(3, &mut vec![(0, 1), (1, 2), (0, 2)])?;
 /// let cost = |u: u32, v: u32| if (u, v) == (0, 2) { 5.0 } else { 1.0 };
 /// assert_eq!(dijkstra_path(&g, 0, 2, cost), Some((2.0, vec![0, 1, 2])));
-/// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+/// # Ok::<(), pingrip_planner::CsrError>(())
 /// ```
 pub fn dijkstra_path(
     g: &Csr,

@@ -10,7 +10,7 @@ use std::collections::VecDeque;
 /// `O(path length)`.
 ///
 /// ```
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 /// use pingrip_planner::search::GoalTree;
 ///
 /// let g = Csr::from_edges(4, &mut vec![(0, 1), (1, 3), (2, 1)])?;
@@ -18,7 +18,7 @@ use std::collections::VecDeque;
 /// assert_eq!(tree.path_from(2), Some(vec![2, 1, 3]));
 /// assert_eq!(tree.distance(0), Some(2));
 /// assert_eq!(tree.path_from(3), Some(vec![3]));
-/// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+/// # Ok::<(), pingrip_planner::CsrError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct GoalTree {

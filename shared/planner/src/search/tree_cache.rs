@@ -12,7 +12,7 @@ use std::sync::Arc;
 /// Trees are handed out as [`Arc`]s so a caller may keep one while the cache moves on.
 ///
 /// ```
-/// use pingrip_planner::graph::csr::Csr;
+/// use pingrip_planner::Csr;
 /// use pingrip_planner::search::TreeCache;
 ///
 /// let g = Csr::from_edges(3, &mut vec![(0, 1), (1, 2)])?;
@@ -20,7 +20,7 @@ use std::sync::Arc;
 /// assert_eq!(cache.path(0, 2), Some(vec![0, 1, 2]));
 /// assert_eq!(cache.path(1, 2), Some(vec![1, 2])); // same goal: a hit
 /// assert_eq!((cache.hits(), cache.misses()), (1, 1));
-/// # Ok::<(), pingrip_planner::graph::csr::CsrError>(())
+/// # Ok::<(), pingrip_planner::CsrError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct TreeCache {

@@ -7,8 +7,8 @@ use pingrip_test_fixtures as fixtures;
 
 use crate::verify::{Setup, describe, verify_all};
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::grasp::brute::enumerate_every_triple;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
+use pingrip_planner::twins::enumerate_every_triple;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 
 /// The fixtures small enough for the paper's walk in a test, with a plate size each
@@ -41,7 +41,7 @@ fn the_enumeration_equals_the_walk_over_every_quadruple() {
                 pruning,
                 ..EnumerateOptions::default()
             };
-            let got = enumerate(&prep, &g, &opts, false, None);
+            let got = enumerate(&prep, &g, &opts);
             let want = enumerate_every_triple(&prep, &g, pruning, false);
             assert!(got.partial.is_none(), "{name}: stopped early");
             assert_eq!(got.grasps, want.grasps, "{name} K={k} {pruning:?}: grasps");
@@ -94,7 +94,14 @@ fn every_grasp_of_the_cad_parts_passes_the_verifier() {
         let g = fixtures::gripper(k);
         let prep = PreparedPart::new(&part, &g);
         for paper in [true, false] {
-            let set = enumerate(&prep, &g, &EnumerateOptions::default(), paper, None);
+            let set = enumerate(
+                &prep,
+                &g,
+                &EnumerateOptions {
+                    paper,
+                    ..Default::default()
+                },
+            );
             let s = Setup {
                 part: &part,
                 prep: &prep,

@@ -4,9 +4,8 @@
 
 use pingrip_test_fixtures as fixtures;
 
-use pingrip_planner::grasp::enumerate::{Enumeration, enumerate, enumerate_here};
-use pingrip_planner::grasp::units::WorkPlan;
 use pingrip_planner::{EnumerateOptions, Pruning};
+use pingrip_planner::{Enumeration, WorkPlan, enumerate};
 
 #[test]
 fn unit_steps_are_the_shards_enumeration() {
@@ -21,13 +20,15 @@ fn unit_steps_are_the_shards_enumeration() {
                     shard: Some((shard, shards)),
                     ..EnumerateOptions::default()
                 };
-                let want = enumerate_here(&prep, &g, &opts, false, None).grasps;
+                let want = Enumeration::new(&prep, &g, &WorkPlan::new(&prep, g.grid), &opts)
+                    .run(false)
+                    .grasps;
                 assert_eq!(
                     want,
-                    enumerate(&prep, &g, &opts, false, None).grasps,
+                    enumerate(&prep, &g, &opts).grasps,
                     "{name} shard {shard}/{shards}: the pool's order"
                 );
-                let run = Enumeration::new(&prep, &g, &plan, &opts, false);
+                let run = Enumeration::new(&prep, &g, &plan, &opts);
                 let picked = run.units();
                 assert!(picked.windows(2).all(|w| w[0] < w[1]), "units in order");
                 every.extend(picked.iter().copied());

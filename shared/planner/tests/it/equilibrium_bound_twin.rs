@@ -6,9 +6,9 @@
 use pingrip_test_fixtures as fixtures;
 
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, positive_mu};
-use pingrip_planner::equilibrium_bound::may_balance;
-use pingrip_planner::grasp::units::all_quadruples;
+use pingrip_planner::twins::all_quadruples;
+use pingrip_planner::twins::may_balance;
+use pingrip_planner::twins::{EquilibriumLp, EquilibriumMap, positive_mu};
 use pingrip_planner::{Gripper, PreparedPart};
 
 #[test]

@@ -4,9 +4,9 @@
 
 use pingrip_test_fixtures as fixtures;
 
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::build::build_edges_brute;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::enumerate;
+use pingrip_planner::twins::build_edges_brute;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
 
 #[test]
@@ -20,7 +20,7 @@ fn dominance_equals_brute_force() {
                 ..Gripper::default()
             };
             let prep = PreparedPart::new(&part, &g);
-            let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+            let set = enumerate(&prep, &g, &EnumerateOptions::paper());
             let graph = ManipulationGraph::build(&prep, set.grasps, &g).expect("graph builds");
             let brute = build_edges_brute(&graph.grasps, &graph.regions, &graph.nodes)
                 .expect("brute builds");

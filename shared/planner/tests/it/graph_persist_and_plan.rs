@@ -3,12 +3,12 @@
 
 use pingrip_test_fixtures as fixtures;
 
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::graph::persist::{artifact_key, load, save};
-use pingrip_planner::grasp::enumerate::enumerate;
-use pingrip_planner::plan::{check_limits, plan_from_path, step_seconds};
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::enumerate;
+use pingrip_planner::persist::{artifact_key, load, save};
 use pingrip_planner::search::{bfs_path, dijkstra_path, reachable_from};
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
+use pingrip_planner::{check_limits, plan_from_path, step_seconds};
 
 fn tetra_graph(
     k: u32,
@@ -21,12 +21,8 @@ fn tetra_graph(
     let part = fixtures::bundled("tetrahedron.obj");
     let g = fixtures::gripper(k);
     let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
-    let feasible = set
-        .grasps
-        .into_iter()
-        .filter(|x| x.feasibility.feasible)
-        .collect();
+    let set = enumerate(&prep, &g, &EnumerateOptions::default());
+    let feasible = set.grasps.into_iter().filter(|x| x.feasible()).collect();
     let graph = ManipulationGraph::build(&prep, feasible, &g).expect("graph builds");
     (part, prep, g, graph)
 }

@@ -4,8 +4,8 @@
 
 use pingrip_test_fixtures as fixtures;
 
-use pingrip_planner::grasp::brute::enumerate_brute;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
+use pingrip_planner::twins::enumerate_brute;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 
 fn first_difference<T: PartialEq + std::fmt::Debug>(a: &[T], b: &[T]) -> Option<String> {
@@ -52,7 +52,15 @@ fn pruned_planner_equals_brute_force() {
                     shard: None,
                     ..EnumerateOptions::default()
                 };
-                let keys = enumerate(&prep, &g, &opts, true, None).canonical_keys(&prep);
+                let keys = enumerate(
+                    &prep,
+                    &g,
+                    &EnumerateOptions {
+                        paper: true,
+                        ..opts
+                    },
+                )
+                .canonical_keys(&prep);
                 if let Some(d) = first_difference(&keys, &brute) {
                     panic!("{name} K={k} {pruning:?}: pruned set differs from brute force: {d}");
                 }
@@ -67,7 +75,7 @@ fn one_lost_grasp_is_caught() {
     let g = fixtures::gripper(4);
     let prep = PreparedPart::new(&part, &g);
     let brute = enumerate_brute(&prep, &g, true).canonical_keys(&prep);
-    let mut set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+    let mut set = enumerate(&prep, &g, &EnumerateOptions::paper());
     set.grasps.remove(set.grasps.len() / 2);
     assert!(first_difference(&set.canonical_keys(&prep), &brute).is_some());
 }
@@ -78,8 +86,7 @@ fn canonical_keys_are_unique() {
         let part = fixtures::bundled(name);
         let g = fixtures::gripper(5);
         let prep = PreparedPart::new(&part, &g);
-        let keys =
-            enumerate(&prep, &g, &EnumerateOptions::default(), true, None).canonical_keys(&prep);
+        let keys = enumerate(&prep, &g, &EnumerateOptions::paper()).canonical_keys(&prep);
         let mut d = keys.clone();
         d.dedup();
         assert_eq!(
@@ -95,14 +102,14 @@ fn shards_reassemble_the_full_set() {
     let part = fixtures::bundled("poly10.obj");
     let g = fixtures::gripper(4);
     let prep = PreparedPart::new(&part, &g);
-    let full = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let full = enumerate(&prep, &g, &EnumerateOptions::default());
     let mut merged = Vec::new();
     for s in 0..3 {
         let opts = EnumerateOptions {
             shard: Some((s, 3)),
             ..Default::default()
         };
-        merged.extend(enumerate(&prep, &g, &opts, false, None).grasps);
+        merged.extend(enumerate(&prep, &g, &opts).grasps);
     }
     merged.sort_by_key(|g| g.quadruple);
     assert_eq!(merged, full.grasps);
@@ -112,7 +119,7 @@ fn shards_reassemble_the_full_set() {
 /// grasps, in the same order, with the same per-bottom counts, sharded or not.
 #[test]
 fn enumeration_on_the_calling_thread_equals_the_parallel_one() {
-    use pingrip_planner::grasp::enumerate::enumerate_here;
+    use pingrip_planner::{Enumeration, WorkPlan};
     for name in fixtures::SMALL_PARTS {
         let part = fixtures::bundled(name);
         let g = fixtures::gripper(4);
@@ -123,8 +130,8 @@ fn enumeration_on_the_calling_thread_equals_the_parallel_one() {
                 shard,
                 ..EnumerateOptions::default()
             };
-            let par = enumerate(&prep, &g, &opts, false, None);
-            let here = enumerate_here(&prep, &g, &opts, false, None);
+            let par = enumerate(&prep, &g, &opts);
+            let here = Enumeration::new(&prep, &g, &WorkPlan::new(&prep, g.grid), &opts).run(false);
             assert!(!par.grasps.is_empty(), "{name} {shard:?}: grasps");
             assert_eq!(here.grasps, par.grasps, "{name} {shard:?}: grasps");
             assert_eq!(

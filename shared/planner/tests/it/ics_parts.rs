@@ -10,9 +10,9 @@
 use pingrip_test_fixtures as fixtures;
 
 use crate::ics_twin::Twin;
-use pingrip_planner::graph::nodes::ics_input;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
 use pingrip_planner::ics;
+use pingrip_planner::ics_input;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart};
 use rayon::prelude::*;
 
@@ -28,7 +28,7 @@ fn ics_delta_star_matches_twin_on_every_test_part_grasp() {
             ..Gripper::default()
         };
         let prep = PreparedPart::new(&part, &g);
-        let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+        let set = enumerate(&prep, &g, &EnumerateOptions::paper());
         assert!(!set.grasps.is_empty(), "{name}: no grasp to check");
         let t0 = std::time::Instant::now();
         let bad: Vec<String> = set

@@ -16,9 +16,9 @@ use pingrip_test_fixtures as fixtures;
 
 use pingrip_geometry::mesh::{LoadOptions, load_part};
 use pingrip_geometry::polygon::{ConvexPolygon, P2, point_segment_distance};
-use pingrip_planner::equilibrium::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
-use pingrip_planner::grasp::units::all_quadruples;
-use pingrip_planner::projection::exact_projection;
+use pingrip_planner::twins::all_quadruples;
+use pingrip_planner::twins::exact_projection;
+use pingrip_planner::twins::{EquilibriumLp, EquilibriumMap, PROJECTION_SLACK, positive_mu};
 use pingrip_planner::{Gripper, PreparedPart};
 
 /// Distance from `p` to a convex polygon (0 inside, up to 1e-12).

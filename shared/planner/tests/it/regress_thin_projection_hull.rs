@@ -8,7 +8,7 @@
 use pingrip_test_fixtures as fixtures;
 
 use pingrip_geometry::mesh::{LoadOptions, load_part};
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, PreparedPart, Pruning};
 
 #[test]
@@ -22,7 +22,15 @@ fn projection_pruning_keeps_every_grasp_of_shell_pruning_on_a_cad_part() {
             pruning,
             ..EnumerateOptions::default()
         };
-        enumerate(&prep, &g, &opts, true, None).canonical_keys(&prep)
+        enumerate(
+            &prep,
+            &g,
+            &EnumerateOptions {
+                paper: true,
+                ..opts
+            },
+        )
+        .canonical_keys(&prep)
     };
     let shell = keys(Pruning::Shell);
     let projected = keys(Pruning::ProjectionShell);

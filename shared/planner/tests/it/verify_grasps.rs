@@ -14,7 +14,8 @@ use pingrip_test_fixtures as fixtures;
 use crate::verify::equilibrium::{Contact, max_min_weight};
 use crate::verify::{Setup, describe, geom, independent, key_difference, verify, verify_all};
 use nalgebra::Vector3;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::Reason;
+use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart};
 
 fn gripper(k: u32) -> Gripper {
@@ -35,7 +36,14 @@ fn every_grasp_of_the_bundled_parts_passes_the_verifier() {
             let prep = PreparedPart::new(&part, &g);
             let mut paper_keys = None;
             for paper in [true, false] {
-                let set = enumerate(&prep, &g, &EnumerateOptions::default(), paper, None);
+                let set = enumerate(
+                    &prep,
+                    &g,
+                    &EnumerateOptions {
+                        paper,
+                        ..Default::default()
+                    },
+                );
                 let s = Setup {
                     part: &part,
                     prep: &prep,
@@ -112,7 +120,7 @@ fn a_perturbed_pose_is_rejected() {
         let part = fixtures::bundled(name);
         let g = gripper(5);
         let prep = PreparedPart::new(&part, &g);
-        let set = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+        let set = enumerate(&prep, &g, &EnumerateOptions::paper());
         let s = Setup {
             part: &part,
             prep: &prep,
@@ -127,7 +135,7 @@ fn a_perturbed_pose_is_rejected() {
             ("δ", |g| g.delta += 1e-3),
         ];
         for (what, perturb) in perturbations {
-            let mut bad = ok.clone();
+            let mut bad = ok;
             perturb(&mut bad);
             let r = verify(&s, &bad);
             assert!(
@@ -138,18 +146,21 @@ fn a_perturbed_pose_is_rejected() {
         }
         // A wrong feasibility verdict is caught too, both ways.
         let s_phys = Setup { paper: false, ..s };
-        let phys = enumerate(&prep, &g, &EnumerateOptions::default(), false, None).grasps;
+        let phys = enumerate(&prep, &g, &EnumerateOptions::default()).grasps;
         let mut flipped = 0;
         for was in [true, false] {
             let Some(real) = phys
                 .iter()
-                .find(|x| x.feasibility.feasible == was && verify(&s_phys, x).is_ok())
+                .find(|x| x.feasible() == was && verify(&s_phys, x).is_ok())
             else {
                 continue;
             };
-            let mut lie = real.clone();
-            lie.feasibility.feasible = !was;
-            lie.feasibility.reason = (!lie.feasibility.feasible).then(|| "made up".into());
+            let mut lie = *real;
+            lie.feasibility.reason = if was {
+                Reason::PinHitsPart { pin: 1 }
+            } else {
+                Reason::Feasible
+            };
             assert!(
                 verify(&s_phys, &lie).is_err(),
                 "{name}: verdict feasible = {} accepted for {}",
@@ -225,7 +236,7 @@ fn an_independent_enumerator_finds_the_same_grasps() {
         let part = fixtures::bundled(name);
         let g = gripper(k);
         let prep = PreparedPart::new(&part, &g);
-        let planner = enumerate(&prep, &g, &EnumerateOptions::default(), true, None);
+        let planner = enumerate(&prep, &g, &EnumerateOptions::paper());
         let planner = planner.canonical_keys(&prep);
         let mine = independent::lemma1_keys(&part, &prep, &g);
         println!(

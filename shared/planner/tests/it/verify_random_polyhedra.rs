@@ -16,8 +16,8 @@ use crate::verify::{Setup, describe, key_difference, verify_all};
 use nalgebra::Point3;
 use pingrip_geometry::Part;
 use pingrip_geometry::mesh::{LoadOptions, convex_hull, part_from_triangles};
-use pingrip_planner::grasp::brute::enumerate_brute;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::enumerate;
+use pingrip_planner::twins::enumerate_brute;
 use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning};
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
@@ -103,7 +103,7 @@ fn check(pts: &[Point3<f64>], k: u32, levels: u32) -> Result<(), TestCaseError> 
             shard: None,
             ..EnumerateOptions::default()
         };
-        let set = enumerate(&prep, &g, &opts, paper, None);
+        let set = enumerate(&prep, &g, &EnumerateOptions { paper, ..opts });
         let keys = set.canonical_keys(&prep);
         prop_assert!(
             keys == brute,

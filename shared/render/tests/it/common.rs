@@ -3,8 +3,8 @@
 
 use pingrip_geometry::Part;
 use pingrip_geometry::polygon::ConvexPolygon;
-use pingrip_planner::graph::ManipulationGraph;
-use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::ManipulationGraph;
+use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, GraspSet, Gripper, PreparedPart, build_graph};
 use std::collections::HashMap;
 use svg::node::element::tag::Type;
@@ -16,14 +16,14 @@ pub fn grasps(name: &str, grid: u32) -> (Part, Gripper, PreparedPart, GraspSet) 
     let part = pingrip_test_fixtures::bundled(name);
     let g = pingrip_test_fixtures::gripper(grid);
     let prep = PreparedPart::new(&part, &g);
-    let set = enumerate(&prep, &g, &EnumerateOptions::default(), false, None);
+    let set = enumerate(&prep, &g, &EnumerateOptions::default());
     (part, g, prep, set)
 }
 
 /// [`grasps`] and the manipulation graph of the feasible ones.
 pub fn graph(name: &str, grid: u32) -> (Part, Gripper, PreparedPart, ManipulationGraph) {
     let (part, g, prep, set) = grasps(name, grid);
-    let graph = build_graph(&prep, set, &g, false, Default::default()).expect("graph");
+    let graph = build_graph(&prep, set, &g, Default::default()).expect("graph");
     (part, g, prep, graph)
 }
 

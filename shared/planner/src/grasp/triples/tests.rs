@@ -4,6 +4,7 @@
 //! triples that [`spans`] accepts.
 
 use super::*;
+use crate::spanning::spans;
 
 struct Rng(u64);
 

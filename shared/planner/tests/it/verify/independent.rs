@@ -11,7 +11,7 @@
 use super::geom;
 use nalgebra::{Matrix3, Vector3};
 use pingrip_geometry::Part;
-use pingrip_planner::grasp::CanonicalKey;
+use pingrip_planner::CanonicalKey;
 use pingrip_planner::{Gripper, PreparedPart};
 
 type V = Vector3<f64>;

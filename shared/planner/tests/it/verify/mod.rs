@@ -39,7 +39,7 @@ pub mod independent;
 use equilibrium::Contact;
 use nalgebra::{Matrix3, Point3, Vector3};
 use pingrip_geometry::Part;
-use pingrip_planner::grasp::CanonicalKey;
+use pingrip_planner::CanonicalKey;
 use pingrip_planner::{Grasp, Gripper, PreparedPart};
 
 type V = Vector3<f64>;
@@ -256,7 +256,7 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
             // Lemma 1 looks at the contact only: with `paper` a tip may cut another
             // face of a non-convex part; without it the grasp must be infeasible.
             ensure!(
-                s.paper || !g.feasibility.feasible,
+                s.paper || !g.feasible(),
                 "pin {i}: sphere penetrates triangle {k} (distance {dist:.12}, ρ = {rho}) \
                  in a grasp judged feasible"
             );
@@ -378,8 +378,8 @@ pub fn verify(s: &Setup, g: &Grasp) -> Result<Verdict, String> {
 fn check_discrete(grip: &Gripper, g: &Grasp) -> Result<(), String> {
     let k = grip.grid as i32;
     let top = grip.height_levels as i32 - 1;
-    let min = |f: fn(&pingrip_planner::grasp::Pin) -> i32| g.pins.iter().map(f).min();
-    let max = |f: fn(&pingrip_planner::grasp::Pin) -> i32| g.pins.iter().map(f).max();
+    let min = |f: fn(&pingrip_planner::Pin) -> i32| g.pins.iter().map(f).min();
+    let max = |f: fn(&pingrip_planner::Pin) -> i32| g.pins.iter().map(f).max();
     ensure!(
         min(|p| p.q) == Some(0) && min(|p| p.r) == Some(0) && min(|p| p.h) == Some(0),
         "pins not normalised"

@@ -4,6 +4,7 @@
 
 use super::{LENGTH_TOL, Setup, V, geom};
 use pingrip_planner::Grasp;
+use pingrip_planner::Reason;
 
 /// The execution offset and jaw, and the feasibility verdict against the part's vertices
 /// and the pin shafts (see the module docs of `verify`).
@@ -34,10 +35,7 @@ pub fn check(
         delta_abs * grip.pitch
     );
     if s.paper {
-        ensure!(
-            f.feasible && f.reason.is_none(),
-            "paper mode, yet judged infeasible"
-        );
+        ensure!(f.feasible(), "paper mode, yet judged infeasible");
         return Ok(());
     }
     let delta_abs = f.jaw_mm / grip.pitch;
@@ -52,7 +50,7 @@ pub fn check(
         })
         .collect();
     let shaft_min = shaft.iter().copied().fold(f64::INFINITY, f64::min);
-    if f.feasible {
+    if f.feasible() {
         ensure!(
             (grip.jaw_min - 1e-9..=grip.jaw_max + 1e-9).contains(&f.jaw_mm),
             "feasible, but jaw {} mm outside [{}, {}]",
@@ -70,21 +68,45 @@ pub fn check(
             "feasible, but a pin shaft comes within {shaft:?} of the part (ρ = {rho})"
         );
     } else {
-        ensure!(
-            f.reason.as_deref().is_some_and(|r| !r.is_empty()),
-            "infeasible without a reason"
-        );
-        let jaw_out = f.jaw_mm < grip.jaw_min || f.jaw_mm > grip.jaw_max;
+        // The checks run in this order and the reason is the first that failed: the
+        // earlier ones must pass, the named one must fail.
+        let jaw_out = f.jaw_mm < grip.jaw_min - 1e-9 || f.jaw_mm > grip.jaw_max + 1e-9;
         let reaches = wmax >= delta_abs - rho - 1e-9;
-        let hits = shaft_min < rho - 1e-9;
-        ensure!(
-            jaw_out || reaches || hits,
-            "judged infeasible ({:?}) but jaw {} mm in range, part top {wmax} below {}, \
-             shafts at {shaft:?} >= ρ = {rho}",
-            f.reason,
-            f.jaw_mm,
-            delta_abs - rho
-        );
+        match f.reason {
+            Reason::Feasible => unreachable!("feasible() is false"),
+            Reason::JawOutOfRange { jaw_mm, .. } => {
+                ensure!(
+                    jaw_out && jaw_mm == f.jaw_mm,
+                    "judged {} but jaw {} mm in [{}, {}]",
+                    f.reason,
+                    f.jaw_mm,
+                    grip.jaw_min,
+                    grip.jaw_max
+                );
+            }
+            Reason::PartReachesPins { .. } => {
+                ensure!(
+                    !jaw_out && wmax >= delta_abs - rho - LENGTH_TOL,
+                    "judged {} but jaw out = {jaw_out}, part top {wmax} below tips {}",
+                    f.reason,
+                    delta_abs - rho
+                );
+            }
+            Reason::PinHitsPart { pin } => {
+                let i = (pin as usize).wrapping_sub(1);
+                ensure!(
+                    !jaw_out && !reaches && shaft.get(i).is_some_and(|d| *d < rho - 1e-9),
+                    "judged {} but jaw out = {jaw_out}, part reaches = {reaches}, \
+                     shafts at {shaft:?} against ρ = {rho}",
+                    f.reason
+                );
+                ensure!(
+                    shaft[..i].iter().all(|d| *d >= rho - LENGTH_TOL),
+                    "judged {} but an earlier pin already hits ({shaft:?}, ρ = {rho})",
+                    f.reason
+                );
+            }
+        }
     }
     Ok(())
 }
