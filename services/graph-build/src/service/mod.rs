@@ -6,8 +6,8 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_planner::ManipulationGraph;
 use pingrip_planner::NodeSet;
+use pingrip_planner::{Csr, ManipulationGraph};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
@@ -21,10 +21,11 @@ use tracing::{debug, error, info, warn};
 use crate::GraphBuildConfig;
 use crate::collect::{Added, JobShards};
 
+mod error;
 mod publish;
 mod work;
 
-use publish::Edges;
+use error::JobError;
 
 use work::{Built, Merged, build_graph, prune_jobs, save_graph};
 
@@ -55,9 +56,9 @@ pub struct GraphBuild {
     due: BTreeSet<u64>,
     /// The job the worker builds.
     building: Option<u64>,
-    worker: Worker<Result<Built, String>>,
+    worker: Worker<Result<Built, JobError>>,
     /// Saves artifacts of published graphs.
-    saver: Worker<(u64, Result<(), String>)>,
+    saver: Worker<(u64, Result<(), JobError>)>,
     /// Published graphs waiting for `saver`.
     to_save: std::collections::VecDeque<(
         u64,
@@ -176,11 +177,11 @@ impl Handler for GraphBuild {
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
             let job = self.building.take().unwrap_or_default();
-            self.built(job, result.and_then(|r| r));
+            self.built(job, result.map_err(JobError::Worker).and_then(|r| r));
         }
         if let Some(result) = self.saver.finished() {
             work = Work::Busy;
-            let (job, r) = result.unwrap_or_else(|e| (0, Err(e)));
+            let (job, r) = result.unwrap_or_else(|e| (0, Err(JobError::Worker(e))));
             if let Err(e) = r {
                 // Not `published`: a restart rebuilds the graph from the shards.
                 error!(job, error = %e, "saving the graph artifact failed");
@@ -221,7 +222,7 @@ impl Handler for GraphBuild {
                 .start("build", move || build_graph(&store, job, merged))
             {
                 self.building = None;
-                self.failed(job, &format!("cannot start the worker: {e}"));
+                self.failed(job, &JobError::Worker(format!("cannot start: {e}")));
             }
         }
         if matches!(work, Work::Idle) && (unwoken(&self.worker) || unwoken(&self.saver)) {
@@ -442,7 +443,7 @@ impl GraphBuild {
 
     /// Publishes a built (or loaded) graph and queues its artifact for saving, or
     /// reports the job failed.
-    fn built(&mut self, job: u64, result: Result<Built, String>) {
+    fn built(&mut self, job: u64, result: Result<Built, JobError>) {
         let built = match result {
             Ok(b) => b,
             Err(e) => return self.failed(job, &e),
@@ -465,10 +466,10 @@ impl GraphBuild {
         }
     }
 
-    fn failed(&mut self, job: u64, e: &str) {
+    fn failed(&mut self, job: u64, e: &JobError) {
         error!(job, error = %e, "building the graph failed");
         let mut ev = JobEvent::new(JobPhase::Failed, job);
-        ev.error = ErrorResponse::new(ErrorCode::Internal, e);
+        ev.error = ErrorResponse::new(ErrorCode::Internal, &e.to_string());
         self.events.send(ev);
         self.jobs.remove(&job);
         self.stored.remove(&job);
@@ -480,15 +481,15 @@ impl GraphBuild {
         &mut self,
         job: u64,
         nodes: &NodeSet,
-        edges: &impl Edges,
+        edges: &Csr,
         started: Instant,
-    ) -> Result<(), String> {
+    ) -> Result<(), JobError> {
         let t = Instant::now();
         self.publish(job, nodes, edges)?;
         let publish_us = t.elapsed().as_micros() as u64;
         self.finished.insert(job);
         let mut ev = JobEvent::new(JobPhase::Ready, job);
-        ev.count = edges.offsets().len().saturating_sub(1) as u32;
+        ev.count = edges.as_parts().0.len().saturating_sub(1) as u32;
         ev.total = edges.num_edges() as u32;
         ev.elapsed_us = started.elapsed().as_micros() as u64;
         self.events.send(ev);

@@ -1,79 +1,42 @@
 //! Publishing a built graph: the CSR slices on `pingrip/graph` and the nodes on
-//! `pingrip/graph-nodes`, written in place in their loaned samples, then the wake-ups.
+//! `pingrip/graph-nodes`, copied into their loaned samples, then the wake-ups.
 use std::mem::MaybeUninit;
 
 use pingrip_planner::Csr;
 use pingrip_planner::NodeSet;
-use pingrip_planner::twins::EdgeRows;
 use pingrip_wire::{GraphNode, MessageKind, WireHeader};
 use tracing::debug;
 
 use super::GraphBuild;
-
-/// The edges of a graph to publish: its CSR (a graph built on the worker or loaded), or
-/// the rows a build on the loop left, concatenated straight into the loaned slice.
-pub(super) trait Edges: Sync {
-    /// The CSR offsets.
-    fn offsets(&self) -> &[u32];
-    /// Number of edges (targets).
-    fn num_edges(&self) -> usize;
-    /// Writes every target into `out` (`num_edges` long).
-    fn write_targets(&self, out: &mut [MaybeUninit<u32>]);
-}
-
-impl Edges for Csr {
-    fn offsets(&self) -> &[u32] {
-        self.as_parts().0
-    }
-    fn num_edges(&self) -> usize {
-        self.as_parts().1.len()
-    }
-    fn write_targets(&self, out: &mut [MaybeUninit<u32>]) {
-        write_copy(out, self.as_parts().1);
-    }
-}
-
-impl Edges for EdgeRows {
-    fn offsets(&self) -> &[u32] {
-        EdgeRows::offsets(self)
-    }
-    fn num_edges(&self) -> usize {
-        EdgeRows::num_edges(self)
-    }
-    fn write_targets(&self, out: &mut [MaybeUninit<u32>]) {
-        EdgeRows::write_targets(self, out);
-    }
-}
+use super::error::JobError;
 
 impl GraphBuild {
-    pub(super) fn publish(
-        &self,
-        job: u64,
-        nodes: &NodeSet,
-        edges: &impl Edges,
-    ) -> Result<(), String> {
-        let offsets = edges.offsets();
+    pub(super) fn publish(&self, job: u64, nodes: &NodeSet, edges: &Csr) -> Result<(), JobError> {
+        let (offsets, targets) = edges.as_parts();
         let nodes = &nodes.nodes;
         let loan = |kind: MessageKind, seq: u32, len: usize| {
             let mut s = self
                 .graph
                 .loan_slice_uninit(len)
-                .map_err(|e| format!("loan graph slice of {len}: {e:?}"))?;
+                .map_err(JobError::publish(format!("loan a graph slice of {len}")))?;
             *s.user_header_mut() = WireHeader::new(kind, job).with_seq(seq, 2);
-            Ok::<_, String>(s)
+            Ok::<_, JobError>(s)
         };
         let mut off = loan(MessageKind::GraphOffsets, 0, offsets.len())?;
-        let mut tgt = loan(MessageKind::GraphTargets, 1, edges.num_edges())?;
+        let mut tgt = loan(MessageKind::GraphTargets, 1, targets.len())?;
         let mut nod = self
             .nodes
             .loan_slice_uninit(nodes.len())
-            .map_err(|e| format!("loan node slice of {}: {e:?}", nodes.len()))?;
+            .map_err(JobError::publish(format!(
+                "loan a node slice of {}",
+                nodes.len()
+            )))?;
         *nod.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
         // The targets on one core, the offsets and nodes on the other: the copy is most of
         // the publish (2 MB for the demo's job).
         let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
         rayon::join(
-            || edges.write_targets(t),
+            || write_copy(t, targets),
             || {
                 write_copy(o, offsets);
                 for (d, s) in n.iter_mut().zip(nodes) {
@@ -87,17 +50,17 @@ impl GraphBuild {
             },
         );
         #[allow(unsafe_code, reason = "each slice was written whole just above")]
-        // SAFETY: `write_copy`, `write_targets` and the loop wrote every element of the
+        // SAFETY: the two `write_copy`s and the loop wrote every element of the
         // three slices (each was loaned with its source's length).
         let sent = unsafe { [off.assume_init().send(), tgt.assume_init().send()] };
         for r in sent {
-            r.map_err(|e| format!("send graph slice: {e:?}"))?;
+            r.map_err(JobError::publish("send a graph slice"))?;
         }
         #[allow(unsafe_code, reason = "the slice was written whole just above")]
         // SAFETY: as above, every node was written.
         unsafe { nod.assume_init() }
             .send()
-            .map_err(|e| format!("send node slice: {e:?}"))?;
+            .map_err(JobError::publish("send the node slice"))?;
         for n in [&self.graph_wake, &self.nodes_wake, &self.ready] {
             if let Err(e) = n.notify() {
                 debug!(error = ?e, "graph notify failed");

@@ -9,6 +9,8 @@ use pingrip_store::{JobStore, StoredJob};
 use pingrip_wire_convert::merge_feasible;
 use tracing::{debug, warn};
 
+use super::error::JobError;
+
 /// A job whose shards are all in: their feasible grasps, batch by batch, for the worker
 /// to merge into the unsharded order and build.
 #[derive(Debug)]
@@ -48,26 +50,26 @@ pub(super) fn build_graph(
     store: &JobStore,
     job: u64,
     merged: Option<Merged>,
-) -> Result<Built, String> {
+) -> Result<Built, JobError> {
     let started = Instant::now();
     let grasps = merged.as_ref().map(Merged::grasps);
     let stored = match merged.and_then(|m| m.stored) {
         Some(stored) => stored,
-        None => store.read_job(job).map_err(|e| e.to_string())?,
+        None => store.read_job(job)?,
     };
     let read_us = started.elapsed().as_micros() as u64;
     let gripper = &stored.meta.gripper;
     let Some(grasps) = grasps else {
         return Ok(Built {
-            graph: store.load_graph(&stored).map_err(|e| e.to_string())?.1,
+            graph: store.load_graph(&stored)?.1,
             unsaved: None,
             started,
         });
     };
     let prep = PreparedPart::new(&stored.part, gripper);
     let prepared_us = started.elapsed().as_micros() as u64;
-    let graph = ManipulationGraph::build(&prep, grasps, gripper).map_err(|e| e.to_string())?;
-    store.mark_built(job).map_err(|e| e.to_string())?;
+    let graph = ManipulationGraph::build(&prep, grasps, gripper)?;
+    store.mark_built(job)?;
     debug!(
         job,
         read_us,
@@ -90,11 +92,11 @@ pub(super) fn save_graph(
     job: u64,
     graph: &ManipulationGraph,
     key: &pingrip_planner::artifact::ArtifactKey,
-) -> Result<(), String> {
+) -> Result<(), JobError> {
     let t = Instant::now();
     let saved = persist::save(graph, &store.artifact_path(job), key)
-        .map_err(|e| e.to_string())
-        .and_then(|()| store.mark_published(job).map_err(|e| e.to_string()));
+        .map_err(JobError::from)
+        .and_then(|()| Ok(store.mark_published(job)?));
     if saved.is_err() {
         store.clear_built(job);
     }
