@@ -1,7 +1,7 @@
 //! Errors: the local decode error and the error record that travels in replies.
 use iceoryx2::prelude::ZeroCopySend;
 
-use crate::header::MessageKind;
+use crate::kind::MessageKind;
 use crate::text::{Message, message};
 
 /// Why a received message was rejected.

@@ -2,6 +2,7 @@
 use iceoryx2::prelude::ZeroCopySend;
 
 use crate::error::{ErrorResponse, WireError};
+use crate::kind::MessageKind;
 
 /// Version of the wire format. Bump it on **any** layout or meaning change of a type in
 /// this crate; `tests::schema_is_pinned` fails until you do.
@@ -13,55 +14,6 @@ pub mod flags {
     pub const LAST: u32 = 1 << 0;
     /// The sender cancelled the job; receivers drop partial state.
     pub const CANCELLED: u32 = 1 << 1;
-}
-
-/// What a message is; stored raw in [`WireHeader::kind`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u32)]
-pub enum MessageKind {
-    /// A job request on `pingrip/jobs` (part bytes + [`JobHeader`](crate::JobHeader)).
-    Job = 1,
-    /// A batch of [`Grasp`](crate::pipeline::Grasp)s on `pingrip/grasps`.
-    GraspBatch = 2,
-    /// CSR offsets (`[u32]`, one per node + 1) on `pingrip/graph`.
-    GraphOffsets = 3,
-    /// CSR targets (`[u32]`) on `pingrip/graph`.
-    GraphTargets = 4,
-    /// Node records ([`GraphNode`](crate::GraphNode)) on `pingrip/graph-nodes`.
-    GraphNodes = 5,
-    /// A [`PlanRequest`](crate::PlanRequest) on `pingrip/plan`.
-    PlanRequest = 6,
-    /// A plan reply (`[PlanStep]`) on `pingrip/plan`.
-    PlanReply = 7,
-    /// An execute request (`[PlanStep]`) on `pingrip/execute`.
-    Execute = 8,
-    /// A [`GripperState`](crate::GripperState) update.
-    GripperState = 9,
-    /// A [`StatusQuery`](crate::StatusQuery) on `pingrip/supervisor/status`.
-    StatusQuery = 10,
-    /// A status reply (`[ChildStatus]`).
-    StatusReply = 11,
-}
-
-impl MessageKind {
-    /// Decodes a raw kind; `None` for a value this build does not know.
-    pub fn from_raw(raw: u32) -> Option<Self> {
-        use MessageKind::*;
-        Some(match raw {
-            1 => Job,
-            2 => GraspBatch,
-            3 => GraphOffsets,
-            4 => GraphTargets,
-            5 => GraphNodes,
-            6 => PlanRequest,
-            7 => PlanReply,
-            8 => Execute,
-            9 => GripperState,
-            10 => StatusQuery,
-            11 => StatusReply,
-            _ => return None,
-        })
-    }
 }
 
 /// Header in front of every pingrip message (40 bytes, no padding).

@@ -4,7 +4,8 @@ use iceoryx2::prelude::ZeroCopySend;
 
 use crate::error::WireError;
 use crate::gripper::GripperParams;
-use crate::header::{MessageKind, WireHeader};
+use crate::header::WireHeader;
+use crate::kind::MessageKind;
 use crate::text::ChildName;
 
 /// File format of the part bytes (raw `u32` in [`JobHeader::part_format`]).
