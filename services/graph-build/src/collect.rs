@@ -69,22 +69,6 @@ impl JobShards {
         Added::New
     }
 
-    /// Replaces the grasps of batch `seq` of `shard`, added (as [`Added::New`]) with a
-    /// placeholder: the caller converts a batch only when it does not complete the job
-    /// (the job's last batch goes straight into the merge).
-    pub fn fill(&mut self, shard: u32, seq: u32, grasps: Vec<Grasp>) {
-        let Some(s) = self.shards.get_mut(&shard) else {
-            return;
-        };
-        let slot = match &mut s.complete {
-            Some(pieces) => pieces.get_mut(seq as usize),
-            None => s.batches.get_mut(&seq),
-        };
-        if let Some(slot) = slot {
-            *slot = grasps;
-        }
-    }
-
     /// Sets a whole shard (read from the store).
     pub fn set_complete(&mut self, shard: u32, grasps: Vec<Grasp>) {
         let s = self.shards.entry(shard).or_default();
@@ -141,20 +125,20 @@ mod tests {
     }
 
     #[test]
-    fn a_placeholder_is_filled_in_place() {
+    fn batches_and_store_shards_come_out_in_order() {
         let g = |quadruple| pingrip_wire::pipeline::Grasp {
             quadruple,
             ..Default::default()
         };
         let mut j = JobShards::new(2);
-        assert_eq!(j.add(0, 0, 2, false, vec![]), Added::New);
-        // Filled while the shard is open, and once it is complete.
-        j.fill(0, 0, vec![g(1)]);
-        assert_eq!(j.add(0, 1, 2, true, vec![]), Added::New);
+        assert_eq!(j.add(0, 1, 2, true, vec![g(3)]), Added::Gap);
+        assert_eq!(j.add(0, 0, 2, false, vec![g(1)]), Added::New);
         assert!(j.is_complete(0));
-        j.fill(0, 1, vec![g(3)]);
         j.set_complete(1, vec![g(2)]);
-        let pieces = j.take();
-        assert_eq!(pieces, vec![vec![vec![g(1)], vec![g(3)]], vec![vec![g(2)]]]);
+        assert!(j.done());
+        assert_eq!(
+            j.take(),
+            vec![vec![vec![g(1)], vec![g(3)]], vec![vec![g(2)]]]
+        );
     }
 }

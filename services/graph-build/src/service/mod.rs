@@ -1,5 +1,5 @@
-//! The graph-build handler.
-use std::collections::{BTreeMap, BTreeSet};
+//! The graph-build handler: every job in one map, each in one [`JobState`].
+use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 use iceoryx2::port::notifier::Notifier;
@@ -7,13 +7,13 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_planner::NodeSet;
-use pingrip_planner::{Csr, ManipulationGraph};
+use pingrip_planner::{Csr, Grasp};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
 };
-use pingrip_store::{JobStore, StoredJob};
-use pingrip_wire::pipeline::{GRASPS, Grasp, JobEvent, JobPhase};
+use pingrip_store::JobStore;
+use pingrip_wire::pipeline::{GRASPS, JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{ErrorCode, ErrorResponse, GraphNode, MessageKind, WireHeader};
 use tracing::{debug, error, info, warn};
@@ -23,10 +23,11 @@ use crate::collect::{Added, JobShards};
 
 mod error;
 mod publish;
+mod state;
 mod work;
 
 use error::JobError;
-
+use state::{Job, JobState};
 use work::{Built, Merged, build_graph, prune_jobs, save_graph};
 
 /// The graph-build service (see the crate docs).
@@ -42,35 +43,23 @@ pub struct GraphBuild {
     nodes_wake: Notifier<Ipc>,
     ready: Notifier<Ipc>,
     events: JobEventSender,
-    jobs: BTreeMap<u64, (JobShards, Instant)>,
-    /// Jobs whose shards are all in, merged: to build.
-    merged: BTreeMap<u64, Merged>,
-    /// The stored job (part, gripper) of jobs being collected, read when their first
-    /// batch arrives (while the other shards still run) rather than by the build.
-    stored: BTreeMap<u64, StoredJob>,
+    /// Every job this run has seen, by id.
+    jobs: BTreeMap<u64, Job>,
     /// Last sweep of the store for shards whose batches did not all arrive.
     swept: Instant,
-    /// Jobs whose graph is published: their batches are ignored.
-    finished: BTreeSet<u64>,
-    /// Jobs to build or publish now.
-    due: BTreeSet<u64>,
-    /// The job the worker builds.
-    building: Option<u64>,
-    worker: Worker<Result<Built, JobError>>,
-    /// Saves artifacts of published graphs.
+    /// Builds (or loads) the graph of the job in [`JobState::Building`].
+    worker: Worker<(u64, Result<Built, JobError>)>,
+    /// Saves the artifact of the job in [`JobState::Saving`]; prunes the store.
     saver: Worker<(u64, Result<(), JobError>)>,
-    /// Published graphs waiting for `saver`.
-    to_save: std::collections::VecDeque<(
-        u64,
-        ManipulationGraph,
-        pingrip_planner::artifact::ArtifactKey,
-    )>,
     hook: Hook,
 }
 
 /// How often, and after how long without completion, a job's missing shards are looked
 /// up in the store.
 const SWEEP_PERIOD: Duration = Duration::from_secs(1);
+
+/// The saver's job id of a prune (no job's save).
+const PRUNE: u64 = u64::MAX;
 
 impl Handler for GraphBuild {
     type Config = GraphBuildConfig;
@@ -112,14 +101,8 @@ impl Handler for GraphBuild {
             graph,
             nodes,
             jobs: BTreeMap::new(),
-            merged: BTreeMap::new(),
-            stored: BTreeMap::new(),
-            finished: BTreeSet::new(),
-            due: BTreeSet::new(),
-            building: None,
             worker: Worker::with_waker(setup.waker()),
             saver: Worker::with_waker(setup.waker()),
-            to_save: std::collections::VecDeque::new(),
             swept: Instant::now(),
         };
         me.recover();
@@ -151,23 +134,7 @@ impl Handler for GraphBuild {
                     "batch received"
                 );
             }
-            if self.add_batch(&h) != Some(Added::New) {
-                continue;
-            }
-            let job = h.job_id;
-            if let Some((shards, _)) = self.jobs.get_mut(&job) {
-                // Only feasible grasps enter the graph: copy just those out of the sample.
-                let grasps = sample
-                    .payload()
-                    .iter()
-                    .filter(|g| g.feasible())
-                    .copied()
-                    .collect();
-                shards.fill(h.shard, h.seq, grasps);
-                if shards.done() {
-                    self.merge(job);
-                }
-            }
+            self.add_batch(&h, sample.payload());
         }
         if self.swept.elapsed() >= SWEEP_PERIOD {
             self.swept = Instant::now();
@@ -176,54 +143,25 @@ impl Handler for GraphBuild {
         }
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
-            let job = self.building.take().unwrap_or_default();
-            self.built(job, result.map_err(JobError::Worker).and_then(|r| r));
+            match result {
+                Ok((job, r)) => self.built(job, r),
+                Err(panic) => {
+                    let job = self.in_state(|s| matches!(s, JobState::Building));
+                    if let Some(job) = job {
+                        self.failed(job, &JobError::Worker(panic));
+                    }
+                }
+            }
         }
         if let Some(result) = self.saver.finished() {
             work = Work::Busy;
-            let (job, r) = result.unwrap_or_else(|e| (0, Err(JobError::Worker(e))));
-            if let Err(e) = r {
-                // Not `published`: a restart rebuilds the graph from the shards.
-                error!(job, error = %e, "saving the graph artifact failed");
-            }
+            self.saved(result);
         }
-        if !self.saver.is_busy()
-            && let Some((job, graph, key)) = self.to_save.pop_front()
-        {
+        if !self.saver.is_busy() && self.start_save() {
             work = Work::Busy;
-            let (store, keep) = (self.store.clone(), self.keep_jobs);
-            if let Err(e) = self.saver.start_background("save", move || {
-                let saved = save_graph(&store, job, &graph, &key);
-                if saved.is_ok() {
-                    prune_jobs(&store, keep);
-                }
-                (job, saved)
-            }) {
-                self.store.clear_built(job);
-                error!(job, error = %e, "cannot start the artifact writer");
-            }
         }
-        if !self.worker.is_busy()
-            && let Some(job) = self.due.pop_first()
-        {
+        if !self.worker.is_busy() && self.start_build() {
             work = Work::Busy;
-            let merged = self.merged.remove(&job);
-            if let Some(m) = &merged {
-                self.hook.point("build");
-                let mut ev = JobEvent::new(JobPhase::Building, job);
-                ev.count = m.shard_count;
-                ev.total = m.shard_count;
-                self.events.send(ev);
-            }
-            let store = self.store.clone();
-            self.building = Some(job);
-            if let Err(e) = self
-                .worker
-                .start("build", move || build_graph(&store, job, merged))
-            {
-                self.building = None;
-                self.failed(job, &JobError::Worker(format!("cannot start: {e}")));
-            }
         }
         if matches!(work, Work::Idle) && (unwoken(&self.worker) || unwoken(&self.saver)) {
             // A busy worker that cannot wake the loop: poll again soon, not a period later.
@@ -238,6 +176,82 @@ impl Handler for GraphBuild {
 }
 
 impl GraphBuild {
+    /// The first job (by id) whose state passes `pick`.
+    fn in_state(&self, pick: impl Fn(&JobState) -> bool) -> Option<u64> {
+        self.jobs
+            .iter()
+            .find(|(_, j)| pick(&j.state))
+            .map(|(id, _)| *id)
+    }
+
+    /// Hands the first due job to the build thread; false when none is due.
+    fn start_build(&mut self) -> bool {
+        let Some(id) = self.in_state(|s| matches!(s, JobState::Due(_))) else {
+            return false;
+        };
+        let Some(job) = self.jobs.get_mut(&id) else {
+            return false;
+        };
+        let JobState::Due(merged) = std::mem::replace(&mut job.state, JobState::Building) else {
+            return false;
+        };
+        if let Some(m) = &merged {
+            self.hook.point("build");
+            let mut ev = JobEvent::new(JobPhase::Building, id);
+            ev.count = m.shard_count;
+            ev.total = m.shard_count;
+            self.events.send(ev);
+        }
+        let stored = job.stored.take();
+        let store = self.store.clone();
+        if let Err(e) = self.worker.start("build", move || {
+            (id, build_graph(&store, id, merged, stored))
+        }) {
+            self.failed(id, &JobError::Worker(format!("cannot start: {e}")));
+        }
+        true
+    }
+
+    /// Hands the first published graph to the save thread; false when none waits.
+    fn start_save(&mut self) -> bool {
+        let Some(id) = self.in_state(|s| matches!(s, JobState::ToSave { .. })) else {
+            return false;
+        };
+        let Some(job) = self.jobs.get_mut(&id) else {
+            return false;
+        };
+        let JobState::ToSave { graph, key } = std::mem::replace(&mut job.state, JobState::Saving)
+        else {
+            return false;
+        };
+        let (store, keep) = (self.store.clone(), self.keep_jobs);
+        if let Err(e) = self.saver.start_background("save", move || {
+            let saved = save_graph(&store, id, &graph, &key);
+            if saved.is_ok() {
+                prune_jobs(&store, keep);
+            }
+            (id, saved)
+        }) {
+            // Published, not saved: a restart rebuilds it.
+            self.store.clear_built(id);
+            error!(job = id, error = %e, "cannot start the artifact writer");
+            job.state = JobState::Done;
+        }
+        true
+    }
+
+    /// The save thread finished a save (or a prune).
+    fn saved(&mut self, result: Result<(u64, Result<(), JobError>), String>) {
+        let (id, r) = result.unwrap_or_else(|e| (PRUNE, Err(JobError::Worker(e))));
+        if let Err(e) = r {
+            // Not `published`: a restart rebuilds the graph from the shards.
+            error!(job = id, error = %e, "saving the graph artifact failed");
+        }
+        if let Some(job) = self.jobs.get_mut(&id) {
+            job.state = JobState::Done;
+        }
+    }
+
     /// A graceful stop finishes saving published graphs (else they are rebuilt after
     /// the restart).
     fn finish_saving(&mut self) {
@@ -245,9 +259,15 @@ impl GraphBuild {
         while self.saver.is_busy() && self.saver.finished().is_none() && Instant::now() < deadline {
             std::thread::sleep(Duration::from_millis(1));
         }
-        while let Some((job, graph, key)) = self.to_save.pop_front() {
-            if let Err(e) = save_graph(&self.store, job, &graph, &key) {
-                error!(job, error = %e, "saving the graph artifact failed");
+        for (id, job) in &mut self.jobs {
+            if !matches!(job.state, JobState::ToSave { .. }) {
+                continue;
+            }
+            if let JobState::ToSave { graph, key } =
+                std::mem::replace(&mut job.state, JobState::Done)
+                && let Err(e) = save_graph(&self.store, *id, &graph, &key)
+            {
+                error!(job = id, error = %e, "saving the graph artifact failed");
             }
         }
     }
@@ -255,62 +275,70 @@ impl GraphBuild {
     /// Picks up what a previous run left: published graphs are done, built ones are
     /// (re)published, stored shards are reloaded.
     fn recover(&mut self) {
-        for job in self.store.jobs() {
-            if self.store.is_published(job) {
-                self.finished.insert(job);
+        for id in self.store.jobs() {
+            if self.store.is_published(id) {
+                self.jobs.insert(id, Job::new(JobState::Done));
                 continue;
             }
-            if !self.store.has_job(job) {
+            if !self.store.has_job(id) {
                 continue;
             }
-            if self.store.artifact_path(job).is_file() {
-                info!(job, "graph built before a restart: publishing it");
-                self.due.insert(job);
+            if self.store.artifact_path(id).is_file() {
+                info!(job = id, "graph built before a restart: publishing it");
+                self.jobs.insert(id, Job::new(JobState::Due(None)));
                 continue;
             }
-            match self.store.read_job(job) {
+            match self.store.read_job(id) {
                 Ok(stored) => {
                     let n = stored.meta.shard_count;
                     let mut shards = JobShards::new(n);
                     for s in 0..n {
-                        if let Ok(Some(g)) = self.store.read_shard(job, s, n) {
+                        if let Ok(Some(g)) = self.store.read_shard(id, s, n) {
                             shards.set_complete(s, g);
                         }
                     }
                     info!(
-                        job,
+                        job = id,
                         shards = shards.complete(),
                         of = n,
                         "resuming a job after a restart"
                     );
-                    self.jobs.insert(job, (shards, Instant::now()));
-                    self.stored.insert(job, stored);
-                    if self.jobs.get(&job).is_some_and(|(s, _)| s.done()) {
-                        self.merge(job);
+                    let done = shards.done();
+                    let mut job = Job::new(JobState::Collecting {
+                        shards,
+                        since: Instant::now(),
+                    });
+                    job.stored = Some(stored);
+                    self.jobs.insert(id, job);
+                    if done {
+                        self.merge(id);
                     }
                 }
-                Err(e) => warn!(job, error = %e, "cannot resume a stored job"),
+                Err(e) => warn!(job = id, error = %e, "cannot resume a stored job"),
             }
         }
     }
 
-    /// Completes, from the store, every shard of an unfinished job that its shard has
+    /// Completes, from the store, every shard of a collecting job that its shard has
     /// finished publishing (no `pending-<i>` mark) but whose batches did not all arrive
     /// here (e.g. the last batch was discarded while this service was slow).
     fn sweep(&mut self) {
         let mut done = Vec::new();
-        for (job, (shards, since)) in &mut self.jobs {
+        for (id, job) in &mut self.jobs {
+            let JobState::Collecting { shards, since } = &mut job.state else {
+                continue;
+            };
             if since.elapsed() < SWEEP_PERIOD {
                 continue;
             }
             let n = shards.shard_count;
             for s in 0..n {
-                if shards.is_complete(s) || self.store.is_pending(*job, s) {
+                if shards.is_complete(s) || self.store.is_pending(*id, s) {
                     continue;
                 }
-                if let Ok(Some(g)) = self.store.read_shard(*job, s, n) {
+                if let Ok(Some(g)) = self.store.read_shard(*id, s, n) {
                     warn!(
-                        job,
+                        job = id,
                         shard = s,
                         "shard finished but its batches are missing here; read from the store"
                     );
@@ -318,11 +346,11 @@ impl GraphBuild {
                 }
             }
             if shards.done() {
-                done.push(*job);
+                done.push(*id);
             }
         }
-        for job in done {
-            self.merge(job);
+        for id in done {
+            self.merge(id);
         }
     }
 
@@ -331,7 +359,9 @@ impl GraphBuild {
     fn prune_late(&mut self) {
         if self.keep_jobs == 0
             || self.saver.is_busy()
-            || !self.to_save.is_empty()
+            || self
+                .in_state(|s| matches!(s, JobState::ToSave { .. }))
+                .is_some()
             || self.store.jobs().len() <= self.keep_jobs
         {
             return;
@@ -339,62 +369,67 @@ impl GraphBuild {
         let (store, keep) = (self.store.clone(), self.keep_jobs);
         if let Err(e) = self.saver.start_background("prune", move || {
             prune_jobs(&store, keep);
-            (0, Ok(()))
+            (PRUNE, Ok(()))
         }) {
             warn!(error = %e, "cannot start pruning the job store");
         }
     }
 
-    /// Adds batch `h` of an open job with a placeholder (the caller fills it or merges
-    /// it, see [`JobShards::fill`]); `None` when the job is finished, being built or
-    /// merged, or the batch does not fit it.
-    fn add_batch(&mut self, h: &WireHeader) -> Option<Added> {
-        let job = h.job_id;
-        if self.finished.contains(&job)
-            || self.building == Some(job)
-            || self.merged.contains_key(&job)
-            || (self.due.contains(&job) && !self.jobs.contains_key(&job))
-        {
+    /// Adds batch `h` (its grasps `grasps`, still in the sample) to its job, if the job
+    /// is collecting; a batch of a job in any later state is ignored.
+    fn add_batch(&mut self, h: &WireHeader, grasps: &[Grasp]) {
+        let id = h.job_id;
+        if !self.jobs.contains_key(&id) {
+            let mut job = Job::new(JobState::Collecting {
+                shards: JobShards::new(h.shard_count),
+                since: Instant::now(),
+            });
+            // Read now, off the job's critical path (the last shard is still coming).
+            match self.store.read_job(id) {
+                Ok(stored) => job.stored = Some(stored),
+                Err(e) => debug!(job = id, error = %e, "job not readable yet; the build reads it"),
+            }
+            self.jobs.insert(id, job);
+        }
+        let Some(job) = self.jobs.get_mut(&id) else {
+            return;
+        };
+        let JobState::Collecting { shards, .. } = &mut job.state else {
             debug!(
-                job,
+                job = id,
                 shard = h.shard,
                 seq = h.seq,
-                "batch of a finished job ignored"
+                state = job.state.name(),
+                "batch of a job past collecting ignored"
             );
-            return None;
-        }
-        if !self.jobs.contains_key(&job) {
-            // Read now, off the job's critical path (the last shard is still coming).
-            match self.store.read_job(job) {
-                Ok(stored) => {
-                    self.stored.insert(job, stored);
-                }
-                Err(e) => debug!(job, error = %e, "job not readable yet; the build reads it"),
-            }
-        }
-        let (shards, _) = self
-            .jobs
-            .entry(job)
-            .or_insert_with(|| (JobShards::new(h.shard_count), Instant::now()));
+            return;
+        };
         if shards.shard_count != h.shard_count {
             warn!(
-                job,
+                job = id,
                 got = h.shard_count,
                 expected = shards.shard_count,
                 "batch with another shard count ignored"
             );
-            return None;
+            return;
         }
-        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), Vec::new());
+        // Only feasible grasps enter the graph: copy just those out of the sample.
+        let feasible = grasps.iter().filter(|g| g.feasible()).copied().collect();
+        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), feasible);
         match added {
             Added::Duplicate => {
-                debug!(job, shard = h.shard, seq = h.seq, "duplicate batch ignored");
-                return Some(added);
+                debug!(
+                    job = id,
+                    shard = h.shard,
+                    seq = h.seq,
+                    "duplicate batch ignored"
+                );
+                return;
             }
-            Added::Gap => match self.store.read_shard(job, h.shard, h.shard_count) {
+            Added::Gap => match self.store.read_shard(id, h.shard, h.shard_count) {
                 Ok(Some(g)) => {
                     warn!(
-                        job,
+                        job = id,
                         shard = h.shard,
                         "batches were dropped; shard read from the store"
                     );
@@ -402,78 +437,88 @@ impl GraphBuild {
                 }
                 // The shard file is written after the batches: the sweep reads it later.
                 Ok(None) => warn!(
-                    job,
+                    job = id,
                     shard = h.shard,
                     "batches were dropped; the shard is read from the store once stored"
                 ),
                 other => {
-                    error!(job, shard = h.shard, result = ?other.err(), "batches were dropped and the shard file is unreadable");
+                    error!(job = id, shard = h.shard, result = ?other.err(), "batches were dropped and the shard file is unreadable");
                 }
             },
             Added::New => {}
         }
         if shards.is_complete(h.shard) {
-            let mut ev = JobEvent::new(JobPhase::Collecting, job);
+            let mut ev = JobEvent::new(JobPhase::Collecting, id);
             ev.count = shards.complete();
             ev.total = shards.shard_count;
             self.events.send(ev);
         }
-        if added == Added::Gap && shards.done() {
-            self.merge(job);
+        if shards.done() {
+            self.merge(id);
         }
-        Some(added)
     }
 
-    /// Hands the shards of a job whose shards are all in to the build (the worker
-    /// merges them into the unsharded order) and makes it due.
-    fn merge(&mut self, job: u64) {
-        let Some((shards, _)) = self.jobs.remove(&job) else {
+    /// A collecting job whose shards are all in becomes due: the build thread merges
+    /// its shards into the unsharded order and builds.
+    fn merge(&mut self, id: u64) {
+        let Some(job) = self.jobs.get_mut(&id) else {
             return;
         };
-        self.merged.insert(
-            job,
-            Merged {
-                shard_count: shards.shard_count,
-                shards: shards.take(),
-                stored: self.stored.remove(&job),
-            },
-        );
-        self.due.insert(job);
+        if !matches!(job.state, JobState::Collecting { .. }) {
+            return;
+        }
+        let JobState::Collecting { shards, .. } =
+            std::mem::replace(&mut job.state, JobState::Due(None))
+        else {
+            return;
+        };
+        job.state = JobState::Due(Some(Merged {
+            shard_count: shards.shard_count,
+            shards: shards.take(),
+        }));
     }
 
     /// Publishes a built (or loaded) graph and queues its artifact for saving, or
     /// reports the job failed.
-    fn built(&mut self, job: u64, result: Result<Built, JobError>) {
+    fn built(&mut self, id: u64, result: Result<Built, JobError>) {
         let built = match result {
             Ok(b) => b,
-            Err(e) => return self.failed(job, &e),
+            Err(e) => return self.failed(id, &e),
         };
-        match self.finish(job, &built.graph.nodes, &built.graph.edges, built.started) {
-            Ok(()) => match built.unsaved {
-                Some(key) => self.to_save.push_back((job, built.graph, key)),
-                None => {
-                    if let Err(e) = self.store.mark_published(job) {
-                        warn!(job, error = %e, "cannot record the graph as published");
-                    }
-                }
-            },
-            Err(e) => {
-                if built.unsaved.is_some() {
-                    self.store.clear_built(job);
-                }
-                self.failed(job, &e);
+        if let Err(e) = self.finish(id, &built.graph.nodes, &built.graph.edges, built.started) {
+            if built.unsaved.is_some() {
+                self.store.clear_built(id);
             }
+            return self.failed(id, &e);
+        }
+        let state = match built.unsaved {
+            Some(key) => JobState::ToSave {
+                graph: Box::new(built.graph),
+                key,
+            },
+            None => {
+                if let Err(e) = self.store.mark_published(id) {
+                    warn!(job = id, error = %e, "cannot record the graph as published");
+                }
+                JobState::Done
+            }
+        };
+        if let Some(job) = self.jobs.get_mut(&id) {
+            job.state = state;
         }
     }
 
-    fn failed(&mut self, job: u64, e: &JobError) {
-        error!(job, error = %e, "building the graph failed");
-        let mut ev = JobEvent::new(JobPhase::Failed, job);
+    fn failed(&mut self, id: u64, e: &JobError) {
+        error!(job = id, error = %e, "building the graph failed");
+        let mut ev = JobEvent::new(JobPhase::Failed, id);
         ev.error = ErrorResponse::new(ErrorCode::Internal, &e.to_string());
         self.events.send(ev);
-        self.jobs.remove(&job);
-        self.stored.remove(&job);
-        self.finished.insert(job);
+        let job = self
+            .jobs
+            .entry(id)
+            .or_insert_with(|| Job::new(JobState::Failed));
+        job.state = JobState::Failed;
+        job.stored = None;
     }
 
     /// Publishes the built graph of `job` (its artifact is saved afterwards).
@@ -487,7 +532,6 @@ impl GraphBuild {
         let t = Instant::now();
         self.publish(job, nodes, edges)?;
         let publish_us = t.elapsed().as_micros() as u64;
-        self.finished.insert(job);
         let mut ev = JobEvent::new(JobPhase::Ready, job);
         ev.count = edges.as_parts().0.len().saturating_sub(1) as u32;
         ev.total = edges.num_edges() as u32;

@@ -18,8 +18,6 @@ pub(super) struct Merged {
     /// Per shard, its batches' feasible grasps in order.
     pub(super) shards: Vec<Vec<Vec<Grasp>>>,
     pub(super) shard_count: u32,
-    /// The job as read from the store, if it was (else the build reads it).
-    pub(super) stored: Option<StoredJob>,
 }
 
 impl Merged {
@@ -50,10 +48,11 @@ pub(super) fn build_graph(
     store: &JobStore,
     job: u64,
     merged: Option<Merged>,
+    stored: Option<StoredJob>,
 ) -> Result<Built, JobError> {
     let started = Instant::now();
     let grasps = merged.as_ref().map(Merged::grasps);
-    let stored = match merged.and_then(|m| m.stored) {
+    let stored = match stored {
         Some(stored) => stored,
         None => store.read_job(job)?,
     };
