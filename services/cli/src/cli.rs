@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{ArgAction, Args, Parser, Subcommand, ValueEnum};
 use pingrip_planner::rank::Metric;
 
-use crate::budget_args::BudgetArgs;
+use crate::enumeration_args::EnumerationArgs;
 use crate::graph_args::GraphSourceArgs;
 use crate::gripper_args::GripperArgs;
 use crate::node_spec::NodeSpec;
@@ -196,19 +196,9 @@ All lengths are mm, angles radians; the JSON schema is pingrip/grasps@1.";
     after_help = GRASPS_COLUMNS
 )]
 pub struct GraspsArgs {
-    /// The part.
+    /// The part, the cell, the limits and the mode.
     #[command(flatten)]
-    pub part: PartArgs,
-    /// The cell and gripper overrides.
-    #[command(flatten)]
-    pub gripper: GripperArgs,
-    /// The enumeration's limits.
-    #[command(flatten)]
-    pub limits: BudgetArgs,
-    /// Paper mode: Lemma 1 only, skip the physical checks (jaw range, plate and shaft
-    /// clearance); every grasp is then feasible.
-    #[arg(long)]
-    pub paper: bool,
+    pub input: EnumerationArgs,
     /// Also write every grasp as JSON (schema pingrip/grasps@1) to FILE, or to stdout
     /// with `-` (the summary then goes to stderr). With --best, only the N best, best
     /// first, each with its "scores", "delta0" and "delta_star" (mm).

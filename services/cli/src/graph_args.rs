@@ -5,26 +5,14 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::budget_args::BudgetArgs;
-use crate::gripper_args::GripperArgs;
-use crate::part_args::PartArgs;
+use crate::enumeration_args::EnumerationArgs;
 
 /// `PART`, the gripper flags, `--paper` and `--artifact`.
 #[derive(Debug, Clone, Args)]
 pub struct GraphSourceArgs {
-    /// The part.
+    /// The part, the cell, the limits and the mode.
     #[command(flatten)]
-    pub part: PartArgs,
-    /// The cell and gripper overrides.
-    #[command(flatten)]
-    pub gripper: GripperArgs,
-    /// The enumeration's limits.
-    #[command(flatten)]
-    pub limits: BudgetArgs,
-    /// Paper mode: the graph over every Lemma-1 grasp (physical checks skipped);
-    /// without it, over the physically feasible grasps only.
-    #[arg(long)]
-    pub paper: bool,
+    pub input: EnumerationArgs,
     /// Graph artifact: read the graph from FILE when it was built for this part, cell
     /// and mode; when FILE is missing, stale or corrupt, say why, rebuild and write it.
     #[arg(long, value_name = "FILE")]

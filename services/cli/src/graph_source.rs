@@ -68,15 +68,15 @@ pub struct GraphRun {
 
 /// Loads the part and cell, then loads or builds the graph.
 pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
-    let cell = args.gripper.resolve()?;
+    let cell = args.input.gripper.resolve()?;
     let t = Instant::now();
-    let part = args.part.load(cell.coplanar_tolerance)?;
+    let part = args.input.part.load(cell.coplanar_tolerance)?;
     let mut times = PhaseTimes {
         part: t.elapsed(),
         ..PhaseTimes::default()
     };
     let prep = PreparedPart::new(&part, &cell.gripper);
-    let key = persist::artifact_key(&part, &cell.gripper, args.paper);
+    let key = persist::artifact_key(&part, &cell.gripper, args.input.paper);
 
     let mut why_build = "no --artifact given".to_owned();
     if let Some(path) = args.artifact.as_deref() {
@@ -95,7 +95,7 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
                         cell,
                         prep,
                         graph,
-                        paper: args.paper,
+                        paper: args.input.paper,
                         provenance: Provenance::Loaded,
                         enumerated: None,
                         times,
@@ -113,13 +113,13 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
     }
 
     let t = Instant::now();
-    let set = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper).set;
+    let set = enumerate_within(&prep, &cell.gripper, &args.input.limits, args.input.paper).set;
     times.enumeration = Some(t.elapsed());
     let enumerated = set.grasps.len();
     tracing::info!(enumerated, "building the graph");
     // The graph gets what the enumeration left of the time limit, and the same memory
     // limit.
-    let mut budget = args.limits.budget();
+    let mut budget = args.input.limits.budget();
     budget.max_seconds = budget
         .max_seconds
         .map(|s| (s - t.elapsed().as_secs_f64()).max(0.0));
@@ -151,7 +151,7 @@ pub fn obtain(args: &GraphSourceArgs) -> anyhow::Result<GraphRun> {
         cell,
         prep,
         graph,
-        paper: args.paper,
+        paper: args.input.paper,
         provenance: Provenance::Built(why_build),
         enumerated: Some(enumerated),
         times,

@@ -27,6 +27,7 @@ pub mod budget_args;
 pub mod cli;
 pub mod commands;
 pub mod enumeration;
+pub mod enumeration_args;
 pub mod graph_args;
 pub mod graph_source;
 pub mod gripper_args;
@@ -49,17 +50,18 @@ use cli::{Cli, Command};
 pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
     match &cli.command {
         Command::Grasps(args) => {
-            let _span = tracing::info_span!("grasps", part = %args.part.part.display()).entered();
+            let _span =
+                tracing::info_span!("grasps", part = %args.input.part.part.display()).entered();
             commands::grasps::run(args, out, err)
         }
         Command::Graph(args) => {
-            let _span =
-                tracing::info_span!("graph", part = %args.source.part.part.display()).entered();
+            let _span = tracing::info_span!("graph", part = %args.source.input.part.part.display())
+                .entered();
             commands::graph::run(args, out, err)
         }
         Command::Plan(args) => {
-            let _span =
-                tracing::info_span!("plan", part = %args.source.part.part.display()).entered();
+            let _span = tracing::info_span!("plan", part = %args.source.input.part.part.display())
+                .entered();
             commands::plan::run(args, out, err)
         }
         Command::Cell(args) => commands::cell::run(args, out),

@@ -4,11 +4,9 @@ use std::path::PathBuf;
 
 use clap::{Args, Subcommand};
 
-use crate::budget_args::BudgetArgs;
+use crate::enumeration_args::EnumerationArgs;
 use crate::graph_args::GraphSourceArgs;
-use crate::gripper_args::GripperArgs;
 use crate::node_spec::NodeSpec;
-use crate::part_args::PartArgs;
 
 /// What to draw.
 #[derive(Debug, Subcommand)]
@@ -59,18 +57,9 @@ pub struct RenderPlanArgs {
 /// `pingrip render grasp`.
 #[derive(Debug, Args)]
 pub struct RenderGraspArgs {
-    /// The part.
+    /// The part, the cell, the limits and the mode.
     #[command(flatten)]
-    pub part: PartArgs,
-    /// The cell and gripper overrides.
-    #[command(flatten)]
-    pub gripper: GripperArgs,
-    /// The enumeration's limits.
-    #[command(flatten)]
-    pub limits: BudgetArgs,
-    /// Paper mode: Lemma 1 only, as `grasps --paper` (ids are the same either way).
-    #[arg(long)]
-    pub paper: bool,
+    pub input: EnumerationArgs,
     /// The grasp: its `id` in `pingrip grasps --json`.
     #[arg(long, value_name = "ID")]
     pub grasp: usize,
@@ -92,18 +81,9 @@ pub struct RenderGraspArgs {
 /// `pingrip report`.
 #[derive(Debug, Args)]
 pub struct ReportArgs {
-    /// The part.
+    /// The part, the cell, the limits and the mode.
     #[command(flatten)]
-    pub part: PartArgs,
-    /// The cell and gripper overrides.
-    #[command(flatten)]
-    pub gripper: GripperArgs,
-    /// The limits of the enumeration and of the graph.
-    #[command(flatten)]
-    pub limits: BudgetArgs,
-    /// Paper mode: Lemma 1 only, skip the physical checks.
-    #[arg(long)]
-    pub paper: bool,
+    pub input: EnumerationArgs,
     /// The page to write.
     #[arg(long, value_name = "FILE.html")]
     pub out: PathBuf,

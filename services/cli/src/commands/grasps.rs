@@ -18,9 +18,9 @@ use crate::report::table::{Summary, write_summary};
 /// Runs the enumeration and reports. The summary goes to `out`, or to `err` when the
 /// JSON goes to stdout (`--json -`), so that stdout stays valid JSON.
 pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
-    let cell = args.gripper.resolve()?;
+    let cell = args.input.gripper.resolve()?;
     let t0 = Instant::now();
-    let part = args.part.load(cell.coplanar_tolerance)?;
+    let part = args.input.part.load(cell.coplanar_tolerance)?;
     let load_time = t0.elapsed();
     tracing::info!(part = %part.name, faces = part.faces.len(), bottoms = part.hull.len(), "part loaded");
 
@@ -30,7 +30,7 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
 
     let t1 = Instant::now();
     let prep = PreparedPart::new(&part, &cell.gripper);
-    let run = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper);
+    let run = enumerate_within(&prep, &cell.gripper, &args.input.limits, args.input.paper);
     let set = run.set;
     let enumerate_time = t1.elapsed();
     tracing::info!(
@@ -43,7 +43,7 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         let t = Instant::now();
         let n = usize::try_from(n).unwrap_or(usize::MAX);
         let r = with_spinner("ranking (ICS of every grasp)", || {
-            rank_best(&prep, &set, &cell.gripper, args.paper, n, args.by)
+            rank_best(&prep, &set, &cell.gripper, args.input.paper, n, args.by)
         });
         tracing::info!(
             ranked = r.ranked,
@@ -58,7 +58,7 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         cell: &cell,
         set: &set,
         estimate: &run.estimate,
-        paper: args.paper,
+        paper: args.input.paper,
         load_time,
         enumerate_time,
     };
@@ -66,7 +66,7 @@ pub fn run(args: &GraspsArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyho
         &part.name,
         &cell.gripper,
         &set,
-        args.paper,
+        args.input.paper,
         ranking.as_ref(),
     );
     let listed = ranking.as_ref().map_or(set.grasps.len(), |r| r.best.len());

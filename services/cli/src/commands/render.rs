@@ -35,10 +35,10 @@ struct Chosen {
 }
 
 fn choose(args: &RenderGraspArgs) -> anyhow::Result<Chosen> {
-    let cell = args.gripper.resolve()?;
-    let part = args.part.load(cell.coplanar_tolerance)?;
+    let cell = args.input.gripper.resolve()?;
+    let part = args.input.part.load(cell.coplanar_tolerance)?;
     let prep = PreparedPart::new(&part, &cell.gripper);
-    let mut set = enumerate_within(&prep, &cell.gripper, &args.limits, args.paper).set;
+    let mut set = enumerate_within(&prep, &cell.gripper, &args.input.limits, args.input.paper).set;
     if args.grasp >= set.grasps.len() {
         let partial = if set.partial.is_some() {
             " (the enumeration stopped early: raise the limits)"
@@ -64,6 +64,7 @@ fn choose(args: &RenderGraspArgs) -> anyhow::Result<Chosen> {
 /// `--out`, else `<part>-<what>-<ID>.svg`.
 fn out_path(args: &RenderGraspArgs, what: &str) -> PathBuf {
     let stem = args
+        .input
         .part
         .part
         .file_stem()

@@ -31,14 +31,14 @@ fn escape(s: &str) -> String {
 /// Builds the page and writes it to `--out`.
 pub fn run(args: &ReportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let started = Instant::now();
-    let cell = args.gripper.resolve()?;
+    let cell = args.input.gripper.resolve()?;
     let t = Instant::now();
-    let part = args.part.load(cell.coplanar_tolerance)?;
+    let part = args.input.part.load(cell.coplanar_tolerance)?;
     let load_time = t.elapsed();
     let g = &cell.gripper;
     let t = Instant::now();
     let prep = PreparedPart::new(&part, g);
-    let run = enumerate_within(&prep, g, &args.limits, args.paper);
+    let run = enumerate_within(&prep, g, &args.input.limits, args.input.paper);
     let enumerate_time = t.elapsed();
     let mut counts = Vec::new();
     write_summary(
@@ -48,7 +48,7 @@ pub fn run(args: &ReportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             cell: &cell,
             set: &run.set,
             estimate: &run.estimate,
-            paper: args.paper,
+            paper: args.input.paper,
             load_time,
             enumerate_time,
         },
@@ -56,7 +56,7 @@ pub fn run(args: &ReportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let set = run.set;
     let shown: Vec<usize> = {
         let pool: Vec<usize> = (0..set.grasps.len())
-            .filter(|&i| args.paper || set.grasps[i].feasible())
+            .filter(|&i| args.input.paper || set.grasps[i].feasible())
             .collect();
         let pool = if pool.is_empty() {
             (0..set.grasps.len()).collect()
@@ -85,7 +85,7 @@ pub fn run(args: &ReportArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     });
 
     let t = Instant::now();
-    let graph = build_graph(&prep, set, g, args.limits.budget());
+    let graph = build_graph(&prep, set, g, args.input.limits.budget());
     let graph_time = t.elapsed();
 
     let mut html = String::new();
