@@ -1,0 +1,305 @@
+//! [`SimulatedGripper`]: the [`GripperDevice`] backed by the quasi-static simulation.
+//! It keeps the part's pose, advances a simulated clock by each motion's duration
+//! ([`Timing`]) and, with a time scale, also sleeps for it.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+use pingrip_planner::Gripper;
+use pingrip_planner::plan::PinCommand;
+
+use super::gaps::{Config, Contact, PinArray};
+use super::motion::{MotionOutcome, MotionSettings, run_motion};
+use super::scene::Scene;
+use super::timing::Timing;
+use crate::device::{DeviceState, GripperDevice, JawLimit, JawMove};
+use crate::error::{DeviceError, Fault};
+
+/// Jaw position tolerance of the simulated device (mm).
+pub const JAW_TOLERANCE_MM: f64 = 1e-6;
+
+/// A simulated pin-array gripper with a part on its plate.
+#[derive(Debug)]
+pub struct SimulatedGripper {
+    scene: Scene,
+    gripper: Gripper,
+    pins: PinArray,
+    timing: Timing,
+    settings: MotionSettings,
+    config: Config,
+    pose: [f64; 3],
+    contacts: Vec<Contact>,
+    fault: Option<Fault>,
+    estop: Arc<AtomicBool>,
+    clock: f64,
+}
+
+impl SimulatedGripper {
+    /// A gripper with every pin retracted, the jaw at `jaw_mm` and the part at `pose`.
+    pub fn new(
+        scene: Scene,
+        gripper: &Gripper,
+        timing: Timing,
+        jaw_mm: f64,
+        pose: [f64; 3],
+    ) -> Self {
+        let n = (gripper.grid * gripper.grid) as usize;
+        SimulatedGripper {
+            scene,
+            pins: PinArray::of(gripper),
+            gripper: gripper.clone(),
+            timing,
+            settings: MotionSettings::default(),
+            config: Config {
+                jaw: jaw_mm,
+                ext: vec![0.0; n],
+            },
+            pose,
+            contacts: Vec::new(),
+            fault: None,
+            estop: Arc::new(AtomicBool::new(false)),
+            clock: 0.0,
+        }
+    }
+
+    /// Puts pins at extensions (steps) at once, without simulating their motion: the
+    /// state a plan starts from (the part already held by its first grasp).
+    pub fn place_pins(&mut self, pins: &[PinCommand]) -> Result<(), DeviceError> {
+        for p in pins {
+            let i = self.index(p)?;
+            self.config.ext[i] = f64::from(p.h) * self.gripper.height_step;
+        }
+        Ok(())
+    }
+
+    /// The part's pose (x mm, y mm, θ rad, gripper frame).
+    pub fn pose(&self) -> [f64; 3] {
+        self.pose
+    }
+
+    /// Moves the part to `pose` by hand, without a motion (the start of a simulation,
+    /// or a disturbance in a test). The next motion settles it first.
+    pub fn set_pose(&mut self, pose: [f64; 3]) {
+        self.pose = pose;
+    }
+
+    /// The pins touching the part after the last motion.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The scene the part lives in.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// Simulated seconds of motion so far.
+    pub fn clock(&self) -> f64 {
+        self.clock
+    }
+
+    /// A handle that stops the device from another thread (the emergency stop button).
+    pub fn estop_handle(&self) -> Arc<AtomicBool> {
+        Arc::clone(&self.estop)
+    }
+
+    fn index(&self, p: &PinCommand) -> Result<usize, DeviceError> {
+        let k = self.gripper.grid as i32;
+        if !(0..k).contains(&p.q) || !(0..k).contains(&p.r) {
+            return Err(DeviceError::InvalidCommand(format!(
+                "pin ({}, {}) is off the {k}×{k} plate",
+                p.q, p.r
+            )));
+        }
+        if !(0..self.gripper.height_levels as i32).contains(&p.h) {
+            return Err(DeviceError::InvalidCommand(format!(
+                "pin ({}, {}) extension {} is outside 0..{}",
+                p.q, p.r, p.h, self.gripper.height_levels
+            )));
+        }
+        Ok((p.r * k + p.q) as usize)
+    }
+
+    fn ready(&self) -> Result<(), DeviceError> {
+        if self.estop.load(Ordering::SeqCst) {
+            return Err(DeviceError::EmergencyStop);
+        }
+        match self.fault {
+            Some(f) => Err(DeviceError::Faulted(f)),
+            None => Ok(()),
+        }
+    }
+
+    /// Runs a motion to `to` taking `seconds`, or the part of it that fits `timeout`.
+    fn motion(
+        &mut self,
+        what: String,
+        to: Config,
+        seconds: f64,
+        timeout: Duration,
+    ) -> Result<MotionOutcome, DeviceError> {
+        self.ready()?;
+        let limit = timeout.as_secs_f64();
+        let share = if seconds > limit {
+            ((limit - self.timing.settle_s) / (seconds - self.timing.settle_s)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let target = self.config.lerp(&to, share);
+        let estop = Arc::clone(&self.estop);
+        let out = run_motion(
+            &self.scene,
+            &self.pins,
+            &self.config,
+            &target,
+            self.pose,
+            &self.settings,
+            &|| estop.load(Ordering::SeqCst),
+        );
+        let done = out.progress * share;
+        let spent = (seconds - self.timing.settle_s) * done + self.timing.settle_s;
+        self.clock += spent;
+        if self.timing.time_scale > 0.0 {
+            std::thread::sleep(Duration::from_secs_f64(spent * self.timing.time_scale));
+        }
+        self.config = out.config.clone();
+        self.pose = out.pose;
+        self.contacts = out.contacts.clone();
+        if self.estop.load(Ordering::SeqCst) {
+            self.fault = Some(Fault::EmergencyStop);
+            return Err(DeviceError::EmergencyStop);
+        }
+        if let Some(jam) = out.jam {
+            return Err(DeviceError::Jammed {
+                what,
+                progress: 100.0 * done,
+                jaw_mm: out.config.jaw,
+                why: jam.describe().to_owned(),
+            });
+        }
+        if share < 1.0 {
+            self.fault = Some(Fault::Timeout);
+            return Err(DeviceError::Timeout {
+                what,
+                limit: timeout,
+                needed: seconds,
+            });
+        }
+        Ok(out)
+    }
+}
+
+impl GripperDevice for SimulatedGripper {
+    fn home(&mut self, timeout: Duration) -> Result<(), DeviceError> {
+        let n = self.config.ext.len();
+        let all: Vec<PinCommand> = (0..n)
+            .map(|i| {
+                let (q, r) = self.pins.cell(i);
+                PinCommand { q, r, h: 0 }
+            })
+            .collect();
+        self.set_pins(&all, timeout)?;
+        let max = self.gripper.jaw_max;
+        self.move_jaw(max, self.timing.jaw_speed, JawLimit::Position, timeout)
+            .map(|_| ())
+    }
+
+    fn set_pins(&mut self, pins: &[PinCommand], timeout: Duration) -> Result<(), DeviceError> {
+        let mut to = self.config.clone();
+        for p in pins {
+            let i = self.index(p)?;
+            to.ext[i] = f64::from(p.h) * self.gripper.height_step;
+        }
+        let travel = self
+            .config
+            .ext
+            .iter()
+            .zip(&to.ext)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        let seconds = self.timing.pins(travel);
+        let what = format!("set {} pins", pins.len());
+        match self.motion(what, to, seconds, timeout) {
+            Err(e @ DeviceError::Jammed { .. }) => {
+                self.fault = Some(Fault::Jam);
+                Err(e)
+            }
+            other => other.map(|_| ()),
+        }
+    }
+
+    fn move_jaw(
+        &mut self,
+        target_mm: f64,
+        speed_mm_s: f64,
+        limit: JawLimit,
+        timeout: Duration,
+    ) -> Result<JawMove, DeviceError> {
+        let g = &self.gripper;
+        if !(target_mm.is_finite()
+            && target_mm >= g.jaw_min - 1e-9
+            && target_mm <= g.jaw_max + 1e-9)
+        {
+            return Err(DeviceError::InvalidCommand(format!(
+                "jaw target {target_mm} mm is outside [{}, {}] mm",
+                g.jaw_min, g.jaw_max
+            )));
+        }
+        if !(speed_mm_s.is_finite() && speed_mm_s > 0.0 && speed_mm_s <= self.timing.jaw_speed) {
+            return Err(DeviceError::InvalidCommand(format!(
+                "jaw speed {speed_mm_s} mm/s is outside (0, {}] mm/s",
+                self.timing.jaw_speed
+            )));
+        }
+        let to = Config {
+            jaw: target_mm,
+            ext: self.config.ext.clone(),
+        };
+        let seconds = self
+            .timing
+            .jaw((target_mm - self.config.jaw).abs(), speed_mm_s);
+        let what = format!("jaw to {target_mm:.3} mm");
+        match (self.motion(what, to, seconds, timeout), limit) {
+            (Ok(out), _) => Ok(JawMove {
+                position_mm: out.config.jaw,
+                reached: true,
+            }),
+            (Err(DeviceError::Jammed { .. }), JawLimit::Force(_)) => Ok(JawMove {
+                position_mm: self.config.jaw,
+                reached: (self.config.jaw - target_mm).abs() <= JAW_TOLERANCE_MM,
+            }),
+            (Err(e @ DeviceError::Jammed { .. }), JawLimit::Position) => {
+                self.fault = Some(Fault::Jam);
+                Err(e)
+            }
+            (Err(e), _) => Err(e),
+        }
+    }
+
+    fn state(&mut self) -> Result<DeviceState, DeviceError> {
+        Ok(DeviceState {
+            grid: self.gripper.grid,
+            pins_mm: self.config.ext.clone(),
+            jaw_mm: self.config.jaw,
+            moving: false,
+            fault: if self.estop.load(Ordering::SeqCst) {
+                Some(Fault::EmergencyStop)
+            } else {
+                self.fault
+            },
+        })
+    }
+
+    fn emergency_stop(&mut self) -> Result<(), DeviceError> {
+        self.estop.store(true, Ordering::SeqCst);
+        self.fault = Some(Fault::EmergencyStop);
+        Ok(())
+    }
+
+    fn reset(&mut self) -> Result<(), DeviceError> {
+        self.estop.store(false, Ordering::SeqCst);
+        self.fault = None;
+        Ok(())
+    }
+}

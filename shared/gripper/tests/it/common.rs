@@ -1,0 +1,83 @@
+//! Shared helpers: a seeded generator and the brute-force pin–part check.
+
+use nalgebra::Vector3;
+use pingrip_geometry::distance3::segment_triangle_distance;
+use pingrip_gripper::sim::{Config, PinArray, Scene};
+
+/// SplitMix64: a small seeded generator, so failures reproduce.
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Rng(seed)
+    }
+
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in 0..n.
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+}
+
+/// The pin's axis (tip centre to top plate) in the scene frame at `pose`.
+fn axis(
+    scene: &Scene,
+    pins: &PinArray,
+    config: &Config,
+    pose: [f64; 3],
+    i: usize,
+) -> [Vector3<f64>; 2] {
+    let (q, r) = pins.cell(i);
+    let (x, y) = (f64::from(q) * pins.pitch, f64::from(r) * pins.pitch);
+    [
+        scene.to_scene(pose, &Vector3::new(x, y, config.jaw - config.ext[i])),
+        scene.to_scene(pose, &Vector3::new(x, y, config.jaw)),
+    ]
+}
+
+/// Winding number of the closed triangle mesh around `p` (solid angles, van Oosterom
+/// and Strackee): about 1 inside, 0 outside.
+fn winding(scene: &Scene, p: &Vector3<f64>) -> f64 {
+    let mut total = 0.0;
+    for t in &scene.triangles {
+        let [a, b, c] = t.map(|i| scene.vertices[i] - p);
+        let (la, lb, lc) = (a.norm(), b.norm(), c.norm());
+        let num = a.dot(&b.cross(&c));
+        let den = la * lb * lc + a.dot(&b) * lc + b.dot(&c) * la + c.dot(&a) * lb;
+        total += 2.0 * num.atan2(den);
+    }
+    total / (4.0 * std::f64::consts::PI)
+}
+
+/// The deepest penetration of any pin into the part (mm; ≤ 0 when clear), from the
+/// mesh triangles and the geometry crate's segment–triangle distance, with a pin whose
+/// tip is inside the solid counted as penetrating by its radius at least.
+pub fn brute_depth(scene: &Scene, pins: &PinArray, config: &Config, pose: [f64; 3]) -> f64 {
+    let mut depth = f64::NEG_INFINITY;
+    for i in 0..config.ext.len() {
+        let [tip, head] = axis(scene, pins, config, pose, i);
+        let d = scene
+            .triangles
+            .iter()
+            .map(|t| segment_triangle_distance(&tip, &head, &t.map(|k| scene.vertices[k])))
+            .fold(f64::INFINITY, f64::min);
+        let mut pen = pins.radius - d;
+        if winding(scene, &tip) > 0.5 {
+            pen = pen.max(pins.radius + d);
+        }
+        depth = depth.max(pen);
+    }
+    depth
+}

@@ -1,0 +1,117 @@
+//! The simulator against the planner: a part held at a planned grasp stays put when the
+//! jaw closes on it, is driven back to the grasp pose from a nearby pose, and most edges
+//! of the tetrahedron's graph reach their planned pose (the paper's inescapability
+//! argument, checked on the real geometry).
+
+use std::sync::OnceLock;
+use std::time::Duration;
+
+use pingrip_gripper::sim::Timing;
+use pingrip_gripper::verify::{Outcome, device_at_node, run_edge};
+use pingrip_gripper::{GripperDevice, JawLimit};
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::grasp::budget::Budget;
+use pingrip_planner::grasp::enumerate::enumerate;
+use pingrip_planner::plan::node_placement;
+use pingrip_planner::{EnumerateOptions, Gripper, build_graph};
+
+struct Fixture {
+    part: pingrip_geometry::Part,
+    gripper: Gripper,
+    graph: ManipulationGraph,
+}
+
+fn tetra() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let part = pingrip_test_fixtures::bundled("tetrahedron.obj");
+        let (gripper, prep) = pingrip_test_fixtures::prepared("tetrahedron.obj", 4);
+        let set = enumerate(&prep, &gripper, &EnumerateOptions::default(), false, None);
+        let graph = build_graph(&prep, set, &gripper, false, Budget::UNLIMITED).unwrap();
+        assert!(
+            graph.edges.num_edges() > 20,
+            "the fixture graph needs edges"
+        );
+        Fixture {
+            part,
+            gripper,
+            graph,
+        }
+    })
+}
+
+fn timing(g: &Gripper) -> Timing {
+    Timing::of(g, 0.05)
+}
+
+/// Every 7th node, at most 12.
+fn some_nodes(f: &Fixture) -> Vec<u32> {
+    (0..f.graph.nodes.nodes.len() as u32)
+        .step_by(7)
+        .take(12)
+        .collect()
+}
+
+#[test]
+fn a_held_part_stays_put_when_the_jaw_closes_on_its_grasp() {
+    let f = tetra();
+    for n in some_nodes(f) {
+        let (_, close, _) = node_placement(&f.graph, &f.gripper, n);
+        let mut dev = device_at_node(&f.part, &f.graph, &f.gripper, n, timing(&f.gripper)).unwrap();
+        let start = dev.pose();
+        let t = Duration::from_secs(10);
+        dev.move_jaw(close + 0.5, 20.0, JawLimit::Position, t)
+            .unwrap();
+        let m = dev.move_jaw(close, 20.0, JawLimit::Force(50.0), t).unwrap();
+        assert!(m.reached, "node {n}: the jaw stopped at {}", m.position_mm);
+        let moved = dev.scene().pose_distance(start, dev.pose());
+        assert!(moved < 1e-4, "node {n}: the held part moved {moved} mm");
+        assert!(
+            dev.contacts().len() >= 3,
+            "node {n}: {} contacts",
+            dev.contacts().len()
+        );
+    }
+}
+
+#[test]
+fn a_part_near_its_grasp_pose_is_driven_back_to_it() {
+    let f = tetra();
+    let mut checked = 0;
+    for n in some_nodes(f) {
+        let (_, close, open) = node_placement(&f.graph, &f.gripper, n);
+        if open - close < 0.5 {
+            continue;
+        }
+        let mut dev = device_at_node(&f.part, &f.graph, &f.gripper, n, timing(&f.gripper)).unwrap();
+        let planned = dev.pose();
+        let t = Duration::from_secs(10);
+        dev.move_jaw(open, 20.0, JawLimit::Position, t).unwrap();
+        // Nudge the part a little while the jaw is open, then close.
+        dev.set_pose([planned[0] + 0.02, planned[1] - 0.015, planned[2] + 0.0005]);
+        let m = dev.move_jaw(close, 20.0, JawLimit::Force(50.0), t).unwrap();
+        assert!(m.reached, "node {n}: jammed at {}", m.position_mm);
+        let err = dev.scene().pose_distance(planned, dev.pose());
+        assert!(err < 0.01, "node {n}: ended {err} mm from the grasp pose");
+        checked += 1;
+    }
+    assert!(checked >= 3, "only {checked} nodes with room to open");
+}
+
+#[test]
+fn most_edges_of_the_tetrahedron_reach_their_planned_pose() {
+    let f = tetra();
+    let edges: Vec<(u32, u32)> = f.graph.edges.edges().step_by(5).take(25).collect();
+    let mut reached = 0;
+    for &(s, t) in &edges {
+        let run = run_edge(&f.part, &f.graph, &f.gripper, s, t, timing(&f.gripper), 0.1).unwrap();
+        if run.outcome == Outcome::Reached {
+            reached += 1;
+        }
+    }
+    assert!(
+        reached * 10 >= edges.len() * 8,
+        "only {reached} of {} edges reached their pose",
+        edges.len()
+    );
+}
