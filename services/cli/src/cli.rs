@@ -102,6 +102,14 @@ pub enum Command {
     /// grasps, an inescapable region, the graph's statistics, a plan with its frames and
     /// the timings.
     Report(crate::render_args::ReportArgs),
+    /// Run a plan in the simulated gripper: per step the planned pose, the simulated
+    /// pose and the error.
+    #[command(long_about = crate::sim_args::SIMULATE_ABOUT)]
+    Simulate(crate::sim_args::SimulateArgs),
+    /// Simulate random edges of the manipulation graph (or all): how many reach their
+    /// planned pose, end elsewhere or jam.
+    #[command(long_about = crate::sim_args::VERIFY_ABOUT, after_help = NODE_HELP)]
+    VerifyGraph(crate::sim_args::VerifyGraphArgs),
 }
 
 /// Which running cell: its deployment file (`deploy/pingrip.toml` format).

@@ -16,6 +16,7 @@
 //! - [`output_file`]: output files that appear whole or not at all; [`json_out`]:
 //!   `--json FILE|-` of every subcommand.
 //! - [`progress`]: the terminal progress bar.
+//! - [`sim_args`]: the flags of `simulate` and `verify-graph` (the simulated gripper).
 //!
 //! Results go to stdout, everything for the operator's eyes to stderr. Log levels (on
 //! stderr, `-v`/`-vv` or `RUST_LOG`): `warn` (default) something the operator should
@@ -39,6 +40,7 @@ pub mod ranking;
 pub mod reach;
 pub mod render_args;
 pub mod report;
+pub mod sim_args;
 
 use std::io::Write;
 
@@ -70,6 +72,17 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Demo(args) => commands::online::demo(args),
         Command::Render(what) => commands::render::run(what, out),
         Command::Report(args) => commands::report::run(args, out),
+        Command::Simulate(args) => {
+            let _span =
+                tracing::info_span!("simulate", part = %args.source.part.part.display()).entered();
+            commands::simulate::run(args, out)
+        }
+        Command::VerifyGraph(args) => {
+            let _span =
+                tracing::info_span!("verify-graph", part = %args.source.part.part.display())
+                    .entered();
+            commands::verify_graph::run(args, out, err)
+        }
     }
 }
 

@@ -1,7 +1,10 @@
 //! Executing plan steps through a [`GripperDevice`]: every step checked against the
 //! cell before anything moves, then per step open to δ*′, retract the old pins, set the
-//! new ones, close to δ′0 force-limited, and confirm that the jaw got there. A jaw that
-//! stops early is a jam: execution stops there and the part stays held.
+//! new ones, close to δ′0 force-limited, and confirm that the jaw got there. When δ*′
+//! lies below the current jaw (δ*′ of the new grasp under δ0 of the old one) the old
+//! pins retract before the jaw moves: lowering the jaw onto a part they still hold
+//! would jam. A jaw that stops early is a jam: execution stops there and the part stays
+//! held.
 
 use std::time::Duration;
 
@@ -105,14 +108,13 @@ pub fn execute_step(
     let speed = gripper.jaw_speed;
     let jaw_time = |from: f64, to: f64| (to - from).abs() / speed;
     let pin_time = |h: f64| h / gripper.pin_speed;
-    device
-        .move_jaw(
-            step.open_to,
-            speed,
-            JawLimit::Position,
-            timeout(jaw_time(state.jaw_mm, step.open_to)),
-        )
-        .map_err(fail("open"))?;
+    let open_time = timeout(jaw_time(state.jaw_mm, step.open_to));
+    let open = |device: &mut dyn GripperDevice| {
+        device
+            .move_jaw(step.open_to, speed, JawLimit::Position, open_time)
+            .map(|_| ())
+            .map_err(fail("open"))
+    };
     let retract: Vec<PinCommand> = step
         .retract
         .iter()
@@ -122,9 +124,20 @@ pub fn execute_step(
         .iter()
         .filter_map(|p| state.pin_mm(p.q, p.r))
         .fold(0.0, f64::max);
-    device
-        .set_pins(&retract, timeout(pin_time(longest)))
-        .map_err(fail("retract"))?;
+    let retract = |device: &mut dyn GripperDevice| {
+        device
+            .set_pins(&retract, timeout(pin_time(longest)))
+            .map_err(fail("retract"))
+    };
+    // δ*′ of the new grasp can lie below δ0 of the old one; the jaw cannot move down
+    // on a part the old pins still hold, so then the pins go first.
+    if step.open_to >= state.jaw_mm {
+        open(device)?;
+        retract(device)?;
+    } else {
+        retract(device)?;
+        open(device)?;
+    }
     let longest = step
         .set
         .iter()

@@ -7,3 +7,5 @@ pub mod online;
 pub mod plan;
 pub mod render;
 pub mod report;
+pub mod simulate;
+pub mod verify_graph;

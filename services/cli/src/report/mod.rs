@@ -6,6 +6,7 @@
 //! - [`graph_summary`] and [`graph_json`] (`pingrip/graph@1`): `graph`.
 //! - [`plan_text`] and [`plan_json`] (`pingrip/plan@1`): `plan`; [`reach_text`]:
 //!   `plan --reach`.
+//! - [`verify_json`] (`pingrip/verify@1`): `verify-graph`.
 //! - [`columns`]: plain text tables.
 
 pub mod columns;
@@ -17,4 +18,5 @@ pub mod plan_text;
 pub mod ranked;
 pub mod reach_text;
 pub mod table;
+pub mod verify_json;
 pub mod why_none;

@@ -14,3 +14,4 @@ mod help_and_cell;
 mod in_process;
 mod plan;
 mod render;
+mod simulate;
