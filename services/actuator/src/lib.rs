@@ -1,8 +1,12 @@
 //! actuator service: owns the (simulated) gripper. Takes a plan on `pingrip/execute`
 //! (request `[PlanStep]`, job in the header), validates it against the cell's limits
 //! (`pingrip_planner::plan::check_limits`: jaw range, plate, extension range) and
-//! executes it step by step: every step takes its actuation time (the planner's model:
-//! retract, jaw to δ*′, set, close) multiplied by `time-scale` (1 = real time; tests
+//! against the job's graph from the job store (every step an edge, with the edge's pins
+//! and jaw separations), and executes it step by step through the
+//! `pingrip_gripper::GripperDevice` interface on a simulated gripper holding the job's
+//! part (`device`): open to δ*′, retract, set, close to δ′0 and confirm the jaw got
+//! there; a jam stops the plan with an error reply and the part stays held. Every step
+//! takes the device's simulated time multiplied by `time-scale` (1 = real time; tests
 //! use a tiny scale). After each step it publishes the gripper state on
 //! `pingrip/gripper-state` and streams it back to the requester (seq = step, `LAST` on
 //! the last step). A violating plan or malformed request is an error reply.
@@ -12,6 +16,7 @@
 //! step is executed twice.
 #![warn(missing_docs)]
 
+pub mod device;
 pub mod journal;
 mod service;
 pub mod sim;

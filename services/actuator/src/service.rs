@@ -4,9 +4,13 @@ use std::time::{Duration, Instant};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
+use pingrip_gripper::execute_step;
+use pingrip_gripper::sim::SimulatedGripper;
+use pingrip_gripper::verify::on_branch;
 use pingrip_planner::Gripper;
 use pingrip_planner::plan::{self, Plan, PlanStep as Step};
 use pingrip_runtime::{Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, catalog, iox_err};
+use pingrip_store::JobStore;
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, GripperState, MessageKind, PlanStep, Pose2, ReplyHeader, WireHeader,
@@ -15,6 +19,7 @@ use pingrip_wire_convert::steps::from_wire;
 use tracing::{debug, error, info, warn};
 
 use crate::ActuatorConfig;
+use crate::device::{self, JobGraph};
 use crate::journal::{Journal, Progress, plan_hash};
 use crate::sim::SimGripper;
 
@@ -29,6 +34,12 @@ struct Execution {
     progress: Progress,
     /// Simulated time left of the current step (`None`: not started).
     left: Option<Duration>,
+    /// The job's part, gripper and graph.
+    job: JobGraph,
+    /// The simulated gripper holding the part.
+    device: SimulatedGripper,
+    /// How the current step ended on the device, reported when its time is up.
+    outcome: Option<Result<(), String>>,
 }
 
 /// The actuator service (see the crate docs).
@@ -41,6 +52,7 @@ pub struct Actuator {
     state: Publisher<Ipc, GripperState, WireHeader>,
     state_wake: Notifier<Ipc>,
     journal: Journal,
+    store: JobStore,
     gripper: SimGripper,
     running: Option<Execution>,
     hook: Hook,
@@ -73,6 +85,7 @@ impl Handler for Actuator {
             state,
             state_wake: setup.notifier(names::GRIPPER_STATE)?,
             journal,
+            store: JobStore::open(&cfg.common.data_dir)?,
             gripper,
             running: None,
             hook: Hook::new(
@@ -176,6 +189,18 @@ impl Actuator {
             let msg = format!("step {i}: a jaw separation or pose value is not a finite number");
             return Err((active, ErrorCode::BadRequest, msg));
         }
+        // The plan must come from the job's graph: every step one of its edges.
+        let job = match device::load(&self.store, h.job_id) {
+            Ok(j) => j,
+            Err(msg) => return Err((active, ErrorCode::NotFound, msg)),
+        };
+        let mut plan = plan;
+        if let Err(msg) = device::resolve_nodes(&job, &mut plan.steps)
+            .and_then(|()| device::check_against_graph(&job, &plan.steps))
+        {
+            let msg = format!("plan does not match the job's graph: {msg}");
+            return Err((active, ErrorCode::BadRequest, msg));
+        }
         let hash = plan_hash(&wire);
         let n = plan.steps.len() as u32;
         let mut progress = Progress {
@@ -213,12 +238,24 @@ impl Actuator {
             }
             return Ok(None);
         }
+        let device = match device::device_for(
+            &job,
+            &plan.steps,
+            progress.done as usize,
+            &progress.gripper,
+        ) {
+            Ok(d) => d,
+            Err(msg) => return Err((active, ErrorCode::Internal, msg)),
+        };
         info!(job = h.job_id, steps = n, "executing a plan");
         Ok(Some(Execution {
             active,
             steps: plan.steps,
             progress,
             left: None,
+            job,
+            device,
+            outcome: None,
         }))
     }
 
@@ -229,12 +266,21 @@ impl Actuator {
         };
         let i = exec.progress.done as usize;
         let step = &exec.steps[i];
-        let left = *exec.left.get_or_insert_with(|| {
-            Duration::try_from_secs_f64(
-                self.gripper.step_seconds(step, &self.cell) * self.time_scale,
-            )
-            .unwrap_or(Duration::from_secs(3600))
-        });
+        if exec.left.is_none() {
+            // The device runs the step at once; its simulated duration is then waited
+            // out in slices so the loop stays responsive.
+            let before = exec.device.clock();
+            let result = execute_step(&mut exec.device, &exec.job.gripper, i, step);
+            let seconds = exec.device.clock() - before;
+            let aligned = on_branch(exec.device.pose(), step.pose_after[2]);
+            exec.device.set_pose(aligned);
+            exec.outcome = Some(result.map_err(|e| e.to_string()));
+            exec.left = Some(
+                Duration::try_from_secs_f64(seconds * self.time_scale)
+                    .unwrap_or(Duration::from_secs(3600)),
+            );
+        }
+        let left = exec.left.unwrap_or_default();
         let slice = left.min(Duration::from_millis(20));
         let t = Instant::now();
         std::thread::sleep(slice);
@@ -244,7 +290,25 @@ impl Actuator {
             return;
         }
         exec.left = None;
-        self.gripper.apply(step);
+        match device::record(&mut exec.device, exec.job.gripper.height_step) {
+            Ok(g) => self.gripper = g,
+            Err(e) => error!(error = %e, "reading the simulated gripper failed"),
+        }
+        if let Some(Err(msg)) = exec.outcome.take() {
+            // A jam or device fault: stop here, the part stays held where it is.
+            let job = exec.progress.job;
+            error!(job, step = i, error = %msg, "plan stopped");
+            // The wire message is ASCII.
+            let msg: String = format!("plan stopped at step {i}: {msg}")
+                .chars()
+                .map(|c| if c.is_ascii() { c } else { '?' })
+                .collect();
+            reply_error(&exec.active, ErrorCode::Infeasible, &msg);
+            self.running = None;
+            self.publish_state(job, i as u32, false);
+            self.notify();
+            return;
+        }
         exec.progress.done += 1;
         exec.progress.gripper = self.gripper.clone();
         if let Err(e) = self.journal.write(&exec.progress) {

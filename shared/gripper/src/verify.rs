@@ -107,6 +107,18 @@ pub fn device_at_node(
     Ok(dev)
 }
 
+/// `pose` with its angle moved by whole turns to the branch nearest `theta` (the
+/// simulation's angle runs on continuously from the start node's; the plan's is each
+/// grasp's own).
+pub fn on_branch(pose: [f64; 3], theta: f64) -> [f64; 3] {
+    let tau = std::f64::consts::TAU;
+    [
+        pose[0],
+        pose[1],
+        pose[2] + tau * ((theta - pose[2]) / tau).round(),
+    ]
+}
+
 /// Runs `step` (index `index`) on `dev` and compares the part's pose with the plan's.
 pub fn run_step(
     dev: &mut SimulatedGripper,
@@ -127,7 +139,8 @@ pub fn run_step(
         ) => Some(e.to_string()),
         Err(e) => return Err(VerifyError::Execute(e)),
     };
-    let simulated = dev.pose();
+    let simulated = on_branch(dev.pose(), step.pose_after[2]);
+    dev.set_pose(simulated);
     let error_mm = dev.scene().pose_distance(simulated, step.pose_after);
     let outcome = if jam.is_some() {
         Outcome::Jammed

@@ -74,7 +74,15 @@ fn pipeline_matches_the_in_process_planner() {
         );
         let end = steps.last().expect("a step");
         assert_eq!(last.jaw_opening, end.close_to);
-        assert_eq!(last.pose, end.pose_after);
+        // The actuator's gripper simulates the part (issue 17): it ends within the
+        // simulator's tolerance of the planned pose, not bit for bit on it.
+        let (p, q) = (last.pose, end.pose_after);
+        assert!(
+            (p.x - q.x).abs() < 0.01
+                && (p.y - q.y).abs() < 0.01
+                && (p.theta - q.theta).abs() < 1e-3,
+            "{name}: the part ends at {p:?}, planned {q:?}"
+        );
     }
     let rows = cell.status();
     assert!(

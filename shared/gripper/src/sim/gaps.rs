@@ -19,8 +19,13 @@ pub struct Config {
 }
 
 impl Config {
-    /// The configuration a fraction `s` (0..1) of the way from `self` to `to`.
+    /// The configuration a fraction `s` (0..1) of the way from `self` to `to` (`to`
+    /// itself at 1).
     pub fn lerp(&self, to: &Config, s: f64) -> Config {
+        if s >= 1.0 {
+            // Exactly the target, not the target up to rounding.
+            return to.clone();
+        }
         Config {
             jaw: self.jaw + (to.jaw - self.jaw) * s,
             ext: self

@@ -1,0 +1,177 @@
+//! The gripper the actuator drives: a [`SimulatedGripper`] holding the job's part,
+//! built from the job store (the part and its graph artifact), and the checks of a plan
+//! against the graph it came from.
+
+use pingrip_gripper::GripperDevice;
+use pingrip_gripper::sim::{SimulatedGripper, Timing, timing::DEFAULT_SETTLE_S};
+use pingrip_gripper::verify::device_at_node;
+use pingrip_planner::Gripper;
+use pingrip_planner::graph::ManipulationGraph;
+use pingrip_planner::graph::nodes::node_pose;
+use pingrip_planner::plan::{PlanStep, node_placement, plan_from_path};
+use pingrip_store::JobStore;
+
+use crate::sim::SimGripper;
+
+/// Largest difference (mm) between a step's jaw separations and the graph's.
+const JAW_MATCH_MM: f64 = 1e-6;
+
+/// The job's graph and gripper, loaded from the store.
+#[derive(Debug)]
+pub struct JobGraph {
+    /// The job's part.
+    pub part: pingrip_geometry::Part,
+    /// The gripper the job was planned for.
+    pub gripper: Gripper,
+    /// Its manipulation graph.
+    pub graph: ManipulationGraph,
+}
+
+/// Loads job `job`'s part and graph from the store.
+pub fn load(store: &JobStore, job: u64) -> Result<JobGraph, String> {
+    let stored = store
+        .read_job(job)
+        .map_err(|e| format!("job {job}: cannot read it from the store: {e}"))?;
+    let (_, graph) = store
+        .load_graph(&stored)
+        .map_err(|e| format!("job {job}: no graph to check the plan against: {e}"))?;
+    Ok(JobGraph {
+        part: stored.part,
+        gripper: stored.meta.gripper,
+        graph,
+    })
+}
+
+/// Names the nodes of wire steps, which carry none: each step's target is the node with
+/// its pins, jaw separations and pose; the first step's source a node with an edge to
+/// it whose pins stand where the step retracts (the lowest such node when several do),
+/// every later step's source the target before it.
+pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), String> {
+    let n = g.graph.nodes.nodes.len() as u32;
+    let pitch = g.gripper.pitch;
+    let close = |a: f64, b: f64| (a - b).abs() <= JAW_MATCH_MM;
+    let mut prev: Option<u32> = None;
+    for (i, s) in steps.iter_mut().enumerate() {
+        let to = (0..n)
+            .find(|&t| {
+                let (pins, c, o) = node_placement(&g.graph, &g.gripper, t);
+                let [x, y, th] = node_pose(&g.graph.grasps, &g.graph.nodes.nodes[t as usize]);
+                pins == s.set
+                    && close(c, s.close_to)
+                    && close(o, s.open_to)
+                    && close(x * pitch, s.pose_after[0])
+                    && close(y * pitch, s.pose_after[1])
+                    && close(th, s.pose_after[2])
+            })
+            .ok_or_else(|| format!("step {i}: no node of the graph has its pins, jaw and pose"))?;
+        let mut retract: Vec<[i32; 2]> = s.retract.clone();
+        retract.sort_unstable();
+        let holds = |f: u32| {
+            let (pins, _, _) = node_placement(&g.graph, &g.gripper, f);
+            let mut at: Vec<[i32; 2]> = pins.iter().map(|p| [p.q, p.r]).collect();
+            at.sort_unstable();
+            at == retract && g.graph.edges.has_edge(f, to)
+        };
+        let from = match prev {
+            Some(f) if holds(f) => f,
+            Some(f) => {
+                return Err(format!(
+                    "step {i}: no edge from node {f}, where step {} ended, with these pins",
+                    i - 1
+                ));
+            }
+            None => (0..n).find(|&f| holds(f)).ok_or_else(|| {
+                format!("step {i}: no node with the retracted pins has an edge to node {to}")
+            })?,
+        };
+        s.from = from;
+        s.to = to;
+        prev = Some(to);
+    }
+    Ok(())
+}
+
+/// Checks that every step is an edge of the graph with the graph's pins and jaw
+/// separations, and that the steps chain.
+pub fn check_against_graph(g: &JobGraph, steps: &[PlanStep]) -> Result<(), String> {
+    let n = g.graph.nodes.nodes.len() as u32;
+    for (i, s) in steps.iter().enumerate() {
+        if s.from >= n || s.to >= n {
+            return Err(format!(
+                "step {i}: node {} or {} is not in the graph ({n} nodes)",
+                s.from, s.to
+            ));
+        }
+        if i > 0 && steps[i - 1].to != s.from {
+            return Err(format!(
+                "step {i}: starts at node {} but step {} ended at node {}",
+                s.from,
+                i - 1,
+                steps[i - 1].to
+            ));
+        }
+        if !g.graph.edges.has_edge(s.from, s.to) {
+            return Err(format!(
+                "step {i}: {} -> {} is not an edge of the graph",
+                s.from, s.to
+            ));
+        }
+        let planned = &plan_from_path(&g.graph, &g.gripper, vec![s.from, s.to]).steps[0];
+        let jaws = (s.open_to - planned.open_to)
+            .abs()
+            .max((s.close_to - planned.close_to).abs());
+        if s.set != planned.set || s.retract != planned.retract || jaws > JAW_MATCH_MM {
+            return Err(format!(
+                "step {i}: its pins or jaw separations differ from the graph's edge {} -> {}",
+                s.from, s.to
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The simulated gripper for a plan with `done` steps already executed: the part held
+/// at the plan's first node, or, resuming, at the last executed step's node with the
+/// journaled pose.
+pub fn device_for(
+    g: &JobGraph,
+    steps: &[PlanStep],
+    done: usize,
+    journaled: &SimGripper,
+) -> Result<SimulatedGripper, String> {
+    let node = if done == 0 {
+        steps[0].from
+    } else {
+        steps[done - 1].to
+    };
+    let timing = Timing::of(&g.gripper, DEFAULT_SETTLE_S);
+    let mut dev = device_at_node(&g.part, &g.graph, &g.gripper, node, timing)
+        .map_err(|e| format!("node {node}: {e}"))?;
+    if done > 0 {
+        dev.set_pose(journaled.pose);
+    }
+    Ok(dev)
+}
+
+/// The journal's record of the device's state.
+pub fn record(dev: &mut SimulatedGripper, step_mm: f64) -> Result<SimGripper, String> {
+    let state = dev.state().map_err(|e| e.to_string())?;
+    let k = state.grid as usize;
+    let pins = state
+        .pins_mm
+        .iter()
+        .enumerate()
+        .filter(|&(_, &mm)| mm > 0.0)
+        .map(|(i, &mm)| {
+            (
+                ((i % k) as i32, (i / k) as i32),
+                (mm / step_mm).round() as i32,
+            )
+        })
+        .collect();
+    Ok(SimGripper {
+        pins,
+        jaw: state.jaw_mm,
+        pose: dev.pose(),
+    })
+}
