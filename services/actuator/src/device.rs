@@ -175,3 +175,81 @@ pub fn record(dev: &mut SimulatedGripper, step_mm: f64) -> Result<SimGripper, St
         pose: dev.pose(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use pingrip_planner::grasp::budget::Budget;
+    use pingrip_planner::grasp::enumerate::enumerate;
+    use pingrip_planner::{EnumerateOptions, build_graph};
+
+    fn tetra() -> JobGraph {
+        let part = pingrip_test_fixtures::bundled("tetrahedron.obj");
+        let (gripper, prep) = pingrip_test_fixtures::prepared("tetrahedron.obj", 4);
+        let set = enumerate(&prep, &gripper, &EnumerateOptions::default(), false, None);
+        let graph = build_graph(&prep, set, &gripper, false, Budget::UNLIMITED).unwrap();
+        JobGraph {
+            part,
+            gripper,
+            graph,
+        }
+    }
+
+    /// A path of three edges from the first node that has one.
+    fn path(g: &JobGraph) -> Vec<u32> {
+        let e = &g.graph.edges;
+        (0..e.num_nodes())
+            .find_map(|a| {
+                e.neighbors(a).iter().find_map(|&b| {
+                    e.neighbors(b)
+                        .iter()
+                        .find(|&&c| c != a && c != b)
+                        .map(|&c| vec![a, b, c])
+                })
+            })
+            .expect("the tetrahedron's graph has a path of two edges")
+    }
+
+    #[test]
+    fn wire_steps_get_their_nodes_back_and_match_the_graph() {
+        let g = tetra();
+        let nodes = path(&g);
+        let planned = plan_from_path(&g.graph, &g.gripper, nodes.clone()).steps;
+        let mut wire: Vec<PlanStep> = planned
+            .iter()
+            .map(|s| PlanStep {
+                from: 0,
+                to: 0,
+                ..s.clone()
+            })
+            .collect();
+        resolve_nodes(&g, &mut wire).unwrap();
+        // The targets are the plan's; the first source is a node holding the part with
+        // the same pins and an edge to the first target.
+        assert_eq!(wire[0].to, nodes[1]);
+        assert_eq!(wire[1].from, nodes[1]);
+        assert_eq!(wire[1].to, nodes[2]);
+        assert!(g.graph.edges.has_edge(wire[0].from, nodes[1]));
+        check_against_graph(&g, &wire).unwrap();
+        // The device starts holding the part at the first source.
+        let dev = device_for(&g, &wire, 0, &SimGripper::default()).unwrap();
+        let [x, y, th] = node_pose(&g.graph.grasps, &g.graph.nodes.nodes[wire[0].from as usize]);
+        let p = g.gripper.pitch;
+        assert_eq!(dev.pose(), [x * p, y * p, th]);
+    }
+
+    #[test]
+    fn a_step_off_the_graph_is_refused() {
+        let g = tetra();
+        let nodes = path(&g);
+        let mut steps = plan_from_path(&g.graph, &g.gripper, nodes).steps;
+        steps[1].close_to -= 0.5;
+        let e = resolve_nodes(&g, &mut steps.clone()).unwrap_err();
+        assert!(e.starts_with("step 1: no node"), "{e}");
+        steps[1].close_to += 0.5;
+        steps[1].set[0].h = (steps[1].set[0].h + 1) % g.gripper.height_levels as i32;
+        let e = check_against_graph(&g, &steps).unwrap_err();
+        assert!(e.contains("step 1"), "{e}");
+    }
+}

@@ -34,7 +34,7 @@ impl Default for MotionSettings {
     fn default() -> Self {
         MotionSettings {
             step: 0.05,
-            min_step: 1e-4,
+            min_step: 1e-6,
             trust: 0.25,
             tolerance: 1e-6,
             near: 1.5,

@@ -115,3 +115,61 @@ fn most_edges_of_the_tetrahedron_reach_their_planned_pose() {
         edges.len()
     );
 }
+
+#[test]
+fn an_edge_whose_open_jaw_is_below_the_old_grasp_retracts_first_and_reaches() {
+    // On poly10 with a 3×3 plate some edges have δ*′ of the new grasp under δ0 of the
+    // old one: opening first would lower the jaw onto a part its old pins still hold.
+    let part = pingrip_test_fixtures::bundled("poly10.obj");
+    let (gripper, prep) = pingrip_test_fixtures::prepared("poly10.obj", 3);
+    let set = enumerate(&prep, &gripper, &EnumerateOptions::default(), false, None);
+    let graph = build_graph(&prep, set, &gripper, false, Budget::UNLIMITED).unwrap();
+    let lower: Vec<(u32, u32)> = graph
+        .edges
+        .edges()
+        .filter(|&(s, t)| {
+            let (_, close_s, _) = node_placement(&graph, &gripper, s);
+            let (_, _, open_t) = node_placement(&graph, &gripper, t);
+            open_t < close_s - 0.1
+        })
+        .take(5)
+        .collect();
+    assert!(!lower.is_empty(), "poly10 at K = 3 has such edges");
+    for (s, t) in lower {
+        let run = run_edge(&part, &graph, &gripper, s, t, timing(&gripper), 0.1).unwrap();
+        assert_eq!(run.outcome, Outcome::Reached, "{s} → {t}: {run:?}");
+    }
+}
+
+#[test]
+fn a_step_edited_to_close_too_far_is_a_jam_and_the_part_stays_held() {
+    let f = tetra();
+    let (s, t) = f.graph.edges.edges().next().unwrap();
+    let mut dev = device_at_node(&f.part, &f.graph, &f.gripper, s, timing(&f.gripper)).unwrap();
+    let mut step =
+        pingrip_planner::plan::plan_from_path(&f.graph, &f.gripper, vec![s, t]).steps[0].clone();
+    step.close_to -= 1.0;
+    let e = pingrip_gripper::execute_step(&mut dev, &f.gripper, 0, &step).unwrap_err();
+    let pingrip_gripper::ExecuteError::Jam {
+        stopped_mm,
+        target_mm,
+        ..
+    } = e
+    else {
+        panic!("{e}")
+    };
+    assert!(
+        stopped_mm > target_mm + 0.5,
+        "stopped at {stopped_mm}, target {target_mm}"
+    );
+    // Held: the jaw stays where it stopped, the part in the pins, and no fault latched
+    // (a force-limited stop), so the operator can open and recover.
+    let state = dev.state().unwrap();
+    assert_eq!(state.jaw_mm, stopped_mm);
+    assert!(
+        dev.contacts().len() >= 3,
+        "{} contacts",
+        dev.contacts().len()
+    );
+    assert_eq!(state.fault, None);
+}
