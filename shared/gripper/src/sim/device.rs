@@ -16,6 +16,10 @@ use super::timing::Timing;
 use crate::device::{DeviceState, GripperDevice, JawLimit, JawMove};
 use crate::error::{DeviceError, Fault};
 
+/// The control period (s of device time): in real time a motion runs one period at a
+/// time and an emergency stop halts it at the end of the current one.
+pub const CONTROL_PERIOD_S: f64 = 0.01;
+
 /// Jaw position tolerance of the simulated device (mm).
 pub const JAW_TOLERANCE_MM: f64 = 1e-6;
 
@@ -147,25 +151,56 @@ impl SimulatedGripper {
             1.0
         };
         let target = self.config.lerp(&to, share);
+        let from = self.config.clone();
+        let travel_s = (seconds - self.timing.settle_s).max(0.0);
+        // In real time the motion runs one control period at a time, so that an
+        // emergency stop from another thread halts it within a period.
+        let periods = if self.timing.time_scale > 0.0 {
+            ((travel_s * share) / CONTROL_PERIOD_S)
+                .ceil()
+                .clamp(1.0, 1e6) as usize
+        } else {
+            1
+        };
         let estop = Arc::clone(&self.estop);
-        let out = run_motion(
-            &self.scene,
-            &self.pins,
-            &self.config,
-            &target,
-            self.pose,
-            &self.settings,
-            &|| estop.load(Ordering::SeqCst),
-        );
-        let done = out.progress * share;
-        let spent = (seconds - self.timing.settle_s) * done + self.timing.settle_s;
+        let mut done = 0.0;
+        let mut out = None;
+        for k in 1..=periods {
+            let sub = from.lerp(&target, k as f64 / periods as f64);
+            let o = run_motion(
+                &self.scene,
+                &self.pins,
+                &self.config,
+                &sub,
+                self.pose,
+                &self.settings,
+                &|| estop.load(Ordering::SeqCst),
+            );
+            let step = o.progress / periods as f64;
+            done += step * share;
+            if self.timing.time_scale > 0.0 {
+                let real = travel_s * share * step * self.timing.time_scale;
+                std::thread::sleep(Duration::from_secs_f64(real));
+            }
+            self.config = o.config.clone();
+            self.pose = o.pose;
+            self.contacts = o.contacts.clone();
+            let stop = o.jam.is_some() || estop.load(Ordering::SeqCst);
+            out = Some(o);
+            if stop {
+                break;
+            }
+        }
+        let spent = travel_s * done + self.timing.settle_s;
         self.clock += spent;
         if self.timing.time_scale > 0.0 {
-            std::thread::sleep(Duration::from_secs_f64(spent * self.timing.time_scale));
+            std::thread::sleep(Duration::from_secs_f64(
+                self.timing.settle_s * self.timing.time_scale,
+            ));
         }
-        self.config = out.config.clone();
-        self.pose = out.pose;
-        self.contacts = out.contacts.clone();
+        let Some(out) = out else {
+            return Err(DeviceError::InvalidCommand("an empty motion".into()));
+        };
         if self.estop.load(Ordering::SeqCst) {
             self.fault = Some(Fault::EmergencyStop);
             return Err(DeviceError::EmergencyStop);

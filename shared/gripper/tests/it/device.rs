@@ -163,3 +163,35 @@ fn a_plan_out_of_the_cells_limits_is_refused_before_anything_moves() {
     assert_eq!(dev.state().unwrap(), before);
     assert_eq!(dev.clock(), 0.0);
 }
+
+#[test]
+fn an_emergency_stop_halts_a_running_motion_within_a_control_period() {
+    let part = pingrip_test_fixtures::bundled("chamfered_block.obj");
+    let bottom = part.hull.iter().position(|f| f.normal.z < -0.999).unwrap();
+    let scene = Scene::on_bottom(&part, bottom).unwrap();
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    // Real time: 60 mm at 20 mm/s takes 3 s; the button is pressed after 0.1 s.
+    let timing = Timing {
+        time_scale: 1.0,
+        ..Timing::of(&g, 0.05)
+    };
+    let mut dev = SimulatedGripper::new(scene, &g, timing, 35.0, [0.0, 0.0, 0.0]);
+    let button = dev.estop_handle();
+    let presser = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(100));
+        button.store(true, Ordering::SeqCst);
+    });
+    let e = dev.move_jaw(95.0, 20.0, JawLimit::Position, T).unwrap_err();
+    presser.join().unwrap();
+    assert_eq!(e, DeviceError::EmergencyStop);
+    let s = dev.state().unwrap();
+    assert_eq!(s.fault, Some(Fault::EmergencyStop));
+    // Halted on the way: well short of the target (a loaded machine may run the
+    // pressing thread late, so only half the travel is asserted).
+    assert!(s.jaw_mm > 35.0 && s.jaw_mm < 65.0, "jaw at {}", s.jaw_mm);
+    // The simulated clock agrees with the distance travelled.
+    assert!((dev.clock() - ((s.jaw_mm - 35.0) / 20.0 + 0.05)).abs() < 1e-9);
+}
