@@ -28,6 +28,12 @@ pub enum StoreError {
         /// The mesh error.
         message: String,
     },
+    /// The job is not in the store.
+    #[error("job {job} is not in the store")]
+    NoSuchJob {
+        /// The job.
+        job: u64,
+    },
     /// The graph artifact is missing, stale or corrupt.
     #[error("graph of job {job}: {message}")]
     Graph {

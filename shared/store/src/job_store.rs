@@ -63,15 +63,20 @@ impl JobStore {
         self.job_dir(job).join("job.json").is_file()
     }
 
+    /// The `job.json` of a stored job.
+    pub fn read_meta(&self, job: u64) -> Result<JobMeta, StoreError> {
+        let meta_path = self.job_dir(job).join("job.json");
+        let text = std::fs::read(&meta_path).map_err(io(&meta_path))?;
+        serde_json::from_slice(&text).map_err(|e| StoreError::Corrupt {
+            path: meta_path.clone(),
+            message: e.to_string(),
+        })
+    }
+
     /// Loads and parses a stored job.
     pub fn read_job(&self, job: u64) -> Result<StoredJob, StoreError> {
         let dir = self.job_dir(job);
-        let meta_path = dir.join("job.json");
-        let text = std::fs::read(&meta_path).map_err(io(&meta_path))?;
-        let meta: JobMeta = serde_json::from_slice(&text).map_err(|e| StoreError::Corrupt {
-            path: meta_path.clone(),
-            message: e.to_string(),
-        })?;
+        let meta = self.read_meta(job)?;
         let part_path = dir.join("part");
         let bytes = std::fs::read(&part_path).map_err(io(&part_path))?;
         let part = parse_part(

@@ -9,6 +9,9 @@
 //! | `built` | graph-build | the graph is built and about to go out; its artifact follows |
 //! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::graph::persist`), saved after publishing |
 //! | `published` | graph-build | the graph went out on `pingrip/graph` and its artifact is saved |
+//! | `attempts-<i>.json` | grasp-enum shard `i` | its attempts at the job: begun, died during (killed or hung), one running now |
+//! | `failed` | grasp-enum | the job failed for good (the reason): never resumed |
+//! | `cancelled` | grasp-enum | an operator cancelled the job: never resumed |
 //!
 //! Every file is written to a temporary name and renamed, so a reader never sees half a
 //! file, and rewriting identical content (a restarted shard) is harmless.
@@ -40,8 +43,10 @@ mod error;
 mod job;
 mod job_store;
 mod prune;
+mod state;
 
 pub use atomic::write_atomic;
 pub use error::StoreError;
 pub use job::{JobMeta, StoredJob};
 pub use job_store::JobStore;
+pub use state::{Attempts, JobState, JobSummary};

@@ -7,9 +7,9 @@ const TRASH: &str = ".removing-";
 
 impl JobStore {
     /// Removes the finished jobs older than the newest `keep` finished ones (0: keeps
-    /// every job). A job is finished when its graph is published and no shard still
-    /// owes it (no `pending-<i>`); others are never removed. Age is the time of
-    /// `published`. A job directory is renamed away before it is deleted, so no reader
+    /// every job). A job is finished when its graph is published, or it failed for good
+    /// or was cancelled, and no shard still owes it (no `pending-<i>`); others are never
+    /// removed. Age is the time of `published` (or `failed`, `cancelled`). A job directory is renamed away before it is deleted, so no reader
     /// sees half a job; what a crash left half deleted goes on the next call. Returns
     /// the jobs removed, oldest first.
     pub fn prune(&self, keep: usize) -> Result<Vec<u64>, StoreError> {
@@ -28,24 +28,31 @@ impl JobStore {
             .into_iter()
             .filter(|&j| !self.owes_a_shard(j))
             .filter_map(|j| {
-                let published = self.job_dir(j).join("published");
-                let t = std::fs::metadata(published).and_then(|m| m.modified());
-                Some((t.ok()?, j))
+                let dir = self.job_dir(j);
+                let t = ["published", "failed", "cancelled"]
+                    .iter()
+                    .find_map(|m| std::fs::metadata(dir.join(m)).and_then(|m| m.modified()).ok());
+                Some((t?, j))
             })
             .collect();
         finished.sort_unstable();
         let excess = finished.len().saturating_sub(keep);
         let mut removed = Vec::with_capacity(excess);
         for (_, job) in finished.into_iter().take(excess) {
-            let (dir, trash) = (
-                self.job_dir(job),
-                self.root.join(format!("{TRASH}{job:016x}")),
-            );
-            std::fs::rename(&dir, &trash).map_err(io(&dir))?;
-            std::fs::remove_dir_all(&trash).map_err(io(&trash))?;
+            self.remove_job_dir(job)?;
             removed.push(job);
         }
         Ok(removed)
+    }
+
+    /// Renames the directory of `job` away, then deletes it.
+    pub(crate) fn remove_job_dir(&self, job: u64) -> Result<(), StoreError> {
+        let (dir, trash) = (
+            self.job_dir(job),
+            self.root.join(format!("{TRASH}{job:016x}")),
+        );
+        std::fs::rename(&dir, &trash).map_err(io(&dir))?;
+        std::fs::remove_dir_all(&trash).map_err(io(&trash))
     }
 
     /// Whether some shard still owes `job` its batches (a `pending-<i>` mark).
