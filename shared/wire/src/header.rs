@@ -5,13 +5,14 @@ use crate::error::{ErrorResponse, WireError};
 
 /// Version of the wire format. Bump it on **any** layout or meaning change of a type in
 /// this crate; `tests::schema_is_pinned` fails until you do.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// Bit flags in [`WireHeader::flags`].
 pub mod flags {
     /// The last message of a stream (`seq + 1 == total` when the total is known).
     pub const LAST: u32 = 1 << 0;
-    /// The sender cancelled the job; receivers drop partial state.
+    /// The sender cancelled the job; receivers drop partial state. On `pingrip/jobs`
+    /// (a [`JobHeader`](crate::JobHeader) with no part): stop and abandon the job.
     pub const CANCELLED: u32 = 1 << 1;
 }
 

@@ -97,6 +97,12 @@ pub enum JobPhase {
     Ready = 5,
     /// The job was rejected or failed; see [`JobEvent::error`].
     Failed = 6,
+    /// A grasp-enum shard began an attempt at the job (`count`: the attempt's number,
+    /// from 1); the supervisor shows the job as the shard's current one.
+    Started = 7,
+    /// The shard stopped the job on an operator's request (its share is dropped; the
+    /// job is never resumed).
+    Cancelled = 8,
 }
 
 impl JobPhase {
@@ -109,6 +115,8 @@ impl JobPhase {
             4 => Self::Building,
             5 => Self::Ready,
             6 => Self::Failed,
+            7 => Self::Started,
+            8 => Self::Cancelled,
             _ => return None,
         })
     }

@@ -68,6 +68,15 @@ pub struct ChildStatus {
     pub reserved: u32,
     /// Milliseconds since the current run was spawned (0 when not running).
     pub uptime_ms: u64,
+    /// The job the child works on now, as its job events say (0: none).
+    pub job: u64,
+    /// The job it was working on when its last run ended (0: none), so a kill or a
+    /// hang points at the job that caused it.
+    pub last_exit_job: u64,
+    /// Resident memory of the child's process (KiB; 0 when not running).
+    pub rss_kib: u64,
+    /// Its memory limit (KiB; 0: none).
+    pub memory_limit_kib: u64,
 }
 
 impl ChildStatus {

@@ -8,7 +8,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 3);
+    assert_eq!(SCHEMA_VERSION, 4);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -73,7 +73,7 @@ fn schema_is_pinned() {
         ("PlanRequest", 24, 8),
         ("PlanStep", 144, 8),
         ("GripperState", 80, 8),
-        ("ChildStatus", 88, 8),
+        ("ChildStatus", 120, 8),
         ("StatusQuery", 48, 8),
         ("Heartbeat", 72, 8),
     ];
