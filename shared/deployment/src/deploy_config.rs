@@ -7,9 +7,13 @@ use pingrip_runtime::IceoryxSettings;
 use serde::Deserialize;
 
 use crate::error::ConfigError;
+use crate::jobs::JobsSection;
 use crate::policy::{Policy, check_policy};
 use crate::sections::{IceoryxSection, SupervisorSection};
 use crate::service::{ResolvedService, ServiceSpec};
+
+/// Environment variable of the job store's directory (the services' `--data-dir`).
+pub const DATA_DIR_ENV: &str = "PINGRIP_DATA_DIR";
 
 /// The whole file.
 #[derive(Debug, Clone, Deserialize)]
@@ -20,6 +24,14 @@ pub struct DeployConfig {
     /// children's own default (the built-in cell).
     #[serde(default)]
     pub cell: Option<PathBuf>,
+    /// The job store of every service, relative to this file; given to each child as
+    /// `$PINGRIP_DATA_DIR` (a `--data-dir` in a service's `args` still wins). None: the
+    /// services' default (`/var/tmp/pingrip`). `pingrip jobs`, `forget` read it.
+    #[serde(default)]
+    pub data_dir: Option<PathBuf>,
+    /// What one job may cost, and how often its work may kill a worker.
+    #[serde(default)]
+    pub jobs: JobsSection,
     /// iceoryx2 domain of the cell.
     #[serde(default)]
     pub iceoryx2: IceoryxSection,
@@ -92,6 +104,7 @@ impl DeployConfig {
             return Err("supervisor.tick-ms must be > 0".into());
         }
         check_policy("defaults", &self.defaults)?;
+        self.jobs.validate()?;
         let mut seen = std::collections::HashSet::new();
         for s in &self.services {
             let n = &s.name;
@@ -117,6 +130,11 @@ impl DeployConfig {
         Ok(())
     }
 
+    /// The data directory (job store), resolved against this file's directory.
+    pub fn data_dir(&self) -> Option<PathBuf> {
+        self.data_dir.as_ref().map(|d| self.base_dir.join(d))
+    }
+
     /// The cell file, resolved against this file's directory.
     pub fn cell_file(&self) -> Option<PathBuf> {
         self.cell.as_ref().map(|c| self.base_dir.join(c))
@@ -135,11 +153,15 @@ impl DeployConfig {
                     .and_then(|p| p.parent().map(Path::to_path_buf))
                     .unwrap_or_else(|| PathBuf::from("."))
             });
-        let env: Vec<(String, String)> = self
+        let mut env: Vec<(String, String)> = self
             .cell_file()
             .map(|c| (crate::CELL_ENV.to_owned(), c.display().to_string()))
             .into_iter()
             .collect();
+        if let Some(d) = self.data_dir() {
+            env.push((DATA_DIR_ENV.to_owned(), d.display().to_string()));
+        }
+        env.extend(self.jobs.env());
         self.services
             .iter()
             .map(|s| {
@@ -217,9 +239,27 @@ mod tests {
         );
         let cell = path.parent().unwrap().join("cell.toml");
         for s in &r {
-            let env = [(crate::CELL_ENV.to_owned(), cell.display().to_string())];
-            assert_eq!(s.env, env, "{} runs on deploy/cell.toml", s.name);
+            assert_eq!(
+                s.env[0],
+                (crate::CELL_ENV.to_owned(), cell.display().to_string()),
+                "{} runs on deploy/cell.toml",
+                s.name
+            );
+            assert!(
+                s.env
+                    .contains(&(crate::MAX_ATTEMPTS_ENV.to_owned(), "2".to_owned())),
+                "{} is told the attempts: {:?}",
+                s.name,
+                s.env
+            );
         }
+        let ge = &r[0];
+        assert!(
+            ge.policy.memory_max_mib > 0,
+            "grasp-enum has a memory limit"
+        );
+        assert!(ge.policy.nice > 0, "grasp-enum runs below the plan path");
+        assert_eq!(r[2].policy.nice, 0, "path-search at normal priority");
     }
 
     #[test]
@@ -271,6 +311,30 @@ mod tests {
         assert!(e.to_string().contains("instances must be >= 1"), "{e}");
         let e = DeployConfig::parse("[defaults]\nrestart = \"sometimes\"\n").unwrap_err();
         assert!(e.to_string().contains("sometimes"), "{e}");
+    }
+
+    #[test]
+    fn jobs_and_limits_parse_and_bad_ones_are_named() {
+        let c = DeployConfig::parse(
+            "data-dir = \"store\"\n[jobs]\nmax-attempts = 3\nmax-seconds = 1.5\n\
+             [[service]]\nname = \"a\"\nbinary = \"/bin/a\"\nmemory-max-mib = 64\nnice = 5\n",
+        )
+        .unwrap();
+        let r = &c.resolved_services()[0];
+        assert_eq!((r.policy.memory_max_mib, r.policy.nice), (64, 5));
+        assert!(
+            r.env
+                .contains(&(crate::MAX_ATTEMPTS_ENV.to_owned(), "3".into()))
+        );
+        assert!(
+            r.env
+                .contains(&(crate::MAX_SECONDS_ENV.to_owned(), "1.5".into()))
+        );
+        assert!(r.env.contains(&(DATA_DIR_ENV.to_owned(), "store".into())));
+        let e = DeployConfig::parse("[jobs]\nmax-attempts = 0\n").unwrap_err();
+        assert!(e.to_string().contains("jobs.max-attempts"), "{e}");
+        let e = DeployConfig::parse("[defaults]\nnice = 40\n").unwrap_err();
+        assert!(e.to_string().contains("defaults: nice (40)"), "{e}");
     }
 
     #[test]

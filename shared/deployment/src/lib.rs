@@ -30,6 +30,7 @@ mod cell_file;
 mod cell_source;
 mod deploy_config;
 mod error;
+mod jobs;
 mod policy;
 mod sections;
 mod service;
@@ -38,8 +39,9 @@ pub use cell_file::{CellFile, DEFAULT_COPLANAR_TOLERANCE, PlannerSection, parse}
 pub use cell_source::{
     CELL_ENV, CellError, CellSource, EMBEDDED_CELL, LoadedCell, load, load_gripper, locate,
 };
-pub use deploy_config::DeployConfig;
+pub use deploy_config::{DATA_DIR_ENV, DeployConfig};
 pub use error::ConfigError;
+pub use jobs::{JobsSection, MAX_ATTEMPTS_ENV, MAX_GRASPS_ENV, MAX_MEMORY_ENV, MAX_SECONDS_ENV};
 pub use policy::{Backoff, Policy, RestartPolicy};
 pub use sections::{IceoryxSection, SupervisorSection};
 pub use service::{ResolvedService, ServiceSpec};

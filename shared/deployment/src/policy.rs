@@ -29,6 +29,11 @@ pub struct Policy {
     pub startup_timeout_ms: u64,
     /// Spin budget of the child's loop before it blocks. Default 0 µs.
     pub spin_budget_us: u64,
+    /// Memory limit of each instance (MiB; 0: none): a cgroup v2 `memory.max` where the
+    /// supervisor may create one, else `RLIMIT_AS`. Default 0.
+    pub memory_max_mib: u64,
+    /// Nice value of each instance (-20..=19; raising it needs no privilege). Default 0.
+    pub nice: i32,
 }
 
 impl Default for Policy {
@@ -44,6 +49,8 @@ impl Default for Policy {
             heartbeat_deadline_ms: 2_000,
             startup_timeout_ms: 10_000,
             spin_budget_us: 0,
+            memory_max_mib: 0,
+            nice: 0,
         }
     }
 }
@@ -145,6 +152,9 @@ pub(crate) fn check_policy(what: &str, p: &Policy) -> Result<(), String> {
             "{what}: term-after-ms ({}) must not exceed stop-timeout-ms ({})",
             p.term_after_ms, p.stop_timeout_ms
         ));
+    }
+    if !(-20..=19).contains(&p.nice) {
+        return Err(format!("{what}: nice ({}) must be in -20..=19", p.nice));
     }
     if p.restart_window_ms == 0 {
         return Err(format!("{what}: restart-window-ms must be > 0"));

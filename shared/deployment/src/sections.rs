@@ -13,7 +13,8 @@ pub struct IceoryxSection {
     /// Prefix of all shm objects and files. Default `pingrip_`.
     #[serde(default = "default_prefix")]
     pub prefix: String,
-    /// Root path. Default `/tmp/pingrip/`. Keep `prefix + root-path` ≤ 60 bytes.
+    /// Root path. Default `/run/pingrip/iceoryx2/` (the unit's runtime directory, shared
+    /// with the CLI through the `pingrip` group). Keep `prefix + root-path` ≤ 60 bytes.
     #[serde(default = "default_root")]
     pub root_path: PathBuf,
 }
@@ -22,7 +23,7 @@ fn default_prefix() -> String {
     "pingrip_".into()
 }
 fn default_root() -> PathBuf {
-    "/tmp/pingrip/".into()
+    "/run/pingrip/iceoryx2/".into()
 }
 
 impl Default for IceoryxSection {

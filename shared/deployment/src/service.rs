@@ -41,6 +41,10 @@ pub struct ServiceSpec {
     pub startup_timeout_ms: Option<u64>,
     /// Override of `defaults.spin-budget-us`.
     pub spin_budget_us: Option<u64>,
+    /// Override of `defaults.memory-max-mib`.
+    pub memory_max_mib: Option<u64>,
+    /// Override of `defaults.nice`.
+    pub nice: Option<i32>,
 }
 
 fn one() -> u32 {
@@ -56,8 +60,9 @@ pub struct ResolvedService {
     pub binary: PathBuf,
     /// Arguments.
     pub args: Vec<String>,
-    /// Environment besides the runtime's (`$PINGRIP_CELL` when the deployment names a
-    /// cell).
+    /// Environment besides the runtime's: `$PINGRIP_CELL` when the deployment names a
+    /// cell, `$PINGRIP_DATA_DIR` when it names a data directory, and the `[jobs]`
+    /// budget.
     pub env: Vec<(String, String)>,
     /// Instances.
     pub instances: u32,
@@ -80,6 +85,8 @@ impl ServiceSpec {
                 .unwrap_or(d.heartbeat_deadline_ms),
             startup_timeout_ms: self.startup_timeout_ms.unwrap_or(d.startup_timeout_ms),
             spin_budget_us: self.spin_budget_us.unwrap_or(d.spin_budget_us),
+            memory_max_mib: self.memory_max_mib.unwrap_or(d.memory_max_mib),
+            nice: self.nice.unwrap_or(d.nice),
         }
     }
 }
