@@ -72,10 +72,13 @@ mod worker;
 pub use common_args::CommonArgs;
 pub use config::{IceoryxSettings, ServiceArgs, ServiceConfig, env};
 pub use error::{HandlerError, HandlerResult, RuntimeError, iox_err};
-pub use hook::Hook;
+pub use hook::{Action, Hook};
 pub use iox::{create_node, remove_domain_leftovers, service_name};
 pub use logging::init_tracing;
-pub use memory::keep_freed_memory;
+pub use memory::{
+    ALLOCATION_FAILED, NotingAlloc, keep_freed_memory, note_allocation_failures_in,
+    take_allocation_failure,
+};
 pub use placement::hop_to_cpu;
 pub use ports::{
     BACKPRESSURE_WAIT, BACKPRESSURE_WAIT_STALLED, JobEventSender, bounded_backpressure,
