@@ -38,12 +38,14 @@
 //! worker, test hook and ports `pingrip_runtime`.
 #![warn(missing_docs)]
 
+pub mod admission;
 mod service;
 pub mod stepper;
 
 use std::process::ExitCode;
 use std::time::Duration;
 
+use pingrip_planner::grasp::budget::Budget;
 use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::GraspEnum;
@@ -72,7 +74,35 @@ pub struct GraspEnumConfig {
     /// then).
     #[arg(long, env = "PINGRIP_PERSIST_AFTER_MS", default_value_t = PERSIST_AFTER_MS)]
     pub persist_after_ms: u64,
+    /// A job whose work killed or hung this instance this many times is marked failed
+    /// and never resumed (the deployment's `jobs.max-attempts`).
+    #[arg(long, env = "PINGRIP_MAX_ATTEMPTS", default_value_t = 2)]
+    pub max_attempts: u32,
+    /// Enumeration time of this instance's share of a job (s): a job estimated over it
+    /// is refused, one that runs over it fails (`jobs.max-seconds`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_SECONDS", default_value_t = 300.0)]
+    pub job_max_seconds: f64,
+    /// Grasps of this instance's share of a job (`jobs.max-grasps`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_GRASPS", default_value_t = 5_000_000)]
+    pub job_max_grasps: u64,
+    /// Memory of this instance's share of a job: its grasps and prepared part (MiB,
+    /// `jobs.max-memory-mib`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_MEMORY_MIB", default_value_t = 2048)]
+    pub job_max_memory_mib: u64,
+    /// How long admission samples a job's work for its estimate (ms) at most.
+    #[arg(long, default_value_t = ADMISSION_SAMPLE_MS)]
+    pub admission_sample_ms: u64,
+    /// A job estimated to take less than this (ms) is enumerated on the service loop
+    /// when the instance has one thread; longer ones go to the background worker.
+    #[arg(long, default_value_t = ON_LOOP_MS)]
+    pub on_loop_ms: u64,
 }
+
+/// Default of [`GraspEnumConfig::admission_sample_ms`].
+pub const ADMISSION_SAMPLE_MS: u64 = 200;
+
+/// Default of [`GraspEnumConfig::on_loop_ms`].
+pub const ON_LOOP_MS: u64 = 100;
 
 /// Default of [`GraspEnumConfig::batch_size`]: 4 096 grasps, 1.2 MB, so that a shard of
 /// the demo's job is one batch: one loan, send and wake-up, and graph-build converts it
@@ -96,6 +126,15 @@ impl GraspEnumConfig {
         Self {
             common: CommonArgs::new(data_dir),
             ..Self::default()
+        }
+    }
+
+    /// The cell's budget for this instance's share of one job.
+    pub fn budget(&self) -> Budget {
+        Budget {
+            max_seconds: Some(self.job_max_seconds),
+            max_grasps: Some(self.job_max_grasps),
+            max_memory: Some(self.job_max_memory_mib.saturating_mul(1 << 20)),
         }
     }
 

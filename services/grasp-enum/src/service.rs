@@ -1,14 +1,18 @@
 //! The grasp-enum handler: accept jobs, enumerate this instance's shard, publish it.
 use std::collections::{BTreeSet, VecDeque};
-use std::time::Instant;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_planner::grasp::enumerate::{enumerate, enumerate_here};
-use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
+use pingrip_planner::Grasp;
+use pingrip_planner::grasp::budget::{Budget, Limit};
+use pingrip_planner::grasp::enumerate::Enumeration;
+use pingrip_planner::grasp::units::WorkPlan;
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
@@ -16,12 +20,19 @@ use pingrip_runtime::{
 use pingrip_store::{JobMeta, JobStore, StoreError, StoredJob};
 use pingrip_wire::pipeline::{GraspDetail, JobEvent, JobPhase};
 use pingrip_wire::services as names;
-use pingrip_wire::{ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader};
+use pingrip_wire::{
+    ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader, flags,
+};
 use pingrip_wire_convert::{gripper_from_params, to_detail};
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
+use crate::admission::{Admitted, admit, options};
 use crate::stepper::{STEP, Stepper};
+
+/// A job waiting for this shard: as just accepted and admitted (parsed and prepared
+/// once), or to be read back from the store (a resumed job).
+type Queued = (u64, Option<(StoredJob, Box<Admitted>)>);
 
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
@@ -35,22 +46,59 @@ pub struct GraspEnum {
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
     /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
-    queue: VecDeque<(u64, Option<StoredJob>)>,
-    worker: Worker<Result<Computed, String>>,
+    queue: VecDeque<Queued>,
+    worker: Worker<Result<Computed, ShardError>>,
+    /// Stops the worker's enumeration (a cancelled or abandoned job).
+    stop: Arc<AtomicBool>,
     /// A new job's shard enumerated on the loop (a one-thread instance).
     here: Option<Stepper>,
-    /// The job of `worker` or `here`.
+    /// A new job's shard that admission enumerated whole (a small job), to publish.
+    ready: Option<Computed>,
+    /// The job of `worker`, `here` or `ready`.
     current: Option<u64>,
-    /// Jobs whose storing failed after their enumeration started: result dropped.
+    /// Jobs whose result is dropped: their storing failed after their enumeration
+    /// started, or they were cancelled or abandoned while running.
     cancelled: BTreeSet<u64>,
     /// Writes a published shard to the store, then clears its `pending-<i>` mark.
     persist: Worker<(u64, Result<(), String>)>,
+    /// The job whose published shard `persist` is writing.
+    persisting: Option<u64>,
     /// Published shards waiting for `persist`, each with the time it is due at the
     /// latest (earlier once its graph is published, see the crate docs).
     to_persist: VecDeque<(Instant, ShardWrite)>,
     /// The enumeration's threads ([`GraspEnumConfig::enumeration_threads`]).
     pool: std::sync::Arc<rayon::ThreadPool>,
     hook: Hook,
+    /// The previous process died of a refused allocation: the job whose attempt it
+    /// left running fails with "memory limit".
+    out_of_memory: bool,
+}
+
+/// Why a shard's work failed, and whether for good (the same work would fail again:
+/// a budget, a cancel) or not (a store error: a restart tries again).
+#[derive(Debug)]
+struct ShardError {
+    message: String,
+    for_good: bool,
+}
+
+impl ShardError {
+    fn transient(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+            for_good: false,
+        }
+    }
+}
+
+/// The words of the limit an enumeration stopped at.
+fn limit_words(limit: Limit) -> &'static str {
+    match limit {
+        Limit::Time => "time budget (jobs.max-seconds)",
+        Limit::Grasps => "grasp budget (jobs.max-grasps)",
+        Limit::Memory => "memory budget (jobs.max-memory-mib)",
+        Limit::Cancelled => "cancel",
+    }
 }
 
 /// A published shard to write: job, shard count, grasps.
@@ -68,25 +116,32 @@ struct Computed {
 }
 
 /// Enumerates shard `shard` of `job` (or reloads the stored shard); runs on the worker
-/// thread. `accepted` is the job as just accepted (else it is read from the store).
+/// thread. `accepted` is the job as just accepted and admitted (else it is read from
+/// the store). The enumeration stops at the cell's `budget` or once `stop` is set.
 /// The shard file is written after publishing ([`GraspEnum::poll`]), off the job's
 /// critical path; until then `pending-<i>` keeps the shard owed.
 fn compute_shard(
     store: &JobStore,
     pool: &rayon::ThreadPool,
-    job: u64,
-    shard: u32,
-    accepted: Option<StoredJob>,
-) -> Result<Computed, String> {
+    (job, shard): (u64, u32),
+    accepted: Option<(StoredJob, Box<Admitted>)>,
+    budget: Budget,
+    stop: &AtomicBool,
+) -> Result<Computed, ShardError> {
     let started = Instant::now();
-    let stored = match accepted {
-        Some(s) => s,
-        None => store.read_job(job).map_err(|e| e.to_string())?,
+    let (stored, prepared) = match accepted {
+        Some((s, a)) => (s, Some(a)),
+        None => (
+            store
+                .read_job(job)
+                .map_err(|e| ShardError::transient(e.to_string()))?,
+            None,
+        ),
     };
     let shards = stored.meta.shard_count;
     if let Some(g) = store
         .read_shard(job, shard, shards)
-        .map_err(|e| e.to_string())?
+        .map_err(|e| ShardError::transient(e.to_string()))?
     {
         info!(job, grasps = g.len(), "republishing the stored shard");
         return Ok(Computed {
@@ -97,25 +152,36 @@ fn compute_shard(
             started,
         });
     }
-    let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
-    let opts = EnumerateOptions {
-        pruning: Pruning::ProjectionShell,
-        shard: Some((shard, shards)),
-        ..EnumerateOptions::default()
+    let gripper = &stored.meta.gripper;
+    let (prep, plan) = match prepared {
+        Some(a) => (a.prep, a.plan),
+        None => {
+            let prep = pingrip_planner::PreparedPart::new(&stored.part, gripper);
+            let plan = WorkPlan::new(&prep, gripper.grid);
+            (prep, plan)
+        }
     };
+    let opts = options(shard, shards, budget);
+    let run = Enumeration::new(&prep, gripper, &plan, &opts, false).cancel(Some(stop));
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.
     let set = if pool.current_num_threads() == 1 {
-        enumerate_here(&prep, &stored.meta.gripper, &opts, false, None)
+        run.run(false)
     } else {
-        pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts, false, None))
+        pool.install(|| run.run(true))
     };
     if let Some(p) = &set.partial {
         // Part of a shard's grasps would make a graph with missing edges: fail the job.
-        return Err(format!(
-            "the enumeration stopped at the {} after {:.1} s ({} of {} work units done)",
-            p.limit, p.seconds, p.units_done, p.units_total
-        ));
+        return Err(ShardError {
+            message: format!(
+                "stopped at the {} after {:.1} s ({} of {} work units)",
+                limit_words(p.limit),
+                p.seconds,
+                p.units_done,
+                p.units_total
+            ),
+            for_good: true,
+        });
     }
     debug!(
         job,
@@ -172,22 +238,27 @@ impl Handler for GraspEnum {
         // A built graph makes its shards' files due soon (see `persist_imminent`).
         setup.wake_on(names::GRAPH_READY)?;
         let config = setup.config();
-        let queue: VecDeque<(u64, Option<StoredJob>)> = store
-            .pending_jobs(config.instance)
-            .into_iter()
-            .map(|j| (j, None))
-            .collect();
-        if !queue.is_empty() {
-            info!(jobs = ?queue, "resuming unfinished jobs of this shard");
+        let oom_note = cfg
+            .common
+            .data_dir
+            .join("limits")
+            .join(format!("{}-{}", config.name, config.instance));
+        let out_of_memory = pingrip_runtime::take_allocation_failure(&oom_note);
+        if let Err(e) = pingrip_runtime::note_allocation_failures_in(&oom_note) {
+            warn!(file = %oom_note.display(), error = %e,
+                  "cannot note refused allocations; a memory limit will look like a crash");
         }
         let threads = cfg.enumeration_threads(config.instance_count);
+        // The enumeration is the heavy work: its threads run at background priority, so
+        // the service loops and the plan path keep their cores.
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .thread_name(|i| format!("enumerate-{i}"))
+            .start_handler(|_| pingrip_runtime::lower_this_thread())
             .build()
             .map_err(|e| format!("cannot start {threads} enumeration threads: {e}"))?;
         debug!(threads, "enumeration threads");
-        Ok(Self {
+        let mut me = Self {
             pool: std::sync::Arc::new(pool),
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
@@ -202,14 +273,20 @@ impl Handler for GraspEnum {
             batches,
             batches_wake,
             events,
-            queue,
+            queue: VecDeque::new(),
             worker: Worker::with_waker(setup.waker()),
+            stop: Arc::new(AtomicBool::new(false)),
             here: None,
+            ready: None,
             current: None,
             cancelled: BTreeSet::new(),
             persist: Worker::with_waker(setup.waker()),
             to_persist: VecDeque::new(),
-        })
+            persisting: None,
+            out_of_memory,
+        };
+        me.resume_pending();
+        Ok(me)
     }
 
     fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
@@ -226,6 +303,12 @@ impl Handler for GraspEnum {
             work = Work::Busy;
             let header = *sample.user_header();
             let job = header.wire.job_id;
+            if header.wire.flags & flags::CANCELLED != 0
+                && header.wire.check(MessageKind::Job).is_ok()
+            {
+                self.cancel(job);
+                continue;
+            }
             // Validate, start enumerating, then store: the enumeration (on the worker)
             // overlaps the store writes, and `Accepted` still goes out only once the job
             // is stored (what the client relies on to survive restarts).
@@ -234,10 +317,15 @@ impl Handler for GraspEnum {
                 reason = "the wire record is sent as is; one per rejected job"
             )]
             let result = self.validate(&header, sample.payload()).and_then(|stored| {
+                if let Some(why) = self.abandoned(job) {
+                    // A repeat of a job that failed for good or was cancelled.
+                    return Err(ErrorResponse::new(ErrorCode::BadRequest, &why));
+                }
                 // A repeated submission of a job this shard already holds.
                 if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
+                    let admitted = self.admit(&stored)?;
                     let meta = stored.meta.clone();
-                    self.queue.push_back((job, Some(stored)));
+                    self.queue.push_back((job, Some((stored, admitted))));
                     self.start_next();
                     self.store_job(job, &meta, sample.payload())
                 } else {
@@ -255,32 +343,35 @@ impl Handler for GraspEnum {
                 Err(err) => {
                     warn!(job, part = %header.part_name, error = %err.message, "job rejected");
                     self.queue.retain(|(j, _)| *j != job);
-                    if self.here.as_ref().is_some_and(|h| h.job == job) {
-                        // Its storing failed: the shard is dropped, as a worker's result
-                        // would be.
-                        self.here = None;
-                        self.current = None;
-                    } else if self.current == Some(job) {
-                        self.cancelled.insert(job);
-                    }
-                    let mut ev = JobEvent::new(JobPhase::Failed, job);
-                    ev.wire = ev.wire.with_shard(self.shard, self.shards);
+                    // Its storing failed (or it is abandoned): the shard's work is dropped.
+                    self.drop_current(job);
+                    let mut ev = self.event(JobPhase::Failed, job);
                     ev.error = err;
                     self.events.send(ev);
                 }
             }
         }
+        self.stop_if_abandoned();
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
             let job = self.current.take().unwrap_or_default();
             if self.cancelled.remove(&job) {
-                debug!(job, "result of a job that could not be stored dropped");
+                debug!(
+                    job,
+                    "result of a cancelled job, or of one that could not be stored, dropped"
+                );
             } else {
-                self.computed(job, result.and_then(|r| r));
+                self.computed(
+                    job,
+                    result.unwrap_or_else(|e| Err(ShardError::transient(e))),
+                );
             }
         }
         if let Some(h) = &mut self.here {
             work = Work::Busy;
+            if !h.begun() {
+                self.hook.point("enumerate");
+            }
             if h.step(STEP)
                 && let Some(done) = self.here.take()
             {
@@ -300,11 +391,33 @@ impl Handler for GraspEnum {
                     stored: false,
                     started,
                 };
-                self.computed(job, Ok(c));
+                // The loop enumerates only jobs estimated far within the budget, without
+                // the meter: the grasp budget is checked here.
+                let result = if c.grasps.len() as u64 > self.cfg.job_max_grasps {
+                    Err(ShardError {
+                        message: format!(
+                            "{} grasps, over the grasp budget (jobs.max-grasps {})",
+                            c.grasps.len(),
+                            self.cfg.job_max_grasps
+                        ),
+                        for_good: true,
+                    })
+                } else {
+                    Ok(c)
+                };
+                self.computed(job, result);
             }
+        }
+        if let Some(c) = self.ready.take() {
+            // Published after the receive loop, so only once the job is stored.
+            work = Work::Busy;
+            self.hook.point("enumerate");
+            self.current = None;
+            self.computed(c.job, Ok(c));
         }
         if let Some(result) = self.persist.finished() {
             work = Work::Busy;
+            self.persisting = None;
             let (job, r) = result.unwrap_or_else(|e| (0, Err(e)));
             if let Err(e) = r {
                 // `pending-<i>` stays: a restart recomputes and republishes the shard.
@@ -316,6 +429,7 @@ impl Handler for GraspEnum {
         {
             work = Work::Busy;
             let (store, shard) = (self.store.clone(), self.shard);
+            self.persisting = Some(job);
             if let Err(e) = self.persist.start_background("store-shard", move || {
                 (job, persist_shard(&store, job, shard, shards, &grasps))
             }) {
@@ -337,6 +451,12 @@ impl Handler for GraspEnum {
     }
 
     fn on_stop(&mut self, _ctx: &Context<'_>) {
+        // A graceful stop is not a death: the running attempt ends here.
+        if let Some(job) = self.current
+            && let Err(e) = self.store.end_attempt(job, self.shard)
+        {
+            warn!(job, error = %e, "cannot record the end of the attempt");
+        }
         // A graceful stop finishes storing published shards (else they are recomputed).
         let deadline = Instant::now() + std::time::Duration::from_secs(2);
         while Instant::now() < deadline {
@@ -377,46 +497,290 @@ impl GraspEnum {
     }
 
     /// Publishes a computed shard and queues its file, or reports the shard failed.
-    fn computed(&mut self, job: u64, result: Result<Computed, String>) {
-        match result.and_then(|c| self.publish_shard(c)) {
+    /// Either way the attempt ended without a death.
+    fn computed(&mut self, job: u64, result: Result<Computed, ShardError>) {
+        if let Err(e) = self.store.end_attempt(job, self.shard) {
+            warn!(job, error = %e, "cannot record the end of the attempt");
+        }
+        let published = result.and_then(|c| self.publish_shard(c).map_err(ShardError::transient));
+        match published {
             Ok(Some(write)) => self
                 .to_persist
                 .push_back((Instant::now() + self.cfg.persist_after(), write)),
             Ok(None) => {}
-            Err(e) => self.shard_failed(job, &e),
+            Err(e) if e.for_good => self.fail_for_good(job, ErrorCode::Internal, &e.message),
+            Err(e) => self.shard_failed(job, &e.message),
         }
     }
 
     /// Starts the next queued job, if no job runs: a one-thread instance steps a new job
-    /// on the loop ([`Stepper`]), else the worker computes it.
+    /// that is estimated short on the loop ([`Stepper`]), else the worker computes it at
+    /// background priority. Each start is an attempt, counted in the store first.
     fn start_next(&mut self) {
-        if self.worker.is_busy() || self.here.is_some() {
+        if self.worker.is_busy() || self.here.is_some() || self.ready.is_some() {
             return;
         }
         let Some((job, accepted)) = self.queue.pop_front() else {
             return;
         };
+        if let Some(why) = self.abandoned(job) {
+            debug!(job, why, "not starting an abandoned job");
+            let _ = self.store.clear_pending(job, self.shard);
+            return self.start_next();
+        }
+        // An attempt the previous process left running was a death (one attempt of a
+        // shard runs at a time): count it, and fail the job at its limit.
+        match self.store.attempts(job, self.shard) {
+            Ok(a) if a.running => {
+                let a = self.store.reap_attempt(job, self.shard).unwrap_or(a);
+                let name = format!("grasp-enum/{}", self.shard);
+                let why = if std::mem::take(&mut self.out_of_memory) {
+                    Some(format!(
+                        "memory limit: {name} ran out of memory on it (attempt {})",
+                        a.started
+                    ))
+                } else if a.died >= self.cfg.max_attempts {
+                    Some(format!(
+                        "its work killed or hung {name} {} times (jobs.max-attempts {})",
+                        a.died, self.cfg.max_attempts
+                    ))
+                } else {
+                    None
+                };
+                if let Some(why) = why {
+                    self.fail_for_good(job, ErrorCode::Internal, &why);
+                    return self.start_next();
+                }
+                warn!(
+                    job,
+                    died = a.died,
+                    "the last attempt at this job killed this shard; trying again"
+                );
+            }
+            Ok(_) => {}
+            Err(e) => warn!(job, error = %e, "cannot read the job's attempts"),
+        }
+        let attempt = match self.store.begin_attempt(job, self.shard) {
+            Ok(a) => a.started,
+            Err(e) => {
+                // Without the record a death here would go uncounted: still run the job
+                // (the store is failing; the job most likely fails storing anyway).
+                warn!(job, error = %e, "cannot record the attempt");
+                0
+            }
+        };
         self.current = Some(job);
+        let mut ev = self.event(JobPhase::Started, job);
+        ev.count = attempt;
+        self.events.send(ev);
+        info!(job, attempt, "attempt started");
+        let on_loop = Duration::from_millis(self.cfg.on_loop_ms);
         let accepted = match accepted {
-            Some(stored)
+            Some((stored, mut admitted)) if admitted.grasps.is_some() => {
+                let grasps = admitted.grasps.take().unwrap_or_default();
+                self.ready = Some(Computed {
+                    job,
+                    shards: stored.meta.shard_count,
+                    grasps,
+                    stored: false,
+                    started: Instant::now(),
+                });
+                return;
+            }
+            other => other,
+        };
+        let accepted = match accepted {
+            Some((stored, admitted))
                 if self.pool.current_num_threads() == 1
+                    && admitted.estimate.seconds < on_loop.as_secs_f64()
                     && !self
                         .store
                         .shard_path(job, self.shard, stored.meta.shard_count)
                         .is_file() =>
             {
-                self.here = Some(Stepper::new(job, self.shard, stored));
+                let a = *admitted;
+                self.here =
+                    Some(Stepper::new(job, self.shard, stored).with_prepared(a.prep, a.plan));
                 return;
             }
             other => other,
         };
+        self.stop = Arc::new(AtomicBool::new(false));
         let (store, shard, pool) = (self.store.clone(), self.shard, self.pool.clone());
-        if let Err(e) = self.worker.start("enumerate", move || {
-            compute_shard(&store, &pool, job, shard, accepted)
+        let (budget, stop, hook) = (self.cfg.budget(), self.stop.clone(), self.hook.clone());
+        if let Err(e) = self.worker.start_background("enumerate", move || {
+            hook.point("enumerate");
+            compute_shard(&store, &pool, (job, shard), accepted, budget, &stop)
         }) {
             self.current = None;
+            let _ = self.store.end_attempt(job, self.shard);
             self.shard_failed(job, &format!("cannot start the worker: {e}"));
         }
+    }
+
+    /// Why nothing may run for `job` any more (failed for good, cancelled), if so.
+    fn abandoned(&self, job: u64) -> Option<String> {
+        if let Some(reason) = self.store.failure(job) {
+            return Some(format!("job {job} failed: {}", reason.trim()));
+        }
+        self.store
+            .is_cancelled(job)
+            .then(|| format!("job {job} was cancelled"))
+    }
+
+    /// Stops the running job if another shard (or an operator) abandoned it meanwhile.
+    fn stop_if_abandoned(&mut self) {
+        let Some(job) = self.current else { return };
+        if self.cancelled.contains(&job) || self.abandoned(job).is_none() {
+            return;
+        }
+        info!(job, "the job was abandoned elsewhere; stopping it");
+        let _ = self.store.clear_pending(job, self.shard);
+        let _ = self.store.end_attempt(job, self.shard);
+        self.drop_current(job);
+    }
+
+    /// Drops the running job's work: the stepper at once, the worker at its next
+    /// check of the stop flag (its result is then dropped).
+    fn drop_current(&mut self, job: u64) {
+        if self.here.as_ref().is_some_and(|h| h.job == job)
+            || self.ready.as_ref().is_some_and(|r| r.job == job)
+        {
+            self.here = None;
+            self.ready = None;
+            self.current = None;
+        } else if self.current == Some(job) {
+            self.stop.store(true, Ordering::Relaxed);
+            self.cancelled.insert(job);
+        }
+    }
+
+    /// Admits a new job's share, or the refusal (over the budget) for the submitter;
+    /// a refused job is marked failed in the store so that no other shard works on it.
+    #[allow(
+        clippy::result_large_err,
+        reason = "the wire record is sent as is; one per rejected job"
+    )]
+    fn admit(&self, stored: &StoredJob) -> Result<Box<Admitted>, ErrorResponse> {
+        let job = stored.job;
+        let threads = self.pool.current_num_threads();
+        let sample = Duration::from_millis(self.cfg.admission_sample_ms);
+        let shards = (self.shard, self.shards);
+        match admit(
+            &stored.part,
+            &stored.meta.gripper,
+            shards,
+            &self.cfg.budget(),
+            sample,
+            threads,
+        ) {
+            Ok(a) => {
+                debug!(
+                    job,
+                    grasps = a.estimate.grasps,
+                    seconds = a.estimate.seconds,
+                    mib = a.estimate.bytes >> 20,
+                    ms = a.took.as_millis() as u64,
+                    "admitted"
+                );
+                Ok(Box::new(a))
+            }
+            Err(why) => {
+                if let Err(e) = self.store.mark_failed(job, &why) {
+                    warn!(job, error = %e, "cannot mark the refused job failed");
+                }
+                Err(ErrorResponse::new(ErrorCode::BadRequest, &why))
+            }
+        }
+    }
+
+    /// Stops and abandons `job` on an operator's request, and answers: `Cancelled`
+    /// (`count` 1 if this shard was working on it), or `Failed` naming why not.
+    fn cancel(&mut self, job: u64) {
+        let queued = self.queue.iter().any(|(j, _)| *j == job);
+        let running = self.current == Some(job);
+        // A published shard whose file is still to be written owes nothing to cancel.
+        let published = self.persisting == Some(job)
+            || self.to_persist.iter().any(|(_, (j, ..))| *j == job)
+            || self.store.is_built(job);
+        let owes = queued || running || (self.store.is_pending(job, self.shard) && !published);
+        let refusal = if owes {
+            None
+        } else if !self.store.job_dir(job).is_dir() {
+            Some((
+                ErrorCode::NotFound,
+                format!("job {job} is not in the store"),
+            ))
+        } else if let Some(why) = self.abandoned(job) {
+            Some((ErrorCode::BadRequest, why))
+        } else {
+            let shard = self.shard;
+            Some((
+                ErrorCode::BadRequest,
+                format!("job {job} is finished on grasp-enum/{shard} (its shard is published)"),
+            ))
+        };
+        if let Some((code, why)) = refusal {
+            let mut ev = self.event(JobPhase::Failed, job);
+            ev.error = ErrorResponse::new(code, &why);
+            return self.events.send(ev);
+        }
+        self.queue.retain(|(j, _)| *j != job);
+        self.drop_current(job);
+        let store = &self.store;
+        let recorded = store
+            .mark_cancelled(job, "cancelled by an operator")
+            .and_then(|()| store.clear_pending(job, self.shard))
+            .and_then(|()| store.end_attempt(job, self.shard));
+        if let Err(e) = recorded {
+            warn!(job, error = %e, "cannot record the cancel in the store");
+        }
+        info!(job, running, "job cancelled");
+        let mut ev = self.event(JobPhase::Cancelled, job);
+        ev.count = u32::from(running);
+        self.events.send(ev);
+    }
+
+    /// At start: the jobs this shard owes, less those that failed for good or were
+    /// cancelled. Whether the previous process died during one of them is settled when
+    /// it is started again ([`Self::start_next`]).
+    fn resume_pending(&mut self) {
+        let shard = self.shard;
+        for job in self.store.pending_jobs(shard) {
+            if let Some(why) = self.abandoned(job) {
+                debug!(job, why, "not resuming an abandoned job");
+                let _ = self.store.clear_pending(job, shard);
+                continue;
+            }
+            self.queue.push_back((job, None));
+        }
+        if !self.queue.is_empty() {
+            let jobs: Vec<u64> = self.queue.iter().map(|(j, _)| *j).collect();
+            info!(?jobs, "resuming unfinished jobs of this shard");
+        }
+    }
+
+    /// Marks `job` failed for good with `why`, stops owing it and reports it.
+    fn fail_for_good(&mut self, job: u64, code: ErrorCode, why: &str) {
+        error!(job, reason = why, "job failed for good; it is not resumed");
+        let store = &self.store;
+        let recorded = store
+            .mark_failed(job, why)
+            .and_then(|()| store.clear_pending(job, self.shard))
+            .and_then(|()| store.end_attempt(job, self.shard));
+        if let Err(e) = recorded {
+            warn!(job, error = %e, "cannot record the failure in the store");
+        }
+        let mut ev = self.event(JobPhase::Failed, job);
+        ev.error = ErrorResponse::new(code, why);
+        self.events.send(ev);
+    }
+
+    /// An event of this shard.
+    fn event(&self, phase: JobPhase, job: u64) -> JobEvent {
+        let mut ev = JobEvent::new(phase, job);
+        ev.wire = ev.wire.with_shard(self.shard, self.shards);
+        ev
     }
 
     /// Validates a job (the parsed job, or the error for the submitter).

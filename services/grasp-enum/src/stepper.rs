@@ -49,6 +49,24 @@ impl Stepper {
         }
     }
 
+    /// The same, with the prepared part and work plan admission already made.
+    pub fn with_prepared(mut self, prep: PreparedPart, plan: WorkPlan) -> Self {
+        let opts = EnumerateOptions {
+            pruning: Pruning::ProjectionShell,
+            shard: Some((self.shard, self.stored.meta.shard_count)),
+            ..EnumerateOptions::default()
+        };
+        let picked =
+            Enumeration::new(&prep, &self.stored.meta.gripper, &plan, &opts, false).units();
+        self.prep = Some((prep, plan, picked));
+        self
+    }
+
+    /// Whether a step ran.
+    pub fn begun(&self) -> bool {
+        self.next > 0
+    }
+
     /// Enumerates units for about `budget` (at least one); whether the shard is done.
     pub fn step(&mut self, budget: Duration) -> bool {
         let t = Instant::now();
@@ -58,7 +76,7 @@ impl Stepper {
             shard: Some((self.shard, self.stored.meta.shard_count)),
             ..EnumerateOptions::default()
         };
-        if self.prep.is_none() {
+        if self.next == 0 {
             // Shard i starts on core i (mod the cores): both shards of a job are woken by
             // one notification, and two that share a core run one after the other.
             pingrip_runtime::hop_to_cpu(self.shard as usize);

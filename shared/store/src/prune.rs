@@ -29,9 +29,11 @@ impl JobStore {
             .filter(|&j| !self.owes_a_shard(j))
             .filter_map(|j| {
                 let dir = self.job_dir(j);
-                let t = ["published", "failed", "cancelled"]
-                    .iter()
-                    .find_map(|m| std::fs::metadata(dir.join(m)).and_then(|m| m.modified()).ok());
+                let t = ["published", "failed", "cancelled"].iter().find_map(|m| {
+                    std::fs::metadata(dir.join(m))
+                        .and_then(|m| m.modified())
+                        .ok()
+                });
                 Some((t?, j))
             })
             .collect();

@@ -116,6 +116,9 @@ impl JobStore {
     }
 
     fn write_attempts(&self, job: u64, shard: u32, a: &Attempts) -> Result<(), StoreError> {
+        // A new job's first attempt may begin before the job is stored.
+        let dir = self.job_dir(job);
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let path = self.attempts_path(job, shard);
         let json = serde_json::to_vec(a).map_err(|e| StoreError::Corrupt {
             path: path.clone(),
@@ -160,6 +163,8 @@ impl JobStore {
 
     /// Marks `job` failed for good with `reason`; no shard resumes it.
     pub fn mark_failed(&self, job: u64, reason: &str) -> Result<(), StoreError> {
+        let dir = self.job_dir(job);
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         write_atomic(&self.job_dir(job).join("failed"), reason.as_bytes())
     }
 
@@ -246,9 +251,7 @@ impl JobStore {
             shards: meta.as_ref().map_or(0, |m| m.shard_count),
             part_bytes: std::fs::metadata(dir.join("part")).map_or(0, |m| m.len()),
             result_bytes,
-            stored_at: std::fs::metadata(meta_file)
-                .and_then(|m| m.modified())
-                .ok(),
+            stored_at: std::fs::metadata(meta_file).and_then(|m| m.modified()).ok(),
             reason: reason.trim().to_string(),
         })
     }

@@ -1,0 +1,192 @@
+//! Admission: before a job's share starts, estimate its work and memory and refuse it
+//! when the estimate is over the cell's budget (`[jobs]` in the deployment file).
+//!
+//! The estimate is the planner's (`pingrip_planner::grasp::estimate`: the work plan's
+//! cost, and grasps, time and memory extrapolated from the units sampled), with a
+//! sample that goes on until the admission's time is used
+//! ([`GraspEnumConfig::admission_sample_ms`](crate::GraspEnumConfig::admission_sample_ms)):
+//! spread over the shard's units first (every 64th), then filling in between. The
+//! planner's own sample, one unit in 64, is one unit for a small part, often one
+//! without grasps (an estimate of 0); here a small job is enumerated whole and its
+//! estimate is exact, and a large one is refused within the sample time plus the time
+//! to prepare the part. The prepared part and the work plan are handed on to the
+//! enumeration, so an admitted job does not make them twice.
+use std::time::{Duration, Instant};
+
+use pingrip_geometry::Part;
+use pingrip_planner::grasp::budget::{Budget, GRASP_BYTES};
+use pingrip_planner::grasp::enumerate::Enumeration;
+use pingrip_planner::grasp::estimate::{Estimate, SAMPLE_SHARE};
+use pingrip_planner::grasp::units::WorkPlan;
+use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart, Pruning};
+
+/// An admitted job's share: what the enumeration reuses, and the estimate.
+#[derive(Debug, Clone)]
+pub struct Admitted {
+    /// The prepared part.
+    pub prep: PreparedPart,
+    /// The work plan for the gripper's grid.
+    pub plan: WorkPlan,
+    /// What the share is estimated to cost.
+    pub estimate: Estimate,
+    /// The share's grasps, in the enumeration's order, when the sample took in every
+    /// unit (a small job): nothing is left to enumerate.
+    pub grasps: Option<Vec<Grasp>>,
+    /// How long admission took.
+    pub took: Duration,
+}
+
+/// The enumeration options of shard `shard` of `shards` under `budget`.
+pub fn options(shard: u32, shards: u32, budget: Budget) -> EnumerateOptions {
+    EnumerateOptions {
+        pruning: Pruning::ProjectionShell,
+        shard: Some((shard, shards)),
+        budget,
+    }
+}
+
+/// Estimates the enumeration of `opts`' shard of `prep` over `plan` on `threads`
+/// threads, sampling its units for at most `sample` (at least one unit); with the
+/// shard's grasps when the sample took in every unit.
+pub fn estimate_within(
+    prep: &PreparedPart,
+    gripper: &Gripper,
+    plan: &WorkPlan,
+    opts: &EnumerateOptions,
+    threads: usize,
+    sample: Duration,
+) -> (Estimate, Option<Vec<Grasp>>) {
+    let run = Enumeration::new(prep, gripper, plan, opts, false);
+    let units = run.units();
+    let cost: u64 = units.iter().map(|&u| plan.units[u].cost).sum();
+    let stride = (SAMPLE_SHARE as usize).min(units.len()).max(1);
+    let t = Instant::now();
+    let (mut sampled_cost, mut sampled_grasps) = (0u64, 0u64);
+    // Each unit's grasps, by its place in the shard (kept while the sample may still
+    // take in every unit).
+    let mut found: Vec<Option<Vec<Grasp>>> = vec![None; units.len()];
+    let mut complete = true;
+    'sample: for round in 0..stride {
+        for (i, &u) in units.iter().enumerate().skip(round).step_by(stride) {
+            sampled_cost += plan.units[u].cost;
+            let g = run.unit_grasps(u);
+            sampled_grasps += g.len() as u64;
+            found[i] = Some(g);
+            if t.elapsed() > sample && found.iter().any(Option::is_none) {
+                complete = false;
+                break 'sample;
+            }
+        }
+    }
+    let grasps = complete.then(|| found.into_iter().flatten().flatten().collect());
+    let scale = if complete {
+        1.0
+    } else {
+        cost as f64 / sampled_cost.max(1) as f64
+    };
+    let count = (sampled_grasps as f64 * scale).round() as u64;
+    let pin_faces: u64 = plan.bottoms.iter().map(|b| b.len() as u64).sum();
+    let quadruples = plan
+        .bottoms
+        .iter()
+        .map(|b| {
+            let n = b.len() as u64;
+            n * n.saturating_sub(1) * n.saturating_sub(2) / 6
+        })
+        .sum();
+    let est = Estimate {
+        units: units.len() as u64,
+        pin_faces,
+        quadruples,
+        spanning: plan.bottoms.iter().map(|b| b.spanning_count()).sum(),
+        cost,
+        grasps: count,
+        seconds: t.elapsed().as_secs_f64() * scale / threads.max(1) as f64,
+        bytes: prep.approx_bytes() + count * GRASP_BYTES,
+    };
+    (est, grasps)
+}
+
+/// Estimates shard `shard` of `shards` of `part` on `gripper` (enumerated on `threads`
+/// threads) and admits it if the estimate is within `budget`; else the refusal, with
+/// the limit it is over and the estimate.
+pub fn admit(
+    part: &Part,
+    gripper: &Gripper,
+    (shard, shards): (u32, u32),
+    budget: &Budget,
+    sample: Duration,
+    threads: usize,
+) -> Result<Admitted, String> {
+    let t = Instant::now();
+    let prep = PreparedPart::new(part, gripper);
+    let plan = WorkPlan::new(&prep, gripper.grid);
+    let opts = options(shard, shards, *budget);
+    let left = sample.saturating_sub(t.elapsed());
+    let (est, grasps) = estimate_within(&prep, gripper, &plan, &opts, threads, left);
+    if let Some(over) = est.exceeds(budget) {
+        return Err(format!(
+            "over the job budget: {over} (estimate {} grasps, {:.1} s, {} MiB)",
+            est.grasps,
+            est.seconds,
+            est.bytes >> 20
+        ));
+    }
+    Ok(Admitted {
+        prep,
+        plan,
+        estimate: est,
+        grasps,
+        took: t.elapsed(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pingrip_geometry::mesh::{LoadOptions, load_part};
+
+    fn part(name: &str) -> Part {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../deploy/parts")
+            .join(name);
+        load_part(&path, &LoadOptions::default()).expect("test part")
+    }
+
+    #[test]
+    fn a_job_within_the_budget_is_admitted_and_one_over_it_refused_with_the_estimate() {
+        let g = Gripper {
+            grid: 4,
+            ..Gripper::default()
+        };
+        let p = part("poly10.obj");
+        let sample = Duration::from_millis(200);
+        let ok = admit(&p, &g, (0, 1), &Budget::DEFAULT, sample, 1).expect("admitted");
+        // A small part is sampled whole: the estimate is the count.
+        let opts = options(0, 1, Budget::UNLIMITED);
+        let all = pingrip_planner::grasp::enumerate::enumerate(&ok.prep, &g, &opts, false, None);
+        assert_eq!(
+            ok.estimate.grasps,
+            all.grasps.len() as u64,
+            "{:?}",
+            ok.estimate
+        );
+        assert_eq!(
+            ok.grasps.as_ref(),
+            Some(&all.grasps),
+            "the share, in its order"
+        );
+        // A sample cut short extrapolates, and hands on no grasps.
+        let (est, grasps) = estimate_within(&ok.prep, &g, &ok.plan, &opts, 1, Duration::ZERO);
+        assert!(grasps.is_none() || est.units <= 1, "{est:?}");
+        assert!(ok.estimate.grasps > 10, "{:?}", ok.estimate);
+        let tight = Budget {
+            max_grasps: Some(ok.estimate.grasps / 4),
+            ..Budget::DEFAULT
+        };
+        let e = admit(&p, &g, (0, 1), &tight, sample, 1).expect_err("refused");
+        assert!(e.contains("over the job budget"), "{e}");
+        assert!(e.contains("grasps, over"), "{e}");
+        assert!(e.len() <= 120, "fits a wire message: {e}");
+    }
+}
