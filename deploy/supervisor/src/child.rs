@@ -124,9 +124,35 @@ impl Child {
                 Ok(())
             });
         }
+        // The service kind's resource limits, set in the child before exec: its nice
+        // value (raising it needs no privilege) and its address-space limit
+        // (RLIMIT_AS), past which an allocation is refused.
+        let nice = svc.policy.nice;
+        let memory = svc.policy.memory_max_mib.saturating_mul(1 << 20);
+        // SAFETY (pre_exec): setpriority(2) and setrlimit(2) are async-signal-safe.
+        #[allow(unsafe_code, reason = "setpriority/setrlimit need a pre_exec hook")]
+        unsafe {
+            cmd.pre_exec(move || {
+                if nice != 0 && libc::setpriority(libc::PRIO_PROCESS, 0, nice) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                if memory > 0 {
+                    let lim = libc::rlimit {
+                        rlim_cur: memory as libc::rlim_t,
+                        rlim_max: memory as libc::rlim_t,
+                    };
+                    if libc::setrlimit(libc::RLIMIT_AS, &lim) != 0 {
+                        return Err(std::io::Error::last_os_error());
+                    }
+                }
+                Ok(())
+            });
+        }
         let child = cmd.spawn()?;
         let pid = child.id();
-        info!(child = %self.label(), pid, binary = %svc.binary.display(), "spawned");
+        info!(child = %self.label(), pid, binary = %svc.binary.display(),
+              nice, memory_max_mib = svc.policy.memory_max_mib, "spawned");
+        self.status.memory_limit_kib = memory >> 10;
         self.process = Some(child);
         self.spawned_at = Some(Instant::now());
         self.last_heartbeat = None;
@@ -165,7 +191,7 @@ impl Child {
             return false;
         }
         warn!(child = %self.label(), pid = self.status.pid, silent_ms = silent.as_millis() as u64,
-              "missed heartbeat deadline; killing the process group");
+              job = self.status.job, "missed heartbeat deadline; killing the process group");
         signal_group(self.status.pid, libc::SIGKILL);
         self.killed_as_hung = true;
         true
@@ -192,11 +218,14 @@ impl Child {
             .unwrap_or_default();
         let exit = self.classify(status, ran_for);
         self.status.pid = 0;
+        self.status.rss_kib = 0;
+        self.status.last_exit_job = self.status.job;
+        self.status.job = 0;
         self.status.last_exit = exit.kind;
         self.status.last_exit_value = exit.value;
         self.spawned_at = None;
         info!(child = %self.label(), kind = ?exit.kind, value = exit.value,
-              ran_ms = ran_for.as_millis() as u64, "exited");
+              ran_ms = ran_for.as_millis() as u64, job = self.status.last_exit_job, "exited");
         Some(exit)
     }
 
@@ -268,6 +297,14 @@ impl Child {
         }
     }
 
+    /// Reads the resident memory of the running process (`/proc/<pid>/statm`).
+    pub fn refresh_memory(&mut self) {
+        if self.process.is_none() {
+            return;
+        }
+        self.status.rss_kib = resident_kib(self.status.pid).unwrap_or(0);
+    }
+
     /// Status with the current uptime filled in.
     pub fn snapshot(&self, now: Instant) -> ChildStatus {
         let mut s = self.status;
@@ -279,6 +316,16 @@ impl Child {
     }
 }
 
+/// Resident memory of `pid` (KiB), from `/proc/<pid>/statm`.
+fn resident_kib(pid: u32) -> Option<u64> {
+    let statm = std::fs::read_to_string(format!("/proc/{pid}/statm")).ok()?;
+    let pages: u64 = statm.split_whitespace().nth(1)?.parse().ok()?;
+    // SAFETY: sysconf(3) has no preconditions.
+    #[allow(unsafe_code, reason = "sysconf(_SC_PAGESIZE)")]
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
+    Some(pages * u64::try_from(page).ok()? / 1024)
+}
+
 #[cfg(test)]
 mod tests {
     use std::ffi::OsStr;
@@ -287,6 +334,13 @@ mod tests {
     use pingrip_deployment::{CELL_ENV, DeployConfig, load_gripper};
 
     use super::*;
+
+    #[test]
+    fn resident_memory_of_this_process_is_read() {
+        let kib = resident_kib(std::process::id()).expect("statm");
+        assert!(kib > 100, "{kib} KiB");
+        assert_eq!(resident_kib(u32::MAX), None);
+    }
 
     #[test]
     fn every_child_runs_on_the_deployments_cell_file() {

@@ -25,6 +25,7 @@
 
 mod child;
 mod cli;
+mod jobs;
 mod restart;
 mod status;
 mod supervisor;

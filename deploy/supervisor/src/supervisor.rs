@@ -13,8 +13,12 @@ use pingrip_wire::{ChildState, ChildStatus};
 use tracing::{debug, error, info, info_span, warn};
 
 use crate::child::Child;
+use crate::jobs::JobTracker;
 use crate::restart::Decision;
 use crate::status::StatusServer;
+
+/// How often the children's resident memory is read for the status table.
+const MEMORY_EVERY: Duration = Duration::from_millis(250);
 
 /// Why the supervisor could not run.
 #[derive(Debug, thiserror::Error)]
@@ -120,6 +124,8 @@ fn supervise(
         .create()
         .map_err(iox_err("create stop notifier"))?;
     let status = StatusServer::create(&node, &catalog.status, children.len())?;
+    let tracker = JobTracker::create(&node)?;
+    let mut memory_read = Instant::now();
 
     let waitset = WaitSetBuilder::new()
         .signal_handling_mode(SignalHandlingMode::Disabled)
@@ -168,6 +174,12 @@ fn supervise(
             if beat {
                 c.heartbeat(now);
             }
+        }
+        // Before the exits: a child that died names the job it was on.
+        tracker.update(&mut children);
+        if now.duration_since(memory_read) >= MEMORY_EVERY {
+            memory_read = now;
+            children.iter_mut().for_each(Child::refresh_memory);
         }
         let mut exited = false;
         for c in &mut children {
