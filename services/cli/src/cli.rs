@@ -89,6 +89,13 @@ pub enum Command {
     Status(DeployArg),
     /// Submit a part to the running cell and wait for its grasps and graph.
     Submit(SubmitArgs),
+    /// List the jobs in the cell's job store: state, attempts, sizes, age, reason.
+    Jobs(StoreArgs),
+    /// Stop a job on the running cell (its worker is freed within a heartbeat); it
+    /// ends cancelled and is never resumed.
+    Cancel(CancelArgs),
+    /// Remove a job from the cell's job store.
+    Forget(ForgetArgs),
     /// Plan between two nodes of a submitted job through path-search, then execute the
     /// plan on the actuator (--plan-only to stop after planning).
     Execute(ExecuteArgs),
@@ -112,6 +119,44 @@ pub struct DeployArg {
     /// $PINGRIP_DEPLOY, else deploy/pingrip.toml in the working directory.
     #[arg(long, value_name = "FILE")]
     pub deploy: Option<PathBuf>,
+}
+
+/// Which job store: the cell's.
+#[derive(Debug, Args)]
+pub struct StoreArgs {
+    /// The job store's directory; default the deployment's `data-dir`, else
+    /// $PINGRIP_DATA_DIR, else /var/tmp/pingrip.
+    #[arg(long, value_name = "DIR")]
+    pub data_dir: Option<PathBuf>,
+    /// Which cell.
+    #[command(flatten)]
+    pub deploy: DeployArg,
+}
+
+/// `pingrip cancel`.
+#[derive(Debug, Args)]
+pub struct CancelArgs {
+    /// The job (as `submit` and `jobs` print it).
+    pub job: u64,
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 10)]
+    pub timeout_s: u64,
+    /// Which running cell.
+    #[command(flatten)]
+    pub deploy: DeployArg,
+}
+
+/// `pingrip forget`.
+#[derive(Debug, Args)]
+pub struct ForgetArgs {
+    /// The job (as `submit` and `jobs` print it).
+    pub job: u64,
+    /// Also a job that is still pending (a running cell would resume or finish it).
+    #[arg(long)]
+    pub force: bool,
+    /// Which store.
+    #[command(flatten)]
+    pub store: StoreArgs,
 }
 
 /// `pingrip submit`.

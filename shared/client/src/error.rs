@@ -17,6 +17,12 @@ pub enum ClientError {
         /// The service's message.
         message: String,
     },
+    /// The job was cancelled (`pingrip cancel`) before its graph was built.
+    #[error("job {job} was cancelled")]
+    Cancelled {
+        /// The job.
+        job: u64,
+    },
     /// No (complete) answer within the timeout.
     #[error("{what}: no answer within {timeout:?}")]
     Timeout {

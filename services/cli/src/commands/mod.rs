@@ -3,6 +3,7 @@
 pub mod cell;
 pub mod graph;
 pub mod grasps;
+pub mod jobs;
 pub mod online;
 pub mod plan;
 pub mod render;

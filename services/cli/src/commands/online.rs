@@ -26,12 +26,12 @@ pub fn deploy_path(arg: &DeployArg) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("deploy/pingrip.toml"))
 }
 
-fn load_cell(arg: &DeployArg) -> anyhow::Result<DeployConfig> {
+pub(crate) fn load_cell(arg: &DeployArg) -> anyhow::Result<DeployConfig> {
     let path = deploy_path(arg);
     Ok(DeployConfig::load(&path)?)
 }
 
-fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
+pub(crate) fn connect(arg: &DeployArg) -> anyhow::Result<Client> {
     let cell = load_cell(arg)?;
     let iox = cell
         .iceoryx_settings()

@@ -319,6 +319,71 @@ impl Client {
         }
     }
 
+    /// Cancels `job`: every grasp-enum shard stops it (a running enumeration within a
+    /// heartbeat), drops its share and marks it cancelled in the job store, so it is
+    /// never resumed. Returns how many shards were working on it. A job that is not in
+    /// the store, or whose graph is already published, is an error naming why.
+    pub fn cancel(&mut self, job: u64, timeout: Duration) -> ClientResult<u32> {
+        let mut header = JobHeader {
+            wire: WireHeader::new(MessageKind::Job, job),
+            part_format: PartFormat::Obj as u32,
+            reserved: 0,
+            gripper: Default::default(),
+            part_name: child_name("cancel"),
+        };
+        header.wire.flags |= pingrip_wire::flags::CANCELLED;
+        self.pump();
+        let seen = self.collected.get(&job).map_or(0, |c| c.events.len());
+        self.submit_raw(header, &[])?;
+        let start = Instant::now();
+        loop {
+            self.pump();
+            let c = self.collected.entry(job).or_default();
+            let (mut answered, mut running, mut count) = (BTreeSet::new(), 0, 0);
+            let mut cancelled = 0;
+            let mut refusal = None;
+            for e in &c.events[seen.min(c.events.len())..] {
+                match e.check() {
+                    Ok(JobPhase::Cancelled) => {
+                        answered.insert(e.wire.shard);
+                        cancelled += 1;
+                        running += e.count;
+                        count = e.wire.shard_count;
+                    }
+                    Ok(JobPhase::Failed) => {
+                        answered.insert(e.wire.shard);
+                        count = e.wire.shard_count;
+                        refusal.get_or_insert(e.error);
+                    }
+                    _ => {}
+                }
+            }
+            if count > 0 && answered.len() as u32 >= count {
+                return match refusal {
+                    // Every shard refused: not in the store, or finished.
+                    Some(err) if cancelled == 0 => {
+                        let e = err
+                            .to_result()
+                            .err()
+                            .unwrap_or(pingrip_wire::WireError::Remote {
+                                code: pingrip_wire::ErrorCode::Internal,
+                                message: "cancel refused".into(),
+                            });
+                        Err(ClientError::from_wire("grasp-enum", e))
+                    }
+                    _ => Ok(running),
+                };
+            }
+            if start.elapsed() > timeout {
+                return Err(ClientError::Timeout {
+                    what: format!("cancel of job {job}"),
+                    timeout,
+                });
+            }
+            self.wait_job_traffic();
+        }
+    }
+
     /// Waits until every shard accepted `job` or one refused it.
     pub fn wait_accepted(&mut self, job: u64, timeout: Duration) -> ClientResult<()> {
         let start = Instant::now();
@@ -460,6 +525,7 @@ impl Client {
                         return Err(ClientError::from_wire("pipeline", err));
                     }
                     JobPhase::Ready => ready = true,
+                    JobPhase::Cancelled => return Err(ClientError::Cancelled { job }),
                     _ => {}
                 }
             }
