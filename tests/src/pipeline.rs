@@ -145,6 +145,11 @@ pub struct CellSpec {
     pub max_part_bytes: usize,
     /// grasp-enum `--batch-size`.
     pub batch_size: usize,
+    /// The deployment's `[jobs]` table, keys only (e.g. `max-grasps = 500`); empty:
+    /// the defaults.
+    pub jobs: String,
+    /// More keys of grasp-enum's `[[service]]` (e.g. `memory-max-mib = 1024`).
+    pub grasp_enum_keys: String,
 }
 
 impl Default for CellSpec {
@@ -154,6 +159,8 @@ impl Default for CellSpec {
             path_search: 2,
             max_part_bytes: 1 << 20,
             batch_size: 64,
+            jobs: String::new(),
+            grasp_enum_keys: String::new(),
         }
     }
 }
@@ -172,12 +179,14 @@ pub struct TestCell {
     pub data: PathBuf,
     /// Number of children.
     pub children: usize,
+    /// The deployment file.
+    pub config: PathBuf,
 }
 
 impl TestCell {
     /// Starts the cell and waits until every child heartbeats.
     pub fn start(tag: &str, spec: &CellSpec) -> Self {
-        let bin = service_bin_dir();
+        service_bin_dir();
         let domain = TestDomain::new(tag);
         let data = domain.dir.join("data");
         let hooks = domain.dir.join("hooks");
@@ -199,10 +208,12 @@ impl TestCell {
             hooks.display()
         );
         let services = vec![
+            // Not a service: the `[jobs]` table, which must come before the services.
+            format!("[jobs]\n{}\n", spec.jobs),
             format!(
                 "[[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = {}\n\
-                 args = [{common}, \"--batch-size\", \"{}\", \"--max-part-bytes\", \"{}\"]\n",
-                spec.grasp_enum, spec.batch_size, spec.max_part_bytes
+                 args = [{common}, \"--batch-size\", \"{}\", \"--max-part-bytes\", \"{}\"]\n{}\n",
+                spec.grasp_enum, spec.batch_size, spec.max_part_bytes, spec.grasp_enum_keys
             ),
             format!(
                 "[[service]]\nname = \"graph-build\"\nbinary = \"pingrip-graph-build\"\nargs = [{common}]\n"
@@ -219,14 +230,7 @@ impl TestCell {
             ),
         ];
         let config = domain.write_cell("", &services);
-        let log = std::env::var("PINGRIP_TEST_LOG").unwrap_or_else(|_| "warn".into());
-        let cell = Cell::start(&CellOptions {
-            supervisor: bin.join("fixture-supervisor"),
-            config,
-            env: Vec::new(),
-            log: Some(log),
-        })
-        .expect("start the cell");
+        let cell = Self::start_supervisor(&config);
         let children = (spec.grasp_enum + spec.path_search + 2) as usize;
         let me = Self {
             cell,
@@ -234,9 +238,34 @@ impl TestCell {
             hooks,
             data,
             children,
+            config,
         };
         me.wait_running();
         me
+    }
+
+    fn start_supervisor(config: &Path) -> Cell {
+        let log = std::env::var("PINGRIP_TEST_LOG").unwrap_or_else(|_| "warn".into());
+        Cell::start(&CellOptions {
+            supervisor: service_bin_dir().join("fixture-supervisor"),
+            config: config.to_path_buf(),
+            env: Vec::new(),
+            log: Some(log),
+        })
+        .expect("start the cell")
+    }
+
+    /// Stops the cell by its ladder and starts it again on the same store, as an
+    /// operator's Ctrl-C and `pingrip up` would; waits until every child runs.
+    pub fn restart(&mut self) {
+        assert!(self.cell.stop(), "the cell stopped cleanly");
+        self.cell = Self::start_supervisor(&self.config);
+        self.wait_running();
+    }
+
+    /// The job store.
+    pub fn store(&self) -> pingrip_store::JobStore {
+        pingrip_store::JobStore::open(&self.data).expect("the cell's job store")
     }
 
     /// A client of this cell.

@@ -9,6 +9,7 @@
 mod catalog;
 mod client_received;
 mod faults_bad_input;
+mod faults_jobs;
 mod faults_kill;
 mod faults_lost_batches;
 mod layering;
