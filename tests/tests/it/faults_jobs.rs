@@ -240,3 +240,117 @@ fn a_worker_over_its_memory_limit_fails_its_job_and_nothing_else_restarts() {
     let got = run_job(&mut client, name, &bytes, &g);
     want.assert_matches(&got);
 }
+
+#[test]
+fn a_worker_killed_as_hung_names_the_job_it_was_on() {
+    let cell = TestCell::start("faults_jobs_hung_job", &CellSpec::default());
+    let mut client = cell.client();
+    // The next attempt on one instance stalls: no work, no heartbeat.
+    std::fs::write(cell.hooks.join("grasp-enum.enumerate"), "stall").expect("arm the hook");
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
+    let want = reference(name, &bytes, &g);
+    let spec = JobSpec {
+        name,
+        bytes: &bytes,
+        format: PartFormat::Obj,
+        gripper: &g,
+    };
+    let job = client.submit(&spec, DEADLINE).expect("accepted");
+    let (instance, _) = TestCell::wait_stalled(&cell.hooks, "grasp-enum");
+    // While it hangs, the status shows the job it is on.
+    let row = cell
+        .status()
+        .into_iter()
+        .find(|r| r.name == "grasp-enum" && r.instance == instance)
+        .expect("the stalled instance's row");
+    assert_eq!(row.job, job, "{row:?}");
+    // The supervisor kills it as hung; the restarted instance finishes the job (one
+    // death is below max-attempts).
+    let got = client
+        .wait_graph(job, DEADLINE, |_| {})
+        .expect("the job completes after the restart");
+    want.assert_matches(&got);
+    let row = poll_until(DEADLINE, "the hung instance restarted", || {
+        cell.status()
+            .into_iter()
+            .find(|r| r.name == "grasp-enum" && r.instance == instance && r.restarts == 1)
+    });
+    assert_eq!(row.last_exit, pingrip_wire::ExitKind::Hung, "{row:?}");
+    assert_eq!(row.last_exit_job, job, "the kill names the job: {row:?}");
+    let mut table = Vec::new();
+    pingrip_runtime::write_status_table(&mut table, &cell.status()).expect("table");
+    let table = String::from_utf8(table).expect("utf-8");
+    assert!(table.contains(&format!("Hung 9 (on job {job})")), "{table}");
+}
+
+#[test]
+fn plan_queries_answer_during_a_heavy_job() {
+    let spec = CellSpec {
+        path_search: 1,
+        batch_size: pingrip_grasp_enum::BATCH_SIZE,
+        grasp_enum_keys: "nice = 5".into(),
+        ..CellSpec::default()
+    };
+    let cell = TestCell::start("faults_jobs_heavy_plan", &spec);
+    // Neither client takes the grasp batches (a client that does not drain them would
+    // hold back the shards' publishing).
+    let mut client = cell.client_without_grasps();
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
+    let want = reference(name, &bytes, &g);
+    let spec_small = JobSpec {
+        name,
+        bytes: &bytes,
+        format: PartFormat::Obj,
+        gripper: &g,
+    };
+    let small = client.submit(&spec_small, DEADLINE).expect("accepted");
+    client
+        .wait_graph(small, DEADLINE, |_| {})
+        .expect("the small job's graph");
+    let (from, goal) = want.endpoints();
+    let plan = want.plan(from, goal, false);
+    // The heavy job (the filleted block on the full plate, seconds of enumeration at
+    // background priority) from a second client in another thread; `busy` while it is
+    // accepted and unfinished.
+    let busy = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (cfg, flag) = (cell.domain.config.clone(), busy.clone());
+    let heavy = std::thread::spawn(move || {
+        let opts = pingrip_client::ConnectOptions {
+            grasp_details: false,
+        };
+        let mut c = pingrip_client::Client::connect_with(&cfg, opts).expect("second client");
+        let (bytes, g) = (part_bytes("cad/filleted_block.stl"), gripper(8));
+        let spec = JobSpec {
+            name: "filleted_block.stl",
+            bytes: &bytes,
+            format: PartFormat::Stl,
+            gripper: &g,
+        };
+        let job = c.submit(&spec, DEADLINE).expect("the heavy job accepted");
+        flag.store(true, std::sync::atomic::Ordering::SeqCst);
+        let r = c.wait_graph(job, 4 * DEADLINE, |_| {});
+        flag.store(false, std::sync::atomic::Ordering::SeqCst);
+        r.map(|r| r.nodes.len())
+    });
+    let mut answered = 0;
+    while !heavy.is_finished() {
+        if !busy.load(std::sync::atomic::Ordering::SeqCst) {
+            std::thread::sleep(Duration::from_millis(5));
+            continue;
+        }
+        let steps = client
+            .plan(small, from, goal, false, Duration::from_secs(5))
+            .expect("a plan query answers during the heavy job");
+        assert_eq!(steps, plan);
+        answered += 1;
+    }
+    let nodes = heavy
+        .join()
+        .expect("heavy thread")
+        .expect("the heavy job's graph");
+    eprintln!("{answered} plan queries answered during the heavy job ({nodes} nodes)");
+    assert!(answered > 0, "queries were made while the heavy job ran");
+    for r in cell.status() {
+        assert_eq!(r.restarts, 0, "every service kept its heartbeat: {r:?}");
+    }
+}
