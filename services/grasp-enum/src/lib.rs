@@ -18,6 +18,22 @@
 //! the job needed (graph-build's loop, its merge, the client's copy of the graph), even
 //! at `SCHED_IDLE`.
 //!
+//! **Admission** ([`admission`]). A new job's share is estimated before it starts (the
+//! planner's estimate over a sample of its units, at most
+//! [`GraspEnumConfig::admission_sample_ms`]) and refused, with the limit and the
+//! estimate, when it is over the cell's budget ([`GraspEnumConfig::budget`], the
+//! deployment's `[jobs]`); the refused job is marked failed in the store so that no other
+//! shard works on it. A small share is sampled whole and those grasps are published as
+//! its result. The enumeration runs under the same budget and fails the job past it.
+//!
+//! **Attempts.** Each start of a share is an attempt in the store
+//! (`pingrip_store::Attempts`); an attempt found still running at the next start ended
+//! in a kill, a crash or a hang. At `--max-attempts` such deaths, or at one refused
+//! allocation (the process's memory limit, noted by `pingrip_runtime::NotingAlloc`),
+//! the job is marked failed with the reason and never resumed. A job header with
+//! `flags::CANCELLED` stops the share (the enumeration checks a stop flag), marks the job
+//! cancelled and answers `Cancelled`.
+//!
 //! **Restart.** Before acknowledging a job, the shard records `pending-<i>` in the job
 //! store; the mark goes only once the shard is published *and* its file written. A
 //! restarted instance resumes those jobs (republishing the stored shard, or recomputing
@@ -26,10 +42,12 @@
 //! published gets it again from the client, which repeats a job until every shard
 //! accepted it; a shard that already holds the job only acknowledges the repeat.
 //!
-//! A one-thread instance enumerates a new job on its loop, a few quadruples per poll
-//! ([`stepper`]), so no thread start and no wake-up stand between the job and its
-//! batches; an instance with a pool of threads (and a resumed job) enumerates on a
-//! worker thread ([`pingrip_runtime::Worker`]). Either way the loop keeps heartbeating
+//! A one-thread instance enumerates a new job estimated under
+//! [`GraspEnumConfig::on_loop_ms`] on its loop, a few quadruples per poll ([`stepper`]),
+//! so no thread start and no wake-up stand between the job and its batches; any other
+//! job (a longer one, a resumed one, or on an instance with a pool of threads) goes to a
+//! worker thread ([`pingrip_runtime::Worker`]) at background priority, as do the pool's
+//! threads. Either way the loop keeps heartbeating
 //! and accepting jobs meanwhile. Publishing waits for a full subscriber queue for at
 //! most [`pingrip_runtime::BACKPRESSURE_WAIT`].
 //!

@@ -34,6 +34,17 @@ use crate::stepper::{STEP, Stepper};
 /// once), or to be read back from the store (a resumed job).
 type Queued = (u64, Option<(StoredJob, Box<Admitted>)>);
 
+/// A new, valid job waiting for its admission, with the bytes to store once admitted.
+#[derive(Debug)]
+struct ToAdmit {
+    job: u64,
+    stored: StoredJob,
+    bytes: Vec<u8>,
+}
+
+/// An admission's job and verdict.
+type Admission = (ToAdmit, Result<Admitted, String>);
+
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
 pub struct GraspEnum {
@@ -45,6 +56,12 @@ pub struct GraspEnum {
     batches: Publisher<Ipc, [GraspDetail], WireHeader>,
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
+    /// New jobs waiting for their admission, in order.
+    to_admit: VecDeque<ToAdmit>,
+    /// Estimates one new job at a time ([`crate::admission`]), off the loop.
+    admission: Worker<Admission>,
+    /// The job `admission` is estimating.
+    admitting_job: Option<u64>,
     /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
     queue: VecDeque<Queued>,
     worker: Worker<Result<Computed, ShardError>>,
@@ -274,6 +291,9 @@ impl Handler for GraspEnum {
             batches_wake,
             events,
             queue: VecDeque::new(),
+            to_admit: VecDeque::new(),
+            admission: Worker::with_waker(setup.waker()),
+            admitting_job: None,
             worker: Worker::with_waker(setup.waker()),
             stop: Arc::new(AtomicBool::new(false)),
             here: None,
@@ -321,35 +341,45 @@ impl Handler for GraspEnum {
                     // A repeat of a job that failed for good or was cancelled.
                     return Err(ErrorResponse::new(ErrorCode::BadRequest, &why));
                 }
-                // A repeated submission of a job this shard already holds.
-                if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
-                    let admitted = self.admit(&stored)?;
-                    let meta = stored.meta.clone();
-                    self.queue.push_back((job, Some((stored, admitted))));
-                    self.start_next();
-                    self.store_job(job, &meta, sample.payload())
-                } else {
-                    let meta = stored.meta;
-                    self.store_job(job, &meta, sample.payload())
+                if self.admitting_job == Some(job) || self.to_admit.iter().any(|p| p.job == job) {
+                    // A repeat of a job being admitted: its answer comes with the estimate.
+                    return Ok(false);
                 }
+                if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
+                    // New here: admitted on the admission thread, then stored.
+                    self.to_admit.push_back(ToAdmit {
+                        job,
+                        stored,
+                        bytes: sample.payload().to_vec(),
+                    });
+                    return Ok(false);
+                }
+                // A repeated submission of a job this shard already holds.
+                let meta = stored.meta;
+                self.store_job(job, &meta, sample.payload()).map(|()| true)
             });
             match result {
-                Ok(()) => {
-                    info!(job, part = %header.part_name, "job accepted");
-                    let mut ev = JobEvent::new(JobPhase::Accepted, job);
-                    ev.wire = ev.wire.with_shard(self.shard, self.shards);
-                    self.events.send(ev);
-                }
-                Err(err) => {
-                    warn!(job, part = %header.part_name, error = %err.message, "job rejected");
-                    self.queue.retain(|(j, _)| *j != job);
-                    // Its storing failed (or it is abandoned): the shard's work is dropped.
-                    self.drop_current(job);
-                    let mut ev = self.event(JobPhase::Failed, job);
-                    ev.error = err;
-                    self.events.send(ev);
-                }
+                Ok(true) => self.accepted(job),
+                Ok(false) => {}
+                Err(err) => self.rejected(job, err),
             }
+        }
+        if let Some(done) = self.admission.finished() {
+            work = Work::Busy;
+            let job = self.admitting_job.take().unwrap_or_default();
+            match done {
+                Ok((pending, result)) => self.admitted(pending, result),
+                Err(panic) => self.rejected(
+                    job,
+                    ErrorResponse::new(ErrorCode::Internal, &format!("admission failed: {panic}")),
+                ),
+            }
+        }
+        if !self.admission.is_busy()
+            && let Some(pending) = self.to_admit.pop_front()
+        {
+            work = Work::Busy;
+            self.admit(pending);
         }
         self.stop_if_abandoned();
         if let Some(result) = self.worker.finished() {
@@ -441,7 +471,10 @@ impl Handler for GraspEnum {
             self.start_next();
         }
         if matches!(work, Work::Idle)
-            && (unwoken(&self.worker) || unwoken(&self.persist) || self.persist_imminent())
+            && (unwoken(&self.worker)
+                || unwoken(&self.persist)
+                || unwoken(&self.admission)
+                || self.persist_imminent())
         {
             // A busy worker that cannot wake the loop, or a graph about to be published:
             // poll again soon, not a period later.
@@ -655,25 +688,45 @@ impl GraspEnum {
         }
     }
 
-    /// Admits a new job's share, or the refusal (over the budget) for the submitter;
-    /// a refused job is marked failed in the store so that no other shard works on it.
-    #[allow(
-        clippy::result_large_err,
-        reason = "the wire record is sent as is; one per rejected job"
-    )]
-    fn admit(&self, stored: &StoredJob) -> Result<Box<Admitted>, ErrorResponse> {
-        let job = stored.job;
+    /// Starts the admission of a new job's share on the admission thread: its estimate
+    /// (the prepared part, the work plan, a sample of its units) may take seconds for a
+    /// large part, which the loop must not spend away from its heartbeat.
+    fn admit(&mut self, pending: ToAdmit) {
+        let job = pending.job;
         let threads = self.pool.current_num_threads();
         let sample = Duration::from_millis(self.cfg.admission_sample_ms);
-        let shards = (self.shard, self.shards);
-        match admit(
-            &stored.part,
-            &stored.meta.gripper,
-            shards,
-            &self.cfg.budget(),
-            sample,
-            threads,
-        ) {
+        let (shards, budget) = ((self.shard, self.shards), self.cfg.budget());
+        self.admitting_job = Some(job);
+        let started = self.admission.start("admit", move || {
+            let meta = &pending.stored.meta;
+            let r = admit(
+                &pending.stored.part,
+                &meta.gripper,
+                shards,
+                &budget,
+                sample,
+                threads,
+            );
+            (pending, r)
+        });
+        if let Err(e) = started {
+            self.admitting_job = None;
+            let msg = format!("cannot start the admission thread: {e}");
+            self.rejected(job, ErrorResponse::new(ErrorCode::Internal, &msg));
+        }
+    }
+
+    /// A job's share was estimated: admitted, it is queued (started at once if the
+    /// shard is idle, overlapping the store writes), stored and acknowledged; refused,
+    /// it is marked failed in the store so that no other shard works on it, and the
+    /// submitter gets the reason with the estimate.
+    fn admitted(&mut self, pending: ToAdmit, result: Result<Admitted, String>) {
+        let ToAdmit { job, stored, bytes } = pending;
+        if self.abandoned(job).is_some() {
+            debug!(job, "a job cancelled during its admission dropped");
+            return;
+        }
+        match result {
             Ok(a) => {
                 debug!(
                     job,
@@ -683,21 +736,47 @@ impl GraspEnum {
                     ms = a.took.as_millis() as u64,
                     "admitted"
                 );
-                Ok(Box::new(a))
+                let meta = stored.meta.clone();
+                self.queue.push_back((job, Some((stored, Box::new(a)))));
+                self.start_next();
+                match self.store_job(job, &meta, &bytes) {
+                    Ok(()) => self.accepted(job),
+                    Err(e) => self.rejected(job, e),
+                }
             }
             Err(why) => {
                 if let Err(e) = self.store.mark_failed(job, &why) {
                     warn!(job, error = %e, "cannot mark the refused job failed");
                 }
-                Err(ErrorResponse::new(ErrorCode::BadRequest, &why))
+                self.rejected(job, ErrorResponse::new(ErrorCode::BadRequest, &why));
             }
         }
+    }
+
+    /// Acknowledges a stored job.
+    fn accepted(&self, job: u64) {
+        info!(job, "job accepted");
+        let ev = self.event(JobPhase::Accepted, job);
+        self.events.send(ev);
+    }
+
+    /// Refuses a job (invalid, over the budget, abandoned, or its storing failed): its
+    /// work here is dropped and the submitter gets `err`.
+    fn rejected(&mut self, job: u64, err: ErrorResponse) {
+        warn!(job, error = %err.message, "job rejected");
+        self.queue.retain(|(j, _)| *j != job);
+        self.drop_current(job);
+        let mut ev = self.event(JobPhase::Failed, job);
+        ev.error = err;
+        self.events.send(ev);
     }
 
     /// Stops and abandons `job` on an operator's request, and answers: `Cancelled`
     /// (`count` 1 if this shard was working on it), or `Failed` naming why not.
     fn cancel(&mut self, job: u64) {
-        let queued = self.queue.iter().any(|(j, _)| *j == job);
+        let queued = self.queue.iter().any(|(j, _)| *j == job)
+            || self.to_admit.iter().any(|p| p.job == job)
+            || self.admitting_job == Some(job);
         let running = self.current == Some(job);
         // A published shard whose file is still to be written owes nothing to cancel.
         let published = self.persisting == Some(job)
@@ -726,6 +805,7 @@ impl GraspEnum {
             return self.events.send(ev);
         }
         self.queue.retain(|(j, _)| *j != job);
+        self.to_admit.retain(|p| p.job != job);
         self.drop_current(job);
         let store = &self.store;
         let recorded = store

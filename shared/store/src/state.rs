@@ -175,6 +175,8 @@ impl JobStore {
 
     /// Marks `job` cancelled (`reason`: by whom or why); no shard resumes it.
     pub fn mark_cancelled(&self, job: u64, reason: &str) -> Result<(), StoreError> {
+        let dir = self.job_dir(job);
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         write_atomic(&self.job_dir(job).join("cancelled"), reason.as_bytes())
     }
 

@@ -128,19 +128,35 @@ fn a_job_over_the_budget_is_refused_with_its_estimate_and_the_next_is_served() {
     assert!(msg.contains("over the job budget"), "{msg}");
     assert!(msg.contains("grasps, over 1500"), "{msg}");
     assert!(msg.contains("estimate"), "{msg}");
+    eprintln!("refusal: {msg}");
+    // A part whose mere estimate takes seconds (7 872 triangles, a work unit can take a
+    // second): refused too, estimated off the loop, so no instance misses a heartbeat.
+    let (bytes, g) = (part_bytes("cad/turned_shaft.stl"), gripper(8));
+    let spec = JobSpec {
+        name: "turned_shaft.stl",
+        bytes: &bytes,
+        format: PartFormat::Stl,
+        gripper: &g,
+    };
+    let e = client.submit(&spec, DEADLINE).expect_err("refused");
+    eprintln!("refusal: {e}");
+    assert!(e.to_string().contains("over the job budget"), "{e}");
     let t = Instant::now();
     let job = try_job(&mut client, "dented_octahedron.obj", 3).expect("the next job is served");
     let served_in = t.elapsed();
     eprintln!("refused in {refused_in:?}, the next job served in {served_in:?}");
     // The refused job is listed failed with its reason; the served one published.
     let store = cell.store();
-    let refused = store
+    let refused: Vec<_> = store
         .summaries()
         .into_iter()
-        .find(|s| s.state == JobState::Failed)
-        .expect("the refused job is listed");
+        .filter(|s| s.state == JobState::Failed)
+        .collect();
+    assert_eq!(refused.len(), 2, "the refused jobs are listed: {refused:?}");
     assert!(
-        refused.reason.contains("over the job budget"),
+        refused
+            .iter()
+            .all(|r| r.reason.contains("over the job budget")),
         "{refused:?}"
     );
     poll_until(DEADLINE, "the served job published in the store", || {
