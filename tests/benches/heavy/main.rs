@@ -14,7 +14,12 @@
 //! cargo bench -p pingrip-tests --bench heavy
 //! ```
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicU8, Ordering};
+
+use pingrip_wire::pipeline::JobPhase;
+
+const ENUMERATING: u8 = 1;
+const BUILDING: u8 = 2;
 use std::time::{Duration, Instant};
 
 use pingrip_client::{Client, ConnectOptions, JobSpec, pick_endpoints};
@@ -96,7 +101,9 @@ fn main() {
         idle_failed += usize::from(!ok);
     }
 
-    let busy = Arc::new(AtomicBool::new(false));
+    // 0: not yet accepted or done; ENUMERATING from its acceptance; BUILDING from
+    // graph-build's `Building`.
+    let busy = Arc::new(AtomicU8::new(0));
     let (cfg, flag, part) = (cell.domain.config.clone(), busy.clone(), heavy_part.clone());
     let heavy = std::thread::spawn(move || {
         let mut c = Client::connect_with(&cfg, opts).expect("second client");
@@ -109,31 +116,44 @@ fn main() {
         };
         let t = Instant::now();
         let job = c.submit(&spec, DEADLINE).expect("the heavy job accepted");
-        flag.store(true, Ordering::SeqCst);
-        let r = c.wait_graph(job, Duration::from_secs(600), |_| {});
-        flag.store(false, Ordering::SeqCst);
-        (t.elapsed(), r.map(|r| r.nodes.len()))
+        flag.store(ENUMERATING, Ordering::SeqCst);
+        let mut enumerated = None;
+        let r = c.wait_graph(job, Duration::from_secs(600), |p| {
+            if p.phase == JobPhase::Building {
+                enumerated.get_or_insert(t.elapsed());
+                flag.store(BUILDING, Ordering::SeqCst);
+            }
+        });
+        flag.store(0, Ordering::SeqCst);
+        (t.elapsed(), enumerated, r.map(|r| r.nodes.len()))
     });
-    let (mut during, mut during_failed) = (Vec::new(), 0);
-    let mut load_busy = String::new();
+    // Per phase of the heavy job: latencies, failures, the load average seen.
+    let mut during = [
+        (Vec::new(), 0usize, String::new()),
+        (Vec::new(), 0, String::new()),
+    ];
     while !heavy.is_finished() {
-        if !busy.load(Ordering::SeqCst) {
+        let phase = busy.load(Ordering::SeqCst);
+        if phase == 0 {
             std::thread::sleep(Duration::from_millis(1));
             continue;
         }
         let (ns, ok) = query(&mut client);
-        during.push(ns);
-        during_failed += usize::from(!ok);
-        if during.len() == 1000 {
-            load_busy = load_avg();
+        let bucket = &mut during[usize::from(phase == BUILDING)];
+        bucket.0.push(ns);
+        bucket.1 += usize::from(!ok);
+        if bucket.0.len() == 1000 {
+            bucket.2 = load_avg();
         }
     }
-    let (took, nodes) = heavy.join().expect("heavy thread");
+    let (took, enumerated, nodes) = heavy.join().expect("heavy thread");
     let restarts: u32 = cell.status().iter().map(|r| r.restarts).sum();
     println!("# plan queries during a heavy job (issue 16)\n");
     println!(
         "plan: node {from} -> {to} ({hops} hops) of job {job}; heavy job {heavy_part} on 8x8: \
-         {:.1} s, {} nodes; restarts during the run: {restarts}\n",
+         enumerated in {:.1} s, graph after {:.1} s, {} nodes; restarts during the run: \
+         {restarts}\n",
+        enumerated.unwrap_or_default().as_secs_f64(),
         took.as_secs_f64(),
         nodes.map_or_else(|e| format!("failed ({e})"), |n| n.to_string())
     );
@@ -145,12 +165,12 @@ fn main() {
         "{}",
         row(&format!("idle (load {load_idle})"), idle, idle_failed)
     );
-    println!(
-        "{}",
-        row(
-            &format!("during the heavy job (load {load_busy})"),
-            during,
-            during_failed
-        )
-    );
+    let [
+        (enum_ns, enum_failed, enum_load),
+        (build_ns, build_failed, build_load),
+    ] = during;
+    let what = format!("while it enumerates (load {enum_load})");
+    println!("{}", row(&what, enum_ns, enum_failed));
+    let what = format!("while its graph is built (load {build_load})");
+    println!("{}", row(&what, build_ns, build_failed));
 }

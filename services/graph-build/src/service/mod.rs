@@ -225,9 +225,11 @@ impl Handler for GraphBuild {
             }
             let store = self.store.clone();
             self.building = Some(job);
+            // A large graph's build is heavy work: at background priority, so the plan
+            // path and the service loops keep their cores meanwhile (issue 16).
             if let Err(e) = self
                 .worker
-                .start("build", move || build_graph(&store, job, merged))
+                .start_background("build", move || build_graph(&store, job, merged))
             {
                 self.building = None;
                 self.failed(job, &format!("cannot start the worker: {e}"));
