@@ -745,8 +745,13 @@ impl GraspEnum {
                 }
             }
             Err(why) => {
-                if let Err(e) = self.store.mark_failed(job, &why) {
-                    warn!(job, error = %e, "cannot mark the refused job failed");
+                // Stored without a pending mark, so that `pingrip jobs` names it.
+                let recorded = self
+                    .store
+                    .write_job(job, &stored.meta, &bytes)
+                    .and_then(|()| self.store.mark_failed(job, &why));
+                if let Err(e) = recorded {
+                    warn!(job, error = %e, "cannot record the refused job as failed");
                 }
                 self.rejected(job, ErrorResponse::new(ErrorCode::BadRequest, &why));
             }

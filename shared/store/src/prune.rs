@@ -122,6 +122,15 @@ mod tests {
         store.clear_pending(7, 1)?;
         assert_eq!(store.prune(2)?, [7], "finished now, and the oldest");
         assert_eq!(store.jobs(), [1, 3, 6]);
+
+        // A job that failed for good or was cancelled is finished too, aged by its mark.
+        store.mark_failed(6, "over the job budget")?;
+        let f = std::fs::File::options()
+            .write(true)
+            .open(store.job_dir(6).join("failed"))?;
+        f.set_modified(SystemTime::UNIX_EPOCH + Duration::from_secs(1_000_000))?;
+        assert_eq!(store.prune(2)?, [6], "the failed job is the oldest");
+        assert_eq!(store.jobs(), [1, 3]);
         Ok(())
     }
 }

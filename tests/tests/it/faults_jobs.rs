@@ -156,9 +156,12 @@ fn a_job_over_the_budget_is_refused_with_its_estimate_and_the_next_is_served() {
     assert!(
         refused
             .iter()
-            .all(|r| r.reason.contains("over the job budget")),
+            .all(|r| r.reason.contains("over the job budget") && r.part_bytes > 0),
         "{refused:?}"
     );
+    let mut names: Vec<&str> = refused.iter().map(|r| r.name.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["tetrahedron.obj", "turned_shaft.stl"]);
     poll_until(DEADLINE, "the served job published in the store", || {
         store
             .summary(job)
