@@ -36,6 +36,19 @@ pub struct Admitted {
     pub took: Duration,
 }
 
+/// The bound checked before any estimate: the part's convex faces (the pin faces of
+/// each bottom and their triples grow with them; preparing a part of thousands of
+/// faces alone takes seconds).
+pub fn check_faces(part: &Part, max_faces: u64) -> Result<(), String> {
+    let faces = part.faces.len() as u64;
+    if faces > max_faces {
+        return Err(format!(
+            "over the job budget: {faces} convex faces, over {max_faces} (jobs.max-faces)"
+        ));
+    }
+    Ok(())
+}
+
 /// The enumeration options of shard `shard` of `shards` under `budget`.
 pub fn options(shard: u32, shards: u32, budget: Budget) -> EnumerateOptions {
     EnumerateOptions {
@@ -151,6 +164,18 @@ mod tests {
             .join("../../deploy/parts")
             .join(name);
         load_part(&path, &LoadOptions::default()).expect("test part")
+    }
+
+    #[test]
+    fn a_part_with_too_many_faces_is_refused_before_any_estimate() {
+        let p = part("poly10.obj");
+        let n = p.faces.len() as u64;
+        assert_eq!(check_faces(&p, n), Ok(()));
+        let e = check_faces(&p, n - 1).expect_err("refused");
+        assert!(
+            e.contains(&format!("{n} convex faces, over {}", n - 1)),
+            "{e}"
+        );
     }
 
     #[test]

@@ -107,6 +107,10 @@ pub struct GraspEnumConfig {
     /// `jobs.max-memory-mib`).
     #[arg(long, env = "PINGRIP_JOB_MAX_MEMORY_MIB", default_value_t = 2048)]
     pub job_max_memory_mib: u64,
+    /// Convex faces of a job's part: more is refused at once, before the estimate
+    /// (`jobs.max-faces`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_FACES", default_value_t = 2000)]
+    pub job_max_faces: u64,
     /// How long admission samples a job's work for its estimate (ms) at most.
     #[arg(long, default_value_t = ADMISSION_SAMPLE_MS)]
     pub admission_sample_ms: u64,

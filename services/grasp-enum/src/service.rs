@@ -896,6 +896,7 @@ impl GraspEnum {
         let name = header.part_name.to_string();
         let part = parse_part(&name, bytes, mesh, &LoadOptions::default())
             .map_err(|e| bad(e.to_string()))?;
+        crate::admission::check_faces(&part, self.cfg.job_max_faces).map_err(bad)?;
         let meta = JobMeta {
             name,
             format: fmt.into(),

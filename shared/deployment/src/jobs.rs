@@ -1,7 +1,8 @@
 //! The `[jobs]` section: what one job may cost the cell, and how often its work may
 //! kill a worker before the job is failed for good. The supervisor hands it to every
 //! child as environment ([`JobsSection::env`]); grasp-enum reads it as its
-//! `--max-attempts`, `--job-max-seconds`, `--job-max-grasps` and `--job-max-memory-mib`.
+//! `--max-attempts`, `--job-max-seconds`, `--job-max-grasps`, `--job-max-memory-mib` and
+//! `--job-max-faces`.
 use serde::Deserialize;
 
 /// Environment variable of [`JobsSection::max_attempts`].
@@ -12,6 +13,8 @@ pub const MAX_SECONDS_ENV: &str = "PINGRIP_JOB_MAX_SECONDS";
 pub const MAX_GRASPS_ENV: &str = "PINGRIP_JOB_MAX_GRASPS";
 /// Environment variable of [`JobsSection::max_memory_mib`].
 pub const MAX_MEMORY_ENV: &str = "PINGRIP_JOB_MAX_MEMORY_MIB";
+/// Environment variable of [`JobsSection::max_faces`].
+pub const MAX_FACES_ENV: &str = "PINGRIP_JOB_MAX_FACES";
 
 /// `[jobs]`: the budget of one job's share on one grasp-enum instance, and its attempts.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -27,6 +30,9 @@ pub struct JobsSection {
     pub max_grasps: u64,
     /// Memory of one shard's grasps and prepared part (MiB). Default 2048.
     pub max_memory_mib: u64,
+    /// Convex faces of the part: a part with more is refused at once, before the
+    /// estimate (preparing such a part alone takes seconds). Default 2000.
+    pub max_faces: u64,
 }
 
 impl Default for JobsSection {
@@ -36,6 +42,7 @@ impl Default for JobsSection {
             max_seconds: 300.0,
             max_grasps: 5_000_000,
             max_memory_mib: 2048,
+            max_faces: 2000,
         }
     }
 }
@@ -51,8 +58,10 @@ impl JobsSection {
                 self.max_seconds
             ));
         }
-        if self.max_grasps == 0 || self.max_memory_mib == 0 {
-            return Err("jobs.max-grasps and jobs.max-memory-mib must be >= 1".into());
+        if self.max_grasps == 0 || self.max_memory_mib == 0 || self.max_faces == 0 {
+            return Err(
+                "jobs.max-grasps, jobs.max-memory-mib and jobs.max-faces must be >= 1".into(),
+            );
         }
         Ok(())
     }
@@ -64,6 +73,7 @@ impl JobsSection {
             (MAX_SECONDS_ENV.into(), self.max_seconds.to_string()),
             (MAX_GRASPS_ENV.into(), self.max_grasps.to_string()),
             (MAX_MEMORY_ENV.into(), self.max_memory_mib.to_string()),
+            (MAX_FACES_ENV.into(), self.max_faces.to_string()),
         ]
     }
 }

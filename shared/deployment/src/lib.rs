@@ -41,7 +41,9 @@ pub use cell_source::{
 };
 pub use deploy_config::{DATA_DIR_ENV, DeployConfig};
 pub use error::ConfigError;
-pub use jobs::{JobsSection, MAX_ATTEMPTS_ENV, MAX_GRASPS_ENV, MAX_MEMORY_ENV, MAX_SECONDS_ENV};
+pub use jobs::{
+    JobsSection, MAX_ATTEMPTS_ENV, MAX_FACES_ENV, MAX_GRASPS_ENV, MAX_MEMORY_ENV, MAX_SECONDS_ENV,
+};
 pub use policy::{Backoff, Policy, RestartPolicy};
 pub use sections::{IceoryxSection, SupervisorSection};
 pub use service::{ResolvedService, ServiceSpec};

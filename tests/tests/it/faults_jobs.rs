@@ -115,8 +115,9 @@ fn a_job_that_kills_its_worker_twice_fails_for_good_and_a_restarted_cell_leaves_
 fn a_job_over_the_budget_is_refused_with_its_estimate_and_the_next_is_served() {
     // The tetrahedron on a 4x4 plate has 6 600 grasps, about 3 300 per shard; the
     // dented octahedron on 3x3 far fewer.
+    // Faces raised over the shaft's 3 937, so that its estimate is what refuses it.
     let spec = CellSpec {
-        jobs: "max-grasps = 1500".into(),
+        jobs: "max-grasps = 1500\nmax-faces = 10000".into(),
         ..CellSpec::default()
     };
     let cell = TestCell::start("faults_jobs_budget", &spec);
@@ -140,7 +141,12 @@ fn a_job_over_the_budget_is_refused_with_its_estimate_and_the_next_is_served() {
     };
     let e = client.submit(&spec, DEADLINE).expect_err("refused");
     eprintln!("refusal: {e}");
-    assert!(e.to_string().contains("over the job budget"), "{e}");
+    // By its estimate: jobs.max-faces reached the instances (2000 would refuse at once).
+    let e = e.to_string();
+    assert!(
+        e.contains("over the job budget") && e.contains("estimate"),
+        "{e}"
+    );
     let t = Instant::now();
     let job = try_job(&mut client, "dented_octahedron.obj", 3).expect("the next job is served");
     let served_in = t.elapsed();
