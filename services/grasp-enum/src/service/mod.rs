@@ -1,7 +1,9 @@
 //! The grasp-enum handler: accept jobs, enumerate this instance's shard, publish it.
+//! What becomes of a job (admission, attempts, cancel, failure for good) is in
+//! [`lifecycle`].
 use std::collections::{BTreeSet, VecDeque};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 use iceoryx2::port::notifier::Notifier;
@@ -9,10 +11,6 @@ use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_planner::Grasp;
-use pingrip_planner::grasp::budget::{Budget, Limit};
-use pingrip_planner::grasp::enumerate::Enumeration;
-use pingrip_planner::grasp::units::WorkPlan;
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
@@ -27,8 +25,10 @@ use pingrip_wire_convert::{gripper_from_params, to_detail};
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
-use crate::admission::{Admitted, admit, options};
+use crate::admission::Admitted;
 use crate::stepper::{STEP, Stepper};
+
+mod lifecycle;
 
 /// A job waiting for this shard: as just accepted and admitted (parsed and prepared
 /// once), or to be read back from the store (a resumed job).
@@ -91,146 +91,9 @@ pub struct GraspEnum {
     out_of_memory: bool,
 }
 
-/// Why a shard's work failed, and whether for good (the same work would fail again:
-/// a budget, a cancel) or not (a store error: a restart tries again).
-#[derive(Debug)]
-struct ShardError {
-    message: String,
-    for_good: bool,
-}
+mod compute;
 
-impl ShardError {
-    fn transient(message: impl Into<String>) -> Self {
-        Self {
-            message: message.into(),
-            for_good: false,
-        }
-    }
-}
-
-/// The words of the limit an enumeration stopped at.
-fn limit_words(limit: Limit) -> &'static str {
-    match limit {
-        Limit::Time => "time budget (jobs.max-seconds)",
-        Limit::Grasps => "grasp budget (jobs.max-grasps)",
-        Limit::Memory => "memory budget (jobs.max-memory-mib)",
-        Limit::Cancelled => "cancel",
-    }
-}
-
-/// A published shard to write: job, shard count, grasps.
-type ShardWrite = (u64, u32, Vec<Grasp>);
-
-/// A shard computed (or reloaded) by the worker.
-#[derive(Debug)]
-struct Computed {
-    job: u64,
-    shards: u32,
-    grasps: Vec<Grasp>,
-    /// Read back from the store (nothing to write after publishing).
-    stored: bool,
-    started: Instant,
-}
-
-/// Enumerates shard `shard` of `job` (or reloads the stored shard); runs on the worker
-/// thread. `accepted` is the job as just accepted and admitted (else it is read from
-/// the store). The enumeration stops at the cell's `budget` or once `stop` is set.
-/// The shard file is written after publishing ([`GraspEnum::poll`]), off the job's
-/// critical path; until then `pending-<i>` keeps the shard owed.
-fn compute_shard(
-    store: &JobStore,
-    pool: &rayon::ThreadPool,
-    (job, shard): (u64, u32),
-    accepted: Option<(StoredJob, Box<Admitted>)>,
-    budget: Budget,
-    stop: &AtomicBool,
-) -> Result<Computed, ShardError> {
-    let started = Instant::now();
-    let (stored, prepared) = match accepted {
-        Some((s, a)) => (s, Some(a)),
-        None => (
-            store
-                .read_job(job)
-                .map_err(|e| ShardError::transient(e.to_string()))?,
-            None,
-        ),
-    };
-    let shards = stored.meta.shard_count;
-    if let Some(g) = store
-        .read_shard(job, shard, shards)
-        .map_err(|e| ShardError::transient(e.to_string()))?
-    {
-        info!(job, grasps = g.len(), "republishing the stored shard");
-        return Ok(Computed {
-            job,
-            shards,
-            grasps: g,
-            stored: true,
-            started,
-        });
-    }
-    let gripper = &stored.meta.gripper;
-    let (prep, plan) = match prepared {
-        Some(a) => (a.prep, a.plan),
-        None => {
-            let prep = pingrip_planner::PreparedPart::new(&stored.part, gripper);
-            let plan = WorkPlan::new(&prep, gripper.grid);
-            (prep, plan)
-        }
-    };
-    let opts = options(shard, shards, budget);
-    let run = Enumeration::new(&prep, gripper, &plan, &opts, false).cancel(Some(stop));
-    // One thread: enumerate on this (new) worker thread, which the scheduler places on
-    // the idlest core, rather than wake the pool's thread wherever it last ran.
-    let set = if pool.current_num_threads() == 1 {
-        run.run(false)
-    } else {
-        pool.install(|| run.run(true))
-    };
-    if let Some(p) = &set.partial {
-        // Part of a shard's grasps would make a graph with missing edges: fail the job.
-        return Err(ShardError {
-            message: format!(
-                "stopped at the {} after {:.1} s ({} of {} work units)",
-                limit_words(p.limit),
-                p.seconds,
-                p.units_done,
-                p.units_total
-            ),
-            for_good: true,
-        });
-    }
-    debug!(
-        job,
-        grasps = set.grasps.len(),
-        us = started.elapsed().as_micros() as u64,
-        "shard enumerated"
-    );
-    Ok(Computed {
-        job,
-        shards,
-        grasps: set.grasps,
-        stored: false,
-        started,
-    })
-}
-
-/// Writes a published shard and clears its pending mark; runs on the persist thread.
-fn persist_shard(
-    store: &JobStore,
-    job: u64,
-    shard: u32,
-    shards: u32,
-    grasps: &[Grasp],
-) -> Result<(), String> {
-    let t = Instant::now();
-    store
-        .write_shard(job, shard, shards, grasps)
-        .map_err(|e| e.to_string())?;
-    store.clear_pending(job, shard).map_err(|e| e.to_string())?;
-    debug!(job, us = t.elapsed().as_micros() as u64, "shard stored");
-    Ok(())
-}
+use compute::{Computed, ShardError, ShardWrite, compute_shard, persist_shard};
 
 impl Handler for GraspEnum {
     type Config = GraspEnumConfig;
@@ -649,223 +512,6 @@ impl GraspEnum {
             let _ = self.store.end_attempt(job, self.shard);
             self.shard_failed(job, &format!("cannot start the worker: {e}"));
         }
-    }
-
-    /// Why nothing may run for `job` any more (failed for good, cancelled), if so.
-    fn abandoned(&self, job: u64) -> Option<String> {
-        if let Some(reason) = self.store.failure(job) {
-            return Some(format!("job {job} failed: {}", reason.trim()));
-        }
-        self.store
-            .is_cancelled(job)
-            .then(|| format!("job {job} was cancelled"))
-    }
-
-    /// Stops the running job if another shard (or an operator) abandoned it meanwhile.
-    fn stop_if_abandoned(&mut self) {
-        let Some(job) = self.current else { return };
-        if self.cancelled.contains(&job) || self.abandoned(job).is_none() {
-            return;
-        }
-        info!(job, "the job was abandoned elsewhere; stopping it");
-        let _ = self.store.clear_pending(job, self.shard);
-        let _ = self.store.end_attempt(job, self.shard);
-        self.drop_current(job);
-    }
-
-    /// Drops the running job's work: the stepper at once, the worker at its next
-    /// check of the stop flag (its result is then dropped).
-    fn drop_current(&mut self, job: u64) {
-        if self.here.as_ref().is_some_and(|h| h.job == job)
-            || self.ready.as_ref().is_some_and(|r| r.job == job)
-        {
-            self.here = None;
-            self.ready = None;
-            self.current = None;
-        } else if self.current == Some(job) {
-            self.stop.store(true, Ordering::Relaxed);
-            self.cancelled.insert(job);
-        }
-    }
-
-    /// Starts the admission of a new job's share on the admission thread: its estimate
-    /// (the prepared part, the work plan, a sample of its units) may take seconds for a
-    /// large part, which the loop must not spend away from its heartbeat.
-    fn admit(&mut self, pending: ToAdmit) {
-        let job = pending.job;
-        let threads = self.pool.current_num_threads();
-        let sample = Duration::from_millis(self.cfg.admission_sample_ms);
-        let (shards, budget) = ((self.shard, self.shards), self.cfg.budget());
-        self.admitting_job = Some(job);
-        let started = self.admission.start("admit", move || {
-            let meta = &pending.stored.meta;
-            let r = admit(
-                &pending.stored.part,
-                &meta.gripper,
-                shards,
-                &budget,
-                sample,
-                threads,
-            );
-            (pending, r)
-        });
-        if let Err(e) = started {
-            self.admitting_job = None;
-            let msg = format!("cannot start the admission thread: {e}");
-            self.rejected(job, ErrorResponse::new(ErrorCode::Internal, &msg));
-        }
-    }
-
-    /// A job's share was estimated: admitted, it is queued (started at once if the
-    /// shard is idle, overlapping the store writes), stored and acknowledged; refused,
-    /// it is marked failed in the store so that no other shard works on it, and the
-    /// submitter gets the reason with the estimate.
-    fn admitted(&mut self, pending: ToAdmit, result: Result<Admitted, String>) {
-        let ToAdmit { job, stored, bytes } = pending;
-        if self.abandoned(job).is_some() {
-            debug!(job, "a job cancelled during its admission dropped");
-            return;
-        }
-        match result {
-            Ok(a) => {
-                debug!(
-                    job,
-                    grasps = a.estimate.grasps,
-                    seconds = a.estimate.seconds,
-                    mib = a.estimate.bytes >> 20,
-                    ms = a.took.as_millis() as u64,
-                    "admitted"
-                );
-                let meta = stored.meta.clone();
-                self.queue.push_back((job, Some((stored, Box::new(a)))));
-                self.start_next();
-                match self.store_job(job, &meta, &bytes) {
-                    Ok(()) => self.accepted(job),
-                    Err(e) => self.rejected(job, e),
-                }
-            }
-            Err(why) => {
-                // Stored without a pending mark, so that `pingrip jobs` names it.
-                let recorded = self
-                    .store
-                    .write_job(job, &stored.meta, &bytes)
-                    .and_then(|()| self.store.mark_failed(job, &why));
-                if let Err(e) = recorded {
-                    warn!(job, error = %e, "cannot record the refused job as failed");
-                }
-                self.rejected(job, ErrorResponse::new(ErrorCode::BadRequest, &why));
-            }
-        }
-    }
-
-    /// Acknowledges a stored job.
-    fn accepted(&self, job: u64) {
-        info!(job, "job accepted");
-        let ev = self.event(JobPhase::Accepted, job);
-        self.events.send(ev);
-    }
-
-    /// Refuses a job (invalid, over the budget, abandoned, or its storing failed): its
-    /// work here is dropped and the submitter gets `err`.
-    fn rejected(&mut self, job: u64, err: ErrorResponse) {
-        warn!(job, error = %err.message, "job rejected");
-        self.queue.retain(|(j, _)| *j != job);
-        self.drop_current(job);
-        let mut ev = self.event(JobPhase::Failed, job);
-        ev.error = err;
-        self.events.send(ev);
-    }
-
-    /// Stops and abandons `job` on an operator's request, and answers: `Cancelled`
-    /// (`count` 1 if this shard was working on it), or `Failed` naming why not.
-    fn cancel(&mut self, job: u64) {
-        let queued = self.queue.iter().any(|(j, _)| *j == job)
-            || self.to_admit.iter().any(|p| p.job == job)
-            || self.admitting_job == Some(job);
-        let running = self.current == Some(job);
-        // A published shard whose file is still to be written owes nothing to cancel.
-        let published = self.persisting == Some(job)
-            || self.to_persist.iter().any(|(_, (j, ..))| *j == job)
-            || self.store.is_built(job);
-        let owes = queued || running || (self.store.is_pending(job, self.shard) && !published);
-        let refusal = if owes {
-            None
-        } else if !self.store.job_dir(job).is_dir() {
-            Some((
-                ErrorCode::NotFound,
-                format!("job {job} is not in the store"),
-            ))
-        } else if let Some(why) = self.abandoned(job) {
-            Some((ErrorCode::BadRequest, why))
-        } else {
-            let shard = self.shard;
-            Some((
-                ErrorCode::BadRequest,
-                format!("job {job} is finished on grasp-enum/{shard} (its shard is published)"),
-            ))
-        };
-        if let Some((code, why)) = refusal {
-            let mut ev = self.event(JobPhase::Failed, job);
-            ev.error = ErrorResponse::new(code, &why);
-            return self.events.send(ev);
-        }
-        self.queue.retain(|(j, _)| *j != job);
-        self.to_admit.retain(|p| p.job != job);
-        self.drop_current(job);
-        let store = &self.store;
-        let recorded = store
-            .mark_cancelled(job, "cancelled by an operator")
-            .and_then(|()| store.clear_pending(job, self.shard))
-            .and_then(|()| store.end_attempt(job, self.shard));
-        if let Err(e) = recorded {
-            warn!(job, error = %e, "cannot record the cancel in the store");
-        }
-        info!(job, running, "job cancelled");
-        let mut ev = self.event(JobPhase::Cancelled, job);
-        ev.count = u32::from(running);
-        self.events.send(ev);
-    }
-
-    /// At start: the jobs this shard owes, less those that failed for good or were
-    /// cancelled. Whether the previous process died during one of them is settled when
-    /// it is started again ([`Self::start_next`]).
-    fn resume_pending(&mut self) {
-        let shard = self.shard;
-        for job in self.store.pending_jobs(shard) {
-            if let Some(why) = self.abandoned(job) {
-                debug!(job, why, "not resuming an abandoned job");
-                let _ = self.store.clear_pending(job, shard);
-                continue;
-            }
-            self.queue.push_back((job, None));
-        }
-        if !self.queue.is_empty() {
-            let jobs: Vec<u64> = self.queue.iter().map(|(j, _)| *j).collect();
-            info!(?jobs, "resuming unfinished jobs of this shard");
-        }
-    }
-
-    /// Marks `job` failed for good with `why`, stops owing it and reports it.
-    fn fail_for_good(&mut self, job: u64, code: ErrorCode, why: &str) {
-        error!(job, reason = why, "job failed for good; it is not resumed");
-        let store = &self.store;
-        let recorded = store
-            .mark_failed(job, why)
-            .and_then(|()| store.clear_pending(job, self.shard))
-            .and_then(|()| store.end_attempt(job, self.shard));
-        if let Err(e) = recorded {
-            warn!(job, error = %e, "cannot record the failure in the store");
-        }
-        let mut ev = self.event(JobPhase::Failed, job);
-        ev.error = ErrorResponse::new(code, why);
-        self.events.send(ev);
-    }
-
-    /// An event of this shard.
-    fn event(&self, phase: JobPhase, job: u64) -> JobEvent {
-        let mut ev = JobEvent::new(phase, job);
-        ev.wire = ev.wire.with_shard(self.shard, self.shards);
-        ev
     }
 
     /// Validates a job (the parsed job, or the error for the submitter).

@@ -1,0 +1,154 @@
+//! The shard's work on its worker and persist threads: enumerating (or reloading) a
+//! shard under the cell's budget, and writing a published one.
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use pingrip_planner::Grasp;
+use pingrip_planner::grasp::budget::{Budget, Limit};
+use pingrip_planner::grasp::enumerate::Enumeration;
+use pingrip_planner::grasp::units::WorkPlan;
+use pingrip_store::{JobStore, StoredJob};
+use tracing::{debug, info};
+
+use crate::admission::{Admitted, options};
+
+/// Why a shard's work failed, and whether for good (the same work would fail again:
+/// a budget, a cancel) or not (a store error: a restart tries again).
+#[derive(Debug)]
+pub(super) struct ShardError {
+    pub(super) message: String,
+    pub(super) for_good: bool,
+}
+
+impl ShardError {
+    pub(super) fn transient(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+            for_good: false,
+        }
+    }
+}
+
+/// The words of the limit an enumeration stopped at.
+fn limit_words(limit: Limit) -> &'static str {
+    match limit {
+        Limit::Time => "time budget (jobs.max-seconds)",
+        Limit::Grasps => "grasp budget (jobs.max-grasps)",
+        Limit::Memory => "memory budget (jobs.max-memory-mib)",
+        Limit::Cancelled => "cancel",
+    }
+}
+
+/// A published shard to write: job, shard count, grasps.
+pub(super) type ShardWrite = (u64, u32, Vec<Grasp>);
+
+/// A shard computed (or reloaded) by the worker.
+#[derive(Debug)]
+pub(super) struct Computed {
+    pub(super) job: u64,
+    pub(super) shards: u32,
+    pub(super) grasps: Vec<Grasp>,
+    /// Read back from the store (nothing to write after publishing).
+    pub(super) stored: bool,
+    pub(super) started: Instant,
+}
+
+/// Enumerates shard `shard` of `job` (or reloads the stored shard); runs on the worker
+/// thread. `accepted` is the job as just accepted and admitted (else it is read from
+/// the store). The enumeration stops at the cell's `budget` or once `stop` is set.
+/// The shard file is written after publishing ([`GraspEnum::poll`]), off the job's
+/// critical path; until then `pending-<i>` keeps the shard owed.
+pub(super) fn compute_shard(
+    store: &JobStore,
+    pool: &rayon::ThreadPool,
+    (job, shard): (u64, u32),
+    accepted: Option<(StoredJob, Box<Admitted>)>,
+    budget: Budget,
+    stop: &AtomicBool,
+) -> Result<Computed, ShardError> {
+    let started = Instant::now();
+    let (stored, prepared) = match accepted {
+        Some((s, a)) => (s, Some(a)),
+        None => (
+            store
+                .read_job(job)
+                .map_err(|e| ShardError::transient(e.to_string()))?,
+            None,
+        ),
+    };
+    let shards = stored.meta.shard_count;
+    if let Some(g) = store
+        .read_shard(job, shard, shards)
+        .map_err(|e| ShardError::transient(e.to_string()))?
+    {
+        info!(job, grasps = g.len(), "republishing the stored shard");
+        return Ok(Computed {
+            job,
+            shards,
+            grasps: g,
+            stored: true,
+            started,
+        });
+    }
+    let gripper = &stored.meta.gripper;
+    let (prep, plan) = match prepared {
+        Some(a) => (a.prep, a.plan),
+        None => {
+            let prep = pingrip_planner::PreparedPart::new(&stored.part, gripper);
+            let plan = WorkPlan::new(&prep, gripper.grid);
+            (prep, plan)
+        }
+    };
+    let opts = options(shard, shards, budget);
+    let run = Enumeration::new(&prep, gripper, &plan, &opts, false).cancel(Some(stop));
+    // One thread: enumerate on this (new) worker thread, which the scheduler places on
+    // the idlest core, rather than wake the pool's thread wherever it last ran.
+    let set = if pool.current_num_threads() == 1 {
+        run.run(false)
+    } else {
+        pool.install(|| run.run(true))
+    };
+    if let Some(p) = &set.partial {
+        // Part of a shard's grasps would make a graph with missing edges: fail the job.
+        return Err(ShardError {
+            message: format!(
+                "stopped at the {} after {:.1} s ({} of {} work units)",
+                limit_words(p.limit),
+                p.seconds,
+                p.units_done,
+                p.units_total
+            ),
+            for_good: true,
+        });
+    }
+    debug!(
+        job,
+        grasps = set.grasps.len(),
+        us = started.elapsed().as_micros() as u64,
+        "shard enumerated"
+    );
+    Ok(Computed {
+        job,
+        shards,
+        grasps: set.grasps,
+        stored: false,
+        started,
+    })
+}
+
+/// Writes a published shard and clears its pending mark; runs on the persist thread.
+pub(super) fn persist_shard(
+    store: &JobStore,
+    job: u64,
+    shard: u32,
+    shards: u32,
+    grasps: &[Grasp],
+) -> Result<(), String> {
+    let t = Instant::now();
+    store
+        .write_shard(job, shard, shards, grasps)
+        .map_err(|e| e.to_string())?;
+    store.clear_pending(job, shard).map_err(|e| e.to_string())?;
+    debug!(job, us = t.elapsed().as_micros() as u64, "shard stored");
+    Ok(())
+}
