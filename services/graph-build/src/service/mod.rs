@@ -309,8 +309,14 @@ impl GraphBuild {
     /// here (e.g. the last batch was discarded while this service was slow).
     fn sweep(&mut self) {
         let mut done = Vec::new();
+        let mut abandoned = Vec::new();
         for (job, (shards, since)) in &mut self.jobs {
             if since.elapsed() < SWEEP_PERIOD {
+                continue;
+            }
+            if self.store.is_abandoned(*job) {
+                // Failed for good or cancelled: the missing shards never come (issue 16).
+                abandoned.push(*job);
                 continue;
             }
             let n = shards.shard_count;
@@ -330,6 +336,13 @@ impl GraphBuild {
             if shards.done() {
                 done.push(*job);
             }
+        }
+        for job in abandoned {
+            info!(
+                job,
+                "dropping the shards held for a failed or cancelled job"
+            );
+            self.jobs.remove(&job);
         }
         for job in done {
             self.merge(job, None);
