@@ -5,10 +5,11 @@ use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use pingrip_deployment::ResolvedService;
-use pingrip_runtime::{IceoryxSettings, ServiceConfig, signal_group};
+use pingrip_runtime::{IceoryxSettings, ServiceConfig, env, signal_group};
 use pingrip_wire::{ChildState, ChildStatus, ExitKind};
 use tracing::{info, warn};
 
+use crate::cgroup::Cgroups;
 use crate::restart::RestartTracker;
 
 /// A supervised child instance.
@@ -29,6 +30,10 @@ pub struct Child {
     /// Crash-loop bookkeeping.
     pub tracker: RestartTracker,
     killed_as_hung: bool,
+    /// The memory cgroup's OOM kills when the current run was spawned (cgroup mode).
+    oom_kills_at_spawn: Option<u64>,
+    /// The previous run was OOM-killed in its cgroup (told to the next run).
+    killed_at_memory_limit: bool,
     /// Ladder: when the stop began, and which rungs were sent.
     stop_began: Option<Instant>,
     termed: bool,
@@ -72,6 +77,8 @@ impl Child {
             restart_at: None,
             tracker: RestartTracker::new(),
             killed_as_hung: false,
+            oom_kills_at_spawn: None,
+            killed_at_memory_limit: false,
             stop_began: None,
             termed: false,
             killed: false,
@@ -101,10 +108,23 @@ impl Child {
         cmd
     }
 
-    /// Spawns the binary in a new process group. On error the state is left to the
-    /// caller (it is reported as a `SpawnFailed` exit).
-    pub fn spawn(&mut self, svc: &ResolvedService) -> std::io::Result<()> {
+    /// `name-instance`, the name of its memory cgroup.
+    fn cgroup_name(&self) -> String {
+        format!("{}-{}", self.config.name, self.config.instance)
+    }
+
+    /// Spawns the binary in a new process group, in its memory cgroup when `cgroups`
+    /// are set up (else under `RLIMIT_AS`). On error the state is left to the caller
+    /// (it is reported as a `SpawnFailed` exit).
+    pub fn spawn(
+        &mut self,
+        svc: &ResolvedService,
+        cgroups: Option<&Cgroups>,
+    ) -> std::io::Result<()> {
         let mut cmd = self.command(svc);
+        if std::mem::take(&mut self.killed_at_memory_limit) {
+            cmd.env(env::PREVIOUS_EXIT, env::MEMORY_LIMIT);
+        }
         // If the supervisor dies (crash, SIGKILL), its children die with it, so a
         // restarted supervisor never finds orphans holding the services.
         // SAFETY (pre_exec): only async-signal-safe calls (prctl, getppid, _exit)
@@ -129,14 +149,38 @@ impl Child {
         // (RLIMIT_AS), past which an allocation is refused.
         let nice = svc.policy.nice;
         let memory = svc.policy.memory_max_mib.saturating_mul(1 << 20);
-        // SAFETY (pre_exec): setpriority(2) and setrlimit(2) are async-signal-safe.
+        // In cgroup mode the child moves itself into its cgroup ("0" written to its
+        // cgroup.procs is the writer); if that fails it falls back to RLIMIT_AS.
+        let procs = match cgroups.filter(|_| memory > 0) {
+            Some(cg) => match cg.child(&self.cgroup_name(), memory).and_then(|p| {
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(&p)
+                    .map_err(|e| format!("{}: {e}", p.display()))
+            }) {
+                Ok(f) => {
+                    self.oom_kills_at_spawn = Some(cg.oom_kills(&self.cgroup_name()));
+                    Some(f)
+                }
+                Err(e) => {
+                    warn!(child = %self.label(), error = %e, "no memory cgroup; using RLIMIT_AS");
+                    None
+                }
+            },
+            None => None,
+        };
+        let procs_fd = procs.as_ref().map(std::os::fd::AsRawFd::as_raw_fd);
+        // SAFETY (pre_exec): write(2), setpriority(2) and setrlimit(2) are
+        // async-signal-safe; `procs` outlives the spawn.
         #[allow(unsafe_code, reason = "setpriority/setrlimit need a pre_exec hook")]
         unsafe {
             cmd.pre_exec(move || {
                 if nice != 0 && libc::setpriority(libc::PRIO_PROCESS, 0, nice) != 0 {
                     return Err(std::io::Error::last_os_error());
                 }
-                if memory > 0 {
+                let in_cgroup =
+                    procs_fd.is_some_and(|fd| libc::write(fd, b"0".as_ptr().cast(), 1) == 1);
+                if memory > 0 && !in_cgroup {
                     let lim = libc::rlimit {
                         rlim_cur: memory as libc::rlim_t,
                         rlim_max: memory as libc::rlim_t,
@@ -148,7 +192,9 @@ impl Child {
                 Ok(())
             });
         }
-        let child = cmd.spawn()?;
+        let child = cmd.spawn();
+        drop(procs);
+        let child = child?;
         let pid = child.id();
         info!(child = %self.label(), pid, binary = %svc.binary.display(),
               nice, memory_max_mib = svc.policy.memory_max_mib, "spawned");
@@ -197,8 +243,8 @@ impl Child {
         true
     }
 
-    /// Reaps the process if it exited.
-    pub fn try_reap(&mut self, now: Instant) -> Option<Exit> {
+    /// Reaps the process if it exited (`cgroups`: to tell an OOM kill in its cgroup).
+    pub fn try_reap(&mut self, now: Instant, cgroups: Option<&Cgroups>) -> Option<Exit> {
         let proc = self.process.as_mut()?;
         let status = match proc.try_wait() {
             Ok(Some(s)) => s,
@@ -218,6 +264,12 @@ impl Child {
             .unwrap_or_default();
         let exit = self.classify(status, ran_for);
         self.status.pid = 0;
+        if let (Some(at_spawn), Some(cg)) = (self.oom_kills_at_spawn.take(), cgroups) {
+            self.killed_at_memory_limit = cg.oom_kills(&self.cgroup_name()) > at_spawn;
+            if self.killed_at_memory_limit {
+                warn!(child = %self.label(), job = self.status.job, "killed at its memory limit (cgroup)");
+            }
+        }
         self.status.rss_kib = 0;
         self.status.last_exit_job = self.status.job;
         self.status.job = 0;

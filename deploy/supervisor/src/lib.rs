@@ -23,6 +23,7 @@
 //! escalation to SIGKILL, `info` = spawn/exit/restart/stop, `debug` = cleanups, queries.
 #![warn(missing_docs)]
 
+mod cgroup;
 mod child;
 mod cli;
 mod jobs;

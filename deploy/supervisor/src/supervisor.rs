@@ -12,6 +12,7 @@ use pingrip_wire::services as names;
 use pingrip_wire::{ChildState, ChildStatus};
 use tracing::{debug, error, info, info_span, warn};
 
+use crate::cgroup::Cgroups;
 use crate::child::Child;
 use crate::jobs::JobTracker;
 use crate::restart::Decision;
@@ -148,10 +149,16 @@ fn supervise(
         .attach_interval(tick)
         .map_err(iox_err("attach tick"))?;
 
-    info!(children = children.len(), "starting the cell");
+    let cgroups = memory_cgroups(cell);
+    let cg = cgroups.as_ref();
+    info!(
+        children = children.len(),
+        memory_cgroups = cg.is_some(),
+        "starting the cell"
+    );
     let start = Instant::now();
     for c in &mut children {
-        spawn(c, &services[c.service], start);
+        spawn(c, &services[c.service], start, cg);
     }
 
     while !shutdown.is_requested() {
@@ -183,7 +190,7 @@ fn supervise(
         }
         let mut exited = false;
         for c in &mut children {
-            if let Some(exit) = c.try_reap(now) {
+            if let Some(exit) = c.try_reap(now, cg) {
                 exited = true;
                 decide(c, &services[c.service], exit, now);
             }
@@ -199,7 +206,7 @@ fn supervise(
             if c.status.state == ChildState::Backoff && c.restart_at.is_some_and(|t| t <= now) {
                 let _ = l.try_wait(|_| {});
                 c.status.restarts += 1;
-                spawn(c, &services[c.service], now);
+                spawn(c, &services[c.service], now, cg);
             }
         }
         status.serve(&snapshot(&children, now));
@@ -218,8 +225,27 @@ fn snapshot(children: &[Child], now: Instant) -> Vec<ChildStatus> {
     children.iter().map(|c| c.snapshot(now)).collect()
 }
 
-fn spawn(c: &mut Child, svc: &ResolvedService, now: Instant) {
-    if let Err(e) = c.spawn(svc) {
+/// The per-child memory cgroups, if the deployment asks for them and they can be set
+/// up here (else the children's memory limits are `RLIMIT_AS`).
+fn memory_cgroups(cell: &DeployConfig) -> Option<Cgroups> {
+    if !cell.supervisor.memory_cgroups {
+        return None;
+    }
+    let own = std::fs::read_to_string("/proc/self/cgroup").unwrap_or_default();
+    match Cgroups::setup(std::path::Path::new("/sys/fs/cgroup"), &own) {
+        Ok(cg) => Some(cg),
+        Err(why) => {
+            warn!(
+                why,
+                "per-child memory cgroups unavailable; the limits are RLIMIT_AS"
+            );
+            None
+        }
+    }
+}
+
+fn spawn(c: &mut Child, svc: &ResolvedService, now: Instant, cgroups: Option<&Cgroups>) {
+    if let Err(e) = c.spawn(svc, cgroups) {
         error!(child = %c.label(), binary = %svc.binary.display(), error = %e, "spawn failed");
         let exit = c.spawn_failed();
         decide(c, svc, exit, now);
@@ -266,7 +292,7 @@ fn stop_all(
     loop {
         let now = Instant::now();
         for c in children.iter_mut() {
-            if c.try_reap(now).is_some() && c.status.state != ChildState::GaveUp {
+            if c.try_reap(now, None).is_some() && c.status.state != ChildState::GaveUp {
                 c.status.state = ChildState::Stopped;
             }
         }

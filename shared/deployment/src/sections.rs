@@ -47,6 +47,11 @@ pub struct SupervisorSection {
     /// Where bare binary names resolve; default: the supervisor's own directory.
     #[serde(default)]
     pub bin_dir: Option<PathBuf>,
+    /// Put each child with a `memory-max-mib` in its own cgroup v2 with `memory.max`
+    /// (needs the supervisor's cgroup delegated to it: the unit's `Delegate=yes`);
+    /// where that fails, and by default, the limit is `RLIMIT_AS`.
+    #[serde(default)]
+    pub memory_cgroups: bool,
 }
 
 fn default_tick() -> u64 {
@@ -58,6 +63,7 @@ impl Default for SupervisorSection {
         Self {
             tick_ms: default_tick(),
             bin_dir: None,
+            memory_cgroups: false,
         }
     }
 }

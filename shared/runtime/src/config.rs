@@ -22,6 +22,11 @@ pub mod env {
     pub const SPIN_US: &str = "PINGRIP_SPIN_US";
     /// `true`: the supervisor owns dead-node cleanup (see `IceoryxSettings::supervised`).
     pub const IOX2_SUPERVISED: &str = "PINGRIP_IOX2_SUPERVISED";
+    /// How the previous run of this instance ended, when the supervisor knows more than
+    /// its exit status: [`MEMORY_LIMIT`] (OOM-killed in its memory cgroup).
+    pub const PREVIOUS_EXIT: &str = "PINGRIP_PREVIOUS_EXIT";
+    /// [`PREVIOUS_EXIT`]: the kernel killed the previous run at its memory limit.
+    pub const MEMORY_LIMIT: &str = "memory-limit";
 }
 
 /// Where the iceoryx2 configuration comes from. Without a file the iceoryx2 defaults are

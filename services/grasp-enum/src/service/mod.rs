@@ -123,7 +123,12 @@ impl Handler for GraspEnum {
             .data_dir
             .join("limits")
             .join(format!("{}-{}", config.name, config.instance));
-        let out_of_memory = pingrip_runtime::take_allocation_failure(&oom_note);
+        // Its predecessor died of its memory limit: a refused allocation under
+        // RLIMIT_AS (noted by the allocator), or the kernel's OOM kill in its memory
+        // cgroup (told by the supervisor).
+        let out_of_memory = pingrip_runtime::take_allocation_failure(&oom_note)
+            || std::env::var(pingrip_runtime::env::PREVIOUS_EXIT)
+                .is_ok_and(|v| v == pingrip_runtime::env::MEMORY_LIMIT);
         if let Err(e) = pingrip_runtime::note_allocation_failures_in(&oom_note) {
             warn!(file = %oom_note.display(), error = %e,
                   "cannot note refused allocations; a memory limit will look like a crash");
