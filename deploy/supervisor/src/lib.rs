@@ -23,8 +23,10 @@
 //! escalation to SIGKILL, `info` = spawn/exit/restart/stop, `debug` = cleanups, queries.
 #![warn(missing_docs)]
 
+mod cgroup;
 mod child;
 mod cli;
+mod jobs;
 mod restart;
 mod status;
 mod supervisor;

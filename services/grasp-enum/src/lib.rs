@@ -18,6 +18,22 @@
 //! the job needed (graph-build's loop, its merge, the client's copy of the graph), even
 //! at `SCHED_IDLE`.
 //!
+//! **Admission** ([`admission`]). A new job's share is estimated before it starts (the
+//! planner's estimate over a sample of its units, at most
+//! [`GraspEnumConfig::admission_sample_ms`]) and refused, with the limit and the
+//! estimate, when it is over the cell's budget ([`GraspEnumConfig::budget`], the
+//! deployment's `[jobs]`); the refused job is marked failed in the store so that no other
+//! shard works on it. A small share is sampled whole and those grasps are published as
+//! its result. The enumeration runs under the same budget and fails the job past it.
+//!
+//! **Attempts.** Each start of a share is an attempt in the store
+//! (`pingrip_store::Attempts`); an attempt found still running at the next start ended
+//! in a kill, a crash or a hang. At `--max-attempts` such deaths, or at one refused
+//! allocation (the process's memory limit, noted by `pingrip_runtime::NotingAlloc`),
+//! the job is marked failed with the reason and never resumed. A job header with
+//! `flags::CANCELLED` stops the share (the enumeration checks a stop flag), marks the job
+//! cancelled and answers `Cancelled`.
+//!
 //! **Restart.** Before acknowledging a job, the shard records `pending-<i>` in the job
 //! store; the mark goes only once the shard is published *and* its file written. A
 //! restarted instance resumes those jobs (republishing the stored shard, or recomputing
@@ -26,10 +42,12 @@
 //! published gets it again from the client, which repeats a job until every shard
 //! accepted it; a shard that already holds the job only acknowledges the repeat.
 //!
-//! A one-thread instance enumerates a new job on its loop, a few quadruples per poll
-//! ([`stepper`]), so no thread start and no wake-up stand between the job and its
-//! batches; an instance with a pool of threads (and a resumed job) enumerates on a
-//! worker thread ([`pingrip_runtime::Worker`]). Either way the loop keeps heartbeating
+//! A one-thread instance enumerates a new job estimated under
+//! [`GraspEnumConfig::on_loop_ms`] on its loop, a few quadruples per poll ([`stepper`]),
+//! so no thread start and no wake-up stand between the job and its batches; any other
+//! job (a longer one, a resumed one, or on an instance with a pool of threads) goes to a
+//! worker thread ([`pingrip_runtime::Worker`]) at background priority, as do the pool's
+//! threads. Either way the loop keeps heartbeating
 //! and accepting jobs meanwhile. Publishing waits for a full subscriber queue for at
 //! most [`pingrip_runtime::BACKPRESSURE_WAIT`].
 //!
@@ -38,12 +56,14 @@
 //! worker, test hook and ports `pingrip_runtime`.
 #![warn(missing_docs)]
 
+pub mod admission;
 mod service;
 pub mod stepper;
 
 use std::process::ExitCode;
 use std::time::Duration;
 
+use pingrip_planner::Budget;
 use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::GraspEnum;
@@ -72,7 +92,39 @@ pub struct GraspEnumConfig {
     /// then).
     #[arg(long, env = "PINGRIP_PERSIST_AFTER_MS", default_value_t = PERSIST_AFTER_MS)]
     pub persist_after_ms: u64,
+    /// A job whose work killed or hung this instance this many times is marked failed
+    /// and never resumed (the deployment's `jobs.max-attempts`).
+    #[arg(long, env = "PINGRIP_MAX_ATTEMPTS", default_value_t = 2)]
+    pub max_attempts: u32,
+    /// Enumeration time of this instance's share of a job (s): a job estimated over it
+    /// is refused, one that runs over it fails (`jobs.max-seconds`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_SECONDS", default_value_t = 300.0)]
+    pub job_max_seconds: f64,
+    /// Grasps of this instance's share of a job (`jobs.max-grasps`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_GRASPS", default_value_t = 5_000_000)]
+    pub job_max_grasps: u64,
+    /// Memory of this instance's share of a job: its grasps and prepared part (MiB,
+    /// `jobs.max-memory-mib`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_MEMORY_MIB", default_value_t = 2048)]
+    pub job_max_memory_mib: u64,
+    /// Convex faces of a job's part: more is refused at once, before the estimate
+    /// (`jobs.max-faces`).
+    #[arg(long, env = "PINGRIP_JOB_MAX_FACES", default_value_t = 2000)]
+    pub job_max_faces: u64,
+    /// How long admission samples a job's work for its estimate (ms) at most.
+    #[arg(long, default_value_t = ADMISSION_SAMPLE_MS)]
+    pub admission_sample_ms: u64,
+    /// A job estimated to take less than this (ms) is enumerated on the service loop
+    /// when the instance has one thread; longer ones go to the background worker.
+    #[arg(long, default_value_t = ON_LOOP_MS)]
+    pub on_loop_ms: u64,
 }
+
+/// Default of [`GraspEnumConfig::admission_sample_ms`].
+pub const ADMISSION_SAMPLE_MS: u64 = 200;
+
+/// Default of [`GraspEnumConfig::on_loop_ms`].
+pub const ON_LOOP_MS: u64 = 100;
 
 /// Default of [`GraspEnumConfig::batch_size`]: 4 096 grasps, 1.2 MB, so that a shard of
 /// the demo's job is one batch: one loan, send and wake-up, and graph-build converts it
@@ -96,6 +148,15 @@ impl GraspEnumConfig {
         Self {
             common: CommonArgs::new(data_dir),
             ..Self::default()
+        }
+    }
+
+    /// The cell's budget for this instance's share of one job.
+    pub fn budget(&self) -> Budget {
+        Budget {
+            max_seconds: Some(self.job_max_seconds),
+            max_grasps: Some(self.job_max_grasps),
+            max_memory: Some(self.job_max_memory_mib.saturating_mul(1 << 20)),
         }
     }
 

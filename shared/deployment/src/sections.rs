@@ -13,7 +13,8 @@ pub struct IceoryxSection {
     /// Prefix of all shm objects and files. Default `pingrip_`.
     #[serde(default = "default_prefix")]
     pub prefix: String,
-    /// Root path. Default `/tmp/pingrip/`. Keep `prefix + root-path` ≤ 60 bytes.
+    /// Root path. Default `/run/pingrip/iceoryx2/` (the unit's runtime directory, shared
+    /// with the CLI through the `pingrip` group). Keep `prefix + root-path` ≤ 60 bytes.
     #[serde(default = "default_root")]
     pub root_path: PathBuf,
 }
@@ -22,7 +23,7 @@ fn default_prefix() -> String {
     "pingrip_".into()
 }
 fn default_root() -> PathBuf {
-    "/tmp/pingrip/".into()
+    "/run/pingrip/iceoryx2/".into()
 }
 
 impl Default for IceoryxSection {
@@ -46,6 +47,11 @@ pub struct SupervisorSection {
     /// Where bare binary names resolve; default: the supervisor's own directory.
     #[serde(default)]
     pub bin_dir: Option<PathBuf>,
+    /// Put each child with a `memory-max-mib` in its own cgroup v2 with `memory.max`
+    /// (needs the supervisor's cgroup delegated to it: the unit's `Delegate=yes`);
+    /// where that fails, and by default, the limit is `RLIMIT_AS`.
+    #[serde(default)]
+    pub memory_cgroups: bool,
 }
 
 fn default_tick() -> u64 {
@@ -57,6 +63,7 @@ impl Default for SupervisorSection {
         Self {
             tick_ms: default_tick(),
             bin_dir: None,
+            memory_cgroups: false,
         }
     }
 }

@@ -8,7 +8,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 4);
+    assert_eq!(SCHEMA_VERSION, 5);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -68,7 +68,7 @@ fn schema_is_pinned() {
         ("PlanRequest", 24, 8),
         ("PlanStep", 144, 8),
         ("GripperState", 80, 8),
-        ("ChildStatus", 88, 8),
+        ("ChildStatus", 120, 8),
         ("StatusQuery", 48, 8),
     ];
     assert_eq!(layout, expected);

@@ -204,7 +204,9 @@ impl GraphBuild {
         }
         let stored = job.stored.take();
         let store = self.store.clone();
-        if let Err(e) = self.worker.start("build", move || {
+        // A large graph's build is heavy work: at background priority, so the plan path
+        // and the service loops keep their cores meanwhile.
+        if let Err(e) = self.worker.start_background("build", move || {
             (id, build_graph(&store, id, merged, stored))
         }) {
             self.failed(id, &JobError::Worker(format!("cannot start: {e}")));
@@ -324,11 +326,17 @@ impl GraphBuild {
     /// here (e.g. the last batch was discarded while this service was slow).
     fn sweep(&mut self) {
         let mut done = Vec::new();
+        let mut abandoned = Vec::new();
         for (id, job) in &mut self.jobs {
             let JobState::Collecting { shards, since } = &mut job.state else {
                 continue;
             };
             if since.elapsed() < SWEEP_PERIOD {
+                continue;
+            }
+            if self.store.is_abandoned(*id) {
+                // Failed for good or cancelled: the missing shards never come.
+                abandoned.push(*id);
                 continue;
             }
             let n = shards.shard_count;
@@ -347,6 +355,16 @@ impl GraphBuild {
             }
             if shards.done() {
                 done.push(*id);
+            }
+        }
+        for id in abandoned {
+            info!(
+                job = id,
+                "dropping the shards held for a failed or cancelled job"
+            );
+            if let Some(job) = self.jobs.get_mut(&id) {
+                job.state = JobState::Failed;
+                job.stored = None;
             }
         }
         for id in done {

@@ -1,27 +1,49 @@
 //! The grasp-enum handler: accept jobs, enumerate this instance's shard, publish it.
+//! What becomes of a job (admission, attempts, cancel, failure for good) is in
+//! [`lifecycle`].
 use std::collections::{BTreeSet, VecDeque};
-use std::time::Instant;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
 use pingrip_geometry::mesh::{LoadOptions, MeshFormat, parse_part};
-use pingrip_planner::{EnumerateOptions, Grasp, PreparedPart, Pruning};
-use pingrip_planner::{Enumeration, WorkPlan, enumerate};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
     iox_err, unwoken,
 };
 use pingrip_store::{JobMeta, JobStore, StoreError, StoredJob};
-use pingrip_wire::pipeline::{JobEvent, JobPhase};
+use pingrip_wire::pipeline::{Grasp, JobEvent, JobPhase};
 use pingrip_wire::services as names;
-use pingrip_wire::{ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader};
+use pingrip_wire::{
+    ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader, flags,
+};
 use pingrip_wire_convert::gripper_from_params;
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
+use crate::admission::Admitted;
 use crate::stepper::{STEP, Stepper};
+
+mod lifecycle;
+
+/// A job waiting for this shard: as just accepted and admitted (parsed and prepared
+/// once), or to be read back from the store (a resumed job).
+type Queued = (u64, Option<(StoredJob, Box<Admitted>)>);
+
+/// A new, valid job waiting for its admission, with the bytes to store once admitted.
+#[derive(Debug)]
+struct ToAdmit {
+    job: u64,
+    stored: StoredJob,
+    bytes: Vec<u8>,
+}
+
+/// An admission's job and verdict.
+type Admission = (ToAdmit, Result<Admitted, String>);
 
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
@@ -34,126 +56,44 @@ pub struct GraspEnum {
     batches: Publisher<Ipc, [Grasp], WireHeader>,
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
+    /// New jobs waiting for their admission, in order.
+    to_admit: VecDeque<ToAdmit>,
+    /// Estimates one new job at a time ([`crate::admission`]), off the loop.
+    admission: Worker<Admission>,
+    /// The job `admission` is estimating.
+    admitting_job: Option<u64>,
     /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
-    queue: VecDeque<(u64, Option<StoredJob>)>,
-    worker: Worker<Result<Computed, String>>,
+    queue: VecDeque<Queued>,
+    worker: Worker<Result<Computed, ShardError>>,
+    /// Stops the worker's enumeration (a cancelled or abandoned job).
+    stop: Arc<AtomicBool>,
     /// A new job's shard enumerated on the loop (a one-thread instance).
     here: Option<Stepper>,
-    /// The job of `worker` or `here`.
+    /// A new job's shard that admission enumerated whole (a small job), to publish.
+    ready: Option<Computed>,
+    /// The job of `worker`, `here` or `ready`.
     current: Option<u64>,
-    /// Jobs whose storing failed after their enumeration started: result dropped.
+    /// Jobs whose result is dropped: their storing failed after their enumeration
+    /// started, or they were cancelled or abandoned while running.
     cancelled: BTreeSet<u64>,
     /// Writes a published shard to the store, then clears its `pending-<i>` mark.
     persist: Worker<(u64, Result<(), String>)>,
+    /// The job whose published shard `persist` is writing.
+    persisting: Option<u64>,
     /// Published shards waiting for `persist`, each with the time it is due at the
     /// latest (earlier once its graph is published, see the crate docs).
     to_persist: VecDeque<(Instant, ShardWrite)>,
     /// The enumeration's threads ([`GraspEnumConfig::enumeration_threads`]).
     pool: std::sync::Arc<rayon::ThreadPool>,
     hook: Hook,
+    /// The previous process died of a refused allocation: the job whose attempt it
+    /// left running fails with "memory limit".
+    out_of_memory: bool,
 }
 
-/// A published shard to write: job, shard count, grasps.
-type ShardWrite = (u64, u32, Vec<Grasp>);
+mod compute;
 
-/// A shard computed (or reloaded) by the worker.
-#[derive(Debug)]
-struct Computed {
-    job: u64,
-    shards: u32,
-    grasps: Vec<Grasp>,
-    /// Read back from the store (nothing to write after publishing).
-    stored: bool,
-    started: Instant,
-}
-
-/// Enumerates shard `shard` of `job` (or reloads the stored shard); runs on the worker
-/// thread. `accepted` is the job as just accepted (else it is read from the store).
-/// The shard file is written after publishing ([`GraspEnum::poll`]), off the job's
-/// critical path; until then `pending-<i>` keeps the shard owed.
-fn compute_shard(
-    store: &JobStore,
-    pool: &rayon::ThreadPool,
-    job: u64,
-    shard: u32,
-    accepted: Option<StoredJob>,
-) -> Result<Computed, String> {
-    let started = Instant::now();
-    let stored = match accepted {
-        Some(s) => s,
-        None => store.read_job(job).map_err(|e| e.to_string())?,
-    };
-    let shards = stored.meta.shard_count;
-    if let Some(g) = store
-        .read_shard(job, shard, shards)
-        .map_err(|e| e.to_string())?
-    {
-        info!(job, grasps = g.len(), "republishing the stored shard");
-        return Ok(Computed {
-            job,
-            shards,
-            grasps: g,
-            stored: true,
-            started,
-        });
-    }
-    let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
-    let opts = EnumerateOptions {
-        pruning: Pruning::ProjectionShell,
-        shard: Some((shard, shards)),
-        ..EnumerateOptions::default()
-    };
-    // One thread: enumerate on this (new) worker thread, which the scheduler places on
-    // the idlest core, rather than wake the pool's thread wherever it last ran.
-    let set = if pool.current_num_threads() == 1 {
-        Enumeration::new(
-            &prep,
-            &stored.meta.gripper,
-            &WorkPlan::new(&prep, stored.meta.gripper.grid),
-            &opts,
-        )
-        .run(false)
-    } else {
-        pool.install(|| enumerate(&prep, &stored.meta.gripper, &opts))
-    };
-    if let Some(p) = &set.partial {
-        // Part of a shard's grasps would make a graph with missing edges: fail the job.
-        return Err(format!(
-            "the enumeration stopped at the {} after {:.1} s ({} of {} work units done)",
-            p.limit, p.seconds, p.units_done, p.units_total
-        ));
-    }
-    debug!(
-        job,
-        grasps = set.grasps.len(),
-        us = started.elapsed().as_micros() as u64,
-        "shard enumerated"
-    );
-    Ok(Computed {
-        job,
-        shards,
-        grasps: set.grasps,
-        stored: false,
-        started,
-    })
-}
-
-/// Writes a published shard and clears its pending mark; runs on the persist thread.
-fn persist_shard(
-    store: &JobStore,
-    job: u64,
-    shard: u32,
-    shards: u32,
-    grasps: &[Grasp],
-) -> Result<(), String> {
-    let t = Instant::now();
-    store
-        .write_shard(job, shard, shards, grasps)
-        .map_err(|e| e.to_string())?;
-    store.clear_pending(job, shard).map_err(|e| e.to_string())?;
-    debug!(job, us = t.elapsed().as_micros() as u64, "shard stored");
-    Ok(())
-}
+use compute::{Computed, ShardError, ShardWrite, compute_shard, persist_shard};
 
 impl Handler for GraspEnum {
     type Config = GraspEnumConfig;
@@ -178,22 +118,32 @@ impl Handler for GraspEnum {
         // A built graph makes its shards' files due soon (see `persist_imminent`).
         setup.wake_on(names::GRAPH_READY)?;
         let config = setup.config();
-        let queue: VecDeque<(u64, Option<StoredJob>)> = store
-            .pending_jobs(config.instance)
-            .into_iter()
-            .map(|j| (j, None))
-            .collect();
-        if !queue.is_empty() {
-            info!(jobs = ?queue, "resuming unfinished jobs of this shard");
+        let oom_note = cfg
+            .common
+            .data_dir
+            .join("limits")
+            .join(format!("{}-{}", config.name, config.instance));
+        // Its predecessor died of its memory limit: a refused allocation under
+        // RLIMIT_AS (noted by the allocator), or the kernel's OOM kill in its memory
+        // cgroup (told by the supervisor).
+        let out_of_memory = pingrip_runtime::take_allocation_failure(&oom_note)
+            || std::env::var(pingrip_runtime::env::PREVIOUS_EXIT)
+                .is_ok_and(|v| v == pingrip_runtime::env::MEMORY_LIMIT);
+        if let Err(e) = pingrip_runtime::note_allocation_failures_in(&oom_note) {
+            warn!(file = %oom_note.display(), error = %e,
+                  "cannot note refused allocations; a memory limit will look like a crash");
         }
         let threads = cfg.enumeration_threads(config.instance_count);
+        // The enumeration is the heavy work: its threads run at background priority, so
+        // the service loops and the plan path keep their cores.
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .thread_name(|i| format!("enumerate-{i}"))
+            .start_handler(|_| pingrip_runtime::lower_this_thread())
             .build()
             .map_err(|e| format!("cannot start {threads} enumeration threads: {e}"))?;
         debug!(threads, "enumeration threads");
-        Ok(Self {
+        let mut me = Self {
             pool: std::sync::Arc::new(pool),
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
@@ -208,14 +158,23 @@ impl Handler for GraspEnum {
             batches,
             batches_wake,
             events,
-            queue,
+            queue: VecDeque::new(),
+            to_admit: VecDeque::new(),
+            admission: Worker::with_waker(setup.waker()),
+            admitting_job: None,
             worker: Worker::with_waker(setup.waker()),
+            stop: Arc::new(AtomicBool::new(false)),
             here: None,
+            ready: None,
             current: None,
             cancelled: BTreeSet::new(),
             persist: Worker::with_waker(setup.waker()),
             to_persist: VecDeque::new(),
-        })
+            persisting: None,
+            out_of_memory,
+        };
+        me.resume_pending();
+        Ok(me)
     }
 
     fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
@@ -232,6 +191,12 @@ impl Handler for GraspEnum {
             work = Work::Busy;
             let header = *sample.user_header();
             let job = header.wire.job_id;
+            if header.wire.flags & flags::CANCELLED != 0
+                && header.wire.check(MessageKind::Job).is_ok()
+            {
+                self.cancel(job);
+                continue;
+            }
             // Validate, start enumerating, then store: the enumeration (on the worker)
             // overlaps the store writes, and `Accepted` still goes out only once the job
             // is stored (what the client relies on to survive restarts).
@@ -240,53 +205,71 @@ impl Handler for GraspEnum {
                 reason = "the wire record is sent as is; one per rejected job"
             )]
             let result = self.validate(&header, sample.payload()).and_then(|stored| {
-                // A repeated submission of a job this shard already holds.
-                if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
-                    let meta = stored.meta.clone();
-                    self.queue.push_back((job, Some(stored)));
-                    self.start_next();
-                    self.store_job(job, &meta, sample.payload())
-                } else {
-                    let meta = stored.meta;
-                    self.store_job(job, &meta, sample.payload())
+                if let Some(why) = self.abandoned(job) {
+                    // A repeat of a job that failed for good or was cancelled.
+                    return Err(ErrorResponse::new(ErrorCode::BadRequest, &why));
                 }
+                if self.admitting_job == Some(job) || self.to_admit.iter().any(|p| p.job == job) {
+                    // A repeat of a job being admitted: its answer comes with the estimate.
+                    return Ok(false);
+                }
+                if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
+                    // New here: admitted on the admission thread, then stored.
+                    self.to_admit.push_back(ToAdmit {
+                        job,
+                        stored,
+                        bytes: sample.payload().to_vec(),
+                    });
+                    return Ok(false);
+                }
+                // A repeated submission of a job this shard already holds.
+                let meta = stored.meta;
+                self.store_job(job, &meta, sample.payload()).map(|()| true)
             });
             match result {
-                Ok(()) => {
-                    info!(job, part = %header.part_name, "job accepted");
-                    let mut ev = JobEvent::new(JobPhase::Accepted, job);
-                    ev.wire = ev.wire.with_shard(self.shard, self.shards);
-                    self.events.send(ev);
-                }
-                Err(err) => {
-                    warn!(job, part = %header.part_name, error = %err.message, "job rejected");
-                    self.queue.retain(|(j, _)| *j != job);
-                    if self.here.as_ref().is_some_and(|h| h.job == job) {
-                        // Its storing failed: the shard is dropped, as a worker's result
-                        // would be.
-                        self.here = None;
-                        self.current = None;
-                    } else if self.current == Some(job) {
-                        self.cancelled.insert(job);
-                    }
-                    let mut ev = JobEvent::new(JobPhase::Failed, job);
-                    ev.wire = ev.wire.with_shard(self.shard, self.shards);
-                    ev.error = err;
-                    self.events.send(ev);
-                }
+                Ok(true) => self.accepted(job),
+                Ok(false) => {}
+                Err(err) => self.rejected(job, err),
             }
         }
+        if let Some(done) = self.admission.finished() {
+            work = Work::Busy;
+            let job = self.admitting_job.take().unwrap_or_default();
+            match done {
+                Ok((pending, result)) => self.admitted(pending, result),
+                Err(panic) => self.rejected(
+                    job,
+                    ErrorResponse::new(ErrorCode::Internal, &format!("admission failed: {panic}")),
+                ),
+            }
+        }
+        if !self.admission.is_busy()
+            && let Some(pending) = self.to_admit.pop_front()
+        {
+            work = Work::Busy;
+            self.admit(pending);
+        }
+        self.stop_if_abandoned();
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
             let job = self.current.take().unwrap_or_default();
             if self.cancelled.remove(&job) {
-                debug!(job, "result of a job that could not be stored dropped");
+                debug!(
+                    job,
+                    "result of a cancelled job, or of one that could not be stored, dropped"
+                );
             } else {
-                self.computed(job, result.and_then(|r| r));
+                self.computed(
+                    job,
+                    result.unwrap_or_else(|e| Err(ShardError::transient(e))),
+                );
             }
         }
         if let Some(h) = &mut self.here {
             work = Work::Busy;
+            if !h.begun() {
+                self.hook.point("enumerate");
+            }
             if h.step(STEP)
                 && let Some(done) = self.here.take()
             {
@@ -306,11 +289,33 @@ impl Handler for GraspEnum {
                     stored: false,
                     started,
                 };
-                self.computed(job, Ok(c));
+                // The loop enumerates only jobs estimated far within the budget, without
+                // the meter: the grasp budget is checked here.
+                let result = if c.grasps.len() as u64 > self.cfg.job_max_grasps {
+                    Err(ShardError {
+                        message: format!(
+                            "{} grasps, over the grasp budget (jobs.max-grasps {})",
+                            c.grasps.len(),
+                            self.cfg.job_max_grasps
+                        ),
+                        for_good: true,
+                    })
+                } else {
+                    Ok(c)
+                };
+                self.computed(job, result);
             }
+        }
+        if let Some(c) = self.ready.take() {
+            // Published after the receive loop, so only once the job is stored.
+            work = Work::Busy;
+            self.hook.point("enumerate");
+            self.current = None;
+            self.computed(c.job, Ok(c));
         }
         if let Some(result) = self.persist.finished() {
             work = Work::Busy;
+            self.persisting = None;
             let (job, r) = result.unwrap_or_else(|e| (0, Err(e)));
             if let Err(e) = r {
                 // `pending-<i>` stays: a restart recomputes and republishes the shard.
@@ -322,6 +327,7 @@ impl Handler for GraspEnum {
         {
             work = Work::Busy;
             let (store, shard) = (self.store.clone(), self.shard);
+            self.persisting = Some(job);
             if let Err(e) = self.persist.start_background("store-shard", move || {
                 (job, persist_shard(&store, job, shard, shards, &grasps))
             }) {
@@ -333,7 +339,10 @@ impl Handler for GraspEnum {
             self.start_next();
         }
         if matches!(work, Work::Idle)
-            && (unwoken(&self.worker) || unwoken(&self.persist) || self.persist_imminent())
+            && (unwoken(&self.worker)
+                || unwoken(&self.persist)
+                || unwoken(&self.admission)
+                || self.persist_imminent())
         {
             // A busy worker that cannot wake the loop, or a graph about to be published:
             // poll again soon, not a period later.
@@ -343,6 +352,12 @@ impl Handler for GraspEnum {
     }
 
     fn on_stop(&mut self, _ctx: &Context<'_>) {
+        // A graceful stop is not a death: the running attempt ends here.
+        if let Some(job) = self.current
+            && let Err(e) = self.store.end_attempt(job, self.shard)
+        {
+            warn!(job, error = %e, "cannot record the end of the attempt");
+        }
         // A graceful stop finishes storing published shards (else they are recomputed).
         let deadline = Instant::now() + std::time::Duration::from_secs(2);
         while Instant::now() < deadline {
@@ -383,44 +398,123 @@ impl GraspEnum {
     }
 
     /// Publishes a computed shard and queues its file, or reports the shard failed.
-    fn computed(&mut self, job: u64, result: Result<Computed, String>) {
-        match result.and_then(|c| self.publish_shard(c)) {
+    /// Either way the attempt ended without a death.
+    fn computed(&mut self, job: u64, result: Result<Computed, ShardError>) {
+        if let Err(e) = self.store.end_attempt(job, self.shard) {
+            warn!(job, error = %e, "cannot record the end of the attempt");
+        }
+        let published = result.and_then(|c| self.publish_shard(c).map_err(ShardError::transient));
+        match published {
             Ok(Some(write)) => self
                 .to_persist
                 .push_back((Instant::now() + self.cfg.persist_after(), write)),
             Ok(None) => {}
-            Err(e) => self.shard_failed(job, &e),
+            Err(e) if e.for_good => self.fail_for_good(job, ErrorCode::Internal, &e.message),
+            Err(e) => self.shard_failed(job, &e.message),
         }
     }
 
     /// Starts the next queued job, if no job runs: a one-thread instance steps a new job
-    /// on the loop ([`Stepper`]), else the worker computes it.
+    /// that is estimated short on the loop ([`Stepper`]), else the worker computes it at
+    /// background priority. Each start is an attempt, counted in the store first.
     fn start_next(&mut self) {
-        if self.worker.is_busy() || self.here.is_some() {
+        if self.worker.is_busy() || self.here.is_some() || self.ready.is_some() {
             return;
         }
         let Some((job, accepted)) = self.queue.pop_front() else {
             return;
         };
+        if let Some(why) = self.abandoned(job) {
+            debug!(job, why, "not starting an abandoned job");
+            let _ = self.store.clear_pending(job, self.shard);
+            return self.start_next();
+        }
+        // An attempt the previous process left running was a death (one attempt of a
+        // shard runs at a time): count it, and fail the job at its limit.
+        match self.store.attempts(job, self.shard) {
+            Ok(a) if a.running => {
+                let a = self.store.reap_attempt(job, self.shard).unwrap_or(a);
+                let name = format!("grasp-enum/{}", self.shard);
+                let why = if std::mem::take(&mut self.out_of_memory) {
+                    Some(format!(
+                        "memory limit: {name} ran out of memory on it (attempt {})",
+                        a.started
+                    ))
+                } else if a.died >= self.cfg.max_attempts {
+                    Some(format!(
+                        "its work killed or hung {name} {} times (jobs.max-attempts {})",
+                        a.died, self.cfg.max_attempts
+                    ))
+                } else {
+                    None
+                };
+                if let Some(why) = why {
+                    self.fail_for_good(job, ErrorCode::Internal, &why);
+                    return self.start_next();
+                }
+                warn!(
+                    job,
+                    died = a.died,
+                    "the last attempt at this job killed this shard; trying again"
+                );
+            }
+            Ok(_) => {}
+            Err(e) => warn!(job, error = %e, "cannot read the job's attempts"),
+        }
+        let attempt = match self.store.begin_attempt(job, self.shard) {
+            Ok(a) => a.started,
+            Err(e) => {
+                // Without the record a death here would go uncounted: still run the job
+                // (the store is failing; the job most likely fails storing anyway).
+                warn!(job, error = %e, "cannot record the attempt");
+                0
+            }
+        };
         self.current = Some(job);
+        let mut ev = self.event(JobPhase::Started, job);
+        ev.count = attempt;
+        self.events.send(ev);
+        info!(job, attempt, "attempt started");
+        let on_loop = Duration::from_millis(self.cfg.on_loop_ms);
         let accepted = match accepted {
-            Some(stored)
+            Some((stored, mut admitted)) if admitted.grasps.is_some() => {
+                let grasps = admitted.grasps.take().unwrap_or_default();
+                self.ready = Some(Computed {
+                    job,
+                    shards: stored.meta.shard_count,
+                    grasps,
+                    stored: false,
+                    started: Instant::now(),
+                });
+                return;
+            }
+            other => other,
+        };
+        let accepted = match accepted {
+            Some((stored, admitted))
                 if self.pool.current_num_threads() == 1
+                    && admitted.estimate.seconds < on_loop.as_secs_f64()
                     && !self
                         .store
                         .shard_path(job, self.shard, stored.meta.shard_count)
                         .is_file() =>
             {
-                self.here = Some(Stepper::new(job, self.shard, stored));
+                let a = *admitted;
+                self.here =
+                    Some(Stepper::new(job, self.shard, stored).with_prepared(a.prep, a.plan));
                 return;
             }
             other => other,
         };
+        self.stop = Arc::new(AtomicBool::new(false));
         let (store, shard, pool) = (self.store.clone(), self.shard, self.pool.clone());
-        if let Err(e) = self.worker.start("enumerate", move || {
-            compute_shard(&store, &pool, job, shard, accepted)
+        let (budget, stop, hook) = (self.cfg.budget(), self.stop.clone(), self.hook.clone());
+        if let Err(e) = self.worker.start_background("enumerate", move || {
+            hook.point("enumerate");
+            compute_shard(&store, &pool, (job, shard), accepted, budget, &stop)
         }) {
             self.current = None;
+            let _ = self.store.end_attempt(job, self.shard);
             self.shard_failed(job, &format!("cannot start the worker: {e}"));
         }
     }
@@ -453,6 +547,7 @@ impl GraspEnum {
         let name = header.part_name.to_string();
         let part = parse_part(&name, bytes, mesh, &LoadOptions::default())
             .map_err(|e| bad(e.to_string()))?;
+        crate::admission::check_faces(&part, self.cfg.job_max_faces).map_err(bad)?;
         let meta = JobMeta {
             name,
             format: fmt.into(),
