@@ -32,9 +32,10 @@ pub fn keep_freed_memory() {
 /// [`take_allocation_failure`] that the previous run died of its memory limit
 /// (`RLIMIT_AS`), not of a crash. Install it in a service's `main.rs`:
 ///
-/// ```ignore
+/// ```no_run
 /// #[global_allocator]
 /// static ALLOC: pingrip_runtime::NotingAlloc = pingrip_runtime::NotingAlloc;
+/// # fn main() {}
 /// ```
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NotingAlloc;
