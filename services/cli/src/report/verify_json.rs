@@ -74,3 +74,39 @@ impl VerifyDoc {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(from: u32, outcome: Outcome, error_mm: f64) -> StepRun {
+        StepRun {
+            from,
+            to: from + 1,
+            planned: [0.0; 3],
+            simulated: [0.0; 3],
+            error_mm,
+            outcome,
+            jam: None,
+        }
+    }
+
+    #[test]
+    fn counts_add_up_failures_go_worst_first_and_jams_do_not_set_the_max_error() {
+        let runs = [
+            run(0, Outcome::Reached, 0.01),
+            run(1, Outcome::OtherPose, 0.5),
+            run(2, Outcome::Jammed, 9.0),
+            run(3, Outcome::OtherPose, 2.0),
+            run(4, Outcome::Reached, 0.02),
+        ];
+        let d = VerifyDoc::new(&runs);
+        assert_eq!((d.sampled, d.reached, d.other_pose, d.jammed), (5, 2, 2, 1));
+        assert_eq!(d.max_error_mm, 2.0);
+        let order: Vec<(u32, &str)> = d.failures.iter().map(|f| (f.from, f.outcome)).collect();
+        assert_eq!(order, [(2, "jammed"), (3, "other_pose"), (1, "other_pose")]);
+        let json = serde_json::to_value(&d).unwrap();
+        assert_eq!(json["schema"], "pingrip/verify@1");
+        assert_eq!(json["failures"][0]["to"], 3);
+    }
+}

@@ -6,4 +6,5 @@ mod common;
 
 mod device;
 mod edges;
+mod motion_twin;
 mod settle_twin;
