@@ -1,5 +1,8 @@
-//! The simulated gripper: pin extensions, jaw separation, part pose, and the
-//! actuation time of a step (the same model as `pingrip_planner::plan::step_seconds`).
+//! The gripper's state as the journal and the published state record it: pin
+//! extensions, jaw separation, part pose. The service fills it from the device
+//! (`crate::device::record`) after every step; `step_seconds` and `apply` are the
+//! planner's timing model and the plan's own outcome, kept for callers that want the
+//! planned state without a simulation.
 use std::collections::BTreeMap;
 
 use pingrip_planner::Gripper;
