@@ -344,8 +344,12 @@ pub fn sigkill(pid: u32) {
 pub struct Reference {
     /// The gripper planned with.
     pub gripper: Gripper,
-    /// Every grasp, feasible or not, as wire records.
+    /// The feasible grasps, as they travel on the wire.
     pub grasps: Vec<Grasp>,
+    /// Every grasp found, feasible or not.
+    pub found: u64,
+    /// The infeasible grasps by reason (the order of `ShardDone`'s counts).
+    pub infeasible: [u64; 3],
     /// The graph of the feasible grasps.
     pub graph: ManipulationGraph,
 }
@@ -361,12 +365,26 @@ pub fn reference(name: &str, bytes: &[u8], gripper: &Gripper) -> Reference {
         ..EnumerateOptions::default()
     };
     let set = enumerate(&prep, gripper, &opts);
-    let grasps = set.grasps.clone();
+    let grasps: Vec<Grasp> = set
+        .grasps
+        .iter()
+        .filter(|g| g.feasible())
+        .copied()
+        .collect();
+    let mut infeasible = [0u64; 3];
+    for g in &set.grasps {
+        if let Some(i) = pingrip_wire::pipeline::infeasible_slot(&g.feasibility.reason) {
+            infeasible[i] += 1;
+        }
+    }
+    let found = set.grasps.len() as u64;
     let graph = pingrip_planner::build_graph(&prep, set, gripper, Budget::UNLIMITED)
         .expect("build the graph");
     Reference {
         gripper: gripper.clone(),
         grasps,
+        found,
+        infeasible,
         graph,
     }
 }
@@ -425,7 +443,12 @@ impl Reference {
         );
         assert!(
             r.grasps == self.grasps,
-            "grasp records differ from the in-process planner"
+            "grasp records differ from the in-process planner's feasible grasps"
+        );
+        assert_eq!(
+            (r.grasps_found, r.infeasible),
+            (self.found, self.infeasible),
+            "the shards' summary: every grasp found, the infeasible ones by reason"
         );
         let (o, t) = self.graph.edges.as_parts();
         assert_eq!(r.offsets, o, "CSR offsets");

@@ -8,7 +8,8 @@
 //! face of its triples, dealt out to the shards by estimated cost:
 //! `pingrip_planner::WorkPlan::shard`; on a worker: started as soon as the
 //! job is validated, overlapping the store writes; on the loop: once stored), publishes
-//! them as zero-copy `[Grasp]` batches on `pingrip/grasps` (header: job,
+//! the feasible ones as zero-copy `[Grasp]` batches on `pingrip/grasps` (the
+//! `ShardDone` event counts every grasp and the infeasible ones by reason; header: job,
 //! shard, seq/total, `LAST` on the last batch; a shard without grasps sends one empty
 //! batch),
 //! and then writes the shard file on a second thread: once the job's graph is
@@ -75,7 +76,7 @@ pub struct GraspEnumConfig {
     /// Store and test hook.
     #[command(flatten)]
     pub common: CommonArgs,
-    /// Grasps per published batch, 296 bytes each (fewer, larger batches wake the
+    /// Grasps per published batch, 320 bytes each (fewer, larger batches wake the
     /// receivers less; each batch is one shared-memory sample).
     #[arg(long, env = "PINGRIP_BATCH_SIZE", default_value_t = BATCH_SIZE)]
     pub batch_size: usize,

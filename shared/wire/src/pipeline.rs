@@ -21,6 +21,20 @@ pub const GRASPS: &str = "pingrip/grasps";
 /// Progress and errors of jobs (accepted, shard done, building, ready, failed).
 pub const JOB_EVENTS: &str = "pingrip/job-events";
 
+/// The order of [`JobEvent::infeasible`]: the [`Reason`] codes of an infeasible grasp.
+pub const INFEASIBLE_REASONS: [&str; 3] =
+    ["jaw-out-of-range", "part-reaches-pins", "pin-hits-part"];
+
+/// The slot of `reason` in [`JobEvent::infeasible`] (`None` for a feasible grasp).
+pub fn infeasible_slot(reason: &Reason) -> Option<usize> {
+    match reason {
+        Reason::Feasible => None,
+        Reason::JawOutOfRange { .. } => Some(0),
+        Reason::PartReachesPins { .. } => Some(1),
+        Reason::PinHitsPart { .. } => Some(2),
+    }
+}
+
 /// Raw [`WireHeader::kind`] of a [`JobEvent`] (outside the catalogue's
 /// [`MessageKind`](crate::MessageKind) range).
 pub const JOB_EVENT_KIND: u32 = 100;
@@ -75,10 +89,16 @@ pub struct JobEvent {
     pub wire: WireHeader,
     /// Raw [`JobPhase`].
     pub phase: u32,
-    /// Phase-dependent count (grasps, shards, nodes).
+    /// Phase-dependent count (feasible grasps published, shards, nodes).
     pub count: u32,
     /// Phase-dependent total (shards, edges).
     pub total: u32,
+    /// `ShardDone`: every grasp the shard found, feasible or not (only the feasible
+    /// ones travel as batches).
+    pub found: u32,
+    /// `ShardDone`: the infeasible grasps by reason, in the order of
+    /// [`INFEASIBLE_REASONS`].
+    pub infeasible: [u32; 3],
     /// Zero.
     pub reserved: u32,
     /// Microseconds the reporting service spent on this job so far.
@@ -129,7 +149,28 @@ mod tests {
 
     #[test]
     fn layouts_are_pinned() {
-        assert_eq!(core::mem::size_of::<JobEvent>(), 208);
+        assert_eq!(core::mem::size_of::<JobEvent>(), 224);
+    }
+
+    #[test]
+    fn every_infeasible_reason_has_its_slot() {
+        let reasons = [
+            Reason::JawOutOfRange {
+                jaw_mm: 1.0,
+                min_mm: 2.0,
+                max_mm: 3.0,
+            },
+            Reason::PartReachesPins {
+                top_mm: 1.0,
+                tips_mm: 0.5,
+            },
+            Reason::PinHitsPart { pin: 1 },
+        ];
+        for (i, r) in reasons.iter().enumerate() {
+            assert_eq!(infeasible_slot(r), Some(i));
+            assert_eq!(INFEASIBLE_REASONS[i], r.code());
+        }
+        assert_eq!(infeasible_slot(&Reason::Feasible), None);
     }
 
     #[test]

@@ -8,7 +8,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 5);
+    assert_eq!(SCHEMA_VERSION, 6);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -63,7 +63,7 @@ fn schema_is_pinned() {
         ("JobHeader", 160, 8),
         ("GripperParams", 64, 8),
         ("Grasp", 320, 8),
-        ("JobEvent", 208, 8),
+        ("JobEvent", 224, 8),
         ("GraphNode", 16, 4),
         ("PlanRequest", 24, 8),
         ("PlanStep", 144, 8),

@@ -23,8 +23,10 @@ fn pipeline_matches_the_in_process_planner() {
         let bytes = part_bytes(name);
         let want = reference(name, &bytes, &g);
         eprintln!(
-            "{name}: {} grasps, {} nodes in-process",
+            "{name}: {} grasps ({} feasible, infeasible by reason {:?}), {} nodes in-process",
+            want.found,
             want.grasps.len(),
+            want.infeasible,
             want.graph.num_nodes()
         );
         let got = run_job(&mut client, name, &bytes, &g);

@@ -10,6 +10,7 @@ use pingrip_client::{Client, ConnectOptions, DemoOptions, JobSpec, exe_dir};
 use pingrip_deployment::DeployConfig;
 use pingrip_runtime::{StatusError, query_status, write_status_table};
 use pingrip_wire::PartFormat;
+use pingrip_wire::pipeline::INFEASIBLE_REASONS;
 
 use crate::cli::{DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
 
@@ -123,12 +124,22 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         .context("waiting for the job's graph")?;
     writeln!(
         out,
-        "job {job}: {} grasps, graph of {} nodes and {} edges ({:.1} ms)",
+        "job {job}: {} grasps, {} feasible; graph of {} nodes and {} edges ({:.1} ms)",
+        result.grasps_found,
         result.grasp_count,
         result.nodes.len(),
         result.targets.len(),
         t.elapsed().as_secs_f64() * 1e3
     )?;
+    let why: Vec<String> = INFEASIBLE_REASONS
+        .iter()
+        .zip(result.infeasible)
+        .filter(|(_, n)| *n > 0)
+        .map(|(r, n)| format!("{r} {n}"))
+        .collect();
+    if !why.is_empty() {
+        writeln!(out, "  not feasible: {}", why.join(", "))?;
+    }
     writeln!(
         out,
         "next: pingrip execute --job {job} --from NODE --to NODE"

@@ -16,7 +16,7 @@ use pingrip_runtime::{
     iox_err, unwoken,
 };
 use pingrip_store::{JobMeta, JobStore, StoreError, StoredJob};
-use pingrip_wire::pipeline::{Grasp, JobEvent, JobPhase};
+use pingrip_wire::pipeline::{Grasp, JobEvent, JobPhase, infeasible_slot};
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader, flags,
@@ -587,11 +587,21 @@ impl GraspEnum {
             started,
         } = c;
         let t = Instant::now();
+        // Only the feasible grasps travel (graph-build builds on them alone); the others
+        // are counted by reason in the shard's `ShardDone` event, and the shard file keeps
+        // them all.
+        let mut infeasible = [0u32; 3];
+        for g in &grasps {
+            if let Some(i) = infeasible_slot(&g.feasibility.reason) {
+                infeasible[i] += 1;
+            }
+        }
+        let feasible: Vec<Grasp> = grasps.iter().filter(|g| g.feasible()).copied().collect();
         let batch = self.cfg.batch_size.max(1);
-        let total = grasps.len().div_ceil(batch).max(1) as u32;
+        let total = feasible.len().div_ceil(batch).max(1) as u32;
         for seq in 0..total {
             let lo = seq as usize * batch;
-            let chunk = &grasps[lo.min(grasps.len())..(lo + batch).min(grasps.len())];
+            let chunk = &feasible[lo.min(feasible.len())..(lo + batch).min(feasible.len())];
             let mut sample = self
                 .batches
                 .loan_slice_uninit(chunk.len())
@@ -617,13 +627,16 @@ impl GraspEnum {
         }
         let mut ev = JobEvent::new(JobPhase::ShardDone, job);
         ev.wire = ev.wire.with_shard(self.shard, shards);
-        ev.count = grasps.len() as u32;
+        ev.count = feasible.len() as u32;
         ev.total = shards;
+        ev.found = grasps.len() as u32;
+        ev.infeasible = infeasible;
         ev.elapsed_us = started.elapsed().as_micros() as u64;
         self.events.send(ev);
         info!(
             job,
             grasps = grasps.len(),
+            feasible = feasible.len(),
             batches = total,
             ms = started.elapsed().as_millis() as u64,
             publish_us = t.elapsed().as_micros() as u64,

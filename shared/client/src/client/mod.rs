@@ -51,13 +51,19 @@ pub struct Progress {
 pub struct JobResult {
     /// The job id (= graph id).
     pub job: u64,
-    /// Every grasp the shards published, in the unsharded order.
+    /// Every grasp the shards published (the feasible ones), in the unsharded order.
     pub grasps: Vec<Grasp>,
     /// Whether every batch of every shard arrived (else `grasps` is partial; always
     /// false for a client connected without [`ConnectOptions::grasps`]).
     pub grasps_complete: bool,
-    /// Number of grasps the shards reported (their `ShardDone` events), received or not.
+    /// Number of feasible grasps the shards reported (their `ShardDone` events),
+    /// received or not.
     pub grasp_count: u64,
+    /// Every grasp the shards found, feasible or not.
+    pub grasps_found: u64,
+    /// The infeasible ones by reason, in the order of
+    /// [`INFEASIBLE_REASONS`](pingrip_wire::pipeline::INFEASIBLE_REASONS).
+    pub infeasible: [u64; 3],
     /// CSR offsets (`nodes + 1`), read in shared memory (see [`Received`]).
     pub offsets: Received<u32>,
     /// CSR targets, read in shared memory.
@@ -558,7 +564,13 @@ fn assemble(job: u64, c: Collected) -> JobResult {
     let mut done = BTreeMap::new();
     for e in &c.events {
         if matches!(e.check(), Ok(JobPhase::ShardDone)) {
-            done.insert(e.wire.shard, u64::from(e.count));
+            done.insert(e.wire.shard, (e.count, e.found, e.infeasible));
+        }
+    }
+    let mut infeasible = [0u64; 3];
+    for (_, _, by) in done.values() {
+        for (sum, n) in infeasible.iter_mut().zip(by) {
+            *sum += u64::from(*n);
         }
     }
     let mut grasps: Vec<Grasp> = c.batches.into_values().flatten().collect();
@@ -567,7 +579,9 @@ fn assemble(job: u64, c: Collected) -> JobResult {
         job,
         grasps,
         grasps_complete: complete,
-        grasp_count: done.values().sum(),
+        grasp_count: done.values().map(|d| u64::from(d.0)).sum(),
+        grasps_found: done.values().map(|d| u64::from(d.1)).sum(),
+        infeasible,
         offsets: c.offsets.unwrap_or_default(),
         targets: c.targets.unwrap_or_default(),
         nodes: c.nodes.unwrap_or_default(),
