@@ -2,19 +2,77 @@
 //! built from the job store (the part and its graph artifact), and the checks of a plan
 //! against the graph it came from.
 
-use pingrip_gripper::GripperDevice;
 use pingrip_gripper::sim::{SimulatedGripper, Timing, timing::DEFAULT_SETTLE_S};
+use pingrip_gripper::verify::VerifyError;
 use pingrip_gripper::verify::device_at_node;
+use pingrip_gripper::{DeviceError, GripperDevice};
 use pingrip_planner::Gripper;
 use pingrip_planner::ManipulationGraph;
 use pingrip_planner::node_pose;
 use pingrip_planner::{PlanStep, node_placement, plan_from_path};
-use pingrip_store::JobStore;
+use pingrip_store::{JobStore, StoreError};
+use pingrip_wire::ErrorCode;
 
 use crate::sim::SimGripper;
 
 /// Largest difference (mm) between a step's jaw separations and the graph's.
 const JAW_MATCH_MM: f64 = 1e-6;
+
+/// Why a plan cannot run: the job or its graph is not in the store, a step is not the
+/// graph's, or the simulated gripper cannot be set up or read.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// The stored job cannot be read.
+    #[error("job {job}: cannot read it from the store: {error}")]
+    Job {
+        /// The job.
+        job: u64,
+        /// What the store said.
+        error: StoreError,
+    },
+    /// The job has no readable graph artifact.
+    #[error("job {job}: no graph to check the plan against: {error}")]
+    Graph {
+        /// The job.
+        job: u64,
+        /// What the store said.
+        error: StoreError,
+    },
+    /// A step does not match the job's graph.
+    #[error("step {step}: {what}")]
+    Step {
+        /// The step (0-based).
+        step: usize,
+        /// What does not match.
+        what: String,
+    },
+    /// The simulated gripper could not be placed at a node.
+    #[error("node {node}: {error}")]
+    Place {
+        /// The node.
+        node: u32,
+        /// Why not.
+        error: VerifyError,
+    },
+    /// The device could not be read.
+    #[error("reading the gripper: {0}")]
+    Device(#[from] DeviceError),
+}
+
+impl PlanError {
+    /// The code of the error reply a client gets.
+    pub fn code(&self) -> ErrorCode {
+        match self {
+            PlanError::Job { .. } | PlanError::Graph { .. } => ErrorCode::NotFound,
+            PlanError::Step { .. } => ErrorCode::BadRequest,
+            PlanError::Place { .. } | PlanError::Device(_) => ErrorCode::Internal,
+        }
+    }
+}
+
+fn step_error(step: usize, what: String) -> PlanError {
+    PlanError::Step { step, what }
+}
 
 /// The job's graph and gripper, loaded from the store.
 #[derive(Debug)]
@@ -28,13 +86,13 @@ pub struct JobGraph {
 }
 
 /// Loads job `job`'s part and graph from the store.
-pub fn load(store: &JobStore, job: u64) -> Result<JobGraph, String> {
+pub fn load(store: &JobStore, job: u64) -> Result<JobGraph, PlanError> {
     let stored = store
         .read_job(job)
-        .map_err(|e| format!("job {job}: cannot read it from the store: {e}"))?;
+        .map_err(|error| PlanError::Job { job, error })?;
     let (_, graph) = store
         .load_graph(&stored)
-        .map_err(|e| format!("job {job}: no graph to check the plan against: {e}"))?;
+        .map_err(|error| PlanError::Graph { job, error })?;
     Ok(JobGraph {
         part: stored.part,
         gripper: stored.meta.gripper,
@@ -46,7 +104,7 @@ pub fn load(store: &JobStore, job: u64) -> Result<JobGraph, String> {
 /// its pins, jaw separations and pose; the first step's source a node with an edge to
 /// it whose pins stand where the step retracts (the lowest such node when several do),
 /// every later step's source the target before it.
-pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), String> {
+pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), PlanError> {
     let n = g.graph.nodes.nodes.len() as u32;
     let pitch = g.gripper.pitch;
     let close = |a: f64, b: f64| (a - b).abs() <= JAW_MATCH_MM;
@@ -63,7 +121,9 @@ pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), String>
                     && close(y * pitch, s.pose_after[1])
                     && close(th, s.pose_after[2])
             })
-            .ok_or_else(|| format!("step {i}: no node of the graph has its pins, jaw and pose"))?;
+            .ok_or_else(|| {
+                step_error(i, "no node of the graph has its pins, jaw and pose".into())
+            })?;
         let mut retract: Vec<[i32; 2]> = s.retract.clone();
         retract.sort_unstable();
         let holds = |f: u32| {
@@ -75,13 +135,19 @@ pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), String>
         let from = match prev {
             Some(f) if holds(f) => f,
             Some(f) => {
-                return Err(format!(
-                    "step {i}: no edge from node {f}, where step {} ended, with these pins",
-                    i - 1
+                return Err(step_error(
+                    i,
+                    format!(
+                        "no edge from node {f}, where step {} ended, with these pins",
+                        i - 1
+                    ),
                 ));
             }
             None => (0..n).find(|&f| holds(f)).ok_or_else(|| {
-                format!("step {i}: no node with the retracted pins has an edge to node {to}")
+                step_error(
+                    i,
+                    format!("no node with the retracted pins has an edge to node {to}"),
+                )
             })?,
         };
         s.from = from;
@@ -93,27 +159,33 @@ pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), String>
 
 /// Checks that every step is an edge of the graph with the graph's pins and jaw
 /// separations, and that the steps chain.
-pub fn check_against_graph(g: &JobGraph, steps: &[PlanStep]) -> Result<(), String> {
+pub fn check_against_graph(g: &JobGraph, steps: &[PlanStep]) -> Result<(), PlanError> {
     let n = g.graph.nodes.nodes.len() as u32;
     for (i, s) in steps.iter().enumerate() {
         if s.from >= n || s.to >= n {
-            return Err(format!(
-                "step {i}: node {} or {} is not in the graph ({n} nodes)",
-                s.from, s.to
+            return Err(step_error(
+                i,
+                format!(
+                    "node {} or {} is not in the graph ({n} nodes)",
+                    s.from, s.to
+                ),
             ));
         }
         if i > 0 && steps[i - 1].to != s.from {
-            return Err(format!(
-                "step {i}: starts at node {} but step {} ended at node {}",
-                s.from,
-                i - 1,
-                steps[i - 1].to
+            return Err(step_error(
+                i,
+                format!(
+                    "starts at node {} but step {} ended at node {}",
+                    s.from,
+                    i - 1,
+                    steps[i - 1].to
+                ),
             ));
         }
         if !g.graph.edges.has_edge(s.from, s.to) {
-            return Err(format!(
-                "step {i}: {} -> {} is not an edge of the graph",
-                s.from, s.to
+            return Err(step_error(
+                i,
+                format!("{} -> {} is not an edge of the graph", s.from, s.to),
             ));
         }
         let planned = &plan_from_path(&g.graph, &g.gripper, vec![s.from, s.to]).steps[0];
@@ -121,9 +193,12 @@ pub fn check_against_graph(g: &JobGraph, steps: &[PlanStep]) -> Result<(), Strin
             .abs()
             .max((s.close_to - planned.close_to).abs());
         if s.set != planned.set || s.retract != planned.retract || jaws > JAW_MATCH_MM {
-            return Err(format!(
-                "step {i}: its pins or jaw separations differ from the graph's edge {} -> {}",
-                s.from, s.to
+            return Err(step_error(
+                i,
+                format!(
+                    "its pins or jaw separations differ from the graph's edge {} -> {}",
+                    s.from, s.to
+                ),
             ));
         }
     }
@@ -138,7 +213,7 @@ pub fn device_for(
     steps: &[PlanStep],
     done: usize,
     journaled: &SimGripper,
-) -> Result<SimulatedGripper, String> {
+) -> Result<SimulatedGripper, PlanError> {
     let node = if done == 0 {
         steps[0].from
     } else {
@@ -146,7 +221,7 @@ pub fn device_for(
     };
     let timing = Timing::of(&g.gripper, DEFAULT_SETTLE_S);
     let mut dev = device_at_node(&g.part, &g.graph, &g.gripper, node, timing)
-        .map_err(|e| format!("node {node}: {e}"))?;
+        .map_err(|error| PlanError::Place { node, error })?;
     if done > 0 {
         dev.set_pose(journaled.pose);
     }
@@ -154,8 +229,8 @@ pub fn device_for(
 }
 
 /// The journal's record of the device's state.
-pub fn record(dev: &mut SimulatedGripper, step_mm: f64) -> Result<SimGripper, String> {
-    let state = dev.state().map_err(|e| e.to_string())?;
+pub fn record(dev: &mut SimulatedGripper, step_mm: f64) -> Result<SimGripper, PlanError> {
+    let state = dev.state()?;
     let k = state.grid as usize;
     let pins = state
         .pins_mm
@@ -246,10 +321,12 @@ mod tests {
         let mut steps = plan_from_path(&g.graph, &g.gripper, nodes).steps;
         steps[1].close_to -= 0.5;
         let e = resolve_nodes(&g, &mut steps.clone()).unwrap_err();
-        assert!(e.starts_with("step 1: no node"), "{e}");
+        assert!(matches!(e, PlanError::Step { step: 1, .. }), "{e}");
+        assert!(e.to_string().starts_with("step 1: no node"), "{e}");
+        assert_eq!(e.code(), ErrorCode::BadRequest);
         steps[1].close_to += 0.5;
         steps[1].set[0].h = (steps[1].set[0].h + 1) % g.gripper.height_levels as i32;
         let e = check_against_graph(&g, &steps).unwrap_err();
-        assert!(e.contains("step 1"), "{e}");
+        assert!(matches!(e, PlanError::Step { step: 1, .. }), "{e}");
     }
 }

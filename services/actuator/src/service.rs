@@ -192,14 +192,14 @@ impl Actuator {
         // The plan must come from the job's graph: every step one of its edges.
         let job = match device::load(&self.store, h.job_id) {
             Ok(j) => j,
-            Err(msg) => return Err((active, ErrorCode::NotFound, msg)),
+            Err(e) => return Err((active, e.code(), e.to_string())),
         };
         let mut plan = plan;
-        if let Err(msg) = device::resolve_nodes(&job, &mut plan.steps)
+        if let Err(e) = device::resolve_nodes(&job, &mut plan.steps)
             .and_then(|()| device::check_against_graph(&job, &plan.steps))
         {
-            let msg = format!("plan does not match the job's graph: {msg}");
-            return Err((active, ErrorCode::BadRequest, msg));
+            let msg = format!("plan does not match the job's graph: {e}");
+            return Err((active, e.code(), msg));
         }
         let hash = plan_hash(&wire);
         let n = plan.steps.len() as u32;
@@ -245,7 +245,7 @@ impl Actuator {
             &progress.gripper,
         ) {
             Ok(d) => d,
-            Err(msg) => return Err((active, ErrorCode::Internal, msg)),
+            Err(e) => return Err((active, e.code(), e.to_string())),
         };
         info!(job = h.job_id, steps = n, "executing a plan");
         Ok(Some(Execution {
