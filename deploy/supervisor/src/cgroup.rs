@@ -30,25 +30,50 @@ pub fn unified_path(proc_self_cgroup: &str) -> Option<String> {
     unified
 }
 
-fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+/// Why the per-child memory cgroups cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum CgroupError {
+    /// This process is not in a cgroup v2 (unified) hierarchy.
+    #[error("not a cgroup v2 (unified) hierarchy")]
+    NotUnified,
+    /// The delegated cgroup has no memory controller.
+    #[error("no memory controller in {}", .0.display())]
+    NoMemoryController(PathBuf),
+    /// A cgroup file or directory could not be read or written.
+    #[error("{}: {error}", path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// What the system said.
+        error: std::io::Error,
+    },
+}
+
+fn io_at(path: &Path) -> impl FnOnce(std::io::Error) -> CgroupError + '_ {
+    move |error| CgroupError::Io {
+        path: path.to_path_buf(),
+        error,
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<(), CgroupError> {
+    std::fs::write(path, text).map_err(io_at(path))
 }
 
 impl Cgroups {
     /// Sets up the per-child cgroups under `mount` (`/sys/fs/cgroup`) for this process,
     /// whose `/proc/self/cgroup` is `proc_self_cgroup`; the reason when they are not
     /// available.
-    pub fn setup(mount: &Path, proc_self_cgroup: &str) -> Result<Self, String> {
-        let own = unified_path(proc_self_cgroup)
-            .ok_or("not a cgroup v2 (unified) hierarchy".to_string())?;
+    pub fn setup(mount: &Path, proc_self_cgroup: &str) -> Result<Self, CgroupError> {
+        let own = unified_path(proc_self_cgroup).ok_or(CgroupError::NotUnified)?;
         let base = mount.join(own.trim_start_matches('/'));
-        let controllers = std::fs::read_to_string(base.join("cgroup.controllers"))
-            .map_err(|e| format!("{}: {e}", base.join("cgroup.controllers").display()))?;
+        let file = base.join("cgroup.controllers");
+        let controllers = std::fs::read_to_string(&file).map_err(io_at(&file))?;
         if !controllers.split_whitespace().any(|c| c == "memory") {
-            return Err(format!("no memory controller in {}", base.display()));
+            return Err(CgroupError::NoMemoryController(base));
         }
         let leaf = base.join("supervisor");
-        std::fs::create_dir_all(&leaf).map_err(|e| format!("{}: {e}", leaf.display()))?;
+        std::fs::create_dir_all(&leaf).map_err(io_at(&leaf))?;
         write(&leaf.join("cgroup.procs"), &std::process::id().to_string())?;
         write(&base.join("cgroup.subtree_control"), "+memory")?;
         Ok(Self { base })
@@ -56,9 +81,9 @@ impl Cgroups {
 
     /// The cgroup of child `label` (`name-instance`) with `memory.max` = `bytes`:
     /// created if needed; returns its `cgroup.procs`, for the child to move itself in.
-    pub fn child(&self, label: &str, bytes: u64) -> Result<PathBuf, String> {
+    pub fn child(&self, label: &str, bytes: u64) -> Result<PathBuf, CgroupError> {
         let dir = self.base.join(label);
-        std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir).map_err(io_at(&dir))?;
         write(&dir.join("memory.max"), &bytes.to_string())?;
         if dir.join("memory.swap.max").exists() {
             write(&dir.join("memory.swap.max"), "0")?;
@@ -100,10 +125,11 @@ mod tests {
         std::fs::create_dir_all(&base).unwrap();
         let own = "0::/system.slice/pingrip.service\n";
         let e = Cgroups::setup(&root, own).expect_err("no controllers file");
-        assert!(e.contains("cgroup.controllers"), "{e}");
+        assert!(matches!(e, CgroupError::Io { .. }), "{e}");
+        assert!(e.to_string().contains("cgroup.controllers"), "{e}");
         std::fs::write(base.join("cgroup.controllers"), "cpu io pids\n").unwrap();
         let e = Cgroups::setup(&root, own).expect_err("no memory controller");
-        assert!(e.contains("no memory controller"), "{e}");
+        assert!(matches!(e, CgroupError::NoMemoryController(_)), "{e}");
         std::fs::write(base.join("cgroup.controllers"), "cpu io memory pids\n").unwrap();
         let cg = Cgroups::setup(&root, own).expect("set up");
         let read = |p: &Path| std::fs::read_to_string(p).unwrap();

@@ -9,7 +9,7 @@ use pingrip_runtime::{IceoryxSettings, ServiceConfig, env, signal_group};
 use pingrip_wire::{ChildState, ChildStatus, ExitKind};
 use tracing::{info, warn};
 
-use crate::cgroup::Cgroups;
+use crate::cgroup::{CgroupError, Cgroups};
 use crate::restart::RestartTracker;
 
 /// A supervised child instance.
@@ -156,7 +156,7 @@ impl Child {
                 std::fs::OpenOptions::new()
                     .write(true)
                     .open(&p)
-                    .map_err(|e| format!("{}: {e}", p.display()))
+                    .map_err(|error| CgroupError::Io { path: p, error })
             }) {
                 Ok(f) => {
                     self.oom_kills_at_spawn = Some(cg.oom_kills(&self.cgroup_name()));

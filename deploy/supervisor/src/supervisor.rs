@@ -236,7 +236,7 @@ fn memory_cgroups(cell: &DeployConfig) -> Option<Cgroups> {
         Ok(cg) => Some(cg),
         Err(why) => {
             warn!(
-                why,
+                why = %why,
                 "per-child memory cgroups unavailable; the limits are RLIMIT_AS"
             );
             None

@@ -4,9 +4,9 @@ use std::time::{Duration, Instant};
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
-use pingrip_gripper::execute_step;
 use pingrip_gripper::sim::SimulatedGripper;
 use pingrip_gripper::verify::on_branch;
+use pingrip_gripper::{ExecuteError, execute_step};
 use pingrip_planner::Gripper;
 use pingrip_planner::{Plan, PlanStep as Step};
 use pingrip_runtime::{Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, catalog, iox_err};
@@ -39,7 +39,7 @@ struct Execution {
     /// The simulated gripper holding the part.
     device: SimulatedGripper,
     /// How the current step ended on the device, reported when its time is up.
-    outcome: Option<Result<(), String>>,
+    outcome: Option<Result<(), ExecuteError>>,
 }
 
 /// The actuator service (see the crate docs).
@@ -274,7 +274,7 @@ impl Actuator {
             let seconds = exec.device.clock() - before;
             let aligned = on_branch(exec.device.pose(), step.pose_after[2]);
             exec.device.set_pose(aligned);
-            exec.outcome = Some(result.map_err(|e| e.to_string()));
+            exec.outcome = Some(result);
             exec.left = Some(
                 Duration::try_from_secs_f64(seconds * self.time_scale)
                     .unwrap_or(Duration::from_secs(3600)),

@@ -36,15 +36,41 @@ pub struct Admitted {
     pub took: Duration,
 }
 
+/// Why a job's share is refused before it starts.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Refusal {
+    /// More convex faces than `jobs.max-faces`.
+    #[error("over the job budget: {faces} convex faces, over {max} (jobs.max-faces)")]
+    Faces {
+        /// The part's convex faces.
+        faces: u64,
+        /// `jobs.max-faces`.
+        max: u64,
+    },
+    /// The estimate is over a limit of the budget.
+    #[error("over the job budget: {over} (estimate {grasps} grasps, {seconds:.1} s, {mib} MiB)")]
+    Estimate {
+        /// The limit exceeded, in words ([`Estimate::exceeds`]).
+        over: String,
+        /// Estimated grasps.
+        grasps: u64,
+        /// Estimated seconds.
+        seconds: f64,
+        /// Estimated memory (MiB).
+        mib: u64,
+    },
+}
+
 /// The bound checked before any estimate: the part's convex faces (the pin faces of
 /// each bottom and their triples grow with them; preparing a part of thousands of
 /// faces alone takes seconds).
-pub fn check_faces(part: &Part, max_faces: u64) -> Result<(), String> {
+pub fn check_faces(part: &Part, max_faces: u64) -> Result<(), Refusal> {
     let faces = part.faces.len() as u64;
     if faces > max_faces {
-        return Err(format!(
-            "over the job budget: {faces} convex faces, over {max_faces} (jobs.max-faces)"
-        ));
+        return Err(Refusal::Faces {
+            faces,
+            max: max_faces,
+        });
     }
     Ok(())
 }
@@ -131,7 +157,7 @@ pub fn admit(
     budget: &Budget,
     sample: Duration,
     threads: usize,
-) -> Result<Admitted, String> {
+) -> Result<Admitted, Refusal> {
     let t = Instant::now();
     let prep = PreparedPart::new(part, gripper);
     let plan = WorkPlan::new(&prep, gripper.grid);
@@ -139,12 +165,12 @@ pub fn admit(
     let left = sample.saturating_sub(t.elapsed());
     let (est, grasps) = estimate_within(&prep, gripper, &plan, &opts, threads, left);
     if let Some(over) = est.exceeds(budget) {
-        return Err(format!(
-            "over the job budget: {over} (estimate {} grasps, {:.1} s, {} MiB)",
-            est.grasps,
-            est.seconds,
-            est.bytes >> 20
-        ));
+        return Err(Refusal::Estimate {
+            over,
+            grasps: est.grasps,
+            seconds: est.seconds,
+            mib: est.bytes >> 20,
+        });
     }
     Ok(Admitted {
         prep,
@@ -173,8 +199,16 @@ mod tests {
         let n = p.faces.len() as u64;
         assert_eq!(check_faces(&p, n), Ok(()));
         let e = check_faces(&p, n - 1).expect_err("refused");
+        assert_eq!(
+            e,
+            Refusal::Faces {
+                faces: n,
+                max: n - 1
+            }
+        );
         assert!(
-            e.contains(&format!("{n} convex faces, over {}", n - 1)),
+            e.to_string()
+                .contains(&format!("{n} convex faces, over {}", n - 1)),
             "{e}"
         );
     }
@@ -211,6 +245,8 @@ mod tests {
             ..Budget::DEFAULT
         };
         let e = admit(&p, &g, (0, 1), &tight, sample, 1).expect_err("refused");
+        assert!(matches!(e, Refusal::Estimate { .. }), "{e}");
+        let e = e.to_string();
         assert!(e.contains("over the job budget"), "{e}");
         assert!(e.contains("grasps, over"), "{e}");
         assert!(e.len() <= 120, "fits a wire message: {e}");

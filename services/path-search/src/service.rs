@@ -81,7 +81,7 @@ impl Handler for PathSearch {
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
             let id = self.loading.take().unwrap_or_default();
-            let result = result.unwrap_or_else(|e| Err((ErrorCode::Internal, e)));
+            let result = result.unwrap_or_else(|e| Err((ErrorCode::Internal, e.to_string())));
             match result {
                 Ok(loaded) => {
                     info!(job = id, nodes = loaded.graph.num_nodes(), "graph loaded");

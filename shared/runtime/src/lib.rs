@@ -92,7 +92,7 @@ pub use spin::{drain, spin_then_wait, wait_any};
 pub use status_query::{StatusError, is_remote_error, query_status};
 pub use status_table::write_status_table;
 pub use wake::Waker;
-pub use worker::{Worker, unwoken};
+pub use worker::{Worker, WorkerPanic, unwoken};
 
 /// The iceoryx2 service type used by all pingrip processes.
 pub type Ipc = iceoryx2::service::ipc::Service;

@@ -10,7 +10,12 @@ use std::thread::JoinHandle;
 
 use crate::Waker;
 
-type Slot<T> = Arc<Mutex<Option<Result<T, String>>>>;
+type Slot<T> = Arc<Mutex<Option<Result<T, WorkerPanic>>>>;
+
+/// A computation that panicked, with the panic's message.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("the worker thread panicked: {0}")]
+pub struct WorkerPanic(pub String);
 
 /// A background computation returning `T`.
 #[derive(Debug)]
@@ -36,11 +41,13 @@ pub fn unwoken<T: Send + 'static>(w: &Worker<T>) -> bool {
     w.is_busy() && !w.wakes_loop()
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<String>()
-        .cloned()
-        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-        .unwrap_or_else(|| "the worker panicked".into())
+fn panic_message(p: &(dyn std::any::Any + Send)) -> WorkerPanic {
+    WorkerPanic(
+        p.downcast_ref::<String>()
+            .cloned()
+            .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+            .unwrap_or_else(|| "no message".into()),
+    )
 }
 
 impl<T: Send + 'static> Worker<T> {
@@ -112,7 +119,7 @@ impl<T: Send + 'static> Worker<T> {
     }
 
     /// The result once the computation finished (a panic becomes `Err`).
-    pub fn finished(&mut self) -> Option<Result<T, String>> {
+    pub fn finished(&mut self) -> Option<Result<T, WorkerPanic>> {
         self.handle.as_ref()?;
         let result = self.slot.lock().unwrap_or_else(|p| p.into_inner()).take()?;
         // The thread only returns after filling the slot: detach it.
@@ -145,6 +152,10 @@ mod tests {
             }
             std::thread::yield_now();
         };
-        assert_eq!(r, Err("boom".to_string()));
+        assert_eq!(r, Err(WorkerPanic("boom".to_string())));
+        assert_eq!(
+            r.unwrap_err().to_string(),
+            "the worker thread panicked: boom"
+        );
     }
 }

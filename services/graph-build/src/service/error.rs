@@ -1,6 +1,7 @@
 //! What can fail a graph-build job, each with what it was doing.
 use pingrip_planner::GraphBuildError;
 use pingrip_planner::artifact::ArtifactError;
+use pingrip_runtime::WorkerPanic;
 use pingrip_store::StoreError;
 
 /// Why a job's graph was not built, published or saved.
@@ -23,9 +24,12 @@ pub enum JobError {
         /// The iceoryx2 error.
         source: Box<dyn std::error::Error + Send + Sync + 'static>,
     },
-    /// The build thread could not start, or panicked.
-    #[error("the build thread: {0}")]
-    Worker(String),
+    /// The build thread could not start.
+    #[error("the build thread could not start: {0}")]
+    Start(std::io::Error),
+    /// The build or save thread panicked.
+    #[error(transparent)]
+    Panicked(#[from] WorkerPanic),
 }
 
 impl JobError {

@@ -9,8 +9,8 @@ use iceoryx2::prelude::AllocationStrategy;
 use pingrip_planner::NodeSet;
 use pingrip_planner::{Csr, Grasp};
 use pingrip_runtime::{
-    Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, catalog,
-    iox_err, unwoken,
+    Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, WorkerPanic,
+    catalog, iox_err, unwoken,
 };
 use pingrip_store::JobStore;
 use pingrip_wire::pipeline::{GRASPS, JobEvent, JobPhase};
@@ -148,7 +148,7 @@ impl Handler for GraphBuild {
                 Err(panic) => {
                     let job = self.in_state(|s| matches!(s, JobState::Building));
                     if let Some(job) = job {
-                        self.failed(job, &JobError::Worker(panic));
+                        self.failed(job, &JobError::Panicked(panic));
                     }
                 }
             }
@@ -209,7 +209,7 @@ impl GraphBuild {
         if let Err(e) = self.worker.start_background("build", move || {
             (id, build_graph(&store, id, merged, stored))
         }) {
-            self.failed(id, &JobError::Worker(format!("cannot start: {e}")));
+            self.failed(id, &JobError::Start(e));
         }
         true
     }
@@ -243,8 +243,8 @@ impl GraphBuild {
     }
 
     /// The save thread finished a save (or a prune).
-    fn saved(&mut self, result: Result<(u64, Result<(), JobError>), String>) {
-        let (id, r) = result.unwrap_or_else(|e| (PRUNE, Err(JobError::Worker(e))));
+    fn saved(&mut self, result: Result<(u64, Result<(), JobError>), WorkerPanic>) {
+        let (id, r) = result.unwrap_or_else(|e| (PRUNE, Err(JobError::Panicked(e))));
         if let Err(e) = r {
             // Not `published`: a restart rebuilds the graph from the shards.
             error!(job = id, error = %e, "saving the graph artifact failed");

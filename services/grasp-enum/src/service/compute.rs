@@ -7,7 +7,7 @@ use pingrip_planner::Enumeration;
 use pingrip_planner::Grasp;
 use pingrip_planner::WorkPlan;
 use pingrip_planner::{Budget, Limit};
-use pingrip_store::{JobStore, StoredJob};
+use pingrip_store::{JobStore, StoreError, StoredJob};
 use tracing::{debug, info};
 
 use crate::admission::{Admitted, options};
@@ -143,12 +143,10 @@ pub(super) fn persist_shard(
     shard: u32,
     shards: u32,
     grasps: &[Grasp],
-) -> Result<(), String> {
+) -> Result<(), StoreError> {
     let t = Instant::now();
-    store
-        .write_shard(job, shard, shards, grasps)
-        .map_err(|e| e.to_string())?;
-    store.clear_pending(job, shard).map_err(|e| e.to_string())?;
+    store.write_shard(job, shard, shards, grasps)?;
+    store.clear_pending(job, shard)?;
     debug!(job, us = t.elapsed().as_micros() as u64, "shard stored");
     Ok(())
 }

@@ -9,7 +9,7 @@ use pingrip_wire::{ErrorCode, ErrorResponse};
 use tracing::{debug, error, info, warn};
 
 use super::{GraspEnum, ToAdmit};
-use crate::admission::{Admitted, admit};
+use crate::admission::{Admitted, Refusal, admit};
 
 impl GraspEnum {
     /// Why nothing may run for `job` any more (failed for good, cancelled), if so.
@@ -81,7 +81,7 @@ impl GraspEnum {
     /// shard is idle, overlapping the store writes), stored and acknowledged; refused,
     /// it is marked failed in the store so that no other shard works on it, and the
     /// submitter gets the reason with the estimate.
-    pub(super) fn admitted(&mut self, pending: ToAdmit, result: Result<Admitted, String>) {
+    pub(super) fn admitted(&mut self, pending: ToAdmit, result: Result<Admitted, Refusal>) {
         let ToAdmit { job, stored, bytes } = pending;
         if self.abandoned(job).is_some() {
             debug!(job, "a job cancelled during its admission dropped");
@@ -105,7 +105,8 @@ impl GraspEnum {
                     Err(e) => self.rejected(job, e),
                 }
             }
-            Err(why) => {
+            Err(refusal) => {
+                let why = refusal.to_string();
                 // Stored without a pending mark, so that `pingrip jobs` names it.
                 let recorded = self
                     .store

@@ -25,7 +25,7 @@ use pingrip_wire_convert::gripper_from_params;
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
-use crate::admission::Admitted;
+use crate::admission::{Admitted, Refusal};
 use crate::stepper::{STEP, Stepper};
 
 mod lifecycle;
@@ -43,7 +43,7 @@ struct ToAdmit {
 }
 
 /// An admission's job and verdict.
-type Admission = (ToAdmit, Result<Admitted, String>);
+type Admission = (ToAdmit, Result<Admitted, Refusal>);
 
 /// The grasp-enum service (see the crate docs).
 #[derive(Debug)]
@@ -77,7 +77,7 @@ pub struct GraspEnum {
     /// started, or they were cancelled or abandoned while running.
     cancelled: BTreeSet<u64>,
     /// Writes a published shard to the store, then clears its `pending-<i>` mark.
-    persist: Worker<(u64, Result<(), String>)>,
+    persist: Worker<(u64, Result<(), StoreError>)>,
     /// The job whose published shard `persist` is writing.
     persisting: Option<u64>,
     /// Published shards waiting for `persist`, each with the time it is due at the
@@ -261,7 +261,7 @@ impl Handler for GraspEnum {
             } else {
                 self.computed(
                     job,
-                    result.unwrap_or_else(|e| Err(ShardError::transient(e))),
+                    result.unwrap_or_else(|e| Err(ShardError::transient(e.to_string()))),
                 );
             }
         }
@@ -316,10 +316,12 @@ impl Handler for GraspEnum {
         if let Some(result) = self.persist.finished() {
             work = Work::Busy;
             self.persisting = None;
-            let (job, r) = result.unwrap_or_else(|e| (0, Err(e)));
-            if let Err(e) = r {
-                // `pending-<i>` stays: a restart recomputes and republishes the shard.
-                error!(job, error = %e, "storing a published shard failed");
+            // On failure `pending-<i>` stays: a restart recomputes and republishes the
+            // shard.
+            match result {
+                Ok((_, Ok(()))) => {}
+                Ok((job, Err(e))) => error!(job, error = %e, "storing a published shard failed"),
+                Err(panic) => error!(error = %panic, "storing a published shard failed"),
             }
         }
         if !self.persist.is_busy()
@@ -547,7 +549,8 @@ impl GraspEnum {
         let name = header.part_name.to_string();
         let part = parse_part(&name, bytes, mesh, &LoadOptions::default())
             .map_err(|e| bad(e.to_string()))?;
-        crate::admission::check_faces(&part, self.cfg.job_max_faces).map_err(bad)?;
+        crate::admission::check_faces(&part, self.cfg.job_max_faces)
+            .map_err(|e| bad(e.to_string()))?;
         let meta = JobMeta {
             name,
             format: fmt.into(),
