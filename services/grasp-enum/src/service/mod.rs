@@ -16,7 +16,7 @@ use pingrip_runtime::{
     iox_err, unwoken,
 };
 use pingrip_store::{JobMeta, JobStore, StoreError, StoredJob};
-use pingrip_wire::pipeline::{Grasp, JobEvent, JobPhase, infeasible_slot};
+use pingrip_wire::pipeline::{Grasp, JobEvent, JobPhase};
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, JobHeader, MessageKind, PartFormat, WireHeader, flags,
@@ -92,6 +92,7 @@ pub struct GraspEnum {
 }
 
 mod compute;
+mod publish;
 
 use compute::{Computed, ShardError, ShardWrite, compute_shard, persist_shard};
 
@@ -378,27 +379,6 @@ impl Handler for GraspEnum {
 }
 
 impl GraspEnum {
-    /// The first published shard whose file is due: its graph is published (the
-    /// artifact is saved, graph-build and its clients are done with the job), or it
-    /// waited [`GraspEnumConfig::persist_after`](crate::GraspEnumConfig::persist_after).
-    fn next_to_persist(&mut self) -> Option<ShardWrite> {
-        let now = Instant::now();
-        let i = self
-            .to_persist
-            .iter()
-            .position(|(due, (job, ..))| now >= *due || self.store.is_published(*job))?;
-        self.to_persist.remove(i).map(|(_, w)| w)
-    }
-
-    /// Whether a waiting shard's graph is built (graph-ready woke the loop): it is
-    /// published within milliseconds, so poll again soon rather than at the next
-    /// heartbeat.
-    fn persist_imminent(&self) -> bool {
-        self.to_persist
-            .iter()
-            .any(|(_, (job, ..))| self.store.is_built(*job))
-    }
-
     /// Publishes a computed shard and queues its file, or reports the shard failed.
     /// Either way the attempt ended without a death.
     fn computed(&mut self, job: u64, result: Result<Computed, ShardError>) {
@@ -577,74 +557,5 @@ impl GraspEnum {
         ev.wire = ev.wire.with_shard(self.shard, self.shards);
         ev.error = ErrorResponse::new(ErrorCode::Internal, e);
         self.events.send(ev);
-    }
-
-    /// Publishes a computed shard as batches. A stored shard's pending mark is cleared
-    /// at once; a computed one is returned to be written (then its mark is cleared).
-    fn publish_shard(&mut self, c: Computed) -> Result<Option<ShardWrite>, String> {
-        let Computed {
-            job,
-            shards,
-            grasps,
-            stored,
-            started,
-        } = c;
-        let t = Instant::now();
-        // Only the feasible grasps travel (graph-build builds on them alone); the others
-        // are counted by reason in the shard's `ShardDone` event, and the shard file keeps
-        // them all.
-        let mut infeasible = [0u32; 3];
-        for g in &grasps {
-            if let Some(i) = infeasible_slot(&g.feasibility.reason) {
-                infeasible[i] += 1;
-            }
-        }
-        let feasible: Vec<Grasp> = grasps.iter().filter(|g| g.feasible()).copied().collect();
-        let batch = self.cfg.batch_size.max(1);
-        let total = feasible.len().div_ceil(batch).max(1) as u32;
-        for seq in 0..total {
-            let lo = seq as usize * batch;
-            let chunk = &feasible[lo.min(feasible.len())..(lo + batch).min(feasible.len())];
-            let mut sample = self
-                .batches
-                .loan_slice_uninit(chunk.len())
-                .map_err(|e| format!("loan a batch of {}: {e:?}", chunk.len()))?;
-            *sample.user_header_mut() = WireHeader::new(MessageKind::GraspBatch, job)
-                .with_shard(self.shard, shards)
-                .with_seq(seq, total);
-            sample
-                .write_from_slice(chunk)
-                .send()
-                .map_err(|e| format!("send batch {seq}: {e:?}"))?;
-            if let Err(e) = self.batches_wake.notify() {
-                debug!(error = ?e, "grasps notify failed");
-            }
-            if seq == 0 {
-                self.hook.point("batch");
-            }
-        }
-        if stored {
-            self.store
-                .clear_pending(job, self.shard)
-                .map_err(|e| e.to_string())?;
-        }
-        let mut ev = JobEvent::new(JobPhase::ShardDone, job);
-        ev.wire = ev.wire.with_shard(self.shard, shards);
-        ev.count = feasible.len() as u32;
-        ev.total = shards;
-        ev.found = grasps.len() as u32;
-        ev.infeasible = infeasible;
-        ev.elapsed_us = started.elapsed().as_micros() as u64;
-        self.events.send(ev);
-        info!(
-            job,
-            grasps = grasps.len(),
-            feasible = feasible.len(),
-            batches = total,
-            ms = started.elapsed().as_millis() as u64,
-            publish_us = t.elapsed().as_micros() as u64,
-            "shard published"
-        );
-        Ok((!stored).then_some((job, shards, grasps)))
     }
 }
