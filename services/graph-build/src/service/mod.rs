@@ -431,9 +431,9 @@ impl GraphBuild {
             );
             return;
         }
-        // Only feasible grasps enter the graph: copy just those out of the sample.
-        let feasible = grasps.iter().filter(|g| g.feasible()).copied().collect();
-        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), feasible);
+        // The batch out of its sample (grasp-enum sends only feasible grasps; the merge
+        // drops any other, as it does for the shard files, which hold them all).
+        let added = shards.add(h.shard, h.seq, h.total, h.is_last(), grasps.to_vec());
         match added {
             Added::Duplicate => {
                 debug!(
