@@ -5,7 +5,7 @@ use iceoryx2::config::Config;
 use iceoryx2::port::listener::Listener;
 use iceoryx2::prelude::*;
 use iceoryx2::waitset::WaitSetRunResult;
-use pingrip_deployment::{ConfigError, DeployConfig, ResolvedService};
+use pingrip_deployment::{ConfigError, ConfigProblem, DeployConfig, ResolvedService};
 use pingrip_runtime::catalog::{self, Catalog};
 use pingrip_runtime::{Ipc, RuntimeError, Shutdown, create_node, iox_err, remove_domain_leftovers};
 use pingrip_wire::services as names;
@@ -48,11 +48,10 @@ pub fn run(cell: &DeployConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>,
         if !s.binary.is_file() {
             return Err(ConfigError {
                 path: cell.path.clone(),
-                message: format!(
-                    "service `{}`: binary {} does not exist",
-                    s.name,
-                    s.binary.display()
-                ),
+                problem: ConfigProblem::MissingBinary {
+                    service: s.name.clone(),
+                    binary: s.binary.clone(),
+                },
             }
             .into());
         }
@@ -60,7 +59,7 @@ pub fn run(cell: &DeployConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>,
     let settings = cell.iceoryx_settings();
     let iox = settings.to_config().map_err(|e| ConfigError {
         path: cell.path.clone(),
-        message: e.to_string(),
+        problem: ConfigProblem::Iceoryx(e),
     })?;
     let span = info_span!("supervisor", prefix = %cell.iceoryx2.prefix);
     let _entered = span.enter();

@@ -45,8 +45,8 @@ pub struct ActuatorConfig {
     pub time_scale: f64,
 }
 
-fn cell_file(path: &str) -> Result<Gripper, String> {
-    pingrip_deployment::load_gripper(Some(Path::new(path))).map_err(|e| e.to_string())
+fn cell_file(path: &str) -> Result<Gripper, pingrip_deployment::CellError> {
+    pingrip_deployment::load_gripper(Some(Path::new(path)))
 }
 
 impl Default for ActuatorConfig {

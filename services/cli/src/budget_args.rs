@@ -46,9 +46,20 @@ impl BudgetArgs {
     }
 }
 
+/// A `--max-memory` value that is not a size.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SizeError {
+    /// Not a number with an optional suffix.
+    #[error("{0:?} is not a size (e.g. 512M, 8G, 4096)")]
+    NotASize(String),
+    /// A negative or infinite size.
+    #[error("{0:?}: a size must be 0 or more")]
+    Negative(String),
+}
+
 /// `512M`, `8G`, `1.5G`, `4096`: a size in bytes with an optional K, M, G or T suffix
 /// (powers of 1024, an optional trailing `B` or `iB`).
-pub fn parse_size(s: &str) -> Result<u64, String> {
+pub fn parse_size(s: &str) -> Result<u64, SizeError> {
     let t = s.trim();
     let t = t
         .strip_suffix("iB")
@@ -64,16 +75,16 @@ pub fn parse_size(s: &str) -> Result<u64, String> {
     let x: f64 = num
         .trim()
         .parse()
-        .map_err(|_| format!("{s:?} is not a size (e.g. 512M, 8G, 4096)"))?;
+        .map_err(|_| SizeError::NotASize(s.to_owned()))?;
     if !(x >= 0.0 && x.is_finite()) {
-        return Err(format!("{s:?}: a size must be 0 or more"));
+        return Err(SizeError::Negative(s.to_owned()));
     }
     Ok((x * (1u64 << shift) as f64) as u64)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::parse_size;
+    use super::{SizeError, parse_size};
 
     #[test]
     fn sizes_parse_with_binary_suffixes() {
@@ -82,7 +93,7 @@ mod tests {
         assert_eq!(parse_size("8G"), Ok(8 << 30));
         assert_eq!(parse_size("8GiB"), Ok(8 << 30));
         assert_eq!(parse_size("1.5k"), Ok(1536));
-        assert!(parse_size("lots").is_err());
-        assert!(parse_size("-1G").is_err());
+        assert_eq!(parse_size("lots"), Err(SizeError::NotASize("lots".into())));
+        assert_eq!(parse_size("-1G"), Err(SizeError::Negative("-1G".into())));
     }
 }

@@ -107,9 +107,9 @@ impl GripperArgs {
                 why: e.why.to_owned(),
             });
         }
-        file.validate().map_err(|message| CellError::Invalid {
+        file.validate().map_err(|problem| CellError::Invalid {
             source_name: loaded.source.clone(),
-            message,
+            problem,
         })?;
         Ok(Cell {
             gripper: file.gripper,

@@ -37,11 +37,16 @@ pub struct PartArgs {
     pub weld_mm: Option<f64>,
 }
 
+/// A tolerance flag's value that is not a finite number of zero or more.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("{0:?} is not a finite number of zero or more")]
+pub struct NotNonNegative(pub String);
+
 /// A finite number, zero or more.
-fn non_negative(s: &str) -> Result<f64, String> {
+fn non_negative(s: &str) -> Result<f64, NotNonNegative> {
     match s.parse::<f64>() {
         Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        _ => Err(format!("{s:?} is not a finite number of zero or more")),
+        _ => Err(NotNonNegative(s.to_owned())),
     }
 }
 

@@ -35,13 +35,32 @@ struct Args {
     listen: String,
 }
 
+/// A `--pose` that is not `X,Y,THETA`.
+#[derive(Debug, thiserror::Error)]
+enum PoseError {
+    /// One value is not a number.
+    #[error("{value:?}: {source}")]
+    Number {
+        value: String,
+        source: std::num::ParseFloatError,
+    },
+    /// Not three values.
+    #[error("three values X,Y,THETA, not {0}")]
+    Count(usize),
+}
+
 /// `X,Y,THETA`.
-fn parse_pose(s: &str) -> Result<[f64; 3], String> {
+fn parse_pose(s: &str) -> Result<[f64; 3], PoseError> {
     let v: Vec<f64> = s
         .split(',')
-        .map(|x| x.trim().parse::<f64>().map_err(|e| format!("{x:?}: {e}")))
+        .map(|x| {
+            x.trim().parse::<f64>().map_err(|source| PoseError::Number {
+                value: x.to_owned(),
+                source,
+            })
+        })
         .collect::<Result<_, _>>()?;
-    <[f64; 3]>::try_from(v).map_err(|v| format!("three values X,Y,THETA, not {}", v.len()))
+    <[f64; 3]>::try_from(v).map_err(|v| PoseError::Count(v.len()))
 }
 
 fn main() -> anyhow::Result<()> {

@@ -33,16 +33,9 @@ pub struct PathSearchConfig {
     #[arg(long, default_value_t = 8)]
     pub max_graphs: usize,
     /// Most plan steps in one reply slice; longer plans stream several slices.
-    #[arg(long, default_value_t = STEPS_PER_REPLY, value_parser = at_least_one)]
+    #[arg(long, default_value_t = STEPS_PER_REPLY,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub steps_per_reply: usize,
-}
-
-fn at_least_one(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
-        Ok(0) => Err("must be at least 1".into()),
-        Ok(n) => Ok(n),
-        Err(e) => Err(e.to_string()),
-    }
 }
 
 impl Default for PathSearchConfig {

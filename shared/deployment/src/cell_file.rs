@@ -4,6 +4,8 @@
 use pingrip_planner::Gripper;
 use serde::{Deserialize, Serialize};
 
+use crate::error::InvalidValue;
+
 /// The default coplanarity tolerance (relative to the bounding-box diagonal).
 pub const DEFAULT_COPLANAR_TOLERANCE: f64 = 1e-6;
 
@@ -91,15 +93,17 @@ fn header(line: &str) -> Option<&str> {
 }
 
 impl CellFile {
-    /// Checks the values (the gripper's and the planner's); messages name the key.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Checks the values (the gripper's and the planner's); the error names the key.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
         self.gripper
             .validate()
-            .map_err(|e| format!("gripper.{} = {}: {}", e.field, e.value, e.why))?;
+            .map_err(|e| InvalidValue::new(format!("gripper.{}", e.field), e.value, e.why))?;
         let t = self.planner.coplanar_tolerance;
         if !(t.is_finite() && t > 0.0) {
-            return Err(format!(
-                "planner.coplanar-tolerance = {t}: must be a positive number"
+            return Err(InvalidValue::new(
+                "planner.coplanar-tolerance",
+                t,
+                "must be a positive number",
             ));
         }
         Ok(())

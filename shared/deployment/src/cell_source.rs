@@ -9,6 +9,7 @@ use pingrip_planner::Gripper;
 use thiserror::Error;
 
 use crate::cell_file::{CellFile, parse};
+use crate::error::InvalidValue;
 
 /// The environment variable naming a cell file when `--cell` is not given. The
 /// supervisor sets it for every child to the deployment's `cell`.
@@ -68,12 +69,13 @@ pub enum CellError {
         message: String,
     },
     /// A value parses but makes no sense (a gripper parameter, a tolerance).
-    #[error("cell file {source_name}: {message}")]
+    #[error("cell file {source_name}: {problem}")]
     Invalid {
         /// Which file.
         source_name: CellSource,
-        /// What is wrong, naming the key.
-        message: String,
+        /// The key, its value and the rule it breaks.
+        #[source]
+        problem: InvalidValue,
     },
 }
 
@@ -128,9 +130,9 @@ pub fn load_gripper(flag: Option<&Path>) -> Result<Gripper, CellError> {
     loaded
         .file
         .validate()
-        .map_err(|message| CellError::Invalid {
+        .map_err(|problem| CellError::Invalid {
             source_name: loaded.source.clone(),
-            message,
+            problem,
         })?;
     Ok(loaded.file.gripper)
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use pingrip_runtime::IceoryxSettings;
 use serde::Deserialize;
 
-use crate::error::ConfigError;
+use crate::error::{ConfigError, ConfigProblem, InvalidValue, invalid};
 use crate::jobs::JobsSection;
 use crate::policy::{Policy, check_policy};
 use crate::sections::{IceoryxSection, SupervisorSection};
@@ -55,77 +55,89 @@ pub struct DeployConfig {
 impl DeployConfig {
     /// Reads, parses and validates `path`.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let err = |message: String| ConfigError {
+        let err = |problem| ConfigError {
             path: path.to_path_buf(),
-            message,
+            problem,
         };
-        let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read: {e}")))?;
-        let mut cfg = Self::parse(&text).map_err(|e| err(e.message))?;
+        let text = std::fs::read_to_string(path).map_err(|e| err(ConfigProblem::Read(e)))?;
+        let mut cfg = Self::parse_text(&text).map_err(err)?;
         cfg.path = path.to_path_buf();
         cfg.base_dir = path
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
         if let Some(cell) = cfg.cell_file() {
-            crate::load_gripper(Some(&cell)).map_err(|e| err(format!("cell: {e}")))?;
+            crate::load_gripper(Some(&cell)).map_err(|e| err(ConfigProblem::Cell(e)))?;
         }
         Ok(cfg)
     }
 
     /// Parses and validates TOML text (paths stay unresolved; `path` is empty).
     pub fn parse(text: &str) -> Result<Self, ConfigError> {
-        let err = |message: String| ConfigError {
+        Self::parse_text(text).map_err(|problem| ConfigError {
             path: PathBuf::from("<config>"),
-            message,
-        };
-        let cfg: DeployConfig = toml::from_str(text).map_err(|e| err(e.to_string()))?;
-        cfg.validate().map_err(err)?;
+            problem,
+        })
+    }
+
+    fn parse_text(text: &str) -> Result<Self, ConfigProblem> {
+        let cfg: DeployConfig = toml::from_str(text).map_err(ConfigProblem::Toml)?;
+        cfg.validate()?;
         Ok(cfg)
     }
 
-    fn validate(&self) -> Result<(), String> {
+    fn validate(&self) -> Result<(), InvalidValue> {
         let pre = &self.iceoryx2.prefix;
         if pre.is_empty()
             || !pre
                 .bytes()
                 .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
         {
-            return Err(format!(
-                "iceoryx2.prefix `{pre}` must be non-empty [A-Za-z0-9_-]"
-            ));
+            return invalid(
+                "iceoryx2.prefix",
+                format!("`{pre}`"),
+                "must be non-empty [A-Za-z0-9_-]",
+            );
         }
         let len = pre.len() + self.iceoryx2.root_path.as_os_str().len();
         if len > 60 {
-            return Err(format!(
-                "iceoryx2.prefix + iceoryx2.root-path is {len} bytes; keep it <= 60 (unix socket path limit)"
-            ));
+            return invalid(
+                "iceoryx2.prefix + iceoryx2.root-path",
+                format!("{len} bytes"),
+                "must be <= 60 (the unix socket path limit)",
+            );
         }
         if self.supervisor.tick_ms == 0 {
-            return Err("supervisor.tick-ms must be > 0".into());
+            return invalid("supervisor.tick-ms", 0, "must be > 0");
         }
         check_policy("defaults", &self.defaults)?;
         self.jobs.validate()?;
         let mut seen = std::collections::HashSet::new();
         for s in &self.services {
             let n = &s.name;
+            let scope = format!("service `{n}`");
             if n.is_empty()
                 || n.len() > 32
                 || !n
                     .bytes()
                     .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-')
             {
-                return Err(format!("service `{n}`: name must be 1..=32 of [a-z0-9-]"));
+                return invalid(
+                    format!("{scope}.name"),
+                    format!("`{n}`"),
+                    "must be 1..=32 of [a-z0-9-]",
+                );
             }
             if !seen.insert(n.clone()) {
-                return Err(format!("service `{n}`: name is used twice"));
+                return invalid(format!("{scope}.name"), format!("`{n}`"), "is used twice");
             }
             if s.instances == 0 {
-                return Err(format!("service `{n}`: instances must be >= 1"));
+                return invalid(format!("{scope}.instances"), 0, "must be >= 1");
             }
             if s.binary.as_os_str().is_empty() {
-                return Err(format!("service `{n}`: binary must not be empty"));
+                return invalid(format!("{scope}.binary"), "\"\"", "must not be empty");
             }
-            check_policy(&format!("service `{n}`"), &s.policy(&self.defaults))?;
+            check_policy(&scope, &s.policy(&self.defaults))?;
         }
         Ok(())
     }
@@ -303,12 +315,17 @@ mod tests {
         )
         .unwrap_err();
         assert!(
-            e.to_string().contains("service `x`: heartbeat-deadline-ms"),
+            e.to_string()
+                .contains("service `x`.heartbeat-deadline-ms = 100: must exceed"),
             "{e}"
         );
         let e = DeployConfig::parse("[[service]]\nname = \"x\"\nbinary = \"b\"\ninstances = 0\n")
             .unwrap_err();
-        assert!(e.to_string().contains("instances must be >= 1"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("service `x`.instances = 0: must be >= 1"),
+            "{e}"
+        );
         let e = DeployConfig::parse("[defaults]\nrestart = \"sometimes\"\n").unwrap_err();
         assert!(e.to_string().contains("sometimes"), "{e}");
     }
@@ -332,9 +349,18 @@ mod tests {
         );
         assert!(r.env.contains(&(DATA_DIR_ENV.to_owned(), "store".into())));
         let e = DeployConfig::parse("[jobs]\nmax-attempts = 0\n").unwrap_err();
-        assert!(e.to_string().contains("jobs.max-attempts"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("jobs.max-attempts = 0: must be >= 1"),
+            "{e}"
+        );
+        assert!(matches!(e.problem, ConfigProblem::Invalid(ref v) if v.key == "jobs.max-attempts"));
         let e = DeployConfig::parse("[defaults]\nnice = 40\n").unwrap_err();
-        assert!(e.to_string().contains("defaults: nice (40)"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("defaults.nice = 40: must be in -20..=19"),
+            "{e}"
+        );
     }
 
     #[test]

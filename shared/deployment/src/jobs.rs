@@ -5,6 +5,8 @@
 //! `--job-max-faces`.
 use serde::Deserialize;
 
+use crate::error::{InvalidValue, invalid};
+
 /// Environment variable of [`JobsSection::max_attempts`].
 pub const MAX_ATTEMPTS_ENV: &str = "PINGRIP_MAX_ATTEMPTS";
 /// Environment variable of [`JobsSection::max_seconds`].
@@ -48,20 +50,25 @@ impl Default for JobsSection {
 }
 
 impl JobsSection {
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    pub(crate) fn validate(&self) -> Result<(), InvalidValue> {
         if self.max_attempts == 0 {
-            return Err("jobs.max-attempts must be >= 1".into());
+            return invalid("jobs.max-attempts", 0, "must be >= 1");
         }
         if !(self.max_seconds.is_finite() && self.max_seconds > 0.0) {
-            return Err(format!(
-                "jobs.max-seconds ({}) must be a positive number",
-                self.max_seconds
-            ));
-        }
-        if self.max_grasps == 0 || self.max_memory_mib == 0 || self.max_faces == 0 {
-            return Err(
-                "jobs.max-grasps, jobs.max-memory-mib and jobs.max-faces must be >= 1".into(),
+            return invalid(
+                "jobs.max-seconds",
+                self.max_seconds,
+                "must be a positive number",
             );
+        }
+        for (key, value) in [
+            ("jobs.max-grasps", self.max_grasps),
+            ("jobs.max-memory-mib", self.max_memory_mib),
+            ("jobs.max-faces", self.max_faces),
+        ] {
+            if value == 0 {
+                return invalid(key, 0, "must be >= 1");
+            }
         }
         Ok(())
     }

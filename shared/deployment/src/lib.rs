@@ -40,7 +40,7 @@ pub use cell_source::{
     CELL_ENV, CellError, CellSource, EMBEDDED_CELL, LoadedCell, load, load_gripper, locate,
 };
 pub use deploy_config::{DATA_DIR_ENV, DeployConfig};
-pub use error::ConfigError;
+pub use error::{ConfigError, ConfigProblem, InvalidValue};
 pub use jobs::{
     JobsSection, MAX_ATTEMPTS_ENV, MAX_FACES_ENV, MAX_GRASPS_ENV, MAX_MEMORY_ENV, MAX_SECONDS_ENV,
 };

@@ -4,6 +4,8 @@ use std::time::Duration;
 
 use serde::Deserialize;
 
+use crate::error::{InvalidValue, invalid};
+
 /// Restart, heartbeat and stop policy of a service.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "kebab-case", default)]
@@ -123,45 +125,53 @@ impl Backoff {
         Duration::from_millis(ms.min(self.max_ms as f64) as u64)
     }
 
-    pub(crate) fn validate(&self) -> Result<(), String> {
+    pub(crate) fn validate(&self) -> Result<(), InvalidValue> {
         if !(self.factor.is_finite() && self.factor >= 1.0) {
-            return Err(format!("factor ({}) must be >= 1", self.factor));
+            return invalid("backoff.factor", self.factor, "must be >= 1");
         }
         if self.initial_ms > self.max_ms {
-            return Err(format!(
-                "initial-ms ({}) must not exceed max-ms ({})",
-                self.initial_ms, self.max_ms
-            ));
+            return invalid(
+                "backoff.initial-ms",
+                self.initial_ms,
+                format!("must not exceed backoff.max-ms ({})", self.max_ms),
+            );
         }
         Ok(())
     }
 }
 
-pub(crate) fn check_policy(what: &str, p: &Policy) -> Result<(), String> {
-    if p.heartbeat_period_ms == 0 {
-        return Err(format!("{what}: heartbeat-period-ms must be > 0"));
-    }
-    if p.heartbeat_deadline_ms <= p.heartbeat_period_ms {
-        return Err(format!(
-            "{what}: heartbeat-deadline-ms ({}) must exceed heartbeat-period-ms ({})",
-            p.heartbeat_deadline_ms, p.heartbeat_period_ms
-        ));
-    }
-    if p.term_after_ms > p.stop_timeout_ms {
-        return Err(format!(
-            "{what}: term-after-ms ({}) must not exceed stop-timeout-ms ({})",
-            p.term_after_ms, p.stop_timeout_ms
-        ));
-    }
-    if !(-20..=19).contains(&p.nice) {
-        return Err(format!("{what}: nice ({}) must be in -20..=19", p.nice));
-    }
-    if p.restart_window_ms == 0 {
-        return Err(format!("{what}: restart-window-ms must be > 0"));
-    }
-    p.backoff
-        .validate()
-        .map_err(|e| format!("{what}: backoff.{e}"))
+/// Checks a policy; `scope` (`defaults`, `service \`x\``) prefixes the key.
+pub(crate) fn check_policy(scope: &str, p: &Policy) -> Result<(), InvalidValue> {
+    let rule = || -> Result<(), InvalidValue> {
+        if p.heartbeat_period_ms == 0 {
+            return invalid("heartbeat-period-ms", 0, "must be > 0");
+        }
+        if p.heartbeat_deadline_ms <= p.heartbeat_period_ms {
+            return invalid(
+                "heartbeat-deadline-ms",
+                p.heartbeat_deadline_ms,
+                format!(
+                    "must exceed heartbeat-period-ms ({})",
+                    p.heartbeat_period_ms
+                ),
+            );
+        }
+        if p.term_after_ms > p.stop_timeout_ms {
+            return invalid(
+                "term-after-ms",
+                p.term_after_ms,
+                format!("must not exceed stop-timeout-ms ({})", p.stop_timeout_ms),
+            );
+        }
+        if !(-20..=19).contains(&p.nice) {
+            return invalid("nice", p.nice, "must be in -20..=19");
+        }
+        if p.restart_window_ms == 0 {
+            return invalid("restart-window-ms", 0, "must be > 0");
+        }
+        p.backoff.validate()
+    };
+    rule().map_err(|e| e.within(scope))
 }
 
 #[cfg(test)]

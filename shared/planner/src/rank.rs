@@ -43,20 +43,21 @@ pub enum Metric {
     Combined,
 }
 
+/// A metric name that is not one of [`Metric`]'s.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown metric '{0}': use capture, contact, cop, clearance or combined")]
+pub struct UnknownMetric(pub String);
+
 impl FromStr for Metric {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownMetric;
+    fn from_str(s: &str) -> Result<Self, UnknownMetric> {
         Ok(match s {
             "capture" => Metric::Capture,
             "contact" => Metric::Contact,
             "cop" => Metric::Cop,
             "clearance" => Metric::Clearance,
             "combined" => Metric::Combined,
-            other => {
-                return Err(format!(
-                    "unknown metric '{other}': use capture, contact, cop, clearance or combined"
-                ));
-            }
+            other => return Err(UnknownMetric(other.to_owned())),
         })
     }
 }
@@ -160,6 +161,6 @@ mod tests {
     #[test]
     fn metric_names_parse() {
         assert_eq!("cop".parse::<Metric>(), Ok(Metric::Cop));
-        assert!("nope".parse::<Metric>().is_err());
+        assert_eq!("nope".parse::<Metric>(), Err(UnknownMetric("nope".into())));
     }
 }
