@@ -43,13 +43,10 @@
 //! published gets it again from the client, which repeats a job until every shard
 //! accepted it; a shard that already holds the job only acknowledges the repeat.
 //!
-//! A one-thread instance enumerates a new job estimated under
-//! [`GraspEnumConfig::on_loop_ms`] on its loop, a few quadruples per poll ([`stepper`]),
-//! so no thread start and no wake-up stand between the job and its batches; any other
-//! job (a longer one, a resumed one, or on an instance with a pool of threads) goes to a
-//! worker thread ([`pingrip_runtime::Worker`]) at background priority, as do the pool's
-//! threads. Either way the loop keeps heartbeating
-//! and accepting jobs meanwhile. Publishing waits for a full subscriber queue for at
+//! A small job is enumerated whole by its admission (its estimate is then exact, see
+//! [`admission`]); any other job goes to a worker thread ([`pingrip_runtime::Worker`])
+//! at background priority, as do the enumeration pool's threads. The loop keeps
+//! heartbeating and accepting jobs meanwhile. Publishing waits for a full subscriber queue for at
 //! most [`pingrip_runtime::BACKPRESSURE_WAIT`].
 //!
 //! What every pipeline service shares is not here: the job store is `pingrip_store`,
@@ -59,7 +56,6 @@
 
 pub mod admission;
 mod service;
-pub mod stepper;
 
 use std::process::ExitCode;
 use std::time::Duration;
@@ -115,17 +111,10 @@ pub struct GraspEnumConfig {
     /// How long admission samples a job's work for its estimate (ms) at most.
     #[arg(long, default_value_t = ADMISSION_SAMPLE_MS)]
     pub admission_sample_ms: u64,
-    /// A job estimated to take less than this (ms) is enumerated on the service loop
-    /// when the instance has one thread; longer ones go to the background worker.
-    #[arg(long, default_value_t = ON_LOOP_MS)]
-    pub on_loop_ms: u64,
 }
 
 /// Default of [`GraspEnumConfig::admission_sample_ms`].
 pub const ADMISSION_SAMPLE_MS: u64 = 200;
-
-/// Default of [`GraspEnumConfig::on_loop_ms`].
-pub const ON_LOOP_MS: u64 = 100;
 
 /// Default of [`GraspEnumConfig::batch_size`]: 4 096 grasps, 1.2 MB, so that a shard of
 /// the demo's job is one batch: one loan, send and wake-up, and graph-build converts it

@@ -56,7 +56,6 @@ mod hook;
 mod iox;
 mod logging;
 mod memory;
-mod placement;
 mod ports;
 mod priority;
 mod process_group;
@@ -79,7 +78,6 @@ pub use memory::{
     ALLOCATION_FAILED, NotingAlloc, keep_freed_memory, note_allocation_failures_in,
     take_allocation_failure,
 };
-pub use placement::hop_to_cpu;
 pub use ports::{
     BACKPRESSURE_WAIT, BACKPRESSURE_WAIT_STALLED, JobEventSender, bounded_backpressure,
 };

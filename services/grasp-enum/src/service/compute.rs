@@ -6,26 +6,37 @@ use std::time::Instant;
 use pingrip_planner::Enumeration;
 use pingrip_planner::Grasp;
 use pingrip_planner::WorkPlan;
-use pingrip_planner::{Budget, Limit};
+use pingrip_planner::{Budget, Limit, Partial};
+use pingrip_runtime::{RuntimeError, WorkerPanic};
 use pingrip_store::{JobStore, StoreError, StoredJob};
 use tracing::{debug, info};
 
 use crate::admission::{Admitted, options};
 
-/// Why a shard's work failed, and whether for good (the same work would fail again:
-/// a budget, a cancel) or not (a store error: a restart tries again).
-#[derive(Debug)]
-pub(super) struct ShardError {
-    pub(super) message: String,
-    pub(super) for_good: bool,
+/// Why a shard's work failed.
+#[derive(Debug, thiserror::Error)]
+pub(super) enum ShardError {
+    /// The enumeration stopped at a limit of the job's budget, or at a cancel.
+    #[error("stopped at the {} after {:.1} s ({} of {} work units)",
+            limit_words(.0.limit), .0.seconds, .0.units_done, .0.units_total)]
+    Stopped(Partial),
+    /// The job store failed.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// Publishing the batches failed.
+    #[error(transparent)]
+    Publish(#[from] RuntimeError),
+    /// The worker thread panicked.
+    #[error(transparent)]
+    Panic(#[from] WorkerPanic),
 }
 
 impl ShardError {
-    pub(super) fn transient(message: impl Into<String>) -> Self {
-        Self {
-            message: message.into(),
-            for_good: false,
-        }
+    /// Whether the same work would fail again (a budget, a cancel): the job then fails
+    /// for good. The others (a store or publish error, a panic) leave it pending, and a
+    /// restart tries again.
+    pub(super) fn for_good(&self) -> bool {
+        matches!(self, ShardError::Stopped(_))
     }
 }
 
@@ -69,18 +80,10 @@ pub(super) fn compute_shard(
     let started = Instant::now();
     let (stored, prepared) = match accepted {
         Some((s, a)) => (s, Some(a)),
-        None => (
-            store
-                .read_job(job)
-                .map_err(|e| ShardError::transient(e.to_string()))?,
-            None,
-        ),
+        None => (store.read_job(job)?, None),
     };
     let shards = stored.meta.shard_count;
-    if let Some(g) = store
-        .read_shard(job, shard, shards)
-        .map_err(|e| ShardError::transient(e.to_string()))?
-    {
+    if let Some(g) = store.read_shard(job, shard, shards)? {
         info!(job, grasps = g.len(), "republishing the stored shard");
         return Ok(Computed {
             job,
@@ -108,18 +111,9 @@ pub(super) fn compute_shard(
     } else {
         pool.install(|| run.run(true))
     };
-    if let Some(p) = &set.partial {
+    if let Some(p) = set.partial {
         // Part of a shard's grasps would make a graph with missing edges: fail the job.
-        return Err(ShardError {
-            message: format!(
-                "stopped at the {} after {:.1} s ({} of {} work units)",
-                limit_words(p.limit),
-                p.seconds,
-                p.units_done,
-                p.units_total
-            ),
-            for_good: true,
-        });
+        return Err(ShardError::Stopped(p));
     }
     debug!(
         job,

@@ -34,13 +34,10 @@ impl GraspEnum {
         self.drop_current(job);
     }
 
-    /// Drops the running job's work: the stepper at once, the worker at its next
-    /// check of the stop flag (its result is then dropped).
+    /// Drops the running job's work: a shard admission enumerated at once, the worker
+    /// at its next check of the stop flag (its result is then dropped).
     pub(super) fn drop_current(&mut self, job: u64) {
-        if self.here.as_ref().is_some_and(|h| h.job == job)
-            || self.ready.as_ref().is_some_and(|r| r.job == job)
-        {
-            self.here = None;
+        if self.ready.as_ref().is_some_and(|r| r.job == job) {
             self.ready = None;
             self.current = None;
         } else if self.current == Some(job) {

@@ -4,7 +4,7 @@
 use std::collections::{BTreeSet, VecDeque};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
@@ -26,7 +26,6 @@ use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
 use crate::admission::{Admitted, Refusal};
-use crate::stepper::{STEP, Stepper};
 
 mod lifecycle;
 
@@ -67,11 +66,9 @@ pub struct GraspEnum {
     worker: Worker<Result<Computed, ShardError>>,
     /// Stops the worker's enumeration (a cancelled or abandoned job).
     stop: Arc<AtomicBool>,
-    /// A new job's shard enumerated on the loop (a one-thread instance).
-    here: Option<Stepper>,
     /// A new job's shard that admission enumerated whole (a small job), to publish.
     ready: Option<Computed>,
-    /// The job of `worker`, `here` or `ready`.
+    /// The job of `worker` or `ready`.
     current: Option<u64>,
     /// Jobs whose result is dropped: their storing failed after their enumeration
     /// started, or they were cancelled or abandoned while running.
@@ -165,7 +162,6 @@ impl Handler for GraspEnum {
             admitting_job: None,
             worker: Worker::with_waker(setup.waker()),
             stop: Arc::new(AtomicBool::new(false)),
-            here: None,
             ready: None,
             current: None,
             cancelled: BTreeSet::new(),
@@ -260,51 +256,7 @@ impl Handler for GraspEnum {
                     "result of a cancelled job, or of one that could not be stored, dropped"
                 );
             } else {
-                self.computed(
-                    job,
-                    result.unwrap_or_else(|e| Err(ShardError::transient(e.to_string()))),
-                );
-            }
-        }
-        if let Some(h) = &mut self.here {
-            work = Work::Busy;
-            if !h.begun() {
-                self.hook.point("enumerate");
-            }
-            if h.step(STEP)
-                && let Some(done) = self.here.take()
-            {
-                let job = done.job;
-                let (shards, grasps, started) = done.finish();
-                self.current = None;
-                debug!(
-                    job,
-                    grasps = grasps.len(),
-                    us = started.elapsed().as_micros() as u64,
-                    "shard enumerated"
-                );
-                let c = Computed {
-                    job,
-                    shards,
-                    grasps,
-                    stored: false,
-                    started,
-                };
-                // The loop enumerates only jobs estimated far within the budget, without
-                // the meter: the grasp budget is checked here.
-                let result = if c.grasps.len() as u64 > self.cfg.job_max_grasps {
-                    Err(ShardError {
-                        message: format!(
-                            "{} grasps, over the grasp budget (jobs.max-grasps {})",
-                            c.grasps.len(),
-                            self.cfg.job_max_grasps
-                        ),
-                        for_good: true,
-                    })
-                } else {
-                    Ok(c)
-                };
-                self.computed(job, result);
+                self.computed(job, result.unwrap_or_else(|e| Err(e.into())));
             }
         }
         if let Some(c) = self.ready.take() {
@@ -385,22 +337,21 @@ impl GraspEnum {
         if let Err(e) = self.store.end_attempt(job, self.shard) {
             warn!(job, error = %e, "cannot record the end of the attempt");
         }
-        let published = result.and_then(|c| self.publish_shard(c).map_err(ShardError::transient));
-        match published {
+        match result.and_then(|c| self.publish_shard(c)) {
             Ok(Some(write)) => self
                 .to_persist
                 .push_back((Instant::now() + self.cfg.persist_after(), write)),
             Ok(None) => {}
-            Err(e) if e.for_good => self.fail_for_good(job, ErrorCode::Internal, &e.message),
-            Err(e) => self.shard_failed(job, &e.message),
+            Err(e) if e.for_good() => self.fail_for_good(job, ErrorCode::Internal, &e.to_string()),
+            Err(e) => self.shard_failed(job, &e.to_string()),
         }
     }
 
-    /// Starts the next queued job, if no job runs: a one-thread instance steps a new job
-    /// that is estimated short on the loop ([`Stepper`]), else the worker computes it at
-    /// background priority. Each start is an attempt, counted in the store first.
+    /// Starts the next queued job, if no job runs: a job its admission enumerated whole
+    /// is published as it is, any other is computed by the worker at background
+    /// priority. Each start is an attempt, counted in the store first.
     fn start_next(&mut self) {
-        if self.worker.is_busy() || self.here.is_some() || self.ready.is_some() {
+        if self.worker.is_busy() || self.ready.is_some() {
             return;
         }
         let Some((job, accepted)) = self.queue.pop_front() else {
@@ -457,7 +408,6 @@ impl GraspEnum {
         ev.count = attempt;
         self.events.send(ev);
         info!(job, attempt, "attempt started");
-        let on_loop = Duration::from_millis(self.cfg.on_loop_ms);
         let accepted = match accepted {
             Some((stored, mut admitted)) if admitted.grasps.is_some() => {
                 let grasps = admitted.grasps.take().unwrap_or_default();
@@ -468,22 +418,6 @@ impl GraspEnum {
                     stored: false,
                     started: Instant::now(),
                 });
-                return;
-            }
-            other => other,
-        };
-        let accepted = match accepted {
-            Some((stored, admitted))
-                if self.pool.current_num_threads() == 1
-                    && admitted.estimate.seconds < on_loop.as_secs_f64()
-                    && !self
-                        .store
-                        .shard_path(job, self.shard, stored.meta.shard_count)
-                        .is_file() =>
-            {
-                let a = *admitted;
-                self.here =
-                    Some(Stepper::new(job, self.shard, stored).with_prepared(a.prep, a.plan));
                 return;
             }
             other => other,

@@ -6,7 +6,8 @@ use pingrip_wire::{MessageKind, WireHeader};
 use tracing::{debug, info};
 
 use super::GraspEnum;
-use super::compute::{Computed, ShardWrite};
+use super::compute::{Computed, ShardError, ShardWrite};
+use pingrip_runtime::iox_err;
 
 impl GraspEnum {
     /// The first published shard whose file is due: its graph is published (the
@@ -32,7 +33,7 @@ impl GraspEnum {
 
     /// Publishes a computed shard as batches. A stored shard's pending mark is cleared
     /// at once; a computed one is returned to be written (then its mark is cleared).
-    pub(super) fn publish_shard(&mut self, c: Computed) -> Result<Option<ShardWrite>, String> {
+    pub(super) fn publish_shard(&mut self, c: Computed) -> Result<Option<ShardWrite>, ShardError> {
         let Computed {
             job,
             shards,
@@ -61,14 +62,14 @@ impl GraspEnum {
             let mut sample = self
                 .batches
                 .loan_slice_uninit(len)
-                .map_err(|e| format!("loan a batch of {len}: {e:?}"))?;
+                .map_err(iox_err(format!("loan a batch of {len}")))?;
             *sample.user_header_mut() = WireHeader::new(MessageKind::GraspBatch, job)
                 .with_shard(self.shard, shards)
                 .with_seq(seq, total);
             sample
                 .write_from_fn(|_| next.next().copied().unwrap_or_default())
                 .send()
-                .map_err(|e| format!("send batch {seq}: {e:?}"))?;
+                .map_err(iox_err(format!("send batch {seq}")))?;
             if let Err(e) = self.batches_wake.notify() {
                 debug!(error = ?e, "grasps notify failed");
             }
@@ -77,9 +78,7 @@ impl GraspEnum {
             }
         }
         if stored {
-            self.store
-                .clear_pending(job, self.shard)
-                .map_err(|e| e.to_string())?;
+            self.store.clear_pending(job, self.shard)?;
         }
         let mut ev = JobEvent::new(JobPhase::ShardDone, job);
         ev.wire = ev.wire.with_shard(self.shard, shards);
