@@ -48,10 +48,10 @@ pub fn run(cell: &DeployConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>,
         if !s.binary.is_file() {
             return Err(ConfigError {
                 path: cell.path.clone(),
-                problem: ConfigProblem::MissingBinary {
+                problem: Box::new(ConfigProblem::MissingBinary {
                     service: s.name.clone(),
                     binary: s.binary.clone(),
-                },
+                }),
             }
             .into());
         }
@@ -59,7 +59,7 @@ pub fn run(cell: &DeployConfig, shutdown: &Shutdown) -> Result<Vec<ChildStatus>,
     let settings = cell.iceoryx_settings();
     let iox = settings.to_config().map_err(|e| ConfigError {
         path: cell.path.clone(),
-        problem: ConfigProblem::Iceoryx(e),
+        problem: Box::new(ConfigProblem::Iceoryx(e)),
     })?;
     let span = info_span!("supervisor", prefix = %cell.iceoryx2.prefix);
     let _entered = span.enter();

@@ -85,11 +85,18 @@ pub struct JobGraph {
     pub graph: ManipulationGraph,
 }
 
-/// Loads job `job`'s part and graph from the store.
+/// How long a plan's check waits for its graph's artifact: graph-build publishes a graph
+/// before it saves the artifact, and a plan may come from the published graph within
+/// milliseconds. The check runs on the service loop, so the wait stays well inside the
+/// heartbeat deadline.
+pub const ARTIFACT_WAIT: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// Loads job `job`'s part and graph from the store (the graph's artifact, once saved).
 pub fn load(store: &JobStore, job: u64) -> Result<JobGraph, PlanError> {
     let stored = store
         .read_job(job)
         .map_err(|error| PlanError::Job { job, error })?;
+    store.await_artifact(job, ARTIFACT_WAIT);
     let (_, graph) = store
         .load_graph(&stored)
         .map_err(|error| PlanError::Graph { job, error })?;

@@ -1,38 +1,115 @@
-//! The graphs a replica holds: loaded from the job store on first use, kept with a
-//! goal-tree cache for repeated goals.
+//! The graphs a replica holds, each with its search index: the node and grasp records
+//! read in the samples graph-build published (kept borrowed, not copied), or, after a
+//! restart of this replica, the graph read back from its artifact.
 use std::collections::HashMap;
 
-use pingrip_planner::Gripper;
-use pingrip_planner::ManipulationGraph;
-use pingrip_planner::Plan;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
+use pingrip_planner::{Csr, Gripper, ManipulationGraph, NodeGrasp, NodeTable, Plan};
+use pingrip_runtime::Received;
 use pingrip_store::{JobStore, StoreError};
-use pingrip_wire::ErrorCode;
-
-/// A graph ready for queries.
-#[derive(Debug)]
-pub struct Loaded {
-    /// The graph.
-    pub graph: ManipulationGraph,
-    /// Its gripper.
-    pub gripper: Gripper,
-    cache: TreeCache,
-}
-
-/// The graphs of this replica.
-#[derive(Debug)]
-pub struct Graphs {
-    store: JobStore,
-    graphs: HashMap<u64, Loaded>,
-    capacity: usize,
-}
+use pingrip_wire::{ErrorCode, GraphGrasp, GraphGraspsHeader, GraphNode};
+use pingrip_wire_convert::PublishedTable;
 
 /// A query that has no plan: the wire code and a message.
 pub type QueryError = (ErrorCode, String);
 
-/// How a plan is searched.
+/// Goal trees kept per graph.
+const GOAL_TREES: usize = 16;
+
+/// Where a held graph's nodes come from.
+#[derive(Debug)]
+pub enum Table {
+    /// The records as published on `pingrip/graph-nodes` and `pingrip/graph-grasps`.
+    Published {
+        /// The nodes.
+        nodes: Received<GraphNode>,
+        /// The grasps the nodes name.
+        grasps: Received<GraphGrasp, GraphGraspsHeader>,
+    },
+    /// The graph of the job's artifact.
+    Artifact(Box<ManipulationGraph>),
+}
+
+impl Table {
+    /// Where the table came from, for the log.
+    pub fn source(&self) -> &'static str {
+        match self {
+            Table::Published { .. } => "published samples",
+            Table::Artifact(_) => "artifact",
+        }
+    }
+}
+
+impl NodeTable for Table {
+    fn num_nodes(&self) -> u32 {
+        match self {
+            Table::Published { nodes, .. } => nodes.len() as u32,
+            Table::Artifact(g) => g.num_nodes(),
+        }
+    }
+
+    fn node_grasp(&self, n: u32) -> NodeGrasp {
+        match self {
+            // Checked consistent when it was received (`PublishedTable::new`).
+            Table::Published { nodes, grasps } => PublishedTable { nodes, grasps }.node_grasp(n),
+            Table::Artifact(g) => g.node_grasp(n),
+        }
+    }
+}
+
+/// The search index of a graph: its edges (Dijkstra) and the goal-tree cache over their
+/// reverse. Built off the loop ([`Index::new`]).
+#[derive(Debug)]
+pub struct Index {
+    /// Edges s → s′.
+    pub edges: Csr,
+    cache: TreeCache,
+}
+
+impl Index {
+    /// The index of `edges`.
+    pub fn new(edges: Csr) -> Self {
+        let cache = TreeCache::new(&edges, GOAL_TREES);
+        Self { edges, cache }
+    }
+}
+
+/// A graph ready for queries.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The nodes.
+    pub table: Table,
+    /// The gripper the graph was built for.
+    pub gripper: Gripper,
+    /// Edges and goal trees.
+    pub index: Index,
+}
+
+/// A graph read back from its artifact, with its index (made on the worker).
+#[derive(Debug)]
+pub struct FromArtifact {
+    /// The graph.
+    pub graph: ManipulationGraph,
+    /// Its gripper.
+    pub gripper: Gripper,
+    /// Its index.
+    pub index: Index,
+}
+
+impl From<FromArtifact> for Loaded {
+    fn from(a: FromArtifact) -> Self {
+        Loaded {
+            table: Table::Artifact(Box::new(a.graph)),
+            gripper: a.gripper,
+            index: a.index,
+        }
+    }
+}
+
+/// Searches a plan from `from` to `to`: the fewest regrasps through the goal-tree cache,
+/// or with `fastest` the shortest actuation time (Dijkstra).
 pub fn plan(l: &mut Loaded, from: u32, to: u32, fastest: bool) -> Result<Plan, QueryError> {
-    let n = l.graph.num_nodes();
+    let n = l.table.num_nodes();
     for (what, v) in [("start", from), ("goal", to)] {
         if v >= n {
             return Err((
@@ -42,13 +119,13 @@ pub fn plan(l: &mut Loaded, from: u32, to: u32, fastest: bool) -> Result<Plan, Q
         }
     }
     let path = if fastest {
-        let (g, gr) = (&l.graph, &l.gripper);
-        dijkstra_path(&g.edges, from, to, |a, b| {
-            pingrip_planner::step_seconds(g, gr, a, b)
+        let (t, gr) = (&l.table, &l.gripper);
+        dijkstra_path(&l.index.edges, from, to, |a, b| {
+            pingrip_planner::step_seconds(t, gr, a, b)
         })
         .map(|(_, p)| p)
     } else {
-        l.cache.path(from, to)
+        l.index.cache.path(from, to)
     };
     let path = path.ok_or_else(|| {
         (
@@ -56,15 +133,24 @@ pub fn plan(l: &mut Loaded, from: u32, to: u32, fastest: bool) -> Result<Plan, Q
             format!("no plan from node {from} to node {to}"),
         )
     })?;
-    Ok(pingrip_planner::plan_from_path(&l.graph, &l.gripper, path))
+    Ok(pingrip_planner::plan_from_path(&l.table, &l.gripper, path))
+}
+
+/// The graphs of this replica, by job.
+#[derive(Debug)]
+pub struct Graphs {
+    graphs: HashMap<u64, Loaded>,
+    /// Arrival order, oldest first (the one evicted when full).
+    order: Vec<u64>,
+    capacity: usize,
 }
 
 impl Graphs {
-    /// Holds up to `capacity` graphs of `store`.
-    pub fn new(store: JobStore, capacity: usize) -> Self {
+    /// Holds up to `capacity` graphs.
+    pub fn new(capacity: usize) -> Self {
         Self {
-            store,
             graphs: HashMap::new(),
+            order: Vec::new(),
             capacity: capacity.max(1),
         }
     }
@@ -74,52 +160,54 @@ impl Graphs {
         self.graphs.get_mut(&id)
     }
 
-    /// Holds `loaded` as graph `id` (evicting one when full).
-    pub fn insert(&mut self, id: u64, loaded: Loaded) {
-        if self.graphs.len() >= self.capacity
-            && !self.graphs.contains_key(&id)
-            && let Some(k) = self.graphs.keys().next().copied()
-        {
-            self.graphs.remove(&k);
-        }
-        self.graphs.insert(id, loaded);
+    /// Whether graph `id` is held.
+    pub fn contains(&self, id: u64) -> bool {
+        self.graphs.contains_key(&id)
     }
 
-    /// The job store.
-    pub fn store(&self) -> &JobStore {
-        &self.store
+    /// Holds `loaded` as graph `id`, evicting the oldest when full (its samples go back
+    /// to the publisher).
+    pub fn insert(&mut self, id: u64, loaded: Loaded) {
+        self.order.retain(|&k| k != id);
+        while self.graphs.len() >= self.capacity && !self.graphs.contains_key(&id) {
+            let Some(oldest) = (!self.order.is_empty()).then(|| self.order.remove(0)) else {
+                break;
+            };
+            self.graphs.remove(&oldest);
+        }
+        self.order.push(id);
+        self.graphs.insert(id, loaded);
     }
 }
 
 /// How long a load waits for the artifact of a graph that is built and published but
-/// not yet saved (graph-build saves it right after publishing; longer only when
-/// graph-build died in between and rebuilds it after its restart).
+/// not yet saved. Only a replica that missed the graph's samples loads it (it restarted
+/// since); graph-build saves the artifact right after publishing, later only when it
+/// died in between and rebuilds it after its restart.
 pub const ARTIFACT_WAIT: std::time::Duration = std::time::Duration::from_secs(30);
 
-/// Loads graph `id` from `store` (slow: recomputes the regions; run it off the loop).
-pub fn load(store: &JobStore, id: u64) -> Result<Loaded, QueryError> {
+/// Loads graph `id` from `store` and indexes it (slow: recomputes the regions; run it off
+/// the loop).
+pub fn load(store: &JobStore, id: u64) -> Result<FromArtifact, QueryError> {
     if !store.has_job(id) {
         return Err((
             ErrorCode::NotFound,
             format!("graph {id} is unknown (no such job)"),
         ));
     }
-    // graph-build publishes a graph before it saves the artifact (`built` marks that
-    // window): wait for the file rather than answer "not built yet".
-    let since = std::time::Instant::now();
-    while !store.artifact_path(id).is_file() {
-        if !store.is_built(id) || since.elapsed() > ARTIFACT_WAIT {
-            return Err((ErrorCode::NotFound, format!("graph {id} is not built yet")));
-        }
-        std::thread::sleep(std::time::Duration::from_millis(1));
+    if !store.await_artifact(id, ARTIFACT_WAIT) {
+        return Err((ErrorCode::NotFound, format!("graph {id} is not built yet")));
     }
     let internal = |e: StoreError| (ErrorCode::Internal, e.to_string());
     let job = store.read_job(id).map_err(internal)?;
-    let (_, graph) = store.load_graph(&job).map_err(internal)?;
-    let cache = TreeCache::new(&graph.edges, 16);
-    Ok(Loaded {
+    let (_, mut graph) = store.load_graph(&job).map_err(internal)?;
+    // The table reads the graph's nodes and grasps; its edges move to the index.
+    let no_edges = Csr::from_parts(vec![0; graph.nodes.nodes.len() + 1], Vec::new())
+        .map_err(|e| (ErrorCode::Internal, e.to_string()))?;
+    let index = Index::new(std::mem::replace(&mut graph.edges, no_edges));
+    Ok(FromArtifact {
         graph,
         gripper: job.meta.gripper,
-        cache,
+        index,
     })
 }

@@ -1,7 +1,12 @@
 //! path-search service: answers plan requests (`pingrip/plan`, request-response) on
-//! the graphs of the job store. One or more replicas; each loads a graph from its
-//! artifact on first use and keeps it with a goal-tree cache, so a repeated goal is a
-//! walk down a cached tree. `fastest = 1` runs Dijkstra on the actuation time.
+//! the graphs graph-build publishes. One or more replicas; each subscribes to
+//! `pingrip/graph` (the CSR), `pingrip/graph-nodes` and `pingrip/graph-grasps` (what a
+//! plan needs of each node, and the gripper), keeps the node and grasp samples and
+//! plans on them in place ([`graphs::Table`]), and builds a search index of the edges
+//! with a goal-tree cache, so a repeated goal is a walk down a cached tree. A replica
+//! that missed a graph's samples (it restarted since) reads the graph back from its
+//! artifact in the job store, the crash cache. `fastest = 1` runs Dijkstra on the
+//! actuation time.
 //!
 //! Replies stream the steps in slices of up to [`STEPS_PER_REPLY`] steps by default
 //! (`--steps-per-reply`; header seq/total,
@@ -10,6 +15,7 @@
 //! blocks (low latency while busy, no CPU while idle).
 #![warn(missing_docs)]
 
+pub mod arrivals;
 pub mod graphs;
 mod service;
 

@@ -1,39 +1,84 @@
-//! The path-search handler. Graphs load on a worker thread; requests for a graph that
-//! is loading wait (parked) and are answered when it is in.
+//! The path-search handler. Graphs arrive as graph-build publishes them (offsets,
+//! targets, nodes and grasps: [`crate::arrivals`]); their search index is built on a
+//! worker thread, as is a graph read back from its artifact when this replica missed its
+//! samples (it restarted since). Requests for a graph that is not in yet wait (parked)
+//! and are answered when it is.
+use std::collections::{HashMap, VecDeque};
 use std::time::Instant;
 
 use iceoryx2::port::ReceiveError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
+use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_planner::Plan;
+use pingrip_planner::{Csr, CsrError, Gripper, Plan};
 use pingrip_runtime::{
-    Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, Worker, catalog, iox_err, unwoken,
+    Context, Handler, HandlerResult, Hook, Ipc, Received, Setup, Work, Worker, catalog, iox_err,
+    unwoken,
 };
 use pingrip_store::JobStore;
 use pingrip_wire::services as names;
 use pingrip_wire::{
-    ErrorCode, ErrorResponse, MessageKind, PlanRequest, PlanStep, ReplyHeader, WireHeader,
+    ErrorCode, ErrorResponse, GraphGrasp, GraphGraspsHeader, GraphNode, MessageKind, PlanRequest,
+    PlanStep, ReplyHeader, WireHeader,
 };
-use pingrip_wire_convert::steps;
+use pingrip_wire_convert::{PublishedTable, steps};
 use tracing::{debug, error, info, warn};
 
 use crate::PathSearchConfig;
-use crate::graphs::{self, Graphs, Loaded, QueryError};
+use crate::arrivals::Arrivals;
+use crate::graphs::{self, FromArtifact, Graphs, Index, Loaded, QueryError, Table};
 
 type Active =
     iceoryx2::active_request::ActiveRequest<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
+
+/// Work for the worker thread.
+#[derive(Debug)]
+enum Task {
+    /// Index a published graph's CSR.
+    Index {
+        job: u64,
+        offsets: Vec<u32>,
+        targets: Vec<u32>,
+    },
+    /// Read a graph back from its artifact.
+    Load(u64),
+}
+
+/// What the worker made.
+#[derive(Debug)]
+enum Made {
+    Indexed(u64, Result<Index, CsrError>),
+    Loaded(u64, Result<Box<FromArtifact>, QueryError>),
+}
+
+/// A published graph's records while its index is built.
+#[derive(Debug)]
+struct Records {
+    nodes: Received<GraphNode>,
+    grasps: Received<GraphGrasp, GraphGraspsHeader>,
+    gripper: Gripper,
+}
 
 /// The path-search service (see the crate docs).
 #[derive(Debug)]
 pub struct PathSearch {
     server: Server<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>,
     wake: Notifier<Ipc>,
+    graph_sub: Subscriber<Ipc, [u32], WireHeader>,
+    nodes_sub: Subscriber<Ipc, [GraphNode], WireHeader>,
+    grasps_sub: Subscriber<Ipc, [GraphGrasp], GraphGraspsHeader>,
+    arrivals: Arrivals,
+    /// Published graphs whose index the worker is building (or will).
+    indexing: HashMap<u64, Records>,
     graphs: Graphs,
-    /// Requests waiting for their graph to load.
+    store: JobStore,
+    /// Requests waiting for their graph.
     parked: Vec<(Active, Instant)>,
-    loading: Option<u64>,
-    worker: Worker<Result<Loaded, QueryError>>,
+    tasks: VecDeque<Task>,
+    /// The job of the worker's task.
+    working: Option<u64>,
+    worker: Worker<Made>,
     hook: Hook,
     /// The wire steps of a reply slice, built here and then copied into the loan in one
     /// go ([`PathSearch::reply`]).
@@ -47,7 +92,8 @@ impl Handler for PathSearch {
 
     fn setup(cfg: PathSearchConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
         let steps_per_reply = cfg.steps_per_reply.max(1);
-        let server = catalog::plan(setup.node())?
+        let node = setup.node();
+        let server = catalog::plan(node)?
             .server_builder()
             // Replies are slices of at most `steps_per_reply` steps: one static segment.
             // A growable one (PowerOfTwo) made iceoryx2 walk the used-chunk lists of
@@ -57,14 +103,40 @@ impl Handler for PathSearch {
             .allocation_strategy(AllocationStrategy::Static)
             .create()
             .map_err(iox_err("create plan server"))?;
-        setup.wake_on(names::PLAN)?;
+        let graph_sub = catalog::graph(node)?
+            .subscriber_builder()
+            .create()
+            .map_err(iox_err("create graph subscriber"))?;
+        let nodes_sub = catalog::graph_nodes(node)?
+            .subscriber_builder()
+            .create()
+            .map_err(iox_err("create graph-nodes subscriber"))?;
+        let grasps_sub = catalog::graph_grasps(node)?
+            .subscriber_builder()
+            .create()
+            .map_err(iox_err("create graph-grasps subscriber"))?;
+        for name in [
+            names::PLAN,
+            names::GRAPH,
+            names::GRAPH_NODES,
+            names::GRAPH_GRASPS,
+        ] {
+            setup.wake_on(name)?;
+        }
         let config = setup.config();
         Ok(Self {
             server,
             wake: setup.notifier(names::PLAN)?,
-            graphs: Graphs::new(JobStore::open(&cfg.common.data_dir)?, cfg.max_graphs),
+            graph_sub,
+            nodes_sub,
+            grasps_sub,
+            arrivals: Arrivals::new(),
+            indexing: HashMap::new(),
+            graphs: Graphs::new(cfg.max_graphs),
+            store: JobStore::open(&cfg.common.data_dir)?,
             parked: Vec::new(),
-            loading: None,
+            tasks: VecDeque::new(),
+            working: None,
             worker: Worker::with_waker(setup.waker()),
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
@@ -80,22 +152,41 @@ impl Handler for PathSearch {
         let mut work = Work::Idle;
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
-            let id = self.loading.take().unwrap_or_default();
-            let result = result.unwrap_or_else(|e| Err((ErrorCode::Internal, e.to_string())));
+            let job = self.working.take().unwrap_or_default();
             match result {
-                Ok(loaded) => {
-                    info!(job = id, nodes = loaded.graph.num_nodes(), "graph loaded");
-                    self.graphs.insert(id, loaded);
-                }
-                Err(e) => {
-                    for (active, started) in self.take_parked(id) {
-                        self.reply(&active, started, Err(e.clone()));
-                    }
+                Ok(made) => self.made(made),
+                Err(panic) => {
+                    self.indexing.remove(&job);
+                    self.fail_parked(job, (ErrorCode::Internal, panic.to_string()));
                 }
             }
-            for (active, started) in self.take_parked(id) {
-                self.answer(active, started);
-            }
+        }
+        // The graphs first: a client asks for a plan once it holds the graph, and by then
+        // its samples are in this replica's queues too.
+        if self.receive_graphs() {
+            work = Work::Busy;
+        }
+        while let Some((job, p)) = self.arrivals.take_complete() {
+            work = Work::Busy;
+            debug!(
+                job,
+                nodes = p.nodes.len(),
+                shared = p.nodes.is_shared(),
+                "graph received"
+            );
+            self.indexing.insert(
+                job,
+                Records {
+                    nodes: p.nodes,
+                    grasps: p.grasps,
+                    gripper: p.gripper,
+                },
+            );
+            self.tasks.push_back(Task::Index {
+                job,
+                offsets: p.offsets,
+                targets: p.targets,
+            });
         }
         loop {
             let active = match self.server.receive() {
@@ -120,24 +211,12 @@ impl Handler for PathSearch {
             self.hook.point("request");
             self.answer(active, Instant::now());
         }
+        self.load_missed();
         if !self.worker.is_busy()
-            && let Some(id) = self.parked.first().map(|(a, _)| a.payload().graph_id)
+            && let Some(task) = self.tasks.pop_front()
         {
-            let store = self.graphs.store().clone();
-            self.loading = Some(id);
-            if let Err(e) = self
-                .worker
-                .start("load-graph", move || graphs::load(&store, id))
-            {
-                self.loading = None;
-                for (active, started) in self.take_parked(id) {
-                    self.reply(
-                        &active,
-                        started,
-                        Err((ErrorCode::Internal, format!("cannot start the loader: {e}"))),
-                    );
-                }
-            }
+            work = Work::Busy;
+            self.start(task);
         }
         if matches!(work, Work::Idle) && unwoken(&self.worker) {
             // A busy worker that cannot wake the loop: poll again soon, not a period later.
@@ -148,6 +227,140 @@ impl Handler for PathSearch {
 }
 
 impl PathSearch {
+    /// Takes in every graph sample waiting; whether there was one.
+    fn receive_graphs(&mut self) -> bool {
+        let mut any = false;
+        loop {
+            match self.graph_sub.receive() {
+                Ok(Some(s)) => {
+                    any = true;
+                    if let Err(e) = self.arrivals.csr(&s) {
+                        warn!(error = %e, "graph slice dropped");
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    error!(error = ?e, "receiving a graph slice failed");
+                    break;
+                }
+            }
+        }
+        loop {
+            match self.nodes_sub.receive() {
+                Ok(Some(s)) => {
+                    any = true;
+                    if let Err(e) = self.arrivals.nodes(s) {
+                        warn!(error = %e, "node slice dropped");
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    error!(error = ?e, "receiving a node slice failed");
+                    break;
+                }
+            }
+        }
+        loop {
+            match self.grasps_sub.receive() {
+                Ok(Some(s)) => {
+                    any = true;
+                    if let Err(e) = self.arrivals.grasps(s) {
+                        warn!(error = %e, "grasp slice dropped");
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    error!(error = ?e, "receiving a grasp slice failed");
+                    break;
+                }
+            }
+        }
+        any
+    }
+
+    /// Queues an artifact load for each parked request whose graph is neither held nor
+    /// on its way (this replica missed its samples).
+    fn load_missed(&mut self) {
+        for i in 0..self.parked.len() {
+            let id = self.parked[i].0.payload().graph_id;
+            let coming = self.graphs.contains(id)
+                || self.indexing.contains_key(&id)
+                || self.arrivals.is_arriving(id)
+                || self.working == Some(id)
+                || self
+                    .tasks
+                    .iter()
+                    .any(|t| matches!(t, Task::Load(j) | Task::Index { job: j, .. } if *j == id));
+            if !coming {
+                self.tasks.push_back(Task::Load(id));
+            }
+        }
+    }
+
+    fn start(&mut self, task: Task) {
+        let job = match &task {
+            Task::Index { job, .. } | Task::Load(job) => *job,
+        };
+        let store = self.store.clone();
+        self.working = Some(job);
+        let started = self.worker.start("graph-index", move || match task {
+            Task::Index {
+                job,
+                offsets,
+                targets,
+            } => Made::Indexed(job, Csr::from_parts(offsets, targets).map(Index::new)),
+            Task::Load(job) => Made::Loaded(job, graphs::load(&store, job).map(Box::new)),
+        });
+        if let Err(e) = started {
+            self.working = None;
+            self.indexing.remove(&job);
+            self.fail_parked(
+                job,
+                (ErrorCode::Internal, format!("cannot start the worker: {e}")),
+            );
+        }
+    }
+
+    /// Takes in what the worker made, and answers the requests that waited for it.
+    fn made(&mut self, made: Made) {
+        let (job, loaded) = match made {
+            Made::Indexed(job, index) => {
+                let Some(r) = self.indexing.remove(&job) else {
+                    return;
+                };
+                let loaded = index
+                    .map_err(|e| (ErrorCode::Internal, format!("graph {job}: {e}")))
+                    .and_then(|index| published(job, r, index));
+                (job, loaded)
+            }
+            Made::Loaded(job, loaded) => (job, loaded.map(|a| Loaded::from(*a))),
+        };
+        match loaded {
+            Ok(l) => {
+                info!(
+                    job,
+                    nodes = l.index.edges.num_nodes(),
+                    source = l.table.source(),
+                    "graph in"
+                );
+                self.graphs.insert(job, l);
+                for (active, started) in self.take_parked(job) {
+                    self.answer(active, started);
+                }
+            }
+            Err(e) => {
+                warn!(job, error = %e.1, "graph not usable");
+                self.fail_parked(job, e);
+            }
+        }
+    }
+
+    fn fail_parked(&mut self, job: u64, e: QueryError) {
+        for (active, started) in self.take_parked(job) {
+            self.reply(&active, started, Err(e.clone()));
+        }
+    }
+
     fn take_parked(&mut self, id: u64) -> Vec<(Active, Instant)> {
         let (mine, rest) = std::mem::take(&mut self.parked)
             .into_iter()
@@ -252,4 +465,25 @@ fn reply_error(active: &Active, job: u64, code: ErrorCode, msg: &str) {
     if !matches!(sent, Ok(Ok(()))) {
         error!(job, "sending an error reply failed");
     }
+}
+
+/// A published graph made ready: its records checked against each other and its index.
+fn published(job: u64, r: Records, index: Index) -> Result<Loaded, QueryError> {
+    let bad = |m: String| (ErrorCode::Internal, format!("graph {job}: {m}"));
+    PublishedTable::new(&r.nodes, &r.grasps).map_err(|e| bad(e.to_string()))?;
+    if index.edges.num_nodes() as usize != r.nodes.len() {
+        return Err(bad(format!(
+            "{} CSR rows for {} nodes",
+            index.edges.num_nodes(),
+            r.nodes.len()
+        )));
+    }
+    Ok(Loaded {
+        table: Table::Published {
+            nodes: r.nodes,
+            grasps: r.grasps,
+        },
+        gripper: r.gripper,
+        index,
+    })
 }

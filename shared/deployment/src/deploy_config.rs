@@ -57,7 +57,7 @@ impl DeployConfig {
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
         let err = |problem| ConfigError {
             path: path.to_path_buf(),
-            problem,
+            problem: Box::new(problem),
         };
         let text = std::fs::read_to_string(path).map_err(|e| err(ConfigProblem::Read(e)))?;
         let mut cfg = Self::parse_text(&text).map_err(err)?;
@@ -76,7 +76,7 @@ impl DeployConfig {
     pub fn parse(text: &str) -> Result<Self, ConfigError> {
         Self::parse_text(text).map_err(|problem| ConfigError {
             path: PathBuf::from("<config>"),
-            problem,
+            problem: Box::new(problem),
         })
     }
 
@@ -354,7 +354,9 @@ mod tests {
                 .contains("jobs.max-attempts = 0: must be >= 1"),
             "{e}"
         );
-        assert!(matches!(e.problem, ConfigProblem::Invalid(ref v) if v.key == "jobs.max-attempts"));
+        assert!(
+            matches!(*e.problem, ConfigProblem::Invalid(ref v) if v.key == "jobs.max-attempts")
+        );
         let e = DeployConfig::parse("[defaults]\nnice = 40\n").unwrap_err();
         assert!(
             e.to_string()

@@ -11,9 +11,9 @@ use crate::CellError;
 pub struct ConfigError {
     /// The config file (`<config>` for text parsed without a file).
     pub path: PathBuf,
-    /// What is wrong.
+    /// What is wrong (boxed: errors stay small where they are passed up).
     #[source]
-    pub problem: ConfigProblem,
+    pub problem: Box<ConfigProblem>,
 }
 
 /// What is wrong with a configuration file.

@@ -56,7 +56,7 @@ pub use grasp::{
 pub use gripper::{Gripper, GripperError};
 pub use pipeline::{Objective, build_graph, plan};
 pub use plan::{
-    LimitError, PinCommand, Plan, PlanStep, check_limits, node_placement, plan_from_path,
-    step_seconds,
+    LimitError, NodeGrasp, NodeTable, PinCommand, Plan, PlanStep, check_limits, node_placement,
+    plan_from_path, step_seconds,
 };
 pub use prepared::PreparedPart;

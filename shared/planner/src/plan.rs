@@ -90,30 +90,87 @@ pub enum LimitError {
     },
 }
 
+/// What a plan needs of one node: its grasp's pins at the prototype placement, the
+/// node's shift, the grasp's closed and open jaw, and the part's pose. Grid units, as in
+/// [`Grasp`](crate::Grasp).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeGrasp {
+    /// The three pins (column, row, extension), normalised.
+    pub pins: [[i32; 3]; 3],
+    /// The node's shift of the prototype (q, r).
+    pub shift: [i32; 2],
+    /// δ0 with the normalised heights.
+    pub delta: f64,
+    /// δ* of the grasp's inescapable region.
+    pub delta_star: f64,
+    /// The part's pose at the prototype placement (x, y, θ).
+    pub pose: [f64; 3],
+}
+
+/// A graph's nodes as plans read them: a [`ManipulationGraph`], or the node and grasp
+/// records a service received (path-search plans on those without the graph).
+pub trait NodeTable {
+    /// The nodes.
+    fn num_nodes(&self) -> u32;
+    /// Node `n` (`n < num_nodes()`).
+    fn node_grasp(&self, n: u32) -> NodeGrasp;
+}
+
+impl NodeTable for ManipulationGraph {
+    fn num_nodes(&self) -> u32 {
+        self.nodes.nodes.len() as u32
+    }
+
+    fn node_grasp(&self, n: u32) -> NodeGrasp {
+        let node = self.nodes.nodes[n as usize];
+        let g = &self.grasps[node.grasp as usize];
+        NodeGrasp {
+            pins: g.pins.map(|p| [p.q, p.r, p.h]),
+            shift: [i32::from(node.sq), i32::from(node.sr)],
+            delta: g.delta,
+            delta_star: self.regions[node.grasp as usize].delta_star,
+            pose: [g.x, g.y, g.theta],
+        }
+    }
+}
+
 /// Absolute pin commands, closed jaw δ0 and open jaw δ* (mm) of a node.
-pub fn node_placement(
-    graph: &ManipulationGraph,
+pub fn node_placement<T: NodeTable + ?Sized>(
+    graph: &T,
     gripper: &Gripper,
     n: u32,
 ) -> ([PinCommand; 3], f64, f64) {
-    let node = graph.nodes.nodes[n as usize];
-    let g = &graph.grasps[node.grasp as usize];
-    let offset = gripper.height_levels as i32 - 1 - g.pins.iter().map(|p| p.h).max().unwrap_or(0);
-    let pins = g.pins.map(|p| PinCommand {
-        q: p.q + node.sq as i32,
-        r: p.r + node.sr as i32,
-        h: p.h + offset,
+    placement(&graph.node_grasp(n), gripper)
+}
+
+fn placement(g: &NodeGrasp, gripper: &Gripper) -> ([PinCommand; 3], f64, f64) {
+    let offset = gripper.height_levels as i32 - 1 - g.pins.iter().map(|p| p[2]).max().unwrap_or(0);
+    let pins = g.pins.map(|[q, r, h]| PinCommand {
+        q: q + g.shift[0],
+        r: r + g.shift[1],
+        h: h + offset,
     });
     let lift = offset as f64 * gripper.height_step;
     let close = g.delta * gripper.pitch + lift;
-    let open = graph.regions[node.grasp as usize].delta_star * gripper.pitch + lift;
+    let open = g.delta_star * gripper.pitch + lift;
     (pins, close, open)
 }
 
 /// Actuation time (s) of the edge s → t: retract, jaw to δ*′, set, close.
-pub fn step_seconds(graph: &ManipulationGraph, gripper: &Gripper, s: u32, t: u32) -> f64 {
+pub fn step_seconds<T: NodeTable + ?Sized>(graph: &T, gripper: &Gripper, s: u32, t: u32) -> f64 {
     let (ps, close_s, _) = node_placement(graph, gripper, s);
     let (pt, close_t, open_t) = node_placement(graph, gripper, t);
+    seconds(gripper, &ps, close_s, &pt, close_t, open_t)
+}
+
+fn seconds(
+    gripper: &Gripper,
+    ps: &[PinCommand; 3],
+    close_s: f64,
+    pt: &[PinCommand; 3],
+    close_t: f64,
+    open_t: f64,
+) -> f64 {
     let travel = |h: i32| h as f64 * gripper.height_step / gripper.pin_speed;
     let retract = ps.iter().map(|p| travel(p.h)).fold(0.0, f64::max);
     let set = pt.iter().map(|p| travel(p.h)).fold(0.0, f64::max);
@@ -121,14 +178,24 @@ pub fn step_seconds(graph: &ManipulationGraph, gripper: &Gripper, s: u32, t: u32
 }
 
 /// The steps of a node path.
-pub fn plan_from_path(graph: &ManipulationGraph, gripper: &Gripper, path: Vec<u32>) -> Plan {
+pub fn plan_from_path<T: NodeTable + ?Sized>(graph: &T, gripper: &Gripper, path: Vec<u32>) -> Plan {
     let mut steps = Vec::with_capacity(path.len().saturating_sub(1));
-    for w in path.windows(2) {
+    let mut places = path.iter().map(|&n| {
+        let g = graph.node_grasp(n);
+        (g, placement(&g, gripper))
+    });
+    let mut prev = places.next();
+    for (w, next) in path.windows(2).zip(places) {
         let (s, t) = (w[0], w[1]);
-        let (ps, _, _) = node_placement(graph, gripper, s);
-        let (pt, close, open) = node_placement(graph, gripper, t);
-        let [x, y, th] =
-            crate::graph::nodes::node_pose(&graph.grasps, &graph.nodes.nodes[t as usize]);
+        let Some((_, (ps, close_s, _))) = prev else {
+            break;
+        };
+        let (g, (pt, close, open)) = next;
+        let [x, y, th] = [
+            g.pose[0] + f64::from(g.shift[0]),
+            g.pose[1] + f64::from(g.shift[1]),
+            g.pose[2],
+        ];
         steps.push(PlanStep {
             from: s,
             to: t,
@@ -137,8 +204,9 @@ pub fn plan_from_path(graph: &ManipulationGraph, gripper: &Gripper, path: Vec<u3
             open_to: open,
             close_to: close,
             pose_after: [x * gripper.pitch, y * gripper.pitch, th],
-            seconds: step_seconds(graph, gripper, s, t),
+            seconds: seconds(gripper, &ps, close_s, &pt, close, open),
         });
+        prev = Some(next);
     }
     let seconds = steps.iter().map(|s| s.seconds).sum();
     Plan {

@@ -18,8 +18,8 @@ use iceoryx2::service::port_factory::{event, publish_subscribe as ps, request_re
 use pingrip_wire::pipeline::{GRASPS, Grasp, JOB_EVENTS, JobEvent};
 use pingrip_wire::services as names;
 use pingrip_wire::{
-    ChildStatus, GraphNode, GripperState, JobHeader, PlanRequest, PlanStep, ReplyHeader,
-    StatusQuery, WireHeader,
+    ChildStatus, GraphGrasp, GraphGraspsHeader, GraphNode, GripperState, JobHeader, PlanRequest,
+    PlanStep, ReplyHeader, StatusQuery, WireHeader,
 };
 
 use crate::{Ipc, RuntimeError, iox_err, service_name};
@@ -34,6 +34,8 @@ pub type JobEventsService = ps::PortFactory<Ipc, JobEvent, ()>;
 pub type GraphService = ps::PortFactory<Ipc, [u32], WireHeader>;
 /// `pingrip/graph-nodes`.
 pub type GraphNodesService = ps::PortFactory<Ipc, [GraphNode], WireHeader>;
+/// `pingrip/graph-grasps`.
+pub type GraphGraspsService = ps::PortFactory<Ipc, [GraphGrasp], GraphGraspsHeader>;
 /// `pingrip/plan`.
 pub type PlanService = rr::PortFactory<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
 /// `pingrip/execute`.
@@ -47,10 +49,16 @@ pub type EventService = event::PortFactory<Ipc>;
 
 const MAX_NODES: usize = 32;
 
-/// Samples a subscriber of `pingrip/graph` or `pingrip/graph-nodes` may hold at once. A
-/// client reads a job's graph in place (offsets and targets are two samples, the nodes
-/// one), so it can hold a few jobs' graphs without copying them; past that it copies.
+/// Samples a subscriber of `pingrip/graph`, `pingrip/graph-nodes` or
+/// `pingrip/graph-grasps` may hold at once. A client reads a job's graph in place
+/// (offsets and targets are two samples, the nodes one), and path-search plans on the
+/// node and grasp samples it keeps, so each holds a few jobs' graphs without copying
+/// them; past that they copy.
 pub const GRAPH_BORROWED: usize = 8;
+
+/// Subscribers of each graph service: the clients that wait for graphs and every
+/// path-search replica.
+const GRAPH_SUBSCRIBERS: usize = 8;
 
 fn ctx(name: &str) -> String {
     format!("open or create service `{name}`")
@@ -114,7 +122,7 @@ pub fn graph(node: &Node<Ipc>) -> Result<GraphService, RuntimeError> {
         .publish_subscribe::<[u32]>()
         .user_header::<WireHeader>()
         .max_publishers(2)
-        .max_subscribers(4)
+        .max_subscribers(GRAPH_SUBSCRIBERS)
         .subscriber_max_buffer_size(2)
         .subscriber_max_borrowed_samples(GRAPH_BORROWED)
         .max_nodes(MAX_NODES)
@@ -128,12 +136,26 @@ pub fn graph_nodes(node: &Node<Ipc>) -> Result<GraphNodesService, RuntimeError> 
         .publish_subscribe::<[GraphNode]>()
         .user_header::<WireHeader>()
         .max_publishers(2)
-        .max_subscribers(4)
+        .max_subscribers(GRAPH_SUBSCRIBERS)
         .subscriber_max_buffer_size(2)
         .subscriber_max_borrowed_samples(GRAPH_BORROWED)
         .max_nodes(MAX_NODES)
         .open_or_create()
         .map_err(iox_err(ctx(names::GRAPH_NODES)))
+}
+
+/// Opens/creates `pingrip/graph-grasps`.
+pub fn graph_grasps(node: &Node<Ipc>) -> Result<GraphGraspsService, RuntimeError> {
+    node.service_builder(&service_name(names::GRAPH_GRASPS)?)
+        .publish_subscribe::<[GraphGrasp]>()
+        .user_header::<GraphGraspsHeader>()
+        .max_publishers(2)
+        .max_subscribers(GRAPH_SUBSCRIBERS)
+        .subscriber_max_buffer_size(2)
+        .subscriber_max_borrowed_samples(GRAPH_BORROWED)
+        .max_nodes(MAX_NODES)
+        .open_or_create()
+        .map_err(iox_err(ctx(names::GRAPH_GRASPS)))
 }
 
 /// Opens/creates `pingrip/plan`.
@@ -244,6 +266,8 @@ pub struct Catalog {
     pub graph: GraphService,
     /// `pingrip/graph-nodes`.
     pub graph_nodes: GraphNodesService,
+    /// `pingrip/graph-grasps`.
+    pub graph_grasps: GraphGraspsService,
     /// `pingrip/plan`.
     pub plan: PlanService,
     /// `pingrip/execute`.
@@ -266,6 +290,7 @@ impl Catalog {
             JOB_EVENTS,
             names::GRAPH,
             names::GRAPH_NODES,
+            names::GRAPH_GRASPS,
             names::GRAPH_READY,
             names::PLAN,
             names::EXECUTE,
@@ -281,6 +306,7 @@ impl Catalog {
             job_events: job_events(node)?,
             graph: graph(node)?,
             graph_nodes: graph_nodes(node)?,
+            graph_grasps: graph_grasps(node)?,
             plan: plan(node)?,
             execute: execute(node)?,
             gripper_state: gripper_state(node)?,

@@ -17,7 +17,8 @@
 //! failed allocation aborts the process), stalling if none failed after 64 GiB.
 //!
 //! Points: grasp-enum `batch` (after the first batch of a shard) and `enumerate` (an
-//! attempt at a job begins), graph-build `build` (all shards held, before the build),
+//! attempt at a job begins), graph-build `build` (all shards held, before the build)
+//! and `save` (on the save thread, before a published graph's artifact is saved),
 //! path-search `request` (a plan request received), actuator `step` (after the first
 //! executed step).
 use std::path::{Path, PathBuf};

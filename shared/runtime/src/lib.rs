@@ -59,6 +59,7 @@ mod memory;
 mod ports;
 mod priority;
 mod process_group;
+mod received;
 mod service;
 mod service_main;
 mod shutdown;
@@ -83,6 +84,7 @@ pub use ports::{
 };
 pub use priority::lower_this_thread;
 pub use process_group::signal_group;
+pub use received::{Leases, Received};
 pub use service::{Context, Handler, PENDING_POLL, Setup, StopReason, Work, run};
 pub use service_main::{NoConfig, defaults, parse_args, serve, service_main};
 pub use shutdown::Shutdown;

@@ -187,6 +187,21 @@ impl JobStore {
         self.job_dir(job).join("built").is_file()
     }
 
+    /// Whether the artifact of `job` is there, waiting up to `timeout` while the graph
+    /// is built and its artifact still being saved (graph-build publishes a graph
+    /// first and saves it right after). False at once for a graph not built.
+    pub fn await_artifact(&self, job: u64, timeout: std::time::Duration) -> bool {
+        let since = std::time::Instant::now();
+        let path = self.artifact_path(job);
+        while !path.is_file() {
+            if !self.is_built(job) || since.elapsed() > timeout {
+                return false;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        true
+    }
+
     /// Records that the graph of `job` was published.
     pub fn mark_published(&self, job: u64) -> Result<(), StoreError> {
         write_atomic(&self.job_dir(job).join("published"), b"")

@@ -1,7 +1,13 @@
-//! Node records of the grasp graph. The edges travel as CSR `[u32]` slices on
+//! The records of a published grasp graph. The edges travel as CSR `[u32]` slices on
 //! `pingrip/graph` (kind `GraphOffsets`: `node_count + 1` offsets; kind `GraphTargets`:
-//! the concatenated target lists); nodes travel as `[GraphNode]` on `pingrip/graph-nodes`.
+//! the concatenated target lists); nodes travel as `[GraphNode]` on `pingrip/graph-nodes`;
+//! what a plan needs of each node's grasp travels as `[GraphGrasp]` on
+//! `pingrip/graph-grasps`, with the gripper in its [`GraphGraspsHeader`]. With the three,
+//! a subscriber (path-search) plans without reading the job store.
 use iceoryx2::prelude::ZeroCopySend;
+
+use crate::gripper::GripperParams;
+use crate::header::WireHeader;
 
 /// One graph node: a grasp at a pin-grid shift.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ZeroCopySend)]
@@ -16,4 +22,35 @@ pub struct GraphNode {
     pub shift_r: i32,
     /// Zero.
     pub reserved: u32,
+}
+
+/// What a plan needs of one grasp of the graph: its pins at the prototype placement,
+/// its closed and open jaw, and the part's pose. Grid units as in the planner's
+/// `Grasp`; the steps of a plan are computed from these and the gripper.
+#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[repr(C)]
+#[type_name("pingrip::GraphGrasp")]
+pub struct GraphGrasp {
+    /// The three pins: grid column, row and extension (steps), normalised (min 0).
+    pub pins: [[i32; 3]; 3],
+    /// Zero.
+    pub reserved: u32,
+    /// Jaw separation δ0 with the normalised heights (grid units).
+    pub delta: f64,
+    /// The maximal opening δ* of its inescapable region (grid units).
+    pub delta_star: f64,
+    /// The part's pose at the prototype placement: x, y (grid units), θ (rad).
+    pub pose: [f64; 3],
+}
+
+/// Header of a `[GraphGrasp]` slice: the stream header and the gripper the graph was
+/// built for.
+#[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
+#[repr(C)]
+#[type_name("pingrip::GraphGraspsHeader")]
+pub struct GraphGraspsHeader {
+    /// Kind `GraphGrasps`, the job.
+    pub wire: WireHeader,
+    /// The job's gripper.
+    pub gripper: GripperParams,
 }

@@ -27,6 +27,9 @@ pub enum MessageKind {
     StatusQuery = 10,
     /// A status reply (`[ChildStatus]`).
     StatusReply = 11,
+    /// What plans need of the graph's grasps ([`GraphGrasp`](crate::GraphGrasp)) on
+    /// `pingrip/graph-grasps`.
+    GraphGrasps = 12,
 }
 
 impl MessageKind {
@@ -45,6 +48,7 @@ impl MessageKind {
             9 => GripperState,
             10 => StatusQuery,
             11 => StatusReply,
+            12 => GraphGrasps,
             _ => return None,
         })
     }

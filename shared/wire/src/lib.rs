@@ -35,7 +35,7 @@ mod supervisor;
 mod text;
 
 pub use error::{ErrorCode, ErrorResponse, WireError};
-pub use graph::GraphNode;
+pub use graph::{GraphGrasp, GraphGraspsHeader, GraphNode};
 pub use grasp::Pose2;
 pub use gripper::{GripperParams, GripperState};
 pub use header::{ReplyHeader, SCHEMA_VERSION, WireHeader, flags};

@@ -8,6 +8,7 @@
 //! | [`JOB_EVENTS`](crate::pipeline::JOB_EVENTS) | pub-sub | `JobEvent` / none |
 //! | [`GRAPH`] | pub-sub | `[u32]` CSR offsets or targets / `WireHeader` |
 //! | [`GRAPH_NODES`] | pub-sub | `[GraphNode]` / `WireHeader` |
+//! | [`GRAPH_GRASPS`] | pub-sub | `[GraphGrasp]` / [`GraphGraspsHeader`](crate::GraphGraspsHeader) |
 //! | [`GRAPH_READY`] | event | id [`EVENT_DATA`] once a graph is complete |
 //! | [`PLAN`] | request-response | `PlanRequest` / `WireHeader` → `[PlanStep]` / `ReplyHeader` |
 //! | [`EXECUTE`] | request-response | `[PlanStep]` / `WireHeader` → `GripperState` / `ReplyHeader` |
@@ -25,6 +26,8 @@ pub const JOBS: &str = "pingrip/jobs";
 pub const GRAPH: &str = "pingrip/graph";
 /// Node records of the grasp graph.
 pub const GRAPH_NODES: &str = "pingrip/graph-nodes";
+/// What plans need of the graph's grasps, and the gripper.
+pub const GRAPH_GRASPS: &str = "pingrip/graph-grasps";
 /// Event: a graph is complete.
 pub const GRAPH_READY: &str = "pingrip/graph-ready";
 /// Plan queries.
@@ -60,6 +63,7 @@ pub const ALL: &[&str] = &[
     crate::pipeline::JOB_EVENTS,
     GRAPH,
     GRAPH_NODES,
+    GRAPH_GRASPS,
     GRAPH_READY,
     PLAN,
     EXECUTE,

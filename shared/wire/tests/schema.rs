@@ -8,7 +8,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 6);
+    assert_eq!(SCHEMA_VERSION, 7);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",
@@ -34,6 +34,16 @@ fn schema_is_pinned() {
         ("Grasp", size_of::<Grasp>(), align_of::<Grasp>()),
         ("JobEvent", size_of::<JobEvent>(), align_of::<JobEvent>()),
         ("GraphNode", size_of::<GraphNode>(), align_of::<GraphNode>()),
+        (
+            "GraphGrasp",
+            size_of::<GraphGrasp>(),
+            align_of::<GraphGrasp>(),
+        ),
+        (
+            "GraphGraspsHeader",
+            size_of::<GraphGraspsHeader>(),
+            align_of::<GraphGraspsHeader>(),
+        ),
         (
             "PlanRequest",
             size_of::<PlanRequest>(),
@@ -65,6 +75,8 @@ fn schema_is_pinned() {
         ("Grasp", 320, 8),
         ("JobEvent", 224, 8),
         ("GraphNode", 16, 4),
+        ("GraphGrasp", 80, 8),
+        ("GraphGraspsHeader", 104, 8),
         ("PlanRequest", 24, 8),
         ("PlanStep", 144, 8),
         ("GripperState", 80, 8),
@@ -165,10 +177,10 @@ fn seq_marks_last_and_messages_truncate() {
     );
     let long = "é".repeat(300);
     assert_eq!(message(&long).len(), 120);
-    for raw in 1..=11 {
-        let kind = MessageKind::from_raw(raw).expect("kinds 1 to 11 exist");
+    for raw in 1..=12 {
+        let kind = MessageKind::from_raw(raw).expect("kinds 1 to 12 exist");
         assert_eq!(kind as u32, raw);
     }
-    assert_eq!(MessageKind::from_raw(12), None);
+    assert_eq!(MessageKind::from_raw(13), None);
     assert_eq!(ErrorCode::from_raw(99), ErrorCode::Unknown);
 }

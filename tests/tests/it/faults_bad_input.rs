@@ -7,7 +7,7 @@ use pingrip_planner::Gripper;
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::DEADLINE;
 use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
-use pingrip_wire::{ErrorCode, MessageKind, PartFormat, PlanRequest, WireHeader};
+use pingrip_wire::{ErrorCode, MessageKind, PartFormat, PlanRequest, SCHEMA_VERSION, WireHeader};
 
 fn refused(r: Result<impl std::fmt::Debug, ClientError>, code: ErrorCode, needle: &str) {
     match r {
@@ -108,7 +108,7 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
         "not in the graph",
     );
     let mut bad = WireHeader::new(MessageKind::PlanRequest, got.job);
-    bad.schema_version = 7;
+    bad.schema_version = SCHEMA_VERSION + 1;
     let req = PlanRequest {
         graph_id: got.job,
         to_node: 1,
@@ -117,7 +117,7 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
     refused(
         client.plan_raw(bad, req, REQUEST),
         ErrorCode::SchemaMismatch,
-        "schema version 7",
+        &format!("schema version {}", SCHEMA_VERSION + 1),
     );
     let (from, to) = want.endpoints();
     let steps = client
@@ -148,11 +148,11 @@ fn bad_input_gets_an_error_and_the_next_request_succeeds() {
         "4x4 plate",
     );
     let mut bad = WireHeader::new(MessageKind::Execute, got.job);
-    bad.schema_version = 8;
+    bad.schema_version = SCHEMA_VERSION + 2;
     refused(
         client.execute_raw(bad, &steps, REQUEST),
         ErrorCode::SchemaMismatch,
-        "schema version 8",
+        &format!("schema version {}", SCHEMA_VERSION + 2),
     );
     let last = client
         .execute(got.job, &steps, REQUEST, |_| {})

@@ -16,6 +16,7 @@ mod layering;
 mod pipeline_demo;
 mod pipeline_in_process;
 mod pipeline_persist;
+mod pipeline_plan_published;
 mod pipeline_reference;
 mod pipeline_shards;
 mod runtime_in_process;

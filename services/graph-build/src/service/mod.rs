@@ -6,8 +6,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_planner::NodeSet;
-use pingrip_planner::{Csr, Grasp};
+use pingrip_planner::{Grasp, Gripper, ManipulationGraph};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, WorkerPanic,
     catalog, iox_err, unwoken,
@@ -15,7 +14,9 @@ use pingrip_runtime::{
 use pingrip_store::JobStore;
 use pingrip_wire::pipeline::{GRASPS, JobEvent, JobPhase};
 use pingrip_wire::services as names;
-use pingrip_wire::{ErrorCode, ErrorResponse, GraphNode, MessageKind, WireHeader};
+use pingrip_wire::{
+    ErrorCode, ErrorResponse, GraphGrasp, GraphGraspsHeader, GraphNode, MessageKind, WireHeader,
+};
 use tracing::{debug, error, info, warn};
 
 use crate::GraphBuildConfig;
@@ -41,6 +42,8 @@ pub struct GraphBuild {
     graph_wake: Notifier<Ipc>,
     nodes: Publisher<Ipc, [GraphNode], WireHeader>,
     nodes_wake: Notifier<Ipc>,
+    grasps: Publisher<Ipc, [GraphGrasp], GraphGraspsHeader>,
+    grasps_wake: Notifier<Ipc>,
     ready: Notifier<Ipc>,
     events: JobEventSender,
     /// Every job this run has seen, by id.
@@ -83,11 +86,19 @@ impl Handler for GraphBuild {
             .allocation_strategy(AllocationStrategy::PowerOfTwo)
             .create()
             .map_err(iox_err("create graph-nodes publisher"))?;
+        let grasps = catalog::graph_grasps(node)?
+            .publisher_builder()
+            .initial_max_slice_len(1024)
+            .allocation_strategy(AllocationStrategy::PowerOfTwo)
+            .create()
+            .map_err(iox_err("create graph-grasps publisher"))?;
         setup.wake_on(GRASPS)?;
         let config = setup.config();
         let mut me = Self {
             graph_wake: setup.notifier(names::GRAPH)?,
             nodes_wake: setup.notifier(names::GRAPH_NODES)?,
+            grasps,
+            grasps_wake: setup.notifier(names::GRAPH_GRASPS)?,
             ready: setup.notifier(names::GRAPH_READY)?,
             events: JobEventSender::create(node)?,
             hook: Hook::new(
@@ -226,8 +237,9 @@ impl GraphBuild {
         else {
             return false;
         };
-        let (store, keep) = (self.store.clone(), self.keep_jobs);
+        let (store, keep, hook) = (self.store.clone(), self.keep_jobs, self.hook.clone());
         if let Err(e) = self.saver.start_background("save", move || {
+            hook.point("save");
             let saved = save_graph(&store, id, &graph, &key);
             if saved.is_ok() {
                 prune_jobs(&store, keep);
@@ -503,7 +515,7 @@ impl GraphBuild {
             Ok(b) => b,
             Err(e) => return self.failed(id, &e),
         };
-        if let Err(e) = self.finish(id, &built.graph.nodes, &built.graph.edges, built.started) {
+        if let Err(e) = self.finish(id, &built.graph, &built.gripper, built.started) {
             if built.unsaved.is_some() {
                 self.store.clear_built(id);
             }
@@ -543,12 +555,13 @@ impl GraphBuild {
     fn finish(
         &mut self,
         job: u64,
-        nodes: &NodeSet,
-        edges: &Csr,
+        graph: &ManipulationGraph,
+        gripper: &Gripper,
         started: Instant,
     ) -> Result<(), JobError> {
         let t = Instant::now();
-        self.publish(job, nodes, edges)?;
+        self.publish(job, graph, gripper)?;
+        let edges = &graph.edges;
         let publish_us = t.elapsed().as_micros() as u64;
         let mut ev = JobEvent::new(JobPhase::Ready, job);
         ev.count = edges.as_parts().0.len().saturating_sub(1) as u32;

@@ -1,19 +1,25 @@
-//! Publishing a built graph: the CSR slices on `pingrip/graph` and the nodes on
-//! `pingrip/graph-nodes`, copied into their loaned samples, then the wake-ups.
+//! Publishing a built graph: the CSR slices on `pingrip/graph`, the nodes on
+//! `pingrip/graph-nodes` and what plans need of the grasps on `pingrip/graph-grasps`,
+//! copied into their loaned samples, then the wake-ups.
 use std::mem::MaybeUninit;
 
-use pingrip_planner::Csr;
-use pingrip_planner::NodeSet;
-use pingrip_wire::{GraphNode, MessageKind, WireHeader};
+use pingrip_planner::{Gripper, ManipulationGraph};
+use pingrip_wire::{GraphGraspsHeader, MessageKind, WireHeader};
+use pingrip_wire_convert::{graph_grasp, graph_node, params_from_gripper};
 use tracing::debug;
 
 use super::GraphBuild;
 use super::error::JobError;
 
 impl GraphBuild {
-    pub(super) fn publish(&self, job: u64, nodes: &NodeSet, edges: &Csr) -> Result<(), JobError> {
-        let (offsets, targets) = edges.as_parts();
-        let nodes = &nodes.nodes;
+    pub(super) fn publish(
+        &self,
+        job: u64,
+        graph: &ManipulationGraph,
+        gripper: &Gripper,
+    ) -> Result<(), JobError> {
+        let (offsets, targets) = graph.edges.as_parts();
+        let nodes = &graph.nodes.nodes;
         let loan = |kind: MessageKind, seq: u32, len: usize| {
             let mut s = self
                 .graph
@@ -32,20 +38,30 @@ impl GraphBuild {
                 nodes.len()
             )))?;
         *nod.user_header_mut() = WireHeader::new(MessageKind::GraphNodes, job).with_seq(0, 1);
-        // The targets on one core, the offsets and nodes on the other: the copy is most of
-        // the publish (2 MB for the demo's job).
+        let mut gra =
+            self.grasps
+                .loan_slice_uninit(graph.grasps.len())
+                .map_err(JobError::publish(format!(
+                    "loan a grasp slice of {}",
+                    graph.grasps.len()
+                )))?;
+        *gra.user_header_mut() = GraphGraspsHeader {
+            wire: WireHeader::new(MessageKind::GraphGrasps, job).with_seq(0, 1),
+            gripper: params_from_gripper(gripper),
+        };
+        // The targets on one core, the offsets, nodes and grasps on the other: the copy is
+        // most of the publish.
         let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
+        let g = gra.payload_mut();
         rayon::join(
             || write_copy(t, targets),
             || {
+                for (d, (s, r)) in g.iter_mut().zip(graph.grasps.iter().zip(&graph.regions)) {
+                    d.write(graph_grasp(s, r));
+                }
                 write_copy(o, offsets);
                 for (d, s) in n.iter_mut().zip(nodes) {
-                    d.write(GraphNode {
-                        grasp_id: s.grasp,
-                        shift_q: i32::from(s.sq),
-                        shift_r: i32::from(s.sr),
-                        reserved: 0,
-                    });
+                    d.write(graph_node(s));
                 }
             },
         );
@@ -61,7 +77,18 @@ impl GraphBuild {
         unsafe { nod.assume_init() }
             .send()
             .map_err(JobError::publish("send the node slice"))?;
-        for n in [&self.graph_wake, &self.nodes_wake, &self.ready] {
+        #[allow(unsafe_code, reason = "the slice was written whole just above")]
+        // SAFETY: as above, every grasp was written (the slice has the grasps' length,
+        // and there is one region per grasp).
+        unsafe { gra.assume_init() }
+            .send()
+            .map_err(JobError::publish("send the grasp slice"))?;
+        for n in [
+            &self.graph_wake,
+            &self.nodes_wake,
+            &self.grasps_wake,
+            &self.ready,
+        ] {
             if let Err(e) = n.notify() {
                 debug!(error = ?e, "graph notify failed");
             }

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use pingrip_planner::ManipulationGraph;
 use pingrip_planner::persist;
-use pingrip_planner::{Grasp, PreparedPart};
+use pingrip_planner::{Grasp, Gripper, PreparedPart};
 use pingrip_store::{JobStore, StoredJob};
 use pingrip_wire_convert::merge_feasible;
 use tracing::{debug, warn};
@@ -36,6 +36,8 @@ impl Merged {
 #[derive(Debug)]
 pub(super) struct Built {
     pub(super) graph: ManipulationGraph,
+    /// The job's gripper (published with the graph's grasps).
+    pub(super) gripper: Gripper,
     /// `Some(key)`: built now, the artifact is still to be saved.
     pub(super) unsaved: Option<pingrip_planner::artifact::ArtifactKey>,
     pub(super) started: Instant,
@@ -61,6 +63,7 @@ pub(super) fn build_graph(
     let Some(grasps) = grasps else {
         return Ok(Built {
             graph: store.load_graph(&stored)?.1,
+            gripper: gripper.clone(),
             unsaved: None,
             started,
         });
@@ -78,6 +81,7 @@ pub(super) fn build_graph(
     );
     Ok(Built {
         graph,
+        gripper: gripper.clone(),
         unsaved: Some(persist::artifact_key(&stored.part, gripper, false)),
         started,
     })

@@ -22,10 +22,9 @@ use pingrip_wire_convert::params_from_gripper;
 
 use crate::error::{ClientError, ClientResult};
 
-mod received;
 mod requests;
 
-pub use received::{Leases, Received};
+pub use pingrip_runtime::{Leases, Received};
 
 pub use requests::NOTIFY_AFTER;
 
