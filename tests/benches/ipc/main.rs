@@ -122,6 +122,7 @@ fn main() {
     let _ = in_process(&bytes, &gripper, &work);
     let (mut enum_t, mut build_t, mut save_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut marks = Vec::new();
+    let mut first_plans = Vec::new();
     let block = env_usize("PINGRIP_BENCH_BLOCK", BLOCK).max(1);
     let mut done = 0;
     while done < jobs {
@@ -132,6 +133,7 @@ fn main() {
             let run = through_services(&mut client, &store, &bytes, &gripper);
             svc.push(run.total);
             marks.push(run.milestones());
+            first_plans.push((run.first_plan, run.first_plan - run.total));
             last_run = Some(run);
         }
         for _ in 0..n {
@@ -459,6 +461,14 @@ fn main() {
         med(2),
         med(3),
         med(4)
+    );
+    let (plan_since_submit, plan_after_graph): (Vec<Duration>, Vec<Duration>) =
+        first_plans.iter().copied().unzip();
+    let (a, m, b) = min_med_max(&plan_since_submit);
+    let (c, d, e) = min_med_max(&plan_after_graph);
+    println!(
+        "\nfirst plan answered (one-step query sent when the graph is received), ms min / median / max: \
+         since submit {a:.1} / {m:.1} / {b:.1}; after the graph was received {c:.2} / {d:.2} / {e:.2}"
     );
     println!(
         "\nlast run's timeline (ms since submit): accepted {:.1}",

@@ -14,6 +14,9 @@ pub(crate) struct JobRun {
     pub(crate) total: Duration,
     pub(crate) accepted: Duration,
     pub(crate) phases: Vec<(JobPhase, u32, Duration)>,
+    /// Until path-search answered a first plan query on the job's graph (sent the
+    /// moment the graph was received; since submit).
+    pub(crate) first_plan: Duration,
     /// Until the job store records the graph as published and saved (after the graph
     /// was received: the services persist off the critical path). Not in `total`; the
     /// bench waits for it so that the in-process run that follows has the cores.
@@ -65,6 +68,17 @@ pub(crate) fn through_services(
         })
         .expect("the graph");
     let total = t.elapsed();
+    // A first plan at once: one edge of the received graph (a one-step plan), so the
+    // time is path-search having the graph, not the search.
+    let (offsets, targets) = (&result.offsets, &result.targets);
+    let from = (0..offsets.len().saturating_sub(1))
+        .find(|&n| offsets[n + 1] > offsets[n])
+        .expect("a graph with an edge");
+    let to = targets[offsets[from] as usize];
+    client
+        .plan(job, from as u32, to, false, Duration::from_secs(60))
+        .expect("the first plan");
+    let first_plan = t.elapsed();
     let deadline = Instant::now() + Duration::from_secs(30);
     while !(store.is_published(job) && (0..2).all(|s| !store.is_pending(job, s))) {
         assert!(
@@ -81,6 +95,7 @@ pub(crate) fn through_services(
         total,
         accepted,
         phases,
+        first_plan,
         persisted: t.elapsed(),
     }
 }
