@@ -118,44 +118,39 @@ pub fn job_events(node: &Node<Ipc>) -> Result<JobEventsService, RuntimeError> {
 
 /// Opens/creates `pingrip/graph`.
 pub fn graph(node: &Node<Ipc>) -> Result<GraphService, RuntimeError> {
-    node.service_builder(&service_name(names::GRAPH)?)
-        .publish_subscribe::<[u32]>()
-        .user_header::<WireHeader>()
-        .max_publishers(2)
-        .max_subscribers(GRAPH_SUBSCRIBERS)
-        .subscriber_max_buffer_size(2)
-        .subscriber_max_borrowed_samples(GRAPH_BORROWED)
-        .max_nodes(MAX_NODES)
-        .open_or_create()
-        .map_err(iox_err(ctx(names::GRAPH)))
+    graph_part(node, names::GRAPH)
 }
 
 /// Opens/creates `pingrip/graph-nodes`.
 pub fn graph_nodes(node: &Node<Ipc>) -> Result<GraphNodesService, RuntimeError> {
-    node.service_builder(&service_name(names::GRAPH_NODES)?)
-        .publish_subscribe::<[GraphNode]>()
-        .user_header::<WireHeader>()
-        .max_publishers(2)
-        .max_subscribers(GRAPH_SUBSCRIBERS)
-        .subscriber_max_buffer_size(2)
-        .subscriber_max_borrowed_samples(GRAPH_BORROWED)
-        .max_nodes(MAX_NODES)
-        .open_or_create()
-        .map_err(iox_err(ctx(names::GRAPH_NODES)))
+    graph_part(node, names::GRAPH_NODES)
 }
 
 /// Opens/creates `pingrip/graph-grasps`.
 pub fn graph_grasps(node: &Node<Ipc>) -> Result<GraphGraspsService, RuntimeError> {
-    node.service_builder(&service_name(names::GRAPH_GRASPS)?)
-        .publish_subscribe::<[GraphGrasp]>()
-        .user_header::<GraphGraspsHeader>()
+    graph_part(node, names::GRAPH_GRASPS)
+}
+
+/// The QoS of the services that carry a published graph: a few slices per job, kept
+/// by their subscribers ([`GRAPH_BORROWED`]).
+fn graph_part<T, H>(
+    node: &Node<Ipc>,
+    name: &str,
+) -> Result<ps::PortFactory<Ipc, [T], H>, RuntimeError>
+where
+    T: ZeroCopySend + std::fmt::Debug + 'static,
+    H: ZeroCopySend + std::fmt::Debug + 'static,
+{
+    node.service_builder(&service_name(name)?)
+        .publish_subscribe::<[T]>()
+        .user_header::<H>()
         .max_publishers(2)
         .max_subscribers(GRAPH_SUBSCRIBERS)
         .subscriber_max_buffer_size(2)
         .subscriber_max_borrowed_samples(GRAPH_BORROWED)
         .max_nodes(MAX_NODES)
         .open_or_create()
-        .map_err(iox_err(ctx(names::GRAPH_GRASPS)))
+        .map_err(iox_err(ctx(name)))
 }
 
 /// Opens/creates `pingrip/plan`.

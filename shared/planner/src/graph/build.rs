@@ -280,8 +280,7 @@ fn families<'a>(grasps: &[Grasp], regions: &[Ics], nodes: &'a NodeSet) -> Vec<Fa
 }
 
 /// Every edge of the graph, in parallel over point layers: each layer's canonical rows,
-/// laid out in node order ([`EdgeRows`]: concatenated into the caller's buffer or into
-/// the graph's CSR).
+/// laid out in node order ([`EdgeRows`], then concatenated into the graph's CSR).
 pub fn build_rows(
     grasps: &[Grasp],
     regions: &[Ics],

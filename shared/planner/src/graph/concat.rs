@@ -1,9 +1,5 @@
-//! The concatenation of row blocks into CSR arrays, into any buffer: the graph's own
-//! ([`super::csr::Csr`]) or, through [`EdgeRows`], a caller's (graph-build writes the
-//! targets straight into a loaned shared-memory slice, then makes the CSR off the job's
-//! critical path).
-
-use std::mem::MaybeUninit;
+//! The concatenation of row blocks into the graph's CSR arrays ([`super::csr::Csr`]),
+//! from the rows the build leaves ([`EdgeRows`]).
 
 use super::csr::{Csr, CsrError};
 use super::rows::RowBlock;
@@ -121,19 +117,6 @@ impl EdgeRows {
     /// Number of edges.
     pub fn num_edges(&self) -> usize {
         self.layout.num_edges()
-    }
-
-    /// Writes the CSR targets (the rows concatenated in node order) into `out`, which
-    /// must be [`EdgeRows::num_edges`] long; every element is written.
-    ///
-    /// # Panics
-    ///
-    /// If `out` has another length.
-    pub fn write_targets(&self, out: &mut [MaybeUninit<u32>]) {
-        assert_eq!(out.len(), self.num_edges(), "targets buffer length");
-        self.layout.copy_rows(&self.blocks, out, |d, s| {
-            d.write(s);
-        });
     }
 
     /// The graph's own CSR, the same as [`Csr::from_row_blocks`] on the blocks.

@@ -378,15 +378,9 @@ mod tests {
             let rows = Csr::from_row_blocks(n, &blocks).unwrap();
             let want = Csr::from_edges(n, &mut edges.clone()).unwrap();
             prop_assert_eq!(&rows, &want);
-            // The same rows concatenated into a caller's buffer, and into the CSR.
+            // The same rows laid out by the build, then concatenated into the CSR.
             let er = EdgeRows::new(n, blocks).unwrap();
             prop_assert_eq!(er.offsets(), want.as_parts().0);
-            let mut out = vec![std::mem::MaybeUninit::new(u32::MAX); er.num_edges()];
-            er.write_targets(&mut out);
-            #[allow(unsafe_code, reason = "reading the buffer the test initialised")]
-            // SAFETY: every element was initialised by `MaybeUninit::new` above.
-            let got: Vec<u32> = out.iter().map(|m| unsafe { m.assume_init() }).collect();
-            prop_assert_eq!(got.as_slice(), want.as_parts().1);
             prop_assert_eq!(er.into_csr(), want);
         }
     }

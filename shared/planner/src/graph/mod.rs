@@ -6,7 +6,7 @@
 //! - [`build`]: edges by 3-D dominance, and the brute-force reference; `hits`: the
 //!   edge blocks of the dominance pairs, written as rows.
 //! - [`csr`]: compact adjacency; [`rows`]: the per-worker rows it is assembled from;
-//!   [`concat`](mod@concat): their concatenation, into the CSR or a caller's buffer.
+//!   [`concat`](mod@concat): their concatenation into the CSR.
 //! - [`persist`]: the versioned artifact.
 //! - [`budget`]: the time and memory limits of a build.
 
