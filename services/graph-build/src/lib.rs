@@ -4,12 +4,14 @@
 //! arrives, while the other shards still run. Once every shard is in, the build thread
 //! merges them into the unsharded order, computes the ICS/δ* of every grasp and the
 //! dominance graph, and marks the job `built`; the loop publishes the graph: CSR offsets
-//! and targets on `pingrip/graph`, node records on `pingrip/graph-nodes`, then the
-//! `pingrip/graph-ready` event and a `Ready`
+//! and targets on `pingrip/graph`, node records on `pingrip/graph-nodes`, what plans
+//! need of the grasps with the gripper on `pingrip/graph-grasps` (path-search plans on
+//! these three), then the `pingrip/graph-ready` event and a `Ready`
 //! [`JobEvent`](pingrip_wire::pipeline::JobEvent). Only then does a second thread save
 //! the artifact to the job store and mark the job `published`, off the job's critical
-//! path (path-search, asked for a `built` graph whose artifact is not there yet, waits
-//! for it). The loop itself never builds, so it keeps heartbeating and collecting.
+//! path: the artifact is the crash cache, read by a path-search replica that restarted
+//! since the graph went out and by the actuator's plan check. The loop itself never
+//! builds, so it keeps heartbeating and collecting.
 //!
 //! **Restart.** Batches live in memory only, but every shard also reaches the job store:
 //! grasp-enum writes its file once the job's graph is published, or `--persist-after-ms`

@@ -172,7 +172,8 @@ impl JobStore {
     }
 
     /// Records that the graph of `job` is built and goes out now; its artifact follows
-    /// (path-search waits for it instead of answering "not built yet").
+    /// (a reader that needs the artifact waits for it, [`JobStore::await_artifact`],
+    /// instead of answering "not built yet").
     pub fn mark_built(&self, job: u64) -> Result<(), StoreError> {
         write_atomic(&self.job_dir(job).join("built"), b"")
     }

@@ -297,6 +297,34 @@ mod tests {
     }
 
     #[test]
+    fn awaiting_an_artifact_waits_only_while_the_graph_is_built() -> TestResult {
+        use std::time::{Duration, Instant};
+        let (_d, s) = store()?;
+        // Not built: no wait at all.
+        let t = Instant::now();
+        assert!(!s.await_artifact(7, Duration::from_secs(5)));
+        assert!(t.elapsed() < Duration::from_secs(1));
+        // Built and saved a little later (graph-build publishes, then saves).
+        s.mark_built(7)?;
+        let path = s.artifact_path(7);
+        let writer = {
+            let path = path.clone();
+            std::thread::spawn(move || {
+                std::thread::sleep(Duration::from_millis(30));
+                std::fs::write(path, b"artifact")
+            })
+        };
+        assert!(s.await_artifact(7, Duration::from_secs(5)));
+        writer.join().expect("the writer")?;
+        // Built but never saved: the wait ends at its timeout.
+        std::fs::remove_file(&path)?;
+        let t = Instant::now();
+        assert!(!s.await_artifact(7, Duration::from_millis(40)));
+        assert!(t.elapsed() >= Duration::from_millis(40));
+        Ok(())
+    }
+
+    #[test]
     fn an_attempt_left_running_counts_as_a_death_and_an_ended_one_does_not() -> TestResult {
         let (_d, s) = store()?;
         assert_eq!(s.attempts(7, 0)?, Attempts::default());
