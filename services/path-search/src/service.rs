@@ -303,14 +303,19 @@ impl PathSearch {
         };
         let store = self.store.clone();
         self.working = Some(job);
-        let started = self.worker.start("graph-index", move || match task {
-            Task::Index {
-                job,
-                offsets,
-                targets,
-            } => Made::Indexed(job, Csr::from_parts(offsets, targets).map(Index::new)),
-            Task::Load(job) => Made::Loaded(job, graphs::load(&store, job).map(Box::new)),
-        });
+        // At background priority: a graph goes out to its client and to path-search at
+        // once, and indexing it (a transpose of every edge) on a normal thread took the
+        // cores that graph-build's publish and the client's receive were still using.
+        let started = self
+            .worker
+            .start_background("graph-index", move || match task {
+                Task::Index {
+                    job,
+                    offsets,
+                    targets,
+                } => Made::Indexed(job, Csr::from_parts(offsets, targets).map(Index::new)),
+                Task::Load(job) => Made::Loaded(job, graphs::load(&store, job).map(Box::new)),
+            });
         if let Err(e) = started {
             self.working = None;
             self.indexing.remove(&job);

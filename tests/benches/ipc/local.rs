@@ -6,7 +6,7 @@ use super::*;
 /// The in-process planner on the demo's part and gripper.
 pub(crate) struct Local {
     pub(crate) graph: ManipulationGraph,
-    /// Grasps enumerated (feasible or not).
+    /// Feasible grasps enumerated (the ones that travel in the cell).
     pub(crate) grasps: usize,
     pub(crate) total: Duration,
     pub(crate) enumerate: Duration,
@@ -27,7 +27,7 @@ pub(crate) fn in_process(bytes: &[u8], gripper: &Gripper, scratch: &Path) -> Loc
     };
     let set = enumerate(&prep, gripper, &opts);
     let enumerate = t.elapsed();
-    let grasps = set.grasps.len();
+    let grasps = set.grasps.iter().filter(|g| g.feasible()).count();
     let t_build = Instant::now();
     let graph =
         pingrip_planner::build_graph(&prep, set, gripper, pingrip_planner::Budget::UNLIMITED)

@@ -155,7 +155,10 @@ fn main() {
         (o, t),
         "the cell's graph is the in-process graph"
     );
-    assert_eq!(run.grasps, grasps as u64, "the shards' grasp count");
+    assert_eq!(
+        run.grasps, grasps as u64,
+        "the shards' feasible grasp count"
+    );
     let (from, to, hops) = pick_endpoints(o, t, 32).expect("a non-empty graph");
     let req = PlanRequest {
         graph_id: run.job,

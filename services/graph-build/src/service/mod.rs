@@ -6,7 +6,7 @@ use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::subscriber::Subscriber;
 use iceoryx2::prelude::AllocationStrategy;
-use pingrip_planner::{Grasp, Gripper, ManipulationGraph};
+use pingrip_planner::Grasp;
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, JobEventSender, Setup, Work, Worker, WorkerPanic,
     catalog, iox_err, unwoken,
@@ -515,7 +515,7 @@ impl GraphBuild {
             Ok(b) => b,
             Err(e) => return self.failed(id, &e),
         };
-        if let Err(e) = self.finish(id, &built.graph, &built.gripper, built.started) {
+        if let Err(e) = self.finish(id, &built, built.started) {
             if built.unsaved.is_some() {
                 self.store.clear_built(id);
             }
@@ -552,22 +552,17 @@ impl GraphBuild {
     }
 
     /// Publishes the built graph of `job` (its artifact is saved afterwards).
-    fn finish(
-        &mut self,
-        job: u64,
-        graph: &ManipulationGraph,
-        gripper: &Gripper,
-        started: Instant,
-    ) -> Result<(), JobError> {
+    fn finish(&mut self, job: u64, built: &Built, started: Instant) -> Result<(), JobError> {
         let t = Instant::now();
-        self.publish(job, graph, gripper)?;
-        let edges = &graph.edges;
+        self.publish(job, built)?;
+        let edges = &built.graph.edges;
         let publish_us = t.elapsed().as_micros() as u64;
         let mut ev = JobEvent::new(JobPhase::Ready, job);
         ev.count = edges.as_parts().0.len().saturating_sub(1) as u32;
         ev.total = edges.num_edges() as u32;
         ev.elapsed_us = started.elapsed().as_micros() as u64;
         self.events.send(ev);
+        self.wake_graph_readers();
         info!(
             job,
             nodes = ev.count,

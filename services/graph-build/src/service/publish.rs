@@ -1,23 +1,19 @@
 //! Publishing a built graph: the CSR slices on `pingrip/graph`, the nodes on
 //! `pingrip/graph-nodes` and what plans need of the grasps on `pingrip/graph-grasps`,
-//! copied into their loaned samples, then the wake-ups.
+//! copied into their loaned samples; the wake-ups follow the job's `Ready` event.
 use std::mem::MaybeUninit;
 
-use pingrip_planner::{Gripper, ManipulationGraph};
 use pingrip_wire::{GraphGraspsHeader, MessageKind, WireHeader};
-use pingrip_wire_convert::{graph_grasp, graph_node, params_from_gripper};
+use pingrip_wire_convert::{graph_node, params_from_gripper};
 use tracing::debug;
 
 use super::GraphBuild;
 use super::error::JobError;
+use super::work::Built;
 
 impl GraphBuild {
-    pub(super) fn publish(
-        &self,
-        job: u64,
-        graph: &ManipulationGraph,
-        gripper: &Gripper,
-    ) -> Result<(), JobError> {
+    pub(super) fn publish(&self, job: u64, built: &Built) -> Result<(), JobError> {
+        let graph = &built.graph;
         let (offsets, targets) = graph.edges.as_parts();
         let nodes = &graph.nodes.nodes;
         let loan = |kind: MessageKind, seq: u32, len: usize| {
@@ -47,7 +43,7 @@ impl GraphBuild {
                 )))?;
         *gra.user_header_mut() = GraphGraspsHeader {
             wire: WireHeader::new(MessageKind::GraphGrasps, job).with_seq(0, 1),
-            gripper: params_from_gripper(gripper),
+            gripper: params_from_gripper(&built.gripper),
         };
         // The targets on one core, the offsets, nodes and grasps on the other: the copy is
         // most of the publish.
@@ -56,8 +52,8 @@ impl GraphBuild {
         rayon::join(
             || write_copy(t, targets),
             || {
-                for (d, (s, r)) in g.iter_mut().zip(graph.grasps.iter().zip(&graph.regions)) {
-                    d.write(graph_grasp(s, r));
+                for (d, s) in g.iter_mut().zip(&built.records) {
+                    d.write(*s);
                 }
                 write_copy(o, offsets);
                 for (d, s) in n.iter_mut().zip(nodes) {
@@ -78,11 +74,17 @@ impl GraphBuild {
             .send()
             .map_err(JobError::publish("send the node slice"))?;
         #[allow(unsafe_code, reason = "the slice was written whole just above")]
-        // SAFETY: as above, every grasp was written (the slice has the grasps' length,
-        // and there is one region per grasp).
+        // SAFETY: as above, every grasp record was written (the slice has their length).
         unsafe { gra.assume_init() }
             .send()
             .map_err(JobError::publish("send the grasp slice"))?;
+        Ok(())
+    }
+
+    /// Wakes the graph's readers (path-search, clients) and `graph-ready`: after the
+    /// job's `Ready` event, so the client that waits for the job has what it needs
+    /// before path-search starts taking the graph in beside it.
+    pub(super) fn wake_graph_readers(&self) {
         for n in [
             &self.graph_wake,
             &self.nodes_wake,
@@ -93,7 +95,6 @@ impl GraphBuild {
                 debug!(error = ?e, "graph notify failed");
             }
         }
-        Ok(())
     }
 }
 

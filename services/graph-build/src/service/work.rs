@@ -6,7 +6,9 @@ use pingrip_planner::ManipulationGraph;
 use pingrip_planner::persist;
 use pingrip_planner::{Grasp, Gripper, PreparedPart};
 use pingrip_store::{JobStore, StoredJob};
-use pingrip_wire_convert::merge_feasible;
+use pingrip_wire::GraphGrasp;
+use pingrip_wire_convert::{graph_grasp, merge_feasible};
+use rayon::prelude::*;
 use tracing::{debug, warn};
 
 use super::error::JobError;
@@ -38,6 +40,9 @@ pub(super) struct Built {
     pub(super) graph: ManipulationGraph,
     /// The job's gripper (published with the graph's grasps).
     pub(super) gripper: Gripper,
+    /// What plans need of each grasp, as published on `pingrip/graph-grasps`: made on
+    /// the build thread, from the regions while they are still in its caches.
+    pub(super) records: Vec<GraphGrasp>,
     /// `Some(key)`: built now, the artifact is still to be saved.
     pub(super) unsaved: Option<pingrip_planner::artifact::ArtifactKey>,
     pub(super) started: Instant,
@@ -61,8 +66,10 @@ pub(super) fn build_graph(
     let read_us = started.elapsed().as_micros() as u64;
     let gripper = &stored.meta.gripper;
     let Some(grasps) = grasps else {
+        let graph = store.load_graph(&stored)?.1;
         return Ok(Built {
-            graph: store.load_graph(&stored)?.1,
+            records: records(&graph),
+            graph,
             gripper: gripper.clone(),
             unsaved: None,
             started,
@@ -80,11 +87,22 @@ pub(super) fn build_graph(
         "graph built"
     );
     Ok(Built {
+        records: records(&graph),
         graph,
         gripper: gripper.clone(),
         unsaved: Some(persist::artifact_key(&stored.part, gripper, false)),
         started,
     })
+}
+
+/// The graph's grasp records, converted on both cores.
+fn records(graph: &ManipulationGraph) -> Vec<GraphGrasp> {
+    graph
+        .grasps
+        .par_iter()
+        .zip(&graph.regions)
+        .map(|(g, r)| graph_grasp(g, r))
+        .collect()
 }
 
 /// Saves the artifact of a published graph, then records the job as published; runs on
