@@ -7,7 +7,7 @@ use clap::Args;
 use pingrip_planner::Gripper;
 use thiserror::Error;
 
-use pingrip_deployment::{self as cell, CellError, CellFile, CellSource};
+use pingrip_deployment::{self as cell, ActuationSection, CellError, CellFile, CellSource};
 
 /// `--cell` and the gripper overrides.
 #[derive(Debug, Clone, Default, Args)]
@@ -41,6 +41,8 @@ pub struct Cell {
     pub gripper: Gripper,
     /// Mesh coplanarity tolerance (relative to the bounding-box diagonal).
     pub coplanar_tolerance: f64,
+    /// The actuators' settle time, for the simulated gripper.
+    pub actuation: ActuationSection,
     /// Where the file values came from.
     pub source: CellSource,
     /// The flags that overrode a value (`--grid 4`, ...), in the order above.
@@ -96,7 +98,7 @@ impl GripperArgs {
         }
         let file = CellFile {
             gripper: g,
-            planner: loaded.file.planner.clone(),
+            ..loaded.file.clone()
         };
         if let Err(e) = file.gripper.validate()
             && let Some(flag) = self.flag_for(e.field)
@@ -114,6 +116,7 @@ impl GripperArgs {
         Ok(Cell {
             gripper: file.gripper,
             coplanar_tolerance: file.planner.coplanar_tolerance,
+            actuation: file.actuation,
             source: loaded.source,
             overrides,
         })

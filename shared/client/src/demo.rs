@@ -65,10 +65,7 @@ fn write_cell(opts: &DemoOptions) -> ClientResult<(PathBuf, PathBuf)> {
     std::fs::create_dir_all(&opts.work_dir).map_err(io)?;
     let data = opts.work_dir.join("data");
     let cell_file = opts.work_dir.join("cell.toml");
-    let cell = pingrip_deployment::CellFile {
-        gripper: opts.gripper.clone(),
-        planner: pingrip_deployment::PlannerSection::default(),
-    };
+    let cell = pingrip_deployment::CellFile::of(opts.gripper.clone());
     let cell_text = cell
         .to_toml()
         .map_err(|e| ClientError::Cell(format!("formatting the demo's cell: {e}")))?;

@@ -1,13 +1,17 @@
-//! The cell file (`deploy/cell.toml`): the gripper and the planner's load options, as
-//! parsed ([`CellFile`], [`parse`]); where it is found and read is [`crate::locate`].
+//! The cell file (`deploy/cell.toml`): the gripper, the planner's load options and the
+//! actuators' timing, as parsed ([`CellFile`], [`parse`]); where it is found and read is
+//! [`crate::locate`].
 
 use pingrip_planner::Gripper;
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::error::InvalidValue;
 
 /// The default coplanarity tolerance (relative to the bounding-box diagonal).
 pub const DEFAULT_COPLANAR_TOLERANCE: f64 = 1e-6;
+
+/// The default settle time after each motion (s), when the cell file gives none.
+pub const DEFAULT_SETTLE_S: f64 = 0.05;
 
 /// The whole cell file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -18,6 +22,21 @@ pub struct CellFile {
     /// Planner options; the section and each key are optional.
     #[serde(default)]
     pub planner: PlannerSection,
+    /// The actuators' timing beyond the gripper's speeds; the section and each key are
+    /// optional.
+    #[serde(default)]
+    pub actuation: ActuationSection,
+}
+
+impl CellFile {
+    /// The cell of `gripper` with the default planner options and actuation.
+    pub fn of(gripper: Gripper) -> Self {
+        CellFile {
+            gripper,
+            planner: PlannerSection::default(),
+            actuation: ActuationSection::default(),
+        }
+    }
 }
 
 /// The `[planner]` section.
@@ -38,6 +57,45 @@ impl Default for PlannerSection {
         PlannerSection {
             coplanar_tolerance: DEFAULT_COPLANAR_TOLERANCE,
         }
+    }
+}
+
+/// The `[actuation]` section: how the actuators behave beyond the gripper's speeds, for
+/// the simulated gripper's timing and the emulated controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct ActuationSection {
+    /// Time (s) a motion takes to settle after the actuator stopped, before its end is
+    /// reported; a finite number, 0 or more. Default [`DEFAULT_SETTLE_S`].
+    #[serde(
+        default = "default_settle_s",
+        deserialize_with = "non_negative_seconds"
+    )]
+    pub settle_s: f64,
+}
+
+fn default_settle_s() -> f64 {
+    DEFAULT_SETTLE_S
+}
+
+impl Default for ActuationSection {
+    fn default() -> Self {
+        ActuationSection {
+            settle_s: DEFAULT_SETTLE_S,
+        }
+    }
+}
+
+/// A duration in seconds that is finite and not negative; refused at parse time, so
+/// the message names the line and the key.
+fn non_negative_seconds<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let s = f64::deserialize(d)?;
+    if s.is_finite() && s >= 0.0 {
+        Ok(s)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "{s} s: must be a finite number of seconds, 0 or more"
+        )))
     }
 }
 
@@ -125,6 +183,7 @@ mod tests {
         let cell = parse(EMBEDDED_CELL).expect("embedded cell parses");
         assert_eq!(cell.gripper, Gripper::default());
         assert_eq!(cell.planner, PlannerSection::default());
+        assert_eq!(cell.actuation, ActuationSection::default());
         assert_eq!(cell.validate(), Ok(()));
     }
 
@@ -157,6 +216,39 @@ mod tests {
     fn planner_section_is_optional() {
         let text = EMBEDDED_CELL.split("[planner]").next().unwrap().to_owned();
         assert_eq!(parse(&text).unwrap().planner, PlannerSection::default());
+    }
+
+    #[test]
+    fn actuation_section_is_optional_and_gives_the_settle_time() {
+        let base = EMBEDDED_CELL
+            .split("[actuation]")
+            .next()
+            .unwrap()
+            .to_owned();
+        assert_eq!(parse(&base).unwrap().actuation.settle_s, DEFAULT_SETTLE_S);
+        let text = format!("{base}\n[actuation]\nsettle-s = 0.2\n");
+        assert_eq!(parse(&text).unwrap().actuation.settle_s, 0.2);
+        let text = format!("{base}\n[actuation]\nsettle-s = 0\n");
+        assert_eq!(parse(&text).unwrap().actuation.settle_s, 0.0);
+    }
+
+    #[test]
+    fn a_negative_or_unknown_actuation_key_names_line_and_key() {
+        let base = EMBEDDED_CELL
+            .split("[actuation]")
+            .next()
+            .unwrap()
+            .to_owned();
+        let lines = base.lines().count();
+        let text = format!("{base}[actuation]\nsettle-s = -0.1\n");
+        let (line, msg) = parse(&text).unwrap_err();
+        assert_eq!(line, Some(lines + 2));
+        assert!(msg.starts_with("actuation.settle-s: "), "{msg}");
+        assert!(msg.contains("0 or more"), "{msg}");
+        let text = format!("{base}[actuation]\nsettle = 0.1\n");
+        let (_, msg) = parse(&text).unwrap_err();
+        assert!(msg.starts_with("actuation.settle: "), "{msg}");
+        assert!(msg.contains("unknown field"), "{msg}");
     }
 
     #[test]

@@ -124,8 +124,14 @@ pub fn load(source: CellSource) -> Result<LoadedCell, CellError> {
 }
 
 /// The validated gripper of the cell `flag`, else `$PINGRIP_CELL`, else the built-in
-/// cell: what a service that drives or plans for the gripper runs on.
+/// cell: what a service that plans for the gripper runs on.
 pub fn load_gripper(flag: Option<&Path>) -> Result<Gripper, CellError> {
+    load_cell(flag).map(|cell| cell.gripper)
+}
+
+/// The validated cell file `flag`, else `$PINGRIP_CELL`, else the built-in cell: the
+/// gripper with the actuators' timing, what a service that drives the gripper runs on.
+pub fn load_cell(flag: Option<&Path>) -> Result<CellFile, CellError> {
     let loaded = load(locate(flag))?;
     loaded
         .file
@@ -134,7 +140,7 @@ pub fn load_gripper(flag: Option<&Path>) -> Result<Gripper, CellError> {
             source_name: loaded.source.clone(),
             problem,
         })?;
-    Ok(loaded.file.gripper)
+    Ok(loaded.file)
 }
 
 #[cfg(test)]
@@ -153,6 +159,12 @@ mod tests {
         .unwrap();
         let g = load_gripper(Some(&path)).unwrap();
         assert_eq!(g.jaw_max, 55.0);
+        std::fs::write(
+            &path,
+            EMBEDDED_CELL.replace("settle-s = 0.05", "settle-s = 0.125"),
+        )
+        .unwrap();
+        assert_eq!(load_cell(Some(&path)).unwrap().actuation.settle_s, 0.125);
         std::fs::write(&path, EMBEDDED_CELL.replace("grid = 8", "grid = 0")).unwrap();
         let e = load_gripper(Some(&path)).unwrap_err().to_string();
         assert!(e.contains("gripper.grid") && e.contains("cell.toml"), "{e}");

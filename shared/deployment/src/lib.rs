@@ -5,9 +5,10 @@
 //!   supervisor runs, how it restarts and stops them, the iceoryx2 domain, and which
 //!   cell file the services run on. [`DeployConfig::load`] reads, parses and validates
 //!   it; a bad file is a [`ConfigError`] naming the file, line and field;
-//! - the cell file (`deploy/cell.toml`, [`CellFile`]): the gripper and the planner's
-//!   load options. [`locate`] finds it (`--cell`, `$PINGRIP_CELL`, the built-in copy),
-//!   [`load`] reads it, [`load_gripper`] gives its validated gripper; errors
+//! - the cell file (`deploy/cell.toml`, [`CellFile`]): the gripper, the planner's load
+//!   options and the actuators' settle time. [`locate`] finds it (`--cell`,
+//!   `$PINGRIP_CELL`, the built-in copy), [`load`] reads it, [`load_cell`] gives it
+//!   validated, [`load_gripper`] its validated gripper; errors
 //!   ([`CellError`]) name the file, line and key.
 //!
 //! Every type is serde with `deny_unknown_fields` and `kebab-case`, every default
@@ -35,9 +36,12 @@ mod policy;
 mod sections;
 mod service;
 
-pub use cell_file::{CellFile, DEFAULT_COPLANAR_TOLERANCE, PlannerSection, parse};
+pub use cell_file::{
+    ActuationSection, CellFile, DEFAULT_COPLANAR_TOLERANCE, DEFAULT_SETTLE_S, PlannerSection, parse,
+};
 pub use cell_source::{
-    CELL_ENV, CellError, CellSource, EMBEDDED_CELL, LoadedCell, load, load_gripper, locate,
+    CELL_ENV, CellError, CellSource, EMBEDDED_CELL, LoadedCell, load, load_cell, load_gripper,
+    locate,
 };
 pub use deploy_config::{DATA_DIR_ENV, DeployConfig};
 pub use error::{ConfigError, ConfigProblem, InvalidValue};

@@ -15,6 +15,7 @@ pub fn run(args: &CellArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         planner: PlannerSection {
             coplanar_tolerance: cell.coplanar_tolerance,
         },
+        actuation: cell.actuation,
     };
     let text = file.to_toml().context("formatting the cell as TOML")?;
     writeln!(out, "# pingrip cell, from {}", cell.source)?;

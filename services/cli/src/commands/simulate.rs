@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use anyhow::{Context, anyhow, bail};
-use pingrip_gripper::sim::{Timing, timing::DEFAULT_SETTLE_S};
+use pingrip_gripper::sim::Timing;
 use pingrip_gripper::verify::{Outcome, device_at_node, run_step};
 use pingrip_planner::PlanStep;
 use serde::Deserialize;
@@ -47,7 +47,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     }
     let run = graph_source::obtain(&args.source)?;
     let gripper = &run.cell.gripper;
-    let timing = Timing::of(gripper, DEFAULT_SETTLE_S);
+    let timing = Timing::of(gripper, run.cell.actuation.settle_s);
     let mut dev = device_at_node(&run.part, &run.graph, gripper, first.from, timing)
         .map_err(|e| anyhow!("--plan {name}: the start node: {e}"))?;
     writeln!(

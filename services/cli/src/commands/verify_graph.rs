@@ -4,7 +4,7 @@
 use std::io::Write;
 
 use anyhow::anyhow;
-use pingrip_gripper::sim::{Timing, timing::DEFAULT_SETTLE_S};
+use pingrip_gripper::sim::Timing;
 use pingrip_gripper::verify::{StepRun, run_edge};
 use rayon::prelude::*;
 
@@ -25,7 +25,7 @@ pub fn run(args: &VerifyGraphArgs, out: &mut dyn Write, err: &mut dyn Write) -> 
     if !args.all {
         sample(&mut edges, args.sample, args.seed);
     }
-    let timing = Timing::of(gripper, DEFAULT_SETTLE_S);
+    let timing = Timing::of(gripper, run.cell.actuation.settle_s);
     let runs: Vec<StepRun> = edges
         .par_iter()
         .map(|&(s, t)| {

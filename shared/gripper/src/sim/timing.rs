@@ -1,10 +1,8 @@
 //! How long the simulated actuators take: pins and jaw at the cell's speeds, then a
-//! settle time after every motion before its end is reported.
+//! settle time after every motion before its end is reported (the cell file's
+//! `[actuation] settle-s`, read by `pingrip_deployment`).
 
 use pingrip_planner::Gripper;
-
-/// Settle time after each motion (s) when the cell gives none.
-pub const DEFAULT_SETTLE_S: f64 = 0.05;
 
 /// The simulated device's timing.
 #[derive(Debug, Clone, Copy, PartialEq)]
