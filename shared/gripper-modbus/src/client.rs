@@ -203,6 +203,10 @@ impl ModbusGripper {
                 needed: f64::NAN,
             },
             FaultCode::EmergencyStop => DeviceError::EmergencyStop,
+            FaultCode::Drive => DeviceError::Raised {
+                what,
+                fault: Fault::Drive,
+            },
             FaultCode::Faulted => match self.state().ok().and_then(|s| s.fault) {
                 Some(Fault::EmergencyStop) => DeviceError::EmergencyStop,
                 Some(f) => DeviceError::Faulted(f),
@@ -303,7 +307,10 @@ impl GripperDevice for ModbusGripper {
             FaultCode::None => None,
             FaultCode::Jam => Some(Fault::Jam),
             FaultCode::Timeout => Some(Fault::Timeout),
-            _ => Some(Fault::EmergencyStop),
+            FaultCode::Drive => Some(Fault::Drive),
+            FaultCode::EmergencyStop | FaultCode::Invalid | FaultCode::Faulted => {
+                Some(Fault::EmergencyStop)
+            }
         };
         let j = usize::from(reg::JAW_POSITION - reg::STATUS);
         Ok(DeviceState {
@@ -319,13 +326,20 @@ impl GripperDevice for ModbusGripper {
         })
     }
 
+    /// Writes the `ESTOP` line, outside the command sequence: it takes effect at once,
+    /// also on a command under way.
     fn emergency_stop(&mut self) -> Result<(), DeviceError> {
-        self.command(Command::EmergencyStop, &[], self.link.io_timeout)
-            .map(|_| ())
+        self.write(reg::ESTOP, &[1])
     }
 
     fn reset(&mut self) -> Result<(), DeviceError> {
         self.command(Command::Reset, &[], self.link.io_timeout)
             .map(|_| ())
+    }
+
+    /// The pose block, where the device fills it (`POSE_VALID`).
+    fn part_pose(&mut self) -> Result<Option<[f64; 3]>, DeviceError> {
+        let w = self.read(reg::POSE_VALID, reg::POSE_WORDS)?;
+        Ok(reg::words_to_pose(&w))
     }
 }

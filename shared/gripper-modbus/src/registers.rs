@@ -8,15 +8,23 @@
 //! | 3 | `JAW_SPEED` | client | jaw speed, 0.01 mm/s |
 //! | 4 | `JAW_FORCE` | client | 0: position limit; otherwise the force limit in N |
 //! | 5 | `TIMEOUT` | client | the motion's timeout, ms |
+//! | 6 | `ESTOP` | client | writing a non-zero value halts every motion at once and latches the emergency stop, outside the command sequence (any connection, at any time, also while a command runs); `Reset` clears it |
 //! | 16 + i | `PIN_TARGET` | client | pin i = r·K + q: target extension in steps, [`KEEP`] to leave it |
-//! | 100 | `STATUS` | device | bit 0 moving, bit 1 fault latched, bit 2 emergency stop, bit 3 the last jaw motion reached its target |
+//! | 100 | `STATUS` | device | bit 0 moving (set from the moment a motion command is taken until it has ended), bit 1 fault latched, bit 2 emergency stop, bit 3 the last jaw motion reached its target |
 //! | 101 | `FAULT` | device | the latched fault ([`FaultCode`]) |
 //! | 102 | `ACK` | device | sequence number of the last finished command |
-//! | 103 | `HEARTBEAT` | device | counts requests served (wraps); a device that stops counting is gone |
+//! | 103 | `HEARTBEAT` | device | advances by one every control period ([`HEARTBEAT_PERIOD_MS`]), whatever the link does (wraps); a device that stops counting is gone |
 //! | 104–105 | `JAW_POSITION` | device | jaw position, 0.1 µm, high word first |
 //! | 106 | `GRID` | device | K, pins per side (at most [`MAX_GRID`]) |
 //! | 107 | `RESULT` | device | the last command's result ([`FaultCode`] of its error, 0 when it succeeded) |
 //! | 200 + i | `PIN_POSITION` | device | pin i's extension, µm |
+//! | 300 | `POSE_VALID` | device | 1 when the device knows where the part lies (an emulator, a cell with a vision system), else 0 |
+//! | 301–302 | `POSE_X` | device | the part's x, 0.1 µm, signed (two's complement), high word first |
+//! | 303–304 | `POSE_Y` | device | the part's y, as `POSE_X` |
+//! | 305–306 | `POSE_THETA` | device | the part's θ, µrad, signed, high word first |
+//!
+//! The readbacks (positions, pose) are those at the end of the last command: a motion
+//! under way shows in `STATUS` only.
 //!
 //! A command whose sequence number equals `ACK` has already run and is not run again:
 //! a client that lost the connection after writing a command re-reads the status, and
@@ -33,6 +41,8 @@ pub const JAW_SPEED: u16 = 3;
 pub const JAW_FORCE: u16 = 4;
 /// `TIMEOUT`.
 pub const TIMEOUT: u16 = 5;
+/// `ESTOP`.
+pub const ESTOP: u16 = 6;
 /// First `PIN_TARGET`.
 pub const PIN_TARGET: u16 = 16;
 /// `STATUS`.
@@ -51,6 +61,14 @@ pub const GRID: u16 = 106;
 pub const RESULT: u16 = 107;
 /// First `PIN_POSITION`.
 pub const PIN_POSITION: u16 = 200;
+/// `POSE_VALID`.
+pub const POSE_VALID: u16 = 300;
+/// `POSE_X` (two words; `POSE_Y` and `POSE_THETA` follow, two words each).
+pub const POSE_X: u16 = 301;
+/// Words of the pose block from `POSE_VALID` on.
+pub const POSE_WORDS: u16 = 7;
+/// Period of `HEARTBEAT` (ms).
+pub const HEARTBEAT_PERIOD_MS: u64 = 10;
 /// Registers in the map.
 pub const SIZE: usize = 400;
 /// Largest K the map holds (K² pin registers below `STATUS` and below `SIZE`).
@@ -80,7 +98,8 @@ pub enum Command {
     SetPins = 2,
     /// Move the jaw to `JAW_TARGET` at `JAW_SPEED` with `JAW_FORCE`.
     MoveJaw = 3,
-    /// Emergency stop.
+    /// Emergency stop, in the command sequence (after the command under way); the
+    /// `ESTOP` register stops at once.
     EmergencyStop = 4,
     /// Clear a fault or emergency stop.
     Reset = 5,
@@ -116,6 +135,8 @@ pub enum FaultCode {
     Invalid = 4,
     /// A command was refused because a fault is latched.
     Faulted = 5,
+    /// A pin or jaw drive failed.
+    Drive = 6,
 }
 
 impl FaultCode {
@@ -127,6 +148,7 @@ impl FaultCode {
             2 => FaultCode::Timeout,
             3 => FaultCode::EmergencyStop,
             5 => FaultCode::Faulted,
+            6 => FaultCode::Drive,
             _ => FaultCode::Invalid,
         }
     }
@@ -148,6 +170,46 @@ pub fn words_to_mm(w: [u16; 2]) -> f64 {
     f64::from((u32::from(w[0]) << 16) | u32::from(w[1])) / JAW_UNITS_PER_MM
 }
 
+/// Angle units per radian on the wire (µrad).
+pub const ANGLE_UNITS_PER_RAD: f64 = 1e6;
+
+/// A signed value times `units` in two words, high first (two's complement,
+/// saturating at the i32 range).
+pub fn signed_to_words(v: f64, units: f64) -> [u16; 2] {
+    let u = (v * units)
+        .round()
+        .clamp(f64::from(i32::MIN), f64::from(i32::MAX)) as i32 as u32;
+    [(u >> 16) as u16, u as u16]
+}
+
+/// Two words, high first, two's complement, divided by `units`.
+pub fn words_to_signed(w: [u16; 2], units: f64) -> f64 {
+    f64::from(((u32::from(w[0]) << 16) | u32::from(w[1])) as i32) / units
+}
+
+/// The pose block (`POSE_VALID` and the six pose words) for a pose (x mm, y mm, θ rad).
+pub fn pose_to_words(pose: [f64; 3]) -> [u16; POSE_WORDS as usize] {
+    let [x, y, th] = pose;
+    let (x, y) = (
+        signed_to_words(x, JAW_UNITS_PER_MM),
+        signed_to_words(y, JAW_UNITS_PER_MM),
+    );
+    let th = signed_to_words(th, ANGLE_UNITS_PER_RAD);
+    [1, x[0], x[1], y[0], y[1], th[0], th[1]]
+}
+
+/// The pose of a pose block, `None` when `POSE_VALID` is 0.
+pub fn words_to_pose(w: &[u16]) -> Option<[f64; 3]> {
+    if w.len() < usize::from(POSE_WORDS) || w[0] == 0 {
+        return None;
+    }
+    Some([
+        words_to_signed([w[1], w[2]], JAW_UNITS_PER_MM),
+        words_to_signed([w[3], w[4]], JAW_UNITS_PER_MM),
+        words_to_signed([w[5], w[6]], ANGLE_UNITS_PER_RAD),
+    ])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -163,7 +225,35 @@ mod tests {
     #[test]
     fn the_pin_blocks_fit_below_the_next_block() {
         let pins = (MAX_GRID * MAX_GRID) as u16;
+        assert!(ESTOP < PIN_TARGET);
         assert!(PIN_TARGET + pins <= STATUS);
-        assert!(usize::from(PIN_POSITION + pins) <= SIZE);
+        assert!(PIN_POSITION + pins <= POSE_VALID);
+        assert!(usize::from(POSE_VALID + POSE_WORDS) <= SIZE);
+    }
+
+    #[test]
+    fn poses_round_trip_with_their_signs() {
+        for pose in [
+            [0.0, 0.0, 0.0],
+            [-12.3456, 78.9, -3.5],
+            [40.00005, -0.00001, 6.9],
+        ] {
+            let back = words_to_pose(&pose_to_words(pose)).unwrap();
+            assert!(
+                (back[0] - pose[0]).abs() <= 0.501e-4,
+                "{back:?} vs {pose:?}"
+            );
+            assert!(
+                (back[1] - pose[1]).abs() <= 0.501e-4,
+                "{back:?} vs {pose:?}"
+            );
+            assert!(
+                (back[2] - pose[2]).abs() <= 0.501e-6,
+                "{back:?} vs {pose:?}"
+            );
+        }
+        let mut invalid = pose_to_words([1.0, 2.0, 3.0]);
+        invalid[0] = 0;
+        assert_eq!(words_to_pose(&invalid), None);
     }
 }

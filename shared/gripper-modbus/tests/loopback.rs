@@ -1,9 +1,17 @@
 //! The Modbus path end to end on loopback: the emulator serves a simulated gripper,
 //! the client drives it through `GripperDevice`; a regrasp executed over TCP ends where
 //! the same regrasp ends on the simulator directly, also when the connection drops in
-//! the middle of the step, and a jam raised by the device comes back as a fault.
+//! the middle of the step, and a jam raised by the device comes back as a fault. The
+//! emulator keeps time as a controller does: the moving bit is set while a motion runs,
+//! the heartbeat advances with time, not with requests, the emergency stop line halts a
+//! motion from a second connection, and a drive fault it raises is latched.
 
-use std::time::Duration;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use pingrip_gripper_modbus::registers::{self as reg, Command, status};
+use tokio_modbus::client::sync::{self, Reader, Writer};
 
 use pingrip_gripper::sim::{Scene, SimulatedGripper, Timing};
 use pingrip_gripper::verify::{device_at_node, run_edge};
@@ -165,4 +173,211 @@ fn a_jam_raised_by_the_device_is_a_fault_at_the_client() {
             .unwrap()
             .reached
     );
+}
+
+/// The chamfered block with no pin out and the jaw at 100 mm, far above it, on a
+/// device in real time (`time_scale` 1): jaw motions take their travel at the speed.
+fn real_time_block() -> (Emulator, Gripper) {
+    let part = pingrip_test_fixtures::bundled("chamfered_block.obj");
+    let bottom = part.hull.iter().position(|f| f.normal.z < -0.999).unwrap();
+    let g = Gripper {
+        grid: 4,
+        ..Gripper::default()
+    };
+    let timing = Timing {
+        time_scale: 1.0,
+        ..Timing::of(&g, 0.05)
+    };
+    let sim = SimulatedGripper::new(
+        Scene::on_bottom(&part, bottom).unwrap(),
+        &g,
+        timing,
+        100.0,
+        [0.0; 3],
+    );
+    (Emulator::start("127.0.0.1:0", sim, g.jaw_speed).unwrap(), g)
+}
+
+fn raw(emu: &Emulator) -> sync::Context {
+    let mut c = sync::tcp::connect_with_timeout(emu.addr(), Some(Duration::from_secs(2))).unwrap();
+    c.set_timeout(Duration::from_secs(2));
+    c
+}
+
+fn read(c: &mut sync::Context, addr: u16) -> u16 {
+    c.read_holding_registers(addr, 1).unwrap().unwrap()[0]
+}
+
+/// Polls `f` every 2 ms until it holds, at most 10 s (a guard against a hang).
+fn wait_for(what: &str, mut f: impl FnMut() -> bool) {
+    let start = Instant::now();
+    while !f() {
+        assert!(start.elapsed() < Duration::from_secs(10), "never: {what}");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+}
+
+#[test]
+fn the_moving_bit_is_set_while_a_motion_runs_and_clears_with_its_ack() {
+    let (emu, _) = real_time_block();
+    let mut c = raw(&emu);
+    // Jaw 100 → 110 mm at 20 mm/s: half a second of motion.
+    let [hi, lo] = reg::mm_to_words(110.0);
+    c.write_multiple_registers(reg::JAW_TARGET, &[hi, lo, 2000, 0, 5000])
+        .unwrap()
+        .unwrap();
+    assert_eq!(read(&mut c, reg::STATUS) & status::MOVING, 0, "idle");
+    let seq = (read(&mut c, reg::ACK) + 1) & 0xFF;
+    c.write_multiple_registers(reg::COMMAND, &[(seq << 8) | Command::MoveJaw as u16])
+        .unwrap()
+        .unwrap();
+    // The write is answered before the motion ends: it is under way, not acknowledged.
+    let s = read(&mut c, reg::STATUS);
+    assert_ne!(
+        s & status::MOVING,
+        0,
+        "moving right after the command: {s:#x}"
+    );
+    assert_ne!(read(&mut c, reg::ACK), seq);
+    // A second connection sees it too (each connection is served on its own).
+    let mut other = raw(&emu);
+    assert_ne!(read(&mut other, reg::STATUS) & status::MOVING, 0);
+    wait_for("the command acknowledged", || read(&mut c, reg::ACK) == seq);
+    let s = read(&mut c, reg::STATUS);
+    assert_eq!(s & status::MOVING, 0, "still moving after the ack: {s:#x}");
+    assert_ne!(s & status::REACHED, 0);
+    assert_eq!(read(&mut c, reg::RESULT), 0);
+    let w = c
+        .read_holding_registers(reg::JAW_POSITION, 2)
+        .unwrap()
+        .unwrap();
+    assert!((reg::words_to_mm([w[0], w[1]]) - 110.0).abs() < 1e-3);
+    // The same command word again is not run again.
+    c.write_multiple_registers(reg::COMMAND, &[(seq << 8) | Command::MoveJaw as u16])
+        .unwrap()
+        .unwrap();
+    assert_eq!(read(&mut c, reg::STATUS) & status::MOVING, 0, "re-run");
+}
+
+#[test]
+fn the_heartbeat_advances_with_time_not_with_requests() {
+    let (emu, _) = real_time_block();
+    let mut c = raw(&emu);
+    let before = read(&mut c, reg::HEARTBEAT);
+    std::thread::sleep(Duration::from_millis(300));
+    let after = read(&mut c, reg::HEARTBEAT);
+    // One request in between: counting requests would give exactly one more.
+    assert!(
+        after.wrapping_sub(before) >= 2,
+        "the heartbeat went {before} → {after} in 300 ms"
+    );
+    let start = read(&mut c, reg::HEARTBEAT);
+    for _ in 0..50 {
+        read(&mut c, reg::STATUS);
+    }
+    let end = read(&mut c, reg::HEARTBEAT);
+    assert!(
+        end.wrapping_sub(start) < 51,
+        "51 requests advanced the heartbeat by {}",
+        end.wrapping_sub(start)
+    );
+}
+
+#[test]
+fn the_emergency_stop_line_halts_a_motion_from_a_second_connection() {
+    let (emu, _) = real_time_block();
+    let addr = emu.addr();
+    let mut watcher = raw(&emu);
+    let done = Arc::new(AtomicBool::new(false));
+    let mover = {
+        let done = Arc::clone(&done);
+        std::thread::spawn(move || {
+            let mut dev = ModbusGripper::connect(addr, LinkSettings::default()).unwrap();
+            // 100 → 110 mm at 5 mm/s: two seconds, if nothing stops it.
+            let r = dev.move_jaw(110.0, 5.0, JawLimit::Position, Duration::from_secs(10));
+            done.store(true, Ordering::SeqCst);
+            (r, dev)
+        })
+    };
+    wait_for("the motion under way", || {
+        read(&mut watcher, reg::STATUS) & status::MOVING != 0
+    });
+    let mut stopper = ModbusGripper::connect(addr, LinkSettings::default()).unwrap();
+    stopper.emergency_stop().unwrap();
+    let (r, mut dev) = mover.join().unwrap();
+    assert!(done.load(Ordering::SeqCst));
+    assert_eq!(r, Err(DeviceError::EmergencyStop));
+    let state = dev.state().unwrap();
+    assert!(!state.moving);
+    assert_eq!(state.fault, Some(Fault::EmergencyStop));
+    assert!(
+        state.jaw_mm > 100.0 && state.jaw_mm < 109.0,
+        "halted on the way, at {} mm",
+        state.jaw_mm
+    );
+    // Refused until the explicit reset.
+    let t = Duration::from_secs(10);
+    assert_eq!(
+        dev.move_jaw(100.0, 20.0, JawLimit::Position, t),
+        Err(DeviceError::EmergencyStop)
+    );
+    dev.reset().unwrap();
+    assert!(
+        dev.move_jaw(100.0, 20.0, JawLimit::Position, t)
+            .unwrap()
+            .reached
+    );
+}
+
+#[test]
+fn a_drive_fault_raised_by_the_device_is_latched_until_a_reset() {
+    let (emu, _) = real_time_block();
+    let mut dev = ModbusGripper::connect(emu.addr(), LinkSettings::default()).unwrap();
+    let t = Duration::from_secs(10);
+    emu.inject_fault(2, Fault::Drive);
+    assert!(
+        dev.move_jaw(101.0, 20.0, JawLimit::Position, t)
+            .unwrap()
+            .reached
+    );
+    let e = dev
+        .move_jaw(102.0, 20.0, JawLimit::Position, t)
+        .unwrap_err();
+    assert_eq!(
+        e,
+        DeviceError::Raised {
+            what: "jaw to 102.000 mm".into(),
+            fault: Fault::Drive
+        }
+    );
+    assert!(e.to_string().contains("drive fault"), "{e}");
+    let state = dev.state().unwrap();
+    assert_eq!(state.fault, Some(Fault::Drive));
+    assert!((state.jaw_mm - 101.0).abs() < 1e-3, "it did not move");
+    assert_eq!(
+        dev.move_jaw(102.0, 20.0, JawLimit::Position, t),
+        Err(DeviceError::Faulted(Fault::Drive))
+    );
+    dev.reset().unwrap();
+    assert_eq!(dev.state().unwrap().fault, None);
+    assert!(
+        dev.move_jaw(102.0, 20.0, JawLimit::Position, t)
+            .unwrap()
+            .reached
+    );
+}
+
+#[test]
+fn the_device_reports_the_parts_pose() {
+    let e = edge();
+    let (emu, mut dev) = serve(&e);
+    let pose = dev
+        .part_pose()
+        .unwrap()
+        .expect("the emulator knows the pose");
+    let sim = emu.pose().unwrap();
+    for k in 0..2 {
+        assert!((pose[k] - sim[k]).abs() <= 1e-4, "{pose:?} vs {sim:?}");
+    }
+    assert!((pose[2] - sim[2]).abs() <= 1e-6, "{pose:?} vs {sim:?}");
 }

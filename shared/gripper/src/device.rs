@@ -80,4 +80,10 @@ pub trait GripperDevice: std::fmt::Debug {
     fn emergency_stop(&mut self) -> Result<(), DeviceError>;
     /// Clears a latched fault or emergency stop (the explicit command to resume).
     fn reset(&mut self) -> Result<(), DeviceError>;
+    /// Where the part lies (x mm, y mm, θ rad, gripper frame), for a device that can
+    /// tell (the simulator, an emulated controller, a cell with a vision system); `None`
+    /// for one that cannot, which is the default.
+    fn part_pose(&mut self) -> Result<Option<[f64; 3]>, DeviceError> {
+        Ok(None)
+    }
 }

@@ -36,6 +36,15 @@ pub enum DeviceError {
     /// A fault is latched from an earlier command; reset the device first.
     #[error("device fault latched: {0}")]
     Faulted(Fault),
+    /// The device raised a fault of its own while carrying out the command (a drive
+    /// fault, say), and latched it.
+    #[error("{what}: the device raised a {fault} fault")]
+    Raised {
+        /// The command.
+        what: String,
+        /// The fault it latched.
+        fault: Fault,
+    },
     /// The command itself is invalid for this device (a pin off the plate, a jaw target
     /// out of range, a non-positive speed).
     #[error("invalid command: {0}")]
@@ -55,6 +64,9 @@ pub enum Fault {
     Timeout,
     /// The emergency stop was pressed.
     EmergencyStop,
+    /// A pin or jaw drive reported a failure (overcurrent, following error, encoder):
+    /// raised by the controller, never by the simulated gripper's geometry.
+    Drive,
 }
 
 impl std::fmt::Display for Fault {
@@ -63,6 +75,7 @@ impl std::fmt::Display for Fault {
             Fault::Jam => "jam",
             Fault::Timeout => "timeout",
             Fault::EmergencyStop => "emergency stop",
+            Fault::Drive => "drive",
         })
     }
 }

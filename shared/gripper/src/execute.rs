@@ -12,7 +12,7 @@ use pingrip_planner::Gripper;
 use pingrip_planner::{LimitError, PinCommand, Plan, PlanStep, check_limits};
 use thiserror::Error;
 
-use crate::device::{GripperDevice, JawLimit};
+use crate::device::{DeviceState, GripperDevice, JawLimit};
 use crate::error::DeviceError;
 
 /// Force limit of the closing jaw (N). The simulator stops where the part blocks it
@@ -163,6 +163,91 @@ pub fn execute_step(
         });
     }
     Ok(())
+}
+
+/// Whether `state` holds exactly `pins` (every other pin retracted) with the jaw at
+/// `close_mm`.
+fn holds(state: &DeviceState, gripper: &Gripper, pins: &[PinCommand], close_mm: f64) -> bool {
+    let k = state.grid as i32;
+    let mut want = vec![0.0; state.pins_mm.len()];
+    for p in pins {
+        if !(0..k).contains(&p.q) || !(0..k).contains(&p.r) {
+            return false;
+        }
+        want[(p.r * k + p.q) as usize] = f64::from(p.h) * gripper.height_step;
+    }
+    want.len() == state.pins_mm.len()
+        && want
+            .iter()
+            .zip(&state.pins_mm)
+            .all(|(a, b)| (a - b).abs() <= JAW_CONFIRM_MM)
+        && (state.jaw_mm - close_mm).abs() <= JAW_CONFIRM_MM
+}
+
+/// Brings `device` to hold the part in a grasp before step `index`: `pins` set (every
+/// other pin retracted) and the jaw closed force-limited to `close_mm`. A device that
+/// holds it so already does not move, and the call returns `false`; otherwise the jaw
+/// opens fully, the pins move, the jaw closes on the part and must reach `close_mm`
+/// (else [`ExecuteError::Jam`]), and the call returns `true`. This is how a plan
+/// starts on a device that keeps its own state (a controller), where the part was
+/// put on the plate near the first grasp's pose: closing the grasp carries it there.
+pub fn acquire(
+    device: &mut dyn GripperDevice,
+    gripper: &Gripper,
+    index: usize,
+    pins: &[PinCommand],
+    close_mm: f64,
+) -> Result<bool, ExecuteError> {
+    let fail = |phase| {
+        move |source| ExecuteError::Device {
+            step: index,
+            phase,
+            source,
+        }
+    };
+    let state = device.state().map_err(fail("read state"))?;
+    if holds(&state, gripper, pins, close_mm) {
+        return Ok(false);
+    }
+    let speed = gripper.jaw_speed;
+    let open = timeout((gripper.jaw_max - state.jaw_mm).abs() / speed);
+    device
+        .move_jaw(gripper.jaw_max, speed, JawLimit::Position, open)
+        .map_err(fail("acquire: open"))?;
+    let k = state.grid as i32;
+    let mut all: Vec<PinCommand> = (0..k * k)
+        .map(|i| PinCommand {
+            q: i % k,
+            r: i / k,
+            h: 0,
+        })
+        .collect();
+    for p in pins {
+        if let Some(slot) = all.iter_mut().find(|a| a.q == p.q && a.r == p.r) {
+            slot.h = p.h;
+        }
+    }
+    let longest = f64::from(gripper.height_levels) * gripper.height_step;
+    device
+        .set_pins(&all, timeout(longest / gripper.pin_speed))
+        .map_err(fail("acquire: set"))?;
+    let close = device
+        .move_jaw(
+            close_mm,
+            speed,
+            JawLimit::Force(CLOSE_FORCE_N),
+            timeout((gripper.jaw_max - close_mm).abs() / speed),
+        )
+        .map_err(fail("acquire: close"))?;
+    let confirmed = device.state().map_err(fail("acquire: confirm"))?.jaw_mm;
+    if !close.reached || (confirmed - close_mm).abs() > JAW_CONFIRM_MM {
+        return Err(ExecuteError::Jam {
+            step: index,
+            stopped_mm: confirmed,
+            target_mm: close_mm,
+        });
+    }
+    Ok(true)
 }
 
 /// Checks `plan`, then executes its steps from `first` on, calling `done(i)` after each

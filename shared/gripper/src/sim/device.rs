@@ -337,4 +337,8 @@ impl GripperDevice for SimulatedGripper {
         self.fault = None;
         Ok(())
     }
+
+    fn part_pose(&mut self) -> Result<Option<[f64; 3]>, DeviceError> {
+        Ok(Some(self.pose))
+    }
 }

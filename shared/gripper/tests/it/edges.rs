@@ -173,3 +173,51 @@ fn a_step_edited_to_close_too_far_is_a_jam_and_the_part_stays_held() {
     );
     assert_eq!(state.fault, None);
 }
+
+#[test]
+fn acquiring_a_grasp_from_an_open_gripper_ends_where_the_node_holds_the_part() {
+    // A device that keeps its own state (a controller) starts a plan from wherever it
+    // is: with the part loose on the plate at the first node's pose, the jaw fully open
+    // and every pin retracted, acquiring the node's grasp must end in the node's
+    // configuration, with the part at the node's pose.
+    let f = tetra();
+    for n in some_nodes(f).into_iter().take(6) {
+        let (pins, close, _) = node_placement(&f.graph, &f.gripper, n);
+        let held = device_at_node(&f.part, &f.graph, &f.gripper, n, timing(&f.gripper)).unwrap();
+        let planned = held.pose();
+        let mut dev = pingrip_gripper::sim::SimulatedGripper::new(
+            held.scene().clone(),
+            &f.gripper,
+            timing(&f.gripper),
+            f.gripper.jaw_max,
+            planned,
+        );
+        let moved = pingrip_gripper::acquire(&mut dev, &f.gripper, 0, &pins, close).unwrap();
+        assert!(moved, "node {n}: an open gripper must move to acquire");
+        let state = dev.state().unwrap();
+        assert!(
+            (state.jaw_mm - close).abs() < 1e-3,
+            "node {n}: jaw {}",
+            state.jaw_mm
+        );
+        for p in &pins {
+            let mm = state.pin_mm(p.q, p.r).unwrap();
+            assert!((mm - f64::from(p.h) * f.gripper.height_step).abs() < 1e-9);
+        }
+        let extended = state.pins_mm.iter().filter(|&&mm| mm > 0.0).count();
+        assert_eq!(
+            extended,
+            pins.iter().filter(|p| p.h > 0).count(),
+            "node {n}"
+        );
+        let err = dev.scene().pose_distance(planned, dev.pose());
+        assert!(
+            err < 0.01,
+            "node {n}: acquired {err} mm from the node's pose"
+        );
+        // Held so already: a second acquire does not move.
+        let clock = dev.clock();
+        let again = pingrip_gripper::acquire(&mut dev, &f.gripper, 0, &pins, close).unwrap();
+        assert!(!again && dev.clock() == clock, "node {n}: moved again");
+    }
+}
