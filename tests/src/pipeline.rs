@@ -66,6 +66,7 @@ pub fn service_bin_dir() -> PathBuf {
                 "pingrip-path-search",
                 "pingrip-actuator",
                 "pingrip-supervisor",
+                "pingrip-gripper-emulator",
             ] {
                 cmd.args(["-p", p]);
             }
@@ -149,6 +150,9 @@ pub struct CellSpec {
     pub jobs: String,
     /// More keys of grasp-enum's `[[service]]` (e.g. `memory-max-mib = 1024`).
     pub grasp_enum_keys: String,
+    /// More arguments of the actuator, as TOML array items (e.g.
+    /// `"--device", "modbus://127.0.0.1:1502"`); empty: the simulated gripper.
+    pub actuator_args: String,
 }
 
 impl Default for CellSpec {
@@ -160,6 +164,7 @@ impl Default for CellSpec {
             batch_size: 64,
             jobs: String::new(),
             grasp_enum_keys: String::new(),
+            actuator_args: String::new(),
         }
     }
 }
@@ -206,6 +211,11 @@ impl TestCell {
             data.display(),
             hooks.display()
         );
+        let actuator_args = if spec.actuator_args.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", spec.actuator_args)
+        };
         let services = vec![
             // Not a service: the `[jobs]` table, which must come before the services.
             format!("[jobs]\n{}\n", spec.jobs),
@@ -224,7 +234,7 @@ impl TestCell {
             ),
             format!(
                 "[[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\n\
-                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"0.001\"]\n",
+                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"0.001\"{actuator_args}]\n",
                 cell_file.display()
             ),
         ];
@@ -260,6 +270,11 @@ impl TestCell {
         assert!(self.cell.stop(), "the cell stopped cleanly");
         self.cell = Self::start_supervisor(&self.config);
         self.wait_running();
+    }
+
+    /// The cell file (the gripper) the actuator runs on.
+    pub fn gripper_file(&self) -> PathBuf {
+        self.domain.dir.join("gripper.toml")
     }
 
     /// The job store.

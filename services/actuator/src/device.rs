@@ -2,7 +2,7 @@
 //! built from the job store (the part and its graph artifact), and the checks of a plan
 //! against the graph it came from.
 
-use pingrip_gripper::sim::{SimulatedGripper, Timing, timing::DEFAULT_SETTLE_S};
+use pingrip_gripper::sim::{SimulatedGripper, Timing};
 use pingrip_gripper::verify::VerifyError;
 use pingrip_gripper::verify::device_at_node;
 use pingrip_gripper::{DeviceError, GripperDevice};
@@ -212,21 +212,28 @@ pub fn check_against_graph(g: &JobGraph, steps: &[PlanStep]) -> Result<(), PlanE
     Ok(())
 }
 
+/// The node that holds the part before step `done` of `steps`: the first step's source,
+/// or the target of the last executed step.
+pub fn start_node(steps: &[PlanStep], done: usize) -> u32 {
+    if done == 0 {
+        steps[0].from
+    } else {
+        steps[done - 1].to
+    }
+}
+
 /// The simulated gripper for a plan with `done` steps already executed: the part held
 /// at the plan's first node, or, resuming, at the last executed step's node with the
-/// journaled pose.
+/// journaled pose. Its motions take the job's speeds and `settle_s` after each.
 pub fn device_for(
     g: &JobGraph,
     steps: &[PlanStep],
     done: usize,
     journaled: &SimGripper,
+    settle_s: f64,
 ) -> Result<SimulatedGripper, PlanError> {
-    let node = if done == 0 {
-        steps[0].from
-    } else {
-        steps[done - 1].to
-    };
-    let timing = Timing::of(&g.gripper, DEFAULT_SETTLE_S);
+    let node = start_node(steps, done);
+    let timing = Timing::of(&g.gripper, settle_s);
     let mut dev = device_at_node(&g.part, &g.graph, &g.gripper, node, timing)
         .map_err(|error| PlanError::Place { node, error })?;
     if done > 0 {
@@ -235,8 +242,13 @@ pub fn device_for(
     Ok(dev)
 }
 
-/// The journal's record of the device's state.
-pub fn record(dev: &mut SimulatedGripper, step_mm: f64) -> Result<SimGripper, PlanError> {
+/// The journal's record of the device's state, the part at `pose` (the device's, where
+/// it reports one).
+pub fn record(
+    dev: &mut dyn GripperDevice,
+    step_mm: f64,
+    pose: [f64; 3],
+) -> Result<SimGripper, PlanError> {
     let state = dev.state()?;
     let k = state.grid as usize;
     let pins = state
@@ -254,7 +266,7 @@ pub fn record(dev: &mut SimulatedGripper, step_mm: f64) -> Result<SimGripper, Pl
     Ok(SimGripper {
         pins,
         jaw: state.jaw_mm,
-        pose: dev.pose(),
+        pose,
     })
 }
 
@@ -315,10 +327,28 @@ mod tests {
         assert!(g.graph.edges.has_edge(wire[0].from, nodes[1]));
         check_against_graph(&g, &wire).unwrap();
         // The device starts holding the part at the first source.
-        let dev = device_for(&g, &wire, 0, &SimGripper::default()).unwrap();
+        let dev = device_for(&g, &wire, 0, &SimGripper::default(), 0.05).unwrap();
         let [x, y, th] = node_pose(&g.graph.grasps, &g.graph.nodes.nodes[wire[0].from as usize]);
         let p = g.gripper.pitch;
         assert_eq!(dev.pose(), [x * p, y * p, th]);
+    }
+
+    #[test]
+    fn the_simulated_gripper_waits_the_cells_settle_time_after_every_motion() {
+        // A step is four motions (open, retract, set, close); the settle time is added
+        // to each, the motions themselves do not change with it.
+        let g = tetra();
+        let steps = plan_from_path(&g.graph, &g.gripper, path(&g)).steps;
+        let clock = |settle_s: f64| {
+            let mut dev = device_for(&g, &steps, 0, &SimGripper::default(), settle_s).unwrap();
+            pingrip_gripper::execute_step(&mut dev, &g.gripper, 0, &steps[0]).unwrap();
+            (dev.clock(), dev.pose())
+        };
+        let (none, pose_none) = clock(0.0);
+        let (some, pose_some) = clock(0.25);
+        assert!(none > 0.0);
+        assert!((some - none - 4.0 * 0.25).abs() < 1e-9, "{some} vs {none}");
+        assert_eq!(pose_none, pose_some);
     }
 
     #[test]

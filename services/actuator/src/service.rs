@@ -1,14 +1,17 @@
-//! The actuator handler: one plan at a time, one step per poll.
+//! The actuator handler: one plan at a time, one step per poll; on the simulated
+//! gripper a step runs at once and its simulated time is waited out in slices, on a
+//! controller it runs on its own thread and the loop polls for its end.
 use std::time::{Duration, Instant};
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
+use pingrip_gripper::execute_step;
 use pingrip_gripper::sim::SimulatedGripper;
 use pingrip_gripper::verify::on_branch;
-use pingrip_gripper::{ExecuteError, execute_step};
+use pingrip_gripper_modbus::LinkSettings;
 use pingrip_planner::Gripper;
-use pingrip_planner::{Plan, PlanStep as Step};
+use pingrip_planner::{Plan, PlanStep as Step, node_placement};
 use pingrip_runtime::{Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_store::JobStore;
 use pingrip_wire::services as names;
@@ -19,6 +22,7 @@ use pingrip_wire_convert::steps::from_wire;
 use tracing::{debug, error, info, warn};
 
 use crate::ActuatorConfig;
+use crate::backend::{Controller, DeviceSpec, StepDone, StepFailure, StepJob};
 use crate::device::{self, JobGraph};
 use crate::journal::{Journal, Progress, plan_hash};
 use crate::sim::SimGripper;
@@ -32,20 +36,36 @@ struct Execution {
     active: Active,
     steps: Vec<Step>,
     progress: Progress,
-    /// Simulated time left of the current step (`None`: not started).
-    left: Option<Duration>,
     /// The job's part, gripper and graph.
     job: JobGraph,
-    /// The simulated gripper holding the part.
-    device: SimulatedGripper,
-    /// How the current step ended on the device, reported when its time is up.
-    outcome: Option<Result<(), ExecuteError>>,
+    /// Where the steps run.
+    run: Run,
+}
+
+/// The device of a running plan.
+#[derive(Debug)]
+enum Run {
+    /// The simulated gripper holding the part, in this process.
+    Simulated {
+        device: SimulatedGripper,
+        /// Simulated time left of the current step (`None`: not started).
+        left: Option<Duration>,
+        /// How the current step ended on the device, reported when its time is up.
+        outcome: Option<Result<(), StepFailure>>,
+    },
+    /// The controller ([`Actuator::controller`]); `started`: the current step was
+    /// handed to it; `acquire`: the next step is the first of this run, which first
+    /// brings the device to the start node's grasp.
+    Controller { started: bool, acquire: bool },
 }
 
 /// The actuator service (see the crate docs).
 #[derive(Debug)]
 pub struct Actuator {
     cell: Gripper,
+    settle_s: f64,
+    /// The motion controller, with `--device modbus://…`.
+    controller: Option<Controller>,
     time_scale: f64,
     server: Server<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>,
     wake: Notifier<Ipc>,
@@ -62,8 +82,13 @@ impl Handler for Actuator {
     type Config = ActuatorConfig;
 
     fn setup(cfg: ActuatorConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cell = cfg.gripper()?;
+        let file = cfg.cell()?;
+        let cell = file.gripper;
         cell.validate()?;
+        let controller = match cfg.device {
+            DeviceSpec::Simulated => None,
+            DeviceSpec::Modbus(addr) => Some(Controller::new(addr, LinkSettings::default())),
+        };
         let node = setup.node();
         let server = catalog::execute(node)?
             .server_builder()
@@ -79,6 +104,8 @@ impl Handler for Actuator {
         let gripper = journal.read().map(|p| p.gripper).unwrap_or_default();
         let me = Self {
             cell,
+            settle_s: file.actuation.settle_s,
+            controller,
             time_scale: cfg.time_scale.max(0.0),
             server,
             wake: setup.notifier(names::EXECUTE)?,
@@ -129,8 +156,7 @@ impl Handler for Actuator {
             self.notify();
         }
         if self.running.is_some() {
-            self.advance();
-            work = Work::Busy;
+            work = self.advance();
         }
         Ok(work)
     }
@@ -238,63 +264,126 @@ impl Actuator {
             }
             return Ok(None);
         }
-        let device = match device::device_for(
-            &job,
-            &plan.steps,
-            progress.done as usize,
-            &progress.gripper,
-        ) {
-            Ok(d) => d,
-            Err(e) => return Err((active, e.code(), e.to_string())),
+        let run = if self.controller.is_some() {
+            Run::Controller {
+                started: false,
+                acquire: true,
+            }
+        } else {
+            match device::device_for(
+                &job,
+                &plan.steps,
+                progress.done as usize,
+                &progress.gripper,
+                self.settle_s,
+            ) {
+                Ok(device) => Run::Simulated {
+                    device,
+                    left: None,
+                    outcome: None,
+                },
+                Err(e) => return Err((active, e.code(), e.to_string())),
+            }
         };
         info!(job = h.job_id, steps = n, "executing a plan");
         Ok(Some(Execution {
             active,
             steps: plan.steps,
             progress,
-            left: None,
             job,
-            device,
-            outcome: None,
+            run,
         }))
     }
 
-    /// Runs the current step for at most one slice of simulated time.
-    fn advance(&mut self) {
+    /// Moves the current step on: on the simulated gripper runs it or waits out one
+    /// slice of its simulated time, on a controller hands it over or looks whether it
+    /// ended. A step that ended is reported.
+    fn advance(&mut self) -> Work {
         let Some(exec) = self.running.as_mut() else {
-            return;
+            return Work::Idle;
         };
         let i = exec.progress.done as usize;
         let step = &exec.steps[i];
-        if exec.left.is_none() {
-            // The device runs the step at once; its simulated duration is then waited
-            // out in slices so the loop stays responsive.
-            let before = exec.device.clock();
-            let result = execute_step(&mut exec.device, &exec.job.gripper, i, step);
-            let seconds = exec.device.clock() - before;
-            let aligned = on_branch(exec.device.pose(), step.pose_after[2]);
-            exec.device.set_pose(aligned);
-            exec.outcome = Some(result);
-            exec.left = Some(
-                Duration::try_from_secs_f64(seconds * self.time_scale)
-                    .unwrap_or(Duration::from_secs(3600)),
-            );
-        }
-        let left = exec.left.unwrap_or_default();
-        let slice = left.min(Duration::from_millis(20));
-        let t = Instant::now();
-        std::thread::sleep(slice);
-        let left = left.saturating_sub(t.elapsed().max(slice));
-        if !left.is_zero() {
-            exec.left = Some(left);
+        let done = match &mut exec.run {
+            Run::Simulated {
+                device,
+                left,
+                outcome,
+            } => {
+                if left.is_none() {
+                    // The device runs the step at once; its simulated duration is then
+                    // waited out in slices so the loop stays responsive.
+                    let before = device.clock();
+                    let result = execute_step(device, &exec.job.gripper, i, step);
+                    let seconds = device.clock() - before;
+                    let aligned = on_branch(device.pose(), step.pose_after[2]);
+                    device.set_pose(aligned);
+                    *outcome = Some(result.map_err(StepFailure::from));
+                    *left = Some(
+                        Duration::try_from_secs_f64(seconds * self.time_scale)
+                            .unwrap_or(Duration::from_secs(3600)),
+                    );
+                }
+                let remaining = left.unwrap_or_default();
+                let slice = remaining.min(Duration::from_millis(20));
+                let t = Instant::now();
+                std::thread::sleep(slice);
+                let remaining = remaining.saturating_sub(t.elapsed().max(slice));
+                if !remaining.is_zero() {
+                    *left = Some(remaining);
+                    return Work::Busy;
+                }
+                *left = None;
+                let pose = device.pose();
+                StepDone {
+                    result: outcome.take().unwrap_or(Ok(())),
+                    state: device::record(device, exec.job.gripper.height_step, pose),
+                }
+            }
+            Run::Controller { started, acquire } => {
+                let Some(ctl) = self.controller.as_mut() else {
+                    return Work::Idle;
+                };
+                if !*started {
+                    let node = device::start_node(&exec.steps, i);
+                    let first = acquire.then(|| {
+                        let (pins, close, _) =
+                            node_placement(&exec.job.graph, &exec.job.gripper, node);
+                        (pins.to_vec(), close)
+                    });
+                    *started = ctl.start(StepJob {
+                        index: i,
+                        step: step.clone(),
+                        gripper: exec.job.gripper.clone(),
+                        acquire: first,
+                        before: self.gripper.clone(),
+                    });
+                    *acquire = false;
+                    return Work::Pending;
+                }
+                match ctl.finished() {
+                    Some(d) => {
+                        *started = false;
+                        d
+                    }
+                    None => return Work::Pending,
+                }
+            }
+        };
+        self.step_ended(i, done);
+        Work::Busy
+    }
+
+    /// Records, journals and reports step `i`, which ended as `done`.
+    fn step_ended(&mut self, i: usize, done: StepDone) {
+        let Some(exec) = self.running.as_mut() else {
             return;
-        }
-        exec.left = None;
-        match device::record(&mut exec.device, exec.job.gripper.height_step) {
+        };
+        match done.state {
             Ok(g) => self.gripper = g,
-            Err(e) => error!(error = %e, "reading the simulated gripper failed"),
+            Err(e) => error!(error = %e, "reading the gripper failed"),
         }
-        if let Some(Err(msg)) = exec.outcome.take() {
+        if let Err(msg) = done.result {
             // A jam or device fault: stop here, the part stays held where it is.
             let job = exec.progress.job;
             error!(job, step = i, error = %msg, "plan stopped");

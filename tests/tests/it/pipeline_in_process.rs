@@ -47,7 +47,8 @@ fn services_run_in_process_threads() {
     let act_service = service("actuator", 0, 1);
     let act = ActuatorConfig {
         common: CommonArgs::new(&data),
-        cell: Some(gripper(4)),
+        cell: Some(pingrip_deployment::CellFile::of(gripper(4))),
+        device: pingrip_actuator::DeviceSpec::Simulated,
         time_scale: 0.001,
     };
     let s = shutdown.clone();

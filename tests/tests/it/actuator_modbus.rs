@@ -1,0 +1,234 @@
+//! The actuator over Modbus TCP: a cell whose actuator drives
+//! `pingrip-gripper-emulator` (a separate process on a loopback port, the simulated
+//! gripper behind the register map) instead of its in-process simulator. Three
+//! emulators in turn on the same port, each with the bundled tetrahedron loose on the
+//! plate at the plan's first grasp:
+//! - a plan executes, the actuator first acquiring the grasp, and the part ends within
+//!   tolerance of the goal (the pose the emulator's simulator reports);
+//! - the emulator drops the connection once in the middle of the plan: the client
+//!   reconnects and the plan completes, every step reported once, in order;
+//! - the emulator raises a drive fault on a motion: the plan ends with an error that
+//!   names the fault and the step.
+use std::io::{BufRead, BufReader};
+use std::os::unix::process::CommandExt;
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+
+use pingrip_actuator::device::{JobGraph, resolve_nodes};
+use pingrip_gripper::GripperDevice;
+use pingrip_gripper::sim::Scene;
+use pingrip_gripper::verify::{DEFAULT_TOLERANCE_MM, on_branch};
+use pingrip_gripper_modbus::{LinkSettings, ModbusGripper};
+use pingrip_planner::node_pose;
+use pingrip_test_fixtures::{bundled, gripper, part_bytes, part_path};
+use pingrip_tests::harness::{DEADLINE, poll_until};
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job, service_bin_dir};
+use pingrip_wire::PlanStep;
+use pingrip_wire_convert::steps::from_wire;
+
+/// A `pingrip-gripper-emulator` process in its own process group, its stderr lines
+/// collected; dropping it kills the group.
+struct EmulatorProcess {
+    child: Child,
+    lines: Arc<Mutex<Vec<String>>>,
+}
+
+impl EmulatorProcess {
+    /// Starts the emulator on `port` with the part on `bottom` at `pose`, and waits
+    /// until it serves.
+    fn start(cell: &Path, port: u16, bottom: usize, pose: [f64; 3], extra: &[&str]) -> Self {
+        let mut child = Command::new(service_bin_dir().join("pingrip-gripper-emulator"))
+            .arg(part_path("tetrahedron.obj"))
+            .args(["--bottom", &bottom.to_string()])
+            .arg(format!("--pose={},{},{}", pose[0], pose[1], pose[2]))
+            .arg("--cell")
+            .arg(cell)
+            .args(["--listen", &format!("127.0.0.1:{port}")])
+            .args(["--time-scale", "0.01"])
+            .args(extra)
+            .env("RUST_LOG", "debug")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .process_group(0)
+            .spawn()
+            .expect("spawn pingrip-gripper-emulator");
+        let lines = Arc::new(Mutex::new(Vec::new()));
+        let stderr = child.stderr.take().expect("the emulator's stderr");
+        let sink = Arc::clone(&lines);
+        std::thread::spawn(move || {
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                eprintln!("  emulator: {line}");
+                if let Ok(mut l) = sink.lock() {
+                    l.push(line);
+                }
+            }
+        });
+        let me = EmulatorProcess { child, lines };
+        poll_until(DEADLINE, "the emulator serving", || {
+            me.saw("serving on").then_some(())
+        });
+        me
+    }
+
+    /// Whether a stderr line so far contains `text`.
+    fn saw(&self, text: &str) -> bool {
+        self.lines
+            .lock()
+            .map(|l| l.iter().any(|s| s.contains(text)))
+            .unwrap_or(false)
+    }
+}
+
+impl Drop for EmulatorProcess {
+    fn drop(&mut self) {
+        pingrip_runtime::signal_group(self.child.id(), libc::SIGKILL);
+        let _ = self.child.wait();
+    }
+}
+
+/// A free loopback port (bound and released; the emulators bind it again).
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free loopback port")
+}
+
+/// Where the part must lie for `steps`: the bottom and pose of the node the actuator
+/// starts the plan at (it resolves the wire steps' nodes itself).
+fn start_of(job: &JobGraph, steps: &[PlanStep]) -> (usize, [f64; 3]) {
+    let mut planned: Vec<_> = steps
+        .iter()
+        .map(|s| from_wire(s).expect("a valid wire step"))
+        .collect();
+    resolve_nodes(job, &mut planned).expect("the plan's nodes");
+    let node = &job.graph.nodes.nodes[planned[0].from as usize];
+    let bottom = job.graph.grasps[node.grasp as usize].bottom as usize;
+    let [x, y, th] = node_pose(&job.graph.grasps, node);
+    (bottom, [x * job.gripper.pitch, y * job.gripper.pitch, th])
+}
+
+#[test]
+fn the_actuator_drives_a_plan_through_the_modbus_emulator() {
+    let port = free_port();
+    let spec = CellSpec {
+        grasp_enum: 1,
+        path_search: 1,
+        actuator_args: format!("\"--device\", \"modbus://127.0.0.1:{port}\""),
+        ..CellSpec::default()
+    };
+    let cell = TestCell::start("actuator_modbus", &spec);
+    let mut client = cell.client();
+    let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
+    let want = reference(name, &bytes, &g);
+    let got = run_job(&mut client, name, &bytes, &g);
+    let (from, goal) = want.endpoints();
+    let plan = client
+        .plan(got.job, from, goal, false, REQUEST)
+        .expect("a plan");
+    let n = plan.len();
+    assert!(n >= 3, "a plan of several steps, not {n}");
+    let job = JobGraph {
+        part: bundled(name),
+        gripper: g.clone(),
+        graph: want.graph,
+    };
+    let gripper_file = cell.gripper_file();
+
+    // 1. The whole plan: the part ends at the goal, as the emulator's simulator says.
+    let (bottom, pose) = start_of(&job, &plan);
+    let scene = Scene::on_bottom(&job.part, bottom).expect("the start bottom");
+    {
+        let _emu = EmulatorProcess::start(&gripper_file, port, bottom, pose, &[]);
+        let mut seen = Vec::new();
+        let last = client
+            .execute(got.job, &plan, REQUEST, |s| seen.push(s.step))
+            .expect("the plan executes over Modbus");
+        assert_eq!(seen, (0..n as u32).collect::<Vec<_>>(), "every step once");
+        let end = plan.last().expect("a step");
+        assert!((last.jaw_opening - end.close_to).abs() < 1e-3, "{last:?}");
+        // The pose reported is the device's: read it from the emulator independently.
+        let addr = format!("127.0.0.1:{port}").parse().expect("an address");
+        let mut dev = ModbusGripper::connect(addr, LinkSettings::default()).expect("connect");
+        let [x, y, th] = dev
+            .part_pose()
+            .expect("read the pose")
+            .expect("the emulator reports the pose");
+        let th = on_branch([x, y, th], last.pose.theta)[2];
+        let p = last.pose;
+        assert!(
+            (p.x - x).abs() < 1e-4 && (p.y - y).abs() < 1e-4 && (p.theta - th).abs() < 1e-6,
+            "reported {p:?}, the device has {:?}",
+            [x, y, th]
+        );
+        let q = end.pose_after;
+        let err = scene.pose_distance([x, y, th], [q.x, q.y, q.theta]);
+        assert!(
+            err < DEFAULT_TOLERANCE_MM,
+            "the part ends {err} mm from the goal: {p:?}, planned {q:?}"
+        );
+    }
+
+    // 2. A connection dropped once in the middle: the client reconnects, the plan
+    //    completes without a step repeated or lost. (A plan of its own: the journal
+    //    counts the first one as done.)
+    let shorter = &plan[..n - 1];
+    {
+        let emu = EmulatorProcess::start(
+            &gripper_file,
+            port,
+            bottom,
+            pose,
+            &["--drop-connection-after", "60"],
+        );
+        let mut seen = Vec::new();
+        let last = client
+            .execute(got.job, shorter, REQUEST, |s| seen.push(s.step))
+            .expect("the plan completes over a dropped connection");
+        assert!(
+            emu.saw("dropped the connection"),
+            "the emulator dropped the link during the plan"
+        );
+        assert_eq!(
+            seen,
+            (0..n as u32 - 1).collect::<Vec<_>>(),
+            "every step once"
+        );
+        let end = shorter.last().expect("a step");
+        let (p, q) = (last.pose, end.pose_after);
+        let err = scene.pose_distance([p.x, p.y, p.theta], [q.x, q.y, q.theta]);
+        assert!(err < DEFAULT_TOLERANCE_MM, "ends {err} mm from its goal");
+    }
+
+    // 3. A drive fault raised by the device on the ninth motion: acquiring the grasp
+    //    takes three (open, set, close), each step four (open, retract, set, close),
+    //    so the second step's retract. The plan stops with an error naming the fault.
+    let shortest = &plan[..n - 2];
+    {
+        let _emu = EmulatorProcess::start(
+            &gripper_file,
+            port,
+            bottom,
+            pose,
+            &["--inject-fault", "drive@9"],
+        );
+        let mut seen = Vec::new();
+        let e = client
+            .execute(got.job, shortest, REQUEST, |s| seen.push(s.step))
+            .expect_err("a drive fault stops the plan");
+        let msg = e.to_string();
+        assert!(msg.contains("drive fault"), "{msg}");
+        assert!(
+            msg.contains("plan stopped at step 1: step 1 (retract)"),
+            "{msg}"
+        );
+        assert_eq!(seen, [0], "the step before the fault completed");
+    }
+    let rows = cell.status();
+    assert!(
+        rows.iter().all(|r| r.restarts == 0),
+        "no child restarted: {rows:?}"
+    );
+}
