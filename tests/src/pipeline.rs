@@ -150,6 +150,8 @@ pub struct CellSpec {
     pub jobs: String,
     /// More keys of grasp-enum's `[[service]]` (e.g. `memory-max-mib = 1024`).
     pub grasp_enum_keys: String,
+    /// The actuator's `--time-scale` (real seconds per simulated second).
+    pub actuator_time_scale: f64,
     /// More arguments of the actuator, as TOML array items (e.g.
     /// `"--device", "modbus://127.0.0.1:1502"`); empty: the simulated gripper.
     pub actuator_args: String,
@@ -164,6 +166,7 @@ impl Default for CellSpec {
             batch_size: 64,
             jobs: String::new(),
             grasp_enum_keys: String::new(),
+            actuator_time_scale: 0.001,
             actuator_args: String::new(),
         }
     }
@@ -234,8 +237,9 @@ impl TestCell {
             ),
             format!(
                 "[[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\n\
-                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"0.001\"{actuator_args}]\n",
-                cell_file.display()
+                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"{}\"{actuator_args}]\n",
+                cell_file.display(),
+                spec.actuator_time_scale
             ),
         ];
         let config = domain.write_cell("", &services);

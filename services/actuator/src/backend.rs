@@ -10,7 +10,7 @@ use std::thread::JoinHandle;
 
 use pingrip_gripper::verify::on_branch;
 use pingrip_gripper::{DeviceError, ExecuteError, GripperDevice, acquire, execute_step};
-use pingrip_gripper_modbus::{LinkSettings, ModbusGripper};
+use pingrip_gripper_modbus::{LinkSettings, ModbusGripper, emergency_stop_line};
 use pingrip_planner::{Gripper, PinCommand, PlanStep};
 use thiserror::Error;
 
@@ -101,6 +101,8 @@ pub struct StepJob {
     pub acquire: Option<(Vec<PinCommand>, f64)>,
     /// The state recorded before the step, kept when the device cannot be read after.
     pub before: SimGripper,
+    /// Reset the device first (the first step after a resume from an emergency stop).
+    pub reset: bool,
 }
 
 /// How a step on a controller ended.
@@ -123,6 +125,8 @@ pub struct Controller {
     device: Option<ModbusGripper>,
     /// The step under way.
     running: Option<JoinHandle<(Option<ModbusGripper>, StepDone)>>,
+    /// A resume came after an emergency stop: the next step resets the device first.
+    reset_pending: bool,
 }
 
 impl Controller {
@@ -133,16 +137,29 @@ impl Controller {
             link,
             device: None,
             running: None,
+            reset_pending: false,
         }
+    }
+
+    /// Writes the controller's emergency-stop line over a connection of its own, so it
+    /// takes effect at once, also while a step's thread holds the client.
+    pub fn emergency_stop(&self) -> Result<(), DeviceError> {
+        emergency_stop_line(self.addr, self.link.io_timeout)
+    }
+
+    /// The explicit resume: the next step resets the device before it moves.
+    pub fn resume(&mut self) {
+        self.reset_pending = true;
     }
 
     /// Starts `job` on a thread of its own: connects when not connected, acquires the
     /// first grasp when asked, executes the step, reads the state. Returns `false` when
     /// a step is already under way (the caller waits for it first).
-    pub fn start(&mut self, job: StepJob) -> bool {
+    pub fn start(&mut self, mut job: StepJob) -> bool {
         if self.running.is_some() {
             return false;
         }
+        job.reset |= std::mem::take(&mut self.reset_pending);
         let (addr, link, device) = (self.addr, self.link, self.device.take());
         self.running = Some(std::thread::spawn(move || {
             run_step(addr, link, device, job)
@@ -198,11 +215,20 @@ fn run_step(
         },
     };
     let g = &job.gripper;
-    let result = job
-        .acquire
-        .as_ref()
-        .map_or(Ok(false), |(pins, close)| {
-            acquire(&mut dev, g, job.index, pins, *close)
+    let reset = if job.reset {
+        dev.reset().map_err(|source| ExecuteError::Device {
+            step: job.index,
+            phase: "reset",
+            source,
+        })
+    } else {
+        Ok(())
+    };
+    let result = reset
+        .and_then(|()| {
+            job.acquire.as_ref().map_or(Ok(false), |(pins, close)| {
+                acquire(&mut dev, g, job.index, pins, *close)
+            })
         })
         .and_then(|_| execute_step(&mut dev, g, job.index, &job.step))
         .map_err(StepFailure::from);

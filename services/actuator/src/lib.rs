@@ -17,6 +17,12 @@
 //! that grasp (`pingrip_gripper::acquire`), and the part's pose comes from the device
 //! where it reports one, else from the plan.
 //!
+//! **One plan at a time.** A plan sent while another runs is refused (`Busy`). The
+//! emergency stop and the resume are requests on `pingrip/execute` of kind
+//! `EmergencyStop` and `Resume` without steps: the stop ends the running plan (on a
+//! controller through its stop register, at once) and refuses plans until the resume;
+//! a stopped plan sent again after it continues from the journal.
+//!
 //! After each step it publishes the gripper state on
 //! `pingrip/gripper-state` and streams it back to the requester (seq = step, `LAST` on
 //! the last step). A violating plan or malformed request is an error reply.

@@ -47,7 +47,7 @@ struct Execution {
 enum Run {
     /// The simulated gripper holding the part, in this process.
     Simulated {
-        device: SimulatedGripper,
+        device: Box<SimulatedGripper>,
         /// Simulated time left of the current step (`None`: not started).
         left: Option<Duration>,
         /// How the current step ended on the device, reported when its time is up.
@@ -75,6 +75,8 @@ pub struct Actuator {
     store: JobStore,
     gripper: SimGripper,
     running: Option<Execution>,
+    /// An emergency stop is in force: no plan runs until a resume.
+    stopped: bool,
     hook: Hook,
 }
 
@@ -115,6 +117,7 @@ impl Handler for Actuator {
             store: JobStore::open(&cfg.common.data_dir)?,
             gripper,
             running: None,
+            stopped: false,
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
                 &config.name,
@@ -137,6 +140,25 @@ impl Handler for Actuator {
                 }
             };
             work = Work::Busy;
+            match active.user_header().message_kind() {
+                Some(MessageKind::EmergencyStop) => {
+                    self.emergency_stop(&active);
+                    continue;
+                }
+                Some(MessageKind::Resume) => {
+                    self.resume(&active);
+                    continue;
+                }
+                _ => {}
+            }
+            if self.stopped {
+                reply_error(
+                    &active,
+                    ErrorCode::Busy,
+                    "emergency stop in force: no plan runs until a resume",
+                );
+                continue;
+            }
             if self.running.is_some() {
                 reply_error(
                     &active,
@@ -163,6 +185,62 @@ impl Handler for Actuator {
 }
 
 impl Actuator {
+    /// The emergency stop: the controller's stop line is written at once (its step's
+    /// thread then ends with the device's emergency-stop error); a plan on the simulated
+    /// gripper ends here, the step under way not counted (a re-sent plan after the
+    /// resume runs it again from the node before it). No plan runs until a resume.
+    fn emergency_stop(&mut self, active: &Active) {
+        if let Err(e) = active.user_header().check(MessageKind::EmergencyStop) {
+            let code = ErrorResponse::from(&e).error_code();
+            reply_error(active, code, &e.to_string());
+            return;
+        }
+        self.stopped = true;
+        warn!("emergency stop");
+        let line = self.controller.as_ref().map(Controller::emergency_stop);
+        if let Some(exec) = self
+            .running
+            .take_if(|e| matches!(e.run, Run::Simulated { .. }))
+        {
+            let (job, i) = (exec.progress.job, exec.progress.done);
+            let msg = format!("plan stopped at step {i}: emergency stop");
+            error!(job, step = i, "plan stopped by the emergency stop");
+            reply_error(&exec.active, ErrorCode::Infeasible, &msg);
+            self.publish_state(job, i, false);
+        }
+        match line {
+            Some(Err(e)) => {
+                error!(error = %e, "the controller's emergency stop line failed");
+                let msg: String = format!("emergency stop: the controller did not take it: {e}")
+                    .chars()
+                    .map(|c| if c.is_ascii() { c } else { '?' })
+                    .collect();
+                reply_error(active, ErrorCode::Internal, &msg);
+            }
+            _ => send_state(active, &self.state_of(0, 0, false), 0, 1),
+        }
+        self.notify();
+    }
+
+    /// The explicit resume after an emergency stop: plans run again (a controller is
+    /// reset before its next motion).
+    fn resume(&mut self, active: &Active) {
+        if let Err(e) = active.user_header().check(MessageKind::Resume) {
+            let code = ErrorResponse::from(&e).error_code();
+            reply_error(active, code, &e.to_string());
+            return;
+        }
+        if self.stopped {
+            info!("resumed after the emergency stop");
+            if let Some(c) = self.controller.as_mut() {
+                c.resume();
+            }
+        }
+        self.stopped = false;
+        send_state(active, &self.state_of(0, 0, false), 0, 1);
+        self.notify();
+    }
+
     fn notify(&self) {
         if let Err(e) = self.wake.notify() {
             debug!(error = ?e, "execute notify failed");
@@ -278,7 +356,7 @@ impl Actuator {
                 self.settle_s,
             ) {
                 Ok(device) => Run::Simulated {
-                    device,
+                    device: Box::new(device),
                     left: None,
                     outcome: None,
                 },
@@ -314,7 +392,7 @@ impl Actuator {
                     // The device runs the step at once; its simulated duration is then
                     // waited out in slices so the loop stays responsive.
                     let before = device.clock();
-                    let result = execute_step(device, &exec.job.gripper, i, step);
+                    let result = execute_step(device.as_mut(), &exec.job.gripper, i, step);
                     let seconds = device.clock() - before;
                     let aligned = on_branch(device.pose(), step.pose_after[2]);
                     device.set_pose(aligned);
@@ -337,7 +415,7 @@ impl Actuator {
                 let pose = device.pose();
                 StepDone {
                     result: outcome.take().unwrap_or(Ok(())),
-                    state: device::record(device, exec.job.gripper.height_step, pose),
+                    state: device::record(device.as_mut(), exec.job.gripper.height_step, pose),
                 }
             }
             Run::Controller { started, acquire } => {
@@ -357,6 +435,7 @@ impl Actuator {
                         gripper: exec.job.gripper.clone(),
                         acquire: first,
                         before: self.gripper.clone(),
+                        reset: false,
                     });
                     *acquire = false;
                     return Work::Pending;

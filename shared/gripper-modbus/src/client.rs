@@ -228,6 +228,23 @@ impl ModbusGripper {
     }
 }
 
+/// Writes the `ESTOP` register of the device at `addr` over a connection of its own,
+/// with `io_timeout` for the connect and the write: the emergency stop for a caller
+/// whose [`ModbusGripper`] is busy with a command (on another thread).
+pub fn emergency_stop_line(addr: SocketAddr, io_timeout: Duration) -> Result<(), DeviceError> {
+    let mut c = sync::tcp::connect_with_timeout(addr, Some(io_timeout))
+        .map_err(|e| link("emergency stop: connect", e))?;
+    c.set_timeout(io_timeout);
+    match c.write_multiple_registers(reg::ESTOP, &[1]) {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(exception)) => Err(link(
+            "emergency stop",
+            format!("device exception {exception:?}"),
+        )),
+        Err(e) => Err(link("emergency stop", e)),
+    }
+}
+
 impl GripperDevice for ModbusGripper {
     fn home(&mut self, timeout: Duration) -> Result<(), DeviceError> {
         let params = [(reg::TIMEOUT, vec![Self::timeout_word(timeout)])];

@@ -8,5 +8,5 @@ pub mod client;
 pub mod emulator;
 pub mod registers;
 
-pub use client::{LinkSettings, ModbusGripper};
+pub use client::{LinkSettings, ModbusGripper, emergency_stop_line};
 pub use emulator::Emulator;

@@ -225,7 +225,7 @@ mod tests {
     #[test]
     fn the_pin_blocks_fit_below_the_next_block() {
         let pins = (MAX_GRID * MAX_GRID) as u16;
-        assert!(ESTOP < PIN_TARGET);
+        const { assert!(ESTOP < PIN_TARGET) };
         assert!(PIN_TARGET + pins <= STATUS);
         assert!(PIN_POSITION + pins <= POSE_VALID);
         assert!(usize::from(POSE_VALID + POSE_WORDS) <= SIZE);

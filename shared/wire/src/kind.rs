@@ -30,6 +30,11 @@ pub enum MessageKind {
     /// What plans need of the graph's grasps ([`GraphGrasp`](crate::GraphGrasp)) on
     /// `pingrip/graph-grasps`.
     GraphGrasps = 12,
+    /// An emergency stop on `pingrip/execute` (no steps): the actuator halts the
+    /// gripper at once and runs no plan until a [`MessageKind::Resume`].
+    EmergencyStop = 13,
+    /// The explicit resume after an emergency stop, on `pingrip/execute` (no steps).
+    Resume = 14,
 }
 
 impl MessageKind {
@@ -49,6 +54,8 @@ impl MessageKind {
             10 => StatusQuery,
             11 => StatusReply,
             12 => GraphGrasps,
+            13 => EmergencyStop,
+            14 => Resume,
             _ => return None,
         })
     }

@@ -11,7 +11,7 @@
 //! | [`GRAPH_GRASPS`] | pub-sub | `[GraphGrasp]` / [`GraphGraspsHeader`](crate::GraphGraspsHeader) |
 //! | [`GRAPH_READY`] | event | id [`EVENT_DATA`] once a graph is complete |
 //! | [`PLAN`] | request-response | `PlanRequest` / `WireHeader` → `[PlanStep]` / `ReplyHeader` |
-//! | [`EXECUTE`] | request-response | `[PlanStep]` / `WireHeader` → `GripperState` / `ReplyHeader` |
+//! | [`EXECUTE`] | request-response | `[PlanStep]` / `WireHeader` → `GripperState` / `ReplyHeader`; with kind `EmergencyStop` or `Resume` and no steps, the actuator's commands |
 //! | [`GRIPPER_STATE`] | pub-sub | `GripperState` / `WireHeader`, history 1 |
 //! | [`heartbeat`]`(name, i)` | event with deadline | id [`EVENT_HEARTBEAT`] |
 //! | [`SUPERVISOR_STATUS`] | request-response | `StatusQuery` / `WireHeader` → `[ChildStatus]` / `ReplyHeader` |

@@ -177,10 +177,10 @@ fn seq_marks_last_and_messages_truncate() {
     );
     let long = "é".repeat(300);
     assert_eq!(message(&long).len(), 120);
-    for raw in 1..=12 {
-        let kind = MessageKind::from_raw(raw).expect("kinds 1 to 12 exist");
+    for raw in 1..=14 {
+        let kind = MessageKind::from_raw(raw).expect("kinds 1 to 14 exist");
         assert_eq!(kind as u32, raw);
     }
-    assert_eq!(MessageKind::from_raw(13), None);
+    assert_eq!(MessageKind::from_raw(15), None);
     assert_eq!(ErrorCode::from_raw(99), ErrorCode::Unknown);
 }

@@ -8,7 +8,9 @@
 //! - the emulator drops the connection once in the middle of the plan: the client
 //!   reconnects and the plan completes, every step reported once, in order;
 //! - the emulator raises a drive fault on a motion: the plan ends with an error that
-//!   names the fault and the step.
+//!   names the fault and the step;
+//! - an emergency stop command halts the controller through its stop line; after the
+//!   resume the plan, sent again, continues without repeating a completed step.
 use std::io::{BufRead, BufReader};
 use std::os::unix::process::CommandExt;
 use std::path::Path;
@@ -35,9 +37,15 @@ struct EmulatorProcess {
 }
 
 impl EmulatorProcess {
-    /// Starts the emulator on `port` with the part on `bottom` at `pose`, and waits
-    /// until it serves.
-    fn start(cell: &Path, port: u16, bottom: usize, pose: [f64; 3], extra: &[&str]) -> Self {
+    /// Starts the emulator on `port` with the part on `bottom` at `pose`, motions at
+    /// `time_scale` real seconds per second, and waits until it serves.
+    fn start(
+        cell: &Path,
+        port: u16,
+        (bottom, pose): (usize, [f64; 3]),
+        time_scale: f64,
+        extra: &[&str],
+    ) -> Self {
         let mut child = Command::new(service_bin_dir().join("pingrip-gripper-emulator"))
             .arg(part_path("tetrahedron.obj"))
             .args(["--bottom", &bottom.to_string()])
@@ -45,7 +53,7 @@ impl EmulatorProcess {
             .arg("--cell")
             .arg(cell)
             .args(["--listen", &format!("127.0.0.1:{port}")])
-            .args(["--time-scale", "0.01"])
+            .args(["--time-scale", &time_scale.to_string()])
             .args(extra)
             .env("RUST_LOG", "debug")
             .stdin(Stdio::null())
@@ -141,7 +149,7 @@ fn the_actuator_drives_a_plan_through_the_modbus_emulator() {
     let (bottom, pose) = start_of(&job, &plan);
     let scene = Scene::on_bottom(&job.part, bottom).expect("the start bottom");
     {
-        let _emu = EmulatorProcess::start(&gripper_file, port, bottom, pose, &[]);
+        let _emu = EmulatorProcess::start(&gripper_file, port, (bottom, pose), 0.01, &[]);
         let mut seen = Vec::new();
         let last = client
             .execute(got.job, &plan, REQUEST, |s| seen.push(s.step))
@@ -179,8 +187,8 @@ fn the_actuator_drives_a_plan_through_the_modbus_emulator() {
         let emu = EmulatorProcess::start(
             &gripper_file,
             port,
-            bottom,
-            pose,
+            (bottom, pose),
+            0.01,
             &["--drop-connection-after", "60"],
         );
         let mut seen = Vec::new();
@@ -210,8 +218,8 @@ fn the_actuator_drives_a_plan_through_the_modbus_emulator() {
         let _emu = EmulatorProcess::start(
             &gripper_file,
             port,
-            bottom,
-            pose,
+            (bottom, pose),
+            0.01,
             &["--inject-fault", "drive@9"],
         );
         let mut seen = Vec::new();
@@ -226,6 +234,59 @@ fn the_actuator_drives_a_plan_through_the_modbus_emulator() {
         );
         assert_eq!(seen, [0], "the step before the fault completed");
     }
+    // 4. The emergency stop as a command: the actuator writes the controller's stop
+    //    line, the motion under way halts, the plan ends naming the stop and the
+    //    device holds the stop until the resume; then the plan, sent again, continues
+    //    after its last completed step (the device reset, the grasp acquired again).
+    let quarter = &plan[..n - 3];
+    {
+        let _emu = EmulatorProcess::start(&gripper_file, port, (bottom, pose), 0.2, &[]);
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let runner = {
+            let (config, steps, seen) = (
+                cell.domain.config.clone(),
+                quarter.to_vec(),
+                Arc::clone(&seen),
+            );
+            std::thread::spawn(move || {
+                let mut c = pingrip_client::Client::connect(&config).expect("connect");
+                c.execute(got.job, &steps, REQUEST, |s| {
+                    seen.lock().unwrap().push(s.step)
+                })
+                .map_err(|e| e.to_string())
+            })
+        };
+        poll_until(DEADLINE, "the first step done", || {
+            (!seen.lock().unwrap().is_empty()).then_some(())
+        });
+        client
+            .emergency_stop(REQUEST)
+            .expect("the emergency stop is taken");
+        let e = runner
+            .join()
+            .expect("the plan's thread")
+            .expect_err("the emergency stop ends the plan");
+        assert!(e.contains("emergency stop"), "{e}");
+        let k = seen.lock().unwrap().len() as u32;
+        assert!(k < quarter.len() as u32, "stopped after {k} steps");
+        let addr = format!("127.0.0.1:{port}").parse().expect("an address");
+        let mut dev = ModbusGripper::connect(addr, LinkSettings::default()).expect("connect");
+        let state = dev.state().expect("the device's state");
+        assert_eq!(state.fault, Some(pingrip_gripper::Fault::EmergencyStop));
+        assert!(!state.moving, "halted");
+        client.resume(REQUEST).expect("the resume is taken");
+        let mut rest = Vec::new();
+        let last = client
+            .execute(got.job, quarter, REQUEST, |s| rest.push(s.step))
+            .expect("the plan continues after the resume");
+        assert!(
+            rest.iter().all(|&s| s + 1 >= k),
+            "a step ran again: {rest:?}"
+        );
+        assert_eq!(last.step as usize, quarter.len() - 1);
+        assert_eq!(dev.state().expect("the device's state").fault, None);
+    }
+
     let rows = cell.status();
     assert!(
         rows.iter().all(|r| r.restarts == 0),

@@ -6,6 +6,7 @@
 //! process safely. Support lives in the `pingrip_tests` library, parts and grippers in
 //! `pingrip_test_fixtures`.
 
+mod actuator_estop;
 mod actuator_modbus;
 mod catalog;
 mod client_received;

@@ -197,6 +197,19 @@ impl Client {
         }
     }
 
+    /// Halts the gripper at once (the actuator's emergency stop): a plan under way ends
+    /// with an error, and none runs until [`Client::resume`]. Returns the gripper's
+    /// state once the actuator has stopped it.
+    pub fn emergency_stop(&mut self, timeout: Duration) -> ClientResult<GripperState> {
+        self.execute_raw(WireHeader::new(MessageKind::EmergencyStop, 0), &[], timeout)
+    }
+
+    /// Lifts an emergency stop: the explicit command plans need to run again. A plan
+    /// the stop ended, sent again, resumes after its last completed step.
+    pub fn resume(&mut self, timeout: Duration) -> ClientResult<GripperState> {
+        self.execute_raw(WireHeader::new(MessageKind::Resume, 0), &[], timeout)
+    }
+
     /// [`Client::execute`] without progress and with a raw header (tests).
     pub fn execute_raw(
         &mut self,
