@@ -39,7 +39,8 @@ fn target_profile_dir() -> PathBuf {
     dir.to_path_buf()
 }
 
-/// Builds the service binaries and `pingrip-supervisor` (for the demo) (once per test
+/// Builds the service binaries, `pingrip-supervisor` (for the demo), the gripper
+/// emulator and the `pingrip` command (once per test
 /// process; a no-op when up to date) next
 /// to the fixture supervisor, which resolves bare binary names in its own directory.
 /// Cargo builds only this crate's binaries for its tests, so the services are built
@@ -67,6 +68,7 @@ pub fn service_bin_dir() -> PathBuf {
                 "pingrip-actuator",
                 "pingrip-supervisor",
                 "pingrip-gripper-emulator",
+                "pingrip-cli",
             ] {
                 cmd.args(["-p", p]);
             }

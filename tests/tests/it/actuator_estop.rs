@@ -5,13 +5,14 @@
 //! - an emergency stop from that second client ends the running plan with an error
 //!   naming the stop, and no plan runs until the explicit resume;
 //! - after the resume the same plan, sent again (here by the other client), continues
-//!   after its last completed step: no completed step runs again.
+//!   after its last completed step: no completed step runs again;
+//! - `pingrip execute` reports each step and ends with the final pose error.
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, poll_until};
-use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job, service_bin_dir};
 
 #[test]
 fn an_emergency_stop_ends_a_plan_and_only_a_resume_lets_it_continue() {
@@ -101,4 +102,33 @@ fn an_emergency_stop_ends_a_plan_and_only_a_resume_lets_it_continue() {
     let end = plan.last().expect("a step");
     assert!((last.pose.x - end.pose_after.x).abs() < 0.01, "{last:?}");
     assert!((last.pose.y - end.pose_after.y).abs() < 0.01, "{last:?}");
+
+    // The operator's command: a plan of one edge, each step reported on stderr (not a
+    // terminal: lines), the final pose error on stdout.
+    let next = want.graph.edges.neighbors(from)[0];
+    let out = std::process::Command::new(service_bin_dir().join("pingrip"))
+        .arg("execute")
+        .arg("--deploy")
+        .arg(&cell.config)
+        .args(["--job", &got.job.to_string()])
+        .args(["--from", &from.to_string(), "--to", &next.to_string()])
+        .output()
+        .expect("run pingrip execute");
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains("plan ") && stdout.contains(": 1 steps"),
+        "{stdout}"
+    );
+    assert!(stderr.contains("step 1/1 done: jaw "), "{stderr}");
+    let error_mm: f64 = stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("final pose error: "))
+        .and_then(|rest| rest.split(" mm").next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no final pose error in {stdout}"));
+    assert!(error_mm < 0.01, "{stdout}");
 }

@@ -1,6 +1,7 @@
 //! One file per subcommand, each a `run(args)`.
 
 pub mod cell;
+pub mod execution;
 pub mod graph;
 pub mod grasps;
 pub mod jobs;

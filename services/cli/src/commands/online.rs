@@ -13,6 +13,7 @@ use pingrip_wire::PartFormat;
 use pingrip_wire::pipeline::INFEASIBLE_REASONS;
 
 use crate::cli::{DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
+use crate::commands::execution::{StepProgress, pose_error};
 
 /// The deployment file in force: `--deploy`, else `$PINGRIP_DEPLOY`, else
 /// `deploy/pingrip.toml` (relative to the working directory).
@@ -179,11 +180,13 @@ pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         return Ok(());
     }
     let t = Instant::now();
-    let state = client
-        .execute(args.job, &steps, timeout, |s| {
-            tracing::info!(step = s.step, jaw = s.jaw_opening, "gripper");
-        })
-        .context("executing the plan")?;
+    let progress = StepProgress::new(steps.len());
+    let state = client.execute(args.job, &steps, timeout, |s| {
+        tracing::info!(step = s.step, jaw = s.jaw_opening, "gripper");
+        progress.step(s);
+    });
+    progress.finish();
+    let state = state.context("executing the plan")?;
     writeln!(
         out,
         "executed {} steps ({:.1} ms): jaw {:.3} mm, part at ({:.3}, {:.3}) mm {:.2}°",
@@ -194,6 +197,14 @@ pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         state.pose.y,
         state.pose.theta.to_degrees()
     )?;
+    if let Some(end) = steps.last() {
+        let e = pose_error(end.pose_after, state.pose);
+        writeln!(
+            out,
+            "final pose error: {:.4} mm, {:.4}° from the plan's last pose",
+            e.position_mm, e.angle_deg
+        )?;
+    }
     Ok(())
 }
 
