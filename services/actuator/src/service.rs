@@ -222,8 +222,9 @@ impl Actuator {
         self.notify();
     }
 
-    /// The explicit resume after an emergency stop: plans run again (a controller is
-    /// reset before its next motion).
+    /// The explicit resume after an emergency stop or a device fault: plans run again,
+    /// and a controller is reset (its latched stop or fault cleared) before its next
+    /// motion.
     fn resume(&mut self, active: &Active) {
         if let Err(e) = active.user_header().check(MessageKind::Resume) {
             let code = ErrorResponse::from(&e).error_code();
@@ -232,9 +233,9 @@ impl Actuator {
         }
         if self.stopped {
             info!("resumed after the emergency stop");
-            if let Some(c) = self.controller.as_mut() {
-                c.resume();
-            }
+        }
+        if let Some(c) = self.controller.as_mut() {
+            c.resume();
         }
         self.stopped = false;
         send_state(active, &self.state_of(0, 0, false), 0, 1);

@@ -60,7 +60,10 @@ fn link(what: &str, e: impl std::fmt::Display) -> DeviceError {
 }
 
 impl ModbusGripper {
-    /// Connects to the device at `addr` and reads its grid and last sequence number.
+    /// Connects to the device at `addr` and reads its grid and last sequence number. A
+    /// motion under way (another client's, or this process's before a restart) is
+    /// waited out first, at most the longest motion timeout the map holds: the number
+    /// it will acknowledge must not be taken for a new command's.
     pub fn connect(addr: SocketAddr, link_settings: LinkSettings) -> Result<Self, DeviceError> {
         let mut g = ModbusGripper {
             addr,
@@ -70,6 +73,13 @@ impl ModbusGripper {
             seq: 0,
             reconnects: 0,
         };
+        let deadline = Instant::now() + Duration::from_millis(u64::from(u16::MAX));
+        while g.read(reg::STATUS, 1)?[0] & status::MOVING != 0 {
+            if Instant::now() > deadline {
+                return Err(link("connect", "the device stays busy with a motion"));
+            }
+            std::thread::sleep(g.link.poll);
+        }
         let head = g.read(reg::ACK, reg::GRID - reg::ACK + 1)?;
         g.seq = head[0];
         g.grid = u32::from(head[usize::from(reg::GRID - reg::ACK)]);

@@ -26,7 +26,9 @@
 //! The readbacks (positions, pose) are those at the end of the last command: a motion
 //! under way shows in `STATUS` only.
 //!
-//! A command whose sequence number equals `ACK` has already run and is not run again:
+//! A client takes `ACK` as the base of its sequence numbers when it connects, after any
+//! motion under way has ended. A command whose sequence number equals `ACK` (or that
+//! of the command the device last took) has already run and is not run again:
 //! a client that lost the connection after writing a command re-reads the status, and
 //! re-sends the same command only when it did not arrive. That keeps the position of a
 //! plan across a dropped connection.

@@ -16,7 +16,7 @@ use tokio_modbus::client::sync::{self, Reader, Writer};
 use pingrip_gripper::sim::{Scene, SimulatedGripper, Timing};
 use pingrip_gripper::verify::{device_at_node, run_edge};
 use pingrip_gripper::{DeviceError, Fault, GripperDevice, JawLimit, execute_step};
-use pingrip_gripper_modbus::{Emulator, LinkSettings, ModbusGripper};
+use pingrip_gripper_modbus::{Emulator, LinkSettings, ModbusGripper, emergency_stop_line};
 use pingrip_planner::Budget;
 use pingrip_planner::enumerate;
 use pingrip_planner::{EnumerateOptions, Gripper, build_graph};
@@ -302,8 +302,9 @@ fn the_emergency_stop_line_halts_a_motion_from_a_second_connection() {
     wait_for("the motion under way", || {
         read(&mut watcher, reg::STATUS) & status::MOVING != 0
     });
-    let mut stopper = ModbusGripper::connect(addr, LinkSettings::default()).unwrap();
-    stopper.emergency_stop().unwrap();
+    // A second party's stop: the line, over a connection of its own, while the
+    // motion runs (a client would wait for the motion before taking a sequence number).
+    emergency_stop_line(addr, Duration::from_millis(500)).unwrap();
     let (r, mut dev) = mover.join().unwrap();
     assert!(done.load(Ordering::SeqCst));
     assert_eq!(r, Err(DeviceError::EmergencyStop));
@@ -380,4 +381,32 @@ fn the_device_reports_the_parts_pose() {
         assert!((pose[k] - sim[k]).abs() <= 1e-4, "{pose:?} vs {sim:?}");
     }
     assert!((pose[2] - sim[2]).abs() <= 1e-6, "{pose:?} vs {sim:?}");
+}
+
+#[test]
+fn a_client_connecting_during_a_motion_waits_for_it_and_its_commands_run() {
+    // The command under way holds the number after ACK; a client that took ACK as its
+    // base while it ran would send that number again and have its command dropped.
+    let (emu, _) = real_time_block();
+    let addr = emu.addr();
+    let mover = std::thread::spawn(move || {
+        let mut dev = ModbusGripper::connect(addr, LinkSettings::default()).unwrap();
+        dev.move_jaw(110.0, 10.0, JawLimit::Position, Duration::from_secs(10))
+    });
+    let mut watcher = raw(&emu);
+    wait_for("the motion under way", || {
+        read(&mut watcher, reg::STATUS) & status::MOVING != 0
+    });
+    let mut late = ModbusGripper::connect(addr, LinkSettings::default()).unwrap();
+    assert_eq!(
+        read(&mut watcher, reg::STATUS) & status::MOVING,
+        0,
+        "waited"
+    );
+    assert!(mover.join().unwrap().unwrap().reached);
+    let m = late
+        .move_jaw(104.0, 20.0, JawLimit::Position, Duration::from_secs(10))
+        .unwrap();
+    assert!(m.reached && (m.position_mm - 104.0).abs() < 1e-3, "{m:?}");
+    assert!((late.state().unwrap().jaw_mm - 104.0).abs() < 1e-3);
 }

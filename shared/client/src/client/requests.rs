@@ -204,8 +204,9 @@ impl Client {
         self.execute_raw(WireHeader::new(MessageKind::EmergencyStop, 0), &[], timeout)
     }
 
-    /// Lifts an emergency stop: the explicit command plans need to run again. A plan
-    /// the stop ended, sent again, resumes after its last completed step.
+    /// Lifts an emergency stop: the explicit command plans need to run again (a
+    /// controller is also reset, clearing a fault it latched). A plan the stop ended,
+    /// sent again, resumes after its last completed step.
     pub fn resume(&mut self, timeout: Duration) -> ClientResult<GripperState> {
         self.execute_raw(WireHeader::new(MessageKind::Resume, 0), &[], timeout)
     }
