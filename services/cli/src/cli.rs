@@ -99,6 +99,12 @@ pub enum Command {
     /// Plan between two nodes of a submitted job through path-search, then execute the
     /// plan on the actuator (--plan-only to stop after planning).
     Execute(ExecuteArgs),
+    /// Emergency stop of the cell's gripper: the running plan ends at once and no plan
+    /// runs until `pingrip resume`.
+    Estop(ActuatorArgs),
+    /// Lift an emergency stop (and reset a controller's latched fault): plans run
+    /// again; a stopped plan sent again continues after its last completed step.
+    Resume(ActuatorArgs),
     /// Start a whole cell, take the bundled tetrahedron from job to executed plan,
     /// print each phase's time, shut down cleanly.
     Demo(DemoArgs),
@@ -137,6 +143,17 @@ pub struct StoreArgs {
     #[arg(long, value_name = "DIR")]
     pub data_dir: Option<PathBuf>,
     /// Which cell.
+    #[command(flatten)]
+    pub deploy: DeployArg,
+}
+
+/// `pingrip estop`, `pingrip resume`.
+#[derive(Debug, Args)]
+pub struct ActuatorArgs {
+    /// Give up after this many seconds.
+    #[arg(long, default_value_t = 10)]
+    pub timeout_s: u64,
+    /// Which running cell.
     #[command(flatten)]
     pub deploy: DeployArg,
 }

@@ -74,6 +74,8 @@ pub fn run(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Cancel(args) => commands::jobs::cancel(args, out),
         Command::Forget(args) => commands::jobs::forget(args, out),
         Command::Execute(args) => commands::online::execute(args, out),
+        Command::Estop(args) => commands::online::estop(args, out),
+        Command::Resume(args) => commands::online::resume(args, out),
         Command::Demo(args) => commands::online::demo(args),
         Command::Render(what) => commands::render::run(what, out),
         Command::Report(args) => commands::report::run(args, out),

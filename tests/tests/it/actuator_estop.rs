@@ -79,9 +79,19 @@ fn an_emergency_stop_ends_a_plan_and_only_a_resume_lets_it_continue() {
         refused.to_string().contains("emergency stop in force"),
         "{refused}"
     );
-    operator
-        .resume(Duration::from_secs(10))
-        .expect("the resume is taken");
+    // The operator's command lifts it.
+    let out = std::process::Command::new(service_bin_dir().join("pingrip"))
+        .arg("resume")
+        .arg("--deploy")
+        .arg(&cell.config)
+        .output()
+        .expect("run pingrip resume");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("resumed"));
     let mut rest = Vec::new();
     // The same plan from another client: the journal, not the client, knows it.
     let last = operator

@@ -1,4 +1,5 @@
-//! The commands that talk to a running cell (`up`, `status`, `submit`, `execute`) and
+//! The commands that talk to a running cell (`up`, `status`, `submit`, `execute`,
+//! `estop`, `resume`) and
 //! `demo`, which starts one, runs the bundled tetrahedron end to end and stops it.
 
 use std::io::Write;
@@ -12,7 +13,7 @@ use pingrip_runtime::{StatusError, query_status, write_status_table};
 use pingrip_wire::PartFormat;
 use pingrip_wire::pipeline::INFEASIBLE_REASONS;
 
-use crate::cli::{DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
+use crate::cli::{ActuatorArgs, DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
 use crate::commands::execution::{StepProgress, pose_error};
 
 /// The deployment file in force: `--deploy`, else `$PINGRIP_DEPLOY`, else
@@ -205,6 +206,30 @@ pub fn execute(args: &ExecuteArgs, out: &mut dyn Write) -> anyhow::Result<()> {
             e.position_mm, e.angle_deg
         )?;
     }
+    Ok(())
+}
+
+/// `pingrip estop`: the actuator's emergency stop.
+pub fn estop(args: &ActuatorArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let mut client = connect(&args.deploy)?;
+    let s = client
+        .emergency_stop(Duration::from_secs(args.timeout_s))
+        .context("the emergency stop")?;
+    writeln!(
+        out,
+        "emergency stop in force (jaw {:.3} mm); `pingrip resume` lets plans run again",
+        s.jaw_opening
+    )?;
+    Ok(())
+}
+
+/// `pingrip resume`: lifts the actuator's emergency stop.
+pub fn resume(args: &ActuatorArgs, out: &mut dyn Write) -> anyhow::Result<()> {
+    let mut client = connect(&args.deploy)?;
+    client
+        .resume(Duration::from_secs(args.timeout_s))
+        .context("the resume")?;
+    writeln!(out, "resumed: plans run again")?;
     Ok(())
 }
 
