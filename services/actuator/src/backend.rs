@@ -85,6 +85,9 @@ pub enum StepFailure {
     /// The step (or the acquisition of the first grasp) failed on the device.
     #[error(transparent)]
     Execute(#[from] ExecuteError),
+    /// The thread running the step panicked; the device's state is unknown.
+    #[error("the thread driving the device panicked")]
+    Panicked,
 }
 
 /// What a step on a controller needs, moved to its thread.
@@ -181,10 +184,7 @@ impl Controller {
             Err(_) => {
                 // The client is lost with the thread; the next step connects anew.
                 Some(StepDone {
-                    result: Err(StepFailure::Connect {
-                        addr: self.addr,
-                        source: DeviceError::Link("the device thread panicked".into()),
-                    }),
+                    result: Err(StepFailure::Panicked),
                     state: Err(PlanError::Device(DeviceError::Link(
                         "the device thread panicked".into(),
                     ))),

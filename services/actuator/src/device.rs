@@ -224,16 +224,21 @@ pub fn start_node(steps: &[PlanStep], done: usize) -> u32 {
 
 /// The simulated gripper for a plan with `done` steps already executed: the part held
 /// at the plan's first node, or, resuming, at the last executed step's node with the
-/// journaled pose. Its motions take the job's speeds and `settle_s` after each.
+/// journaled pose. Its motions take the job's speeds and `settle_s` after each, and
+/// `time_scale` real seconds per simulated second (0: no time at all).
 pub fn device_for(
     g: &JobGraph,
     steps: &[PlanStep],
     done: usize,
     journaled: &SimGripper,
     settle_s: f64,
+    time_scale: f64,
 ) -> Result<SimulatedGripper, PlanError> {
     let node = start_node(steps, done);
-    let timing = Timing::of(&g.gripper, settle_s);
+    let timing = Timing {
+        time_scale,
+        ..Timing::of(&g.gripper, settle_s)
+    };
     let mut dev = device_at_node(&g.part, &g.graph, &g.gripper, node, timing)
         .map_err(|error| PlanError::Place { node, error })?;
     if done > 0 {
@@ -327,7 +332,7 @@ mod tests {
         assert!(g.graph.edges.has_edge(wire[0].from, nodes[1]));
         check_against_graph(&g, &wire).unwrap();
         // The device starts holding the part at the first source.
-        let dev = device_for(&g, &wire, 0, &SimGripper::default(), 0.05).unwrap();
+        let dev = device_for(&g, &wire, 0, &SimGripper::default(), 0.05, 0.0).unwrap();
         let [x, y, th] = node_pose(&g.graph.grasps, &g.graph.nodes.nodes[wire[0].from as usize]);
         let p = g.gripper.pitch;
         assert_eq!(dev.pose(), [x * p, y * p, th]);
@@ -340,7 +345,7 @@ mod tests {
         let g = tetra();
         let steps = plan_from_path(&g.graph, &g.gripper, path(&g)).steps;
         let clock = |settle_s: f64| {
-            let mut dev = device_for(&g, &steps, 0, &SimGripper::default(), settle_s).unwrap();
+            let mut dev = device_for(&g, &steps, 0, &SimGripper::default(), settle_s, 0.0).unwrap();
             pingrip_gripper::execute_step(&mut dev, &g.gripper, 0, &steps[0]).unwrap();
             (dev.clock(), dev.pose())
         };

@@ -8,20 +8,22 @@
 //! the plan with an error reply and the part stays held.
 //!
 //! **Devices** (`--device`, [`DeviceSpec`]). `sim` (the default): a simulated gripper
-//! in-process holding the job's part, built for each plan at its first node; every step
-//! takes the device's simulated time multiplied by `time-scale` (1 = real time; tests
+//! in-process holding the job's part, built for each plan at its first node; its
+//! motions take their simulated time multiplied by `time-scale` (1 = real time; tests
 //! use a tiny scale), the cell file's settle time included. `modbus://HOST:PORT`: a
-//! motion controller over Modbus TCP (`pingrip_gripper_modbus::ModbusGripper`), driven
-//! in real time on a thread of its own so the loop keeps heartbeating; before a plan's
+//! motion controller over Modbus TCP (`pingrip_gripper_modbus::ModbusGripper`), in real
+//! time. On either, each step runs on a thread of its own, so the loop keeps
+//! heartbeating and answering while the gripper moves; before a plan's
 //! first step the actuator brings it to the plan's first grasp unless it already holds
 //! that grasp (`pingrip_gripper::acquire`), and the part's pose comes from the device
 //! where it reports one, else from the plan.
 //!
 //! **One plan at a time.** A plan sent while another runs is refused (`Busy`). The
 //! emergency stop and the resume are requests on `pingrip/execute` of kind
-//! `EmergencyStop` and `Resume` without steps: the stop ends the running plan (on a
-//! controller through its stop register, at once) and refuses plans until the resume;
-//! a stopped plan sent again after it continues from the journal.
+//! `EmergencyStop` and `Resume` without steps: the stop halts the motion under way
+//! within a control period (a controller through its stop register, the simulated
+//! gripper through its stop flag), which ends the running plan, and refuses plans until
+//! the resume; a stopped plan sent again after it continues from the journal.
 //!
 //! After each step it publishes the gripper state on
 //! `pingrip/gripper-state` and streams it back to the requester (seq = step, `LAST` on

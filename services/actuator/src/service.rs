@@ -1,7 +1,10 @@
-//! The actuator handler: one plan at a time, one step per poll; on the simulated
-//! gripper a step runs at once and its simulated time is waited out in slices, on a
-//! controller it runs on its own thread and the loop polls for its end.
-use std::time::{Duration, Instant};
+//! The actuator handler: one plan at a time, one step at a time. Each step runs on a
+//! thread of its own (the simulated gripper in its scaled time, a controller in real
+//! time) and the loop polls for its end, so it keeps heartbeating and answering (an
+//! emergency stop, a second client) while the gripper moves.
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
@@ -45,13 +48,16 @@ struct Execution {
 /// The device of a running plan.
 #[derive(Debug)]
 enum Run {
-    /// The simulated gripper holding the part, in this process.
+    /// The simulated gripper holding the part, in this process, running each step in
+    /// its time (scaled) on a thread of its own.
     Simulated {
-        device: Box<SimulatedGripper>,
-        /// Simulated time left of the current step (`None`: not started).
-        left: Option<Duration>,
-        /// How the current step ended on the device, reported when its time is up.
-        outcome: Option<Result<(), StepFailure>>,
+        /// The device, when no step's thread holds it.
+        device: Option<Box<SimulatedGripper>>,
+        /// Its emergency stop, which halts a motion within a control period also while
+        /// a thread holds the device.
+        estop: Arc<AtomicBool>,
+        /// The step under way.
+        thread: Option<JoinHandle<(Box<SimulatedGripper>, StepDone)>>,
     },
     /// The controller ([`Actuator::controller`]); `started`: the current step was
     /// handed to it; `acquire`: the next step is the first of this run, which first
@@ -185,10 +191,10 @@ impl Handler for Actuator {
 }
 
 impl Actuator {
-    /// The emergency stop: the controller's stop line is written at once (its step's
-    /// thread then ends with the device's emergency-stop error); a plan on the simulated
-    /// gripper ends here, the step under way not counted (a re-sent plan after the
-    /// resume runs it again from the node before it). No plan runs until a resume.
+    /// The emergency stop: the controller's stop line is written, or the simulated
+    /// gripper's stop set, at once; the motion under way halts within a control period
+    /// and the step's thread ends with the device's emergency-stop error, which ends the
+    /// plan. No plan runs until a resume.
     fn emergency_stop(&mut self, active: &Active) {
         if let Err(e) = active.user_header().check(MessageKind::EmergencyStop) {
             let code = ErrorResponse::from(&e).error_code();
@@ -198,15 +204,12 @@ impl Actuator {
         self.stopped = true;
         warn!("emergency stop");
         let line = self.controller.as_ref().map(Controller::emergency_stop);
-        if let Some(exec) = self
-            .running
-            .take_if(|e| matches!(e.run, Run::Simulated { .. }))
+        if let Some(Execution {
+            run: Run::Simulated { estop, .. },
+            ..
+        }) = &self.running
         {
-            let (job, i) = (exec.progress.job, exec.progress.done);
-            let msg = format!("plan stopped at step {i}: emergency stop");
-            error!(job, step = i, "plan stopped by the emergency stop");
-            reply_error(&exec.active, ErrorCode::Infeasible, &msg);
-            self.publish_state(job, i, false);
+            estop.store(true, Ordering::SeqCst);
         }
         match line {
             Some(Err(e)) => {
@@ -355,11 +358,12 @@ impl Actuator {
                 progress.done as usize,
                 &progress.gripper,
                 self.settle_s,
+                self.time_scale,
             ) {
                 Ok(device) => Run::Simulated {
-                    device: Box::new(device),
-                    left: None,
-                    outcome: None,
+                    estop: device.estop_handle(),
+                    device: Some(Box::new(device)),
+                    thread: None,
                 },
                 Err(e) => return Err((active, e.code(), e.to_string())),
             }
@@ -384,39 +388,36 @@ impl Actuator {
         let i = exec.progress.done as usize;
         let step = &exec.steps[i];
         let done = match &mut exec.run {
-            Run::Simulated {
-                device,
-                left,
-                outcome,
-            } => {
-                if left.is_none() {
-                    // The device runs the step at once; its simulated duration is then
-                    // waited out in slices so the loop stays responsive.
-                    let before = device.clock();
-                    let result = execute_step(device.as_mut(), &exec.job.gripper, i, step);
-                    let seconds = device.clock() - before;
-                    let aligned = on_branch(device.pose(), step.pose_after[2]);
-                    device.set_pose(aligned);
-                    *outcome = Some(result.map_err(StepFailure::from));
-                    *left = Some(
-                        Duration::try_from_secs_f64(seconds * self.time_scale)
-                            .unwrap_or(Duration::from_secs(3600)),
-                    );
+            Run::Simulated { device, thread, .. } => {
+                let Some(handle) = thread.take() else {
+                    let Some(mut dev) = device.take() else {
+                        return Work::Idle;
+                    };
+                    let (g, step) = (exec.job.gripper.clone(), step.clone());
+                    *thread = Some(std::thread::spawn(move || {
+                        let result = execute_step(dev.as_mut(), &g, i, &step);
+                        // The simulation's angle runs on; the plan's is each grasp's own.
+                        let pose = on_branch(dev.pose(), step.pose_after[2]);
+                        dev.set_pose(pose);
+                        let state = device::record(dev.as_mut(), g.height_step, pose);
+                        let result = result.map_err(StepFailure::from);
+                        (dev, StepDone { result, state })
+                    }));
+                    return Work::Pending;
+                };
+                if !handle.is_finished() {
+                    *thread = Some(handle);
+                    return Work::Pending;
                 }
-                let remaining = left.unwrap_or_default();
-                let slice = remaining.min(Duration::from_millis(20));
-                let t = Instant::now();
-                std::thread::sleep(slice);
-                let remaining = remaining.saturating_sub(t.elapsed().max(slice));
-                if !remaining.is_zero() {
-                    *left = Some(remaining);
-                    return Work::Busy;
-                }
-                *left = None;
-                let pose = device.pose();
-                StepDone {
-                    result: outcome.take().unwrap_or(Ok(())),
-                    state: device::record(device.as_mut(), exec.job.gripper.height_step, pose),
+                match handle.join() {
+                    Ok((dev, done)) => {
+                        *device = Some(dev);
+                        done
+                    }
+                    Err(_) => StepDone {
+                        result: Err(StepFailure::Panicked),
+                        state: Ok(self.gripper.clone()),
+                    },
                 }
             }
             Run::Controller { started, acquire } => {

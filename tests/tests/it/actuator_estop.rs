@@ -2,8 +2,9 @@
 //! client at a time, through the real service binaries (the simulated gripper at a
 //! time scale where a plan takes a few seconds):
 //! - while a plan runs, a second client's plan is refused, naming the running one;
-//! - an emergency stop from that second client ends the running plan with an error
-//!   naming the stop, and no plan runs until the explicit resume;
+//! - an emergency stop from that second client halts the step under way (the simulated
+//!   gripper's stop flag, within a control period) and ends the plan with an error
+//!   naming the step and the stop, and no plan runs until the explicit resume;
 //! - after the resume the same plan, sent again (here by the other client), continues
 //!   after its last completed step: no completed step runs again;
 //! - `pingrip execute` reports each step and ends with the final pose error.
@@ -70,6 +71,11 @@ fn an_emergency_stop_ends_a_plan_and_only_a_resume_lets_it_continue() {
     let k = done.len() as u32;
     assert!(k >= 1 && k < n, "stopped after {k} of {n} steps");
     assert_eq!(done, (0..k).collect::<Vec<_>>());
+    // The device halted the step under way, in one of its motions.
+    assert!(
+        e.contains(&format!("plan stopped at step {k}: step {k} (")),
+        "{e}"
+    );
 
     // Stopped: nothing runs, also the same plan, until the resume.
     let refused = operator
