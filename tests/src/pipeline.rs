@@ -39,7 +39,8 @@ fn target_profile_dir() -> PathBuf {
     dir.to_path_buf()
 }
 
-/// Builds the service binaries and `pingrip-supervisor` (for the demo) (once per test
+/// Builds the service binaries, `pingrip-supervisor` (for the demo), the gripper
+/// emulator and the `pingrip` command (once per test
 /// process; a no-op when up to date) next
 /// to the fixture supervisor, which resolves bare binary names in its own directory.
 /// Cargo builds only this crate's binaries for its tests, so the services are built
@@ -66,6 +67,8 @@ pub fn service_bin_dir() -> PathBuf {
                 "pingrip-path-search",
                 "pingrip-actuator",
                 "pingrip-supervisor",
+                "pingrip-gripper-emulator",
+                "pingrip-cli",
             ] {
                 cmd.args(["-p", p]);
             }
@@ -149,6 +152,11 @@ pub struct CellSpec {
     pub jobs: String,
     /// More keys of grasp-enum's `[[service]]` (e.g. `memory-max-mib = 1024`).
     pub grasp_enum_keys: String,
+    /// The actuator's `--time-scale` (real seconds per simulated second).
+    pub actuator_time_scale: f64,
+    /// More arguments of the actuator, as TOML array items (e.g.
+    /// `"--device", "modbus://127.0.0.1:1502"`); empty: the simulated gripper.
+    pub actuator_args: String,
 }
 
 impl Default for CellSpec {
@@ -160,6 +168,8 @@ impl Default for CellSpec {
             batch_size: 64,
             jobs: String::new(),
             grasp_enum_keys: String::new(),
+            actuator_time_scale: 0.001,
+            actuator_args: String::new(),
         }
     }
 }
@@ -206,6 +216,11 @@ impl TestCell {
             data.display(),
             hooks.display()
         );
+        let actuator_args = if spec.actuator_args.is_empty() {
+            String::new()
+        } else {
+            format!(", {}", spec.actuator_args)
+        };
         let services = vec![
             // Not a service: the `[jobs]` table, which must come before the services.
             format!("[jobs]\n{}\n", spec.jobs),
@@ -224,8 +239,9 @@ impl TestCell {
             ),
             format!(
                 "[[service]]\nname = \"actuator\"\nbinary = \"pingrip-actuator\"\n\
-                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"0.001\"]\n",
-                cell_file.display()
+                 args = [{common}, \"--cell\", \"{}\", \"--time-scale\", \"{}\"{actuator_args}]\n",
+                cell_file.display(),
+                spec.actuator_time_scale
             ),
         ];
         let config = domain.write_cell("", &services);
@@ -260,6 +276,11 @@ impl TestCell {
         assert!(self.cell.stop(), "the cell stopped cleanly");
         self.cell = Self::start_supervisor(&self.config);
         self.wait_running();
+    }
+
+    /// The cell file (the gripper) the actuator runs on.
+    pub fn gripper_file(&self) -> PathBuf {
+        self.domain.dir.join("gripper.toml")
     }
 
     /// The job store.

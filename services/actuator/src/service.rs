@@ -1,14 +1,20 @@
-//! The actuator handler: one plan at a time, one step per poll.
-use std::time::{Duration, Instant};
+//! The actuator handler: one plan at a time, one step at a time. Each step runs on a
+//! thread of its own (the simulated gripper in its scaled time, a controller in real
+//! time) and the loop polls for its end, so it keeps heartbeating and answering (an
+//! emergency stop, a second client) while the gripper moves.
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
 
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
+use pingrip_gripper::execute_step;
 use pingrip_gripper::sim::SimulatedGripper;
 use pingrip_gripper::verify::on_branch;
-use pingrip_gripper::{ExecuteError, execute_step};
+use pingrip_gripper_modbus::LinkSettings;
 use pingrip_planner::Gripper;
-use pingrip_planner::{Plan, PlanStep as Step};
+use pingrip_planner::{Plan, PlanStep as Step, node_placement};
 use pingrip_runtime::{Context, Handler, HandlerResult, Hook, Ipc, Setup, Work, catalog, iox_err};
 use pingrip_store::JobStore;
 use pingrip_wire::services as names;
@@ -19,6 +25,7 @@ use pingrip_wire_convert::steps::from_wire;
 use tracing::{debug, error, info, warn};
 
 use crate::ActuatorConfig;
+use crate::backend::{Controller, DeviceSpec, StepDone, StepFailure, StepJob};
 use crate::device::{self, JobGraph};
 use crate::journal::{Journal, Progress, plan_hash};
 use crate::sim::SimGripper;
@@ -32,20 +39,39 @@ struct Execution {
     active: Active,
     steps: Vec<Step>,
     progress: Progress,
-    /// Simulated time left of the current step (`None`: not started).
-    left: Option<Duration>,
     /// The job's part, gripper and graph.
     job: JobGraph,
-    /// The simulated gripper holding the part.
-    device: SimulatedGripper,
-    /// How the current step ended on the device, reported when its time is up.
-    outcome: Option<Result<(), ExecuteError>>,
+    /// Where the steps run.
+    run: Run,
+}
+
+/// The device of a running plan.
+#[derive(Debug)]
+enum Run {
+    /// The simulated gripper holding the part, in this process, running each step in
+    /// its time (scaled) on a thread of its own.
+    Simulated {
+        /// The device, when no step's thread holds it.
+        device: Option<Box<SimulatedGripper>>,
+        /// Its emergency stop, which halts a motion within a control period also while
+        /// a thread holds the device.
+        estop: Arc<AtomicBool>,
+        /// The step under way.
+        thread: Option<JoinHandle<(Box<SimulatedGripper>, StepDone)>>,
+    },
+    /// The controller ([`Actuator::controller`]); `started`: the current step was
+    /// handed to it; `acquire`: the next step is the first of this run, which first
+    /// brings the device to the start node's grasp.
+    Controller { started: bool, acquire: bool },
 }
 
 /// The actuator service (see the crate docs).
 #[derive(Debug)]
 pub struct Actuator {
     cell: Gripper,
+    settle_s: f64,
+    /// The motion controller, with `--device modbus://…`.
+    controller: Option<Controller>,
     time_scale: f64,
     server: Server<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>,
     wake: Notifier<Ipc>,
@@ -55,6 +81,8 @@ pub struct Actuator {
     store: JobStore,
     gripper: SimGripper,
     running: Option<Execution>,
+    /// An emergency stop is in force: no plan runs until a resume.
+    stopped: bool,
     hook: Hook,
 }
 
@@ -62,8 +90,13 @@ impl Handler for Actuator {
     type Config = ActuatorConfig;
 
     fn setup(cfg: ActuatorConfig, setup: &mut Setup<'_>) -> HandlerResult<Self> {
-        let cell = cfg.gripper()?;
+        let file = cfg.cell()?;
+        let cell = file.gripper;
         cell.validate()?;
+        let controller = match cfg.device {
+            DeviceSpec::Simulated => None,
+            DeviceSpec::Modbus(addr) => Some(Controller::new(addr, LinkSettings::default())),
+        };
         let node = setup.node();
         let server = catalog::execute(node)?
             .server_builder()
@@ -79,6 +112,8 @@ impl Handler for Actuator {
         let gripper = journal.read().map(|p| p.gripper).unwrap_or_default();
         let me = Self {
             cell,
+            settle_s: file.actuation.settle_s,
+            controller,
             time_scale: cfg.time_scale.max(0.0),
             server,
             wake: setup.notifier(names::EXECUTE)?,
@@ -88,6 +123,7 @@ impl Handler for Actuator {
             store: JobStore::open(&cfg.common.data_dir)?,
             gripper,
             running: None,
+            stopped: false,
             hook: Hook::new(
                 cfg.common.test_hook_dir.clone(),
                 &config.name,
@@ -110,6 +146,25 @@ impl Handler for Actuator {
                 }
             };
             work = Work::Busy;
+            match active.user_header().message_kind() {
+                Some(MessageKind::EmergencyStop) => {
+                    self.emergency_stop(&active);
+                    continue;
+                }
+                Some(MessageKind::Resume) => {
+                    self.resume(&active);
+                    continue;
+                }
+                _ => {}
+            }
+            if self.stopped {
+                reply_error(
+                    &active,
+                    ErrorCode::Busy,
+                    "emergency stop in force: no plan runs until a resume",
+                );
+                continue;
+            }
             if self.running.is_some() {
                 reply_error(
                     &active,
@@ -129,14 +184,67 @@ impl Handler for Actuator {
             self.notify();
         }
         if self.running.is_some() {
-            self.advance();
-            work = Work::Busy;
+            work = self.advance();
         }
         Ok(work)
     }
 }
 
 impl Actuator {
+    /// The emergency stop: the controller's stop line is written, or the simulated
+    /// gripper's stop set, at once; the motion under way halts within a control period
+    /// and the step's thread ends with the device's emergency-stop error, which ends the
+    /// plan. No plan runs until a resume.
+    fn emergency_stop(&mut self, active: &Active) {
+        if let Err(e) = active.user_header().check(MessageKind::EmergencyStop) {
+            let code = ErrorResponse::from(&e).error_code();
+            reply_error(active, code, &e.to_string());
+            return;
+        }
+        self.stopped = true;
+        warn!("emergency stop");
+        let line = self.controller.as_ref().map(Controller::emergency_stop);
+        if let Some(Execution {
+            run: Run::Simulated { estop, .. },
+            ..
+        }) = &self.running
+        {
+            estop.store(true, Ordering::SeqCst);
+        }
+        match line {
+            Some(Err(e)) => {
+                error!(error = %e, "the controller's emergency stop line failed");
+                let msg: String = format!("emergency stop: the controller did not take it: {e}")
+                    .chars()
+                    .map(|c| if c.is_ascii() { c } else { '?' })
+                    .collect();
+                reply_error(active, ErrorCode::Internal, &msg);
+            }
+            _ => send_state(active, &self.state_of(0, 0, false), 0, 1),
+        }
+        self.notify();
+    }
+
+    /// The explicit resume after an emergency stop or a device fault: plans run again,
+    /// and a controller is reset (its latched stop or fault cleared) before its next
+    /// motion.
+    fn resume(&mut self, active: &Active) {
+        if let Err(e) = active.user_header().check(MessageKind::Resume) {
+            let code = ErrorResponse::from(&e).error_code();
+            reply_error(active, code, &e.to_string());
+            return;
+        }
+        if self.stopped {
+            info!("resumed after the emergency stop");
+        }
+        if let Some(c) = self.controller.as_mut() {
+            c.resume();
+        }
+        self.stopped = false;
+        send_state(active, &self.state_of(0, 0, false), 0, 1);
+        self.notify();
+    }
+
     fn notify(&self) {
         if let Err(e) = self.wake.notify() {
             debug!(error = ?e, "execute notify failed");
@@ -238,63 +346,125 @@ impl Actuator {
             }
             return Ok(None);
         }
-        let device = match device::device_for(
-            &job,
-            &plan.steps,
-            progress.done as usize,
-            &progress.gripper,
-        ) {
-            Ok(d) => d,
-            Err(e) => return Err((active, e.code(), e.to_string())),
+        let run = if self.controller.is_some() {
+            Run::Controller {
+                started: false,
+                acquire: true,
+            }
+        } else {
+            match device::device_for(
+                &job,
+                &plan.steps,
+                progress.done as usize,
+                &progress.gripper,
+                self.settle_s,
+                self.time_scale,
+            ) {
+                Ok(device) => Run::Simulated {
+                    estop: device.estop_handle(),
+                    device: Some(Box::new(device)),
+                    thread: None,
+                },
+                Err(e) => return Err((active, e.code(), e.to_string())),
+            }
         };
         info!(job = h.job_id, steps = n, "executing a plan");
         Ok(Some(Execution {
             active,
             steps: plan.steps,
             progress,
-            left: None,
             job,
-            device,
-            outcome: None,
+            run,
         }))
     }
 
-    /// Runs the current step for at most one slice of simulated time.
-    fn advance(&mut self) {
+    /// Moves the current step on: on the simulated gripper runs it or waits out one
+    /// slice of its simulated time, on a controller hands it over or looks whether it
+    /// ended. A step that ended is reported.
+    fn advance(&mut self) -> Work {
         let Some(exec) = self.running.as_mut() else {
-            return;
+            return Work::Idle;
         };
         let i = exec.progress.done as usize;
         let step = &exec.steps[i];
-        if exec.left.is_none() {
-            // The device runs the step at once; its simulated duration is then waited
-            // out in slices so the loop stays responsive.
-            let before = exec.device.clock();
-            let result = execute_step(&mut exec.device, &exec.job.gripper, i, step);
-            let seconds = exec.device.clock() - before;
-            let aligned = on_branch(exec.device.pose(), step.pose_after[2]);
-            exec.device.set_pose(aligned);
-            exec.outcome = Some(result);
-            exec.left = Some(
-                Duration::try_from_secs_f64(seconds * self.time_scale)
-                    .unwrap_or(Duration::from_secs(3600)),
-            );
-        }
-        let left = exec.left.unwrap_or_default();
-        let slice = left.min(Duration::from_millis(20));
-        let t = Instant::now();
-        std::thread::sleep(slice);
-        let left = left.saturating_sub(t.elapsed().max(slice));
-        if !left.is_zero() {
-            exec.left = Some(left);
+        let done = match &mut exec.run {
+            Run::Simulated { device, thread, .. } => {
+                let Some(handle) = thread.take() else {
+                    let Some(mut dev) = device.take() else {
+                        return Work::Idle;
+                    };
+                    let (g, step) = (exec.job.gripper.clone(), step.clone());
+                    *thread = Some(std::thread::spawn(move || {
+                        let result = execute_step(dev.as_mut(), &g, i, &step);
+                        // The simulation's angle runs on; the plan's is each grasp's own.
+                        let pose = on_branch(dev.pose(), step.pose_after[2]);
+                        dev.set_pose(pose);
+                        let state = device::record(dev.as_mut(), g.height_step, pose);
+                        let result = result.map_err(StepFailure::from);
+                        (dev, StepDone { result, state })
+                    }));
+                    return Work::Pending;
+                };
+                if !handle.is_finished() {
+                    *thread = Some(handle);
+                    return Work::Pending;
+                }
+                match handle.join() {
+                    Ok((dev, done)) => {
+                        *device = Some(dev);
+                        done
+                    }
+                    Err(_) => StepDone {
+                        result: Err(StepFailure::Panicked),
+                        state: Ok(self.gripper.clone()),
+                    },
+                }
+            }
+            Run::Controller { started, acquire } => {
+                let Some(ctl) = self.controller.as_mut() else {
+                    return Work::Idle;
+                };
+                if !*started {
+                    let node = device::start_node(&exec.steps, i);
+                    let first = acquire.then(|| {
+                        let (pins, close, _) =
+                            node_placement(&exec.job.graph, &exec.job.gripper, node);
+                        (pins.to_vec(), close)
+                    });
+                    *started = ctl.start(StepJob {
+                        index: i,
+                        step: step.clone(),
+                        gripper: exec.job.gripper.clone(),
+                        acquire: first,
+                        before: self.gripper.clone(),
+                        reset: false,
+                    });
+                    *acquire = false;
+                    return Work::Pending;
+                }
+                match ctl.finished() {
+                    Some(d) => {
+                        *started = false;
+                        d
+                    }
+                    None => return Work::Pending,
+                }
+            }
+        };
+        self.step_ended(i, done);
+        Work::Busy
+    }
+
+    /// Records, journals and reports step `i`, which ended as `done`.
+    fn step_ended(&mut self, i: usize, done: StepDone) {
+        let Some(exec) = self.running.as_mut() else {
             return;
-        }
-        exec.left = None;
-        match device::record(&mut exec.device, exec.job.gripper.height_step) {
+        };
+        match done.state {
             Ok(g) => self.gripper = g,
-            Err(e) => error!(error = %e, "reading the simulated gripper failed"),
+            Err(e) => error!(error = %e, "reading the gripper failed"),
         }
-        if let Some(Err(msg)) = exec.outcome.take() {
+        if let Err(msg) = done.result {
             // A jam or device fault: stop here, the part stays held where it is.
             let job = exec.progress.job;
             error!(job, step = i, error = %msg, "plan stopped");

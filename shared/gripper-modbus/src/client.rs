@@ -60,7 +60,10 @@ fn link(what: &str, e: impl std::fmt::Display) -> DeviceError {
 }
 
 impl ModbusGripper {
-    /// Connects to the device at `addr` and reads its grid and last sequence number.
+    /// Connects to the device at `addr` and reads its grid and last sequence number. A
+    /// motion under way (another client's, or this process's before a restart) is
+    /// waited out first, at most the longest motion timeout the map holds: the number
+    /// it will acknowledge must not be taken for a new command's.
     pub fn connect(addr: SocketAddr, link_settings: LinkSettings) -> Result<Self, DeviceError> {
         let mut g = ModbusGripper {
             addr,
@@ -70,6 +73,13 @@ impl ModbusGripper {
             seq: 0,
             reconnects: 0,
         };
+        let deadline = Instant::now() + Duration::from_millis(u64::from(u16::MAX));
+        while g.read(reg::STATUS, 1)?[0] & status::MOVING != 0 {
+            if Instant::now() > deadline {
+                return Err(link("connect", "the device stays busy with a motion"));
+            }
+            std::thread::sleep(g.link.poll);
+        }
         let head = g.read(reg::ACK, reg::GRID - reg::ACK + 1)?;
         g.seq = head[0];
         g.grid = u32::from(head[usize::from(reg::GRID - reg::ACK)]);
@@ -203,6 +213,10 @@ impl ModbusGripper {
                 needed: f64::NAN,
             },
             FaultCode::EmergencyStop => DeviceError::EmergencyStop,
+            FaultCode::Drive => DeviceError::Raised {
+                what,
+                fault: Fault::Drive,
+            },
             FaultCode::Faulted => match self.state().ok().and_then(|s| s.fault) {
                 Some(Fault::EmergencyStop) => DeviceError::EmergencyStop,
                 Some(f) => DeviceError::Faulted(f),
@@ -221,6 +235,23 @@ impl ModbusGripper {
 
     fn timeout_word(timeout: Duration) -> u16 {
         timeout.as_millis().min(u128::from(u16::MAX)) as u16
+    }
+}
+
+/// Writes the `ESTOP` register of the device at `addr` over a connection of its own,
+/// with `io_timeout` for the connect and the write: the emergency stop for a caller
+/// whose [`ModbusGripper`] is busy with a command (on another thread).
+pub fn emergency_stop_line(addr: SocketAddr, io_timeout: Duration) -> Result<(), DeviceError> {
+    let mut c = sync::tcp::connect_with_timeout(addr, Some(io_timeout))
+        .map_err(|e| link("emergency stop: connect", e))?;
+    c.set_timeout(io_timeout);
+    match c.write_multiple_registers(reg::ESTOP, &[1]) {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(exception)) => Err(link(
+            "emergency stop",
+            format!("device exception {exception:?}"),
+        )),
+        Err(e) => Err(link("emergency stop", e)),
     }
 }
 
@@ -303,7 +334,10 @@ impl GripperDevice for ModbusGripper {
             FaultCode::None => None,
             FaultCode::Jam => Some(Fault::Jam),
             FaultCode::Timeout => Some(Fault::Timeout),
-            _ => Some(Fault::EmergencyStop),
+            FaultCode::Drive => Some(Fault::Drive),
+            FaultCode::EmergencyStop | FaultCode::Invalid | FaultCode::Faulted => {
+                Some(Fault::EmergencyStop)
+            }
         };
         let j = usize::from(reg::JAW_POSITION - reg::STATUS);
         Ok(DeviceState {
@@ -319,13 +353,20 @@ impl GripperDevice for ModbusGripper {
         })
     }
 
+    /// Writes the `ESTOP` line, outside the command sequence: it takes effect at once,
+    /// also on a command under way.
     fn emergency_stop(&mut self) -> Result<(), DeviceError> {
-        self.command(Command::EmergencyStop, &[], self.link.io_timeout)
-            .map(|_| ())
+        self.write(reg::ESTOP, &[1])
     }
 
     fn reset(&mut self) -> Result<(), DeviceError> {
         self.command(Command::Reset, &[], self.link.io_timeout)
             .map(|_| ())
+    }
+
+    /// The pose block, where the device fills it (`POSE_VALID`).
+    fn part_pose(&mut self) -> Result<Option<[f64; 3]>, DeviceError> {
+        let w = self.read(reg::POSE_VALID, reg::POSE_WORDS)?;
+        Ok(reg::words_to_pose(&w))
     }
 }
