@@ -10,7 +10,8 @@ use iceoryx2::port::ReceiveError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
 use iceoryx2::port::subscriber::Subscriber;
-use iceoryx2::prelude::AllocationStrategy;
+use iceoryx2::prelude::{AllocationStrategy, ZeroCopySend};
+use iceoryx2::sample::Sample;
 use pingrip_planner::{Csr, CsrError, Gripper, Plan};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, Received, Setup, Work, Worker, catalog, iox_err,
@@ -20,7 +21,7 @@ use pingrip_store::JobStore;
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, GraphGrasp, GraphGraspsHeader, GraphNode, MessageKind, PlanRequest,
-    PlanStep, ReplyHeader, WireHeader,
+    PlanStep, ReplyHeader, WireError, WireHeader,
 };
 use pingrip_wire_convert::{PublishedTable, steps};
 use tracing::{debug, error, info, warn};
@@ -229,53 +230,11 @@ impl Handler for PathSearch {
 impl PathSearch {
     /// Takes in every graph sample waiting; whether there was one.
     fn receive_graphs(&mut self) -> bool {
-        let mut any = false;
-        loop {
-            match self.graph_sub.receive() {
-                Ok(Some(s)) => {
-                    any = true;
-                    if let Err(e) = self.arrivals.csr(&s) {
-                        warn!(error = %e, "graph slice dropped");
-                    }
-                }
-                Ok(None) => break,
-                Err(e) => {
-                    error!(error = ?e, "receiving a graph slice failed");
-                    break;
-                }
-            }
-        }
-        loop {
-            match self.nodes_sub.receive() {
-                Ok(Some(s)) => {
-                    any = true;
-                    if let Err(e) = self.arrivals.nodes(s) {
-                        warn!(error = %e, "node slice dropped");
-                    }
-                }
-                Ok(None) => break,
-                Err(e) => {
-                    error!(error = ?e, "receiving a node slice failed");
-                    break;
-                }
-            }
-        }
-        loop {
-            match self.grasps_sub.receive() {
-                Ok(Some(s)) => {
-                    any = true;
-                    if let Err(e) = self.arrivals.grasps(s) {
-                        warn!(error = %e, "grasp slice dropped");
-                    }
-                }
-                Ok(None) => break,
-                Err(e) => {
-                    error!(error = ?e, "receiving a grasp slice failed");
-                    break;
-                }
-            }
-        }
-        any
+        let a = &mut self.arrivals;
+        let csr = drain(&self.graph_sub, "graph slice", |s| a.csr(&s));
+        let nodes = drain(&self.nodes_sub, "node slice", |s| a.nodes(s));
+        let grasps = drain(&self.grasps_sub, "grasp slice", |s| a.grasps(s));
+        csr || nodes || grasps
     }
 
     /// Queues an artifact load for each parked request whose graph is neither held nor
@@ -469,6 +428,35 @@ fn reply_error(active: &Active, job: u64, code: ErrorCode, msg: &str) {
     });
     if !matches!(sent, Ok(Ok(()))) {
         error!(job, "sending an error reply failed");
+    }
+}
+
+/// Receives every sample waiting on `sub` into `take`, logging the ones it refuses;
+/// whether there was one.
+fn drain<T, H>(
+    sub: &Subscriber<Ipc, [T], H>,
+    what: &str,
+    mut take: impl FnMut(Sample<Ipc, [T], H>) -> Result<(), WireError>,
+) -> bool
+where
+    T: ZeroCopySend + std::fmt::Debug + 'static,
+    H: ZeroCopySend + std::fmt::Debug + 'static,
+{
+    let mut any = false;
+    loop {
+        match sub.receive() {
+            Ok(Some(s)) => {
+                any = true;
+                if let Err(e) = take(s) {
+                    warn!(error = %e, "{what} dropped");
+                }
+            }
+            Ok(None) => return any,
+            Err(e) => {
+                error!(error = ?e, "receiving a {what} failed");
+                return any;
+            }
+        }
     }
 }
 
