@@ -57,14 +57,26 @@ pub fn violations(edges: &[Edge]) -> Vec<String> {
         .collect()
 }
 
+/// Why `cargo metadata`'s output could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum MetadataError {
+    /// Not JSON.
+    #[error("cargo metadata: {0}")]
+    Json(#[from] serde_json::Error),
+    /// A field the check needs is missing (`workspace_root`, `packages`, a package's
+    /// `name` or `manifest_path`).
+    #[error("cargo metadata: no {0}")]
+    Missing(String),
+}
+
 /// The path dependencies between workspace crates in the JSON of `cargo metadata
 /// --format-version 1 --no-deps`, with directories relative to its `workspace_root`.
-pub fn edges(metadata: &str) -> Result<Vec<Edge>, String> {
-    let m: serde_json::Value =
-        serde_json::from_str(metadata).map_err(|e| format!("cargo metadata: {e}"))?;
+pub fn edges(metadata: &str) -> Result<Vec<Edge>, MetadataError> {
+    let missing = |what: &str| MetadataError::Missing(what.to_owned());
+    let m: serde_json::Value = serde_json::from_str(metadata)?;
     let root = m["workspace_root"]
         .as_str()
-        .ok_or("cargo metadata: no workspace_root")?;
+        .ok_or_else(|| missing("workspace_root"))?;
     let relative = |p: &Path| -> String {
         p.strip_prefix(root)
             .unwrap_or(p)
@@ -73,15 +85,13 @@ pub fn edges(metadata: &str) -> Result<Vec<Edge>, String> {
     };
     let packages = m["packages"]
         .as_array()
-        .ok_or("cargo metadata: no packages")?;
+        .ok_or_else(|| missing("packages"))?;
     let mut out = Vec::new();
     for p in packages {
-        let name = p["name"]
-            .as_str()
-            .ok_or("cargo metadata: package without name")?;
+        let name = p["name"].as_str().ok_or_else(|| missing("package name"))?;
         let manifest = p["manifest_path"]
             .as_str()
-            .ok_or_else(|| format!("cargo metadata: {name} has no manifest_path"))?;
+            .ok_or_else(|| missing(&format!("manifest_path of {name}")))?;
         let from_dir = relative(Path::new(manifest).parent().unwrap_or(Path::new("")));
         for d in p["dependencies"].as_array().into_iter().flatten() {
             let Some(path) = d["path"].as_str() else {
@@ -172,5 +182,8 @@ mod tests {
             ]
         );
         assert_eq!(violations(&e).len(), 1);
+        assert!(matches!(edges("not json"), Err(MetadataError::Json(_))));
+        let e = edges(r#"{"workspace_root": "/ws", "packages": [{"name": "x"}]}"#).unwrap_err();
+        assert_eq!(e.to_string(), "cargo metadata: no manifest_path of x");
     }
 }
