@@ -8,6 +8,7 @@ use pingrip_wire::pipeline::{JobEvent, JobPhase};
 use pingrip_wire::{ErrorCode, ErrorResponse};
 use tracing::{debug, error, info, warn};
 
+use super::state::JobState;
 use super::{GraspEnum, ToAdmit};
 use crate::admission::{Admitted, Refusal, admit};
 
@@ -24,25 +25,32 @@ impl GraspEnum {
 
     /// Stops the running job if another shard (or an operator) abandoned it meanwhile.
     pub(super) fn stop_if_abandoned(&mut self) {
-        let Some(job) = self.current else { return };
-        if self.cancelled.contains(&job) || self.abandoned(job).is_none() {
+        let Some(job) = self.work.first(JobState::is_current) else {
+            return;
+        };
+        if self.work.is(job, |s| matches!(s, JobState::Dropping)) || self.abandoned(job).is_none() {
             return;
         }
         info!(job, "the job was abandoned elsewhere; stopping it");
         let _ = self.store.clear_pending(job, self.shard);
         let _ = self.store.end_attempt(job, self.shard);
-        self.drop_current(job);
+        self.drop_work(job);
     }
 
-    /// Drops the running job's work: a shard admission enumerated at once, the worker
-    /// at its next check of the stop flag (its result is then dropped).
-    pub(super) fn drop_current(&mut self, job: u64) {
-        if self.ready.as_ref().is_some_and(|r| r.job == job) {
-            self.ready = None;
-            self.current = None;
-        } else if self.current == Some(job) {
-            self.stop.store(true, Ordering::Relaxed);
-            self.cancelled.insert(job);
+    /// Drops this shard's work on `job` before it is published: waiting or enumerated
+    /// by its admission at once, on the worker at the worker's next check of the stop
+    /// flag (its result is then dropped). One on the admission thread is dropped when
+    /// its estimate comes back (the job is abandoned by then, or refused).
+    pub(super) fn drop_work(&mut self, job: u64) {
+        match self.work.get(job) {
+            Some(JobState::ToAdmit { .. } | JobState::Queued(_) | JobState::Ready(_)) => {
+                self.work.remove(job);
+            }
+            Some(JobState::Running) => {
+                self.stop.store(true, Ordering::Relaxed);
+                self.work.set(job, JobState::Dropping);
+            }
+            _ => {}
         }
     }
 
@@ -54,7 +62,6 @@ impl GraspEnum {
         let threads = self.pool.current_num_threads();
         let sample = Duration::from_millis(self.cfg.admission_sample_ms);
         let (shards, budget) = ((self.shard, self.shards), self.cfg.budget());
-        self.admitting_job = Some(job);
         let started = self.admission.start("admit", move || {
             let meta = &pending.stored.meta;
             let r = admit(
@@ -68,7 +75,7 @@ impl GraspEnum {
             (pending, r)
         });
         if let Err(e) = started {
-            self.admitting_job = None;
+            self.work.remove(job);
             let msg = format!("cannot start the admission thread: {e}");
             self.rejected(job, ErrorResponse::new(ErrorCode::Internal, &msg));
         }
@@ -80,6 +87,8 @@ impl GraspEnum {
     /// submitter gets the reason with the estimate.
     pub(super) fn admitted(&mut self, pending: ToAdmit, result: Result<Admitted, Refusal>) {
         let ToAdmit { job, stored, bytes } = pending;
+        // Out of admission: queued below, or dropped.
+        self.work.remove(job);
         if self.abandoned(job).is_some() {
             debug!(job, "a job cancelled during its admission dropped");
             return;
@@ -95,7 +104,8 @@ impl GraspEnum {
                     "admitted"
                 );
                 let meta = stored.meta.clone();
-                self.queue.push_back((job, Some((stored, Box::new(a)))));
+                self.work
+                    .insert(job, JobState::Queued(Some((stored, Box::new(a)))));
                 self.start_next();
                 match self.store_job(job, &meta, &bytes) {
                     Ok(()) => self.accepted(job),
@@ -128,8 +138,7 @@ impl GraspEnum {
     /// work here is dropped and the submitter gets `err`.
     pub(super) fn rejected(&mut self, job: u64, err: ErrorResponse) {
         warn!(job, error = %err.message, "job rejected");
-        self.queue.retain(|(j, _)| *j != job);
-        self.drop_current(job);
+        self.drop_work(job);
         let mut ev = self.event(JobPhase::Failed, job);
         ev.error = err;
         self.events.send(ev);
@@ -138,14 +147,10 @@ impl GraspEnum {
     /// Stops and abandons `job` on an operator's request, and answers: `Cancelled`
     /// (`count` 1 if this shard was working on it), or `Failed` naming why not.
     pub(super) fn cancel(&mut self, job: u64) {
-        let queued = self.queue.iter().any(|(j, _)| *j == job)
-            || self.to_admit.iter().any(|p| p.job == job)
-            || self.admitting_job == Some(job);
-        let running = self.current == Some(job);
+        let queued = self.work.is(job, JobState::is_waiting);
+        let running = self.work.is(job, JobState::is_current);
         // A published shard whose file is still to be written owes nothing to cancel.
-        let published = self.persisting == Some(job)
-            || self.to_persist.iter().any(|(_, (j, ..))| *j == job)
-            || self.store.is_built(job);
+        let published = self.work.is(job, JobState::is_published) || self.store.is_built(job);
         let owes = queued || running || (self.store.is_pending(job, self.shard) && !published);
         let refusal = if owes {
             None
@@ -168,9 +173,7 @@ impl GraspEnum {
             ev.error = ErrorResponse::new(code, &why);
             return self.events.send(ev);
         }
-        self.queue.retain(|(j, _)| *j != job);
-        self.to_admit.retain(|p| p.job != job);
-        self.drop_current(job);
+        self.drop_work(job);
         let store = &self.store;
         let recorded = store
             .mark_cancelled(job, "cancelled by an operator")
@@ -196,10 +199,10 @@ impl GraspEnum {
                 let _ = self.store.clear_pending(job, shard);
                 continue;
             }
-            self.queue.push_back((job, None));
+            self.work.insert(job, JobState::Queued(None));
         }
-        if !self.queue.is_empty() {
-            let jobs: Vec<u64> = self.queue.iter().map(|(j, _)| *j).collect();
+        let jobs = self.work.all(|s| matches!(s, JobState::Queued(_)));
+        if !jobs.is_empty() {
             info!(?jobs, "resuming unfinished jobs of this shard");
         }
     }

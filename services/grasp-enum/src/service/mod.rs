@@ -1,7 +1,8 @@
 //! The grasp-enum handler: accept jobs, enumerate this instance's shard, publish it.
-//! What becomes of a job (admission, attempts, cancel, failure for good) is in
-//! [`lifecycle`].
-use std::collections::{BTreeSet, VecDeque};
+//! Each job is one entry of the shard's job map in one state ([`state`]: to admit →
+//! admitting → queued → running (or ready, when admission enumerated it whole) →
+//! published, its file to persist → persisting). What becomes of a job (admission,
+//! attempts, cancel, failure for good) is in [`lifecycle`].
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Instant;
@@ -29,11 +30,8 @@ use crate::admission::{Admitted, Refusal};
 
 mod lifecycle;
 
-/// A job waiting for this shard: as just accepted and admitted (parsed and prepared
-/// once), or to be read back from the store (a resumed job).
-type Queued = (u64, Option<(StoredJob, Box<Admitted>)>);
-
-/// A new, valid job waiting for its admission, with the bytes to store once admitted.
+/// A new, valid job on its way through admission, with the bytes to store once
+/// admitted.
 #[derive(Debug)]
 struct ToAdmit {
     job: u64,
@@ -55,31 +53,17 @@ pub struct GraspEnum {
     batches: Publisher<Ipc, [Grasp], WireHeader>,
     batches_wake: Notifier<Ipc>,
     events: JobEventSender,
-    /// New jobs waiting for their admission, in order.
-    to_admit: VecDeque<ToAdmit>,
+    /// Every job this shard works on, each in its state, from admission to shard file.
+    work: Jobs,
     /// Estimates one new job at a time ([`crate::admission`]), off the loop.
     admission: Worker<Admission>,
-    /// The job `admission` is estimating.
-    admitting_job: Option<u64>,
-    /// Jobs to enumerate, with the job itself when it was just accepted (parsed once).
-    queue: VecDeque<Queued>,
+    /// Enumerates one job at a time ([`JobState::Running`]).
     worker: Worker<Result<Computed, ShardError>>,
     /// Stops the worker's enumeration (a cancelled or abandoned job).
     stop: Arc<AtomicBool>,
-    /// A new job's shard that admission enumerated whole (a small job), to publish.
-    ready: Option<Computed>,
-    /// The job of `worker` or `ready`.
-    current: Option<u64>,
-    /// Jobs whose result is dropped: their storing failed after their enumeration
-    /// started, or they were cancelled or abandoned while running.
-    cancelled: BTreeSet<u64>,
-    /// Writes a published shard to the store, then clears its `pending-<i>` mark.
+    /// Writes one published shard at a time to the store, then clears its
+    /// `pending-<i>` mark ([`JobState::Persisting`]).
     persist: Worker<(u64, Result<(), StoreError>)>,
-    /// The job whose published shard `persist` is writing.
-    persisting: Option<u64>,
-    /// Published shards waiting for `persist`, each with the time it is due at the
-    /// latest (earlier once its graph is published, see the crate docs).
-    to_persist: VecDeque<(Instant, ShardWrite)>,
     /// The enumeration's threads ([`GraspEnumConfig::enumeration_threads`]).
     pool: std::sync::Arc<rayon::ThreadPool>,
     hook: Hook,
@@ -90,8 +74,10 @@ pub struct GraspEnum {
 
 mod compute;
 mod publish;
+mod state;
 
-use compute::{Computed, ShardError, ShardWrite, compute_shard, persist_shard};
+use compute::{Computed, ShardError, compute_shard, persist_shard};
+use state::{JobState, Jobs};
 
 impl Handler for GraspEnum {
     type Config = GraspEnumConfig;
@@ -156,18 +142,11 @@ impl Handler for GraspEnum {
             batches,
             batches_wake,
             events,
-            queue: VecDeque::new(),
-            to_admit: VecDeque::new(),
+            work: Jobs::default(),
             admission: Worker::with_waker(setup.waker()),
-            admitting_job: None,
             worker: Worker::with_waker(setup.waker()),
             stop: Arc::new(AtomicBool::new(false)),
-            ready: None,
-            current: None,
-            cancelled: BTreeSet::new(),
             persist: Worker::with_waker(setup.waker()),
-            to_persist: VecDeque::new(),
-            persisting: None,
             out_of_memory,
         };
         me.resume_pending();
@@ -206,20 +185,25 @@ impl Handler for GraspEnum {
                     // A repeat of a job that failed for good or was cancelled.
                     return Err(ErrorResponse::new(ErrorCode::BadRequest, &why));
                 }
-                if self.admitting_job == Some(job) || self.to_admit.iter().any(|p| p.job == job) {
-                    // A repeat of a job being admitted: its answer comes with the estimate.
-                    return Ok(false);
+                match self.work.get(job) {
+                    Some(JobState::ToAdmit { .. } | JobState::Admitting) => {
+                        // A repeat of a job being admitted: its answer comes with the
+                        // estimate.
+                        return Ok(false);
+                    }
+                    Some(s) if s.is_published() => {
+                        // A repeat of a job whose shard is published: nothing to redo.
+                        return Ok(true);
+                    }
+                    None => {
+                        // New here: admitted on the admission thread, then stored.
+                        let bytes = sample.payload().to_vec();
+                        self.work.insert(job, JobState::ToAdmit { stored, bytes });
+                        return Ok(false);
+                    }
+                    Some(_) => {}
                 }
-                if self.current != Some(job) && !self.queue.iter().any(|(j, _)| *j == job) {
-                    // New here: admitted on the admission thread, then stored.
-                    self.to_admit.push_back(ToAdmit {
-                        job,
-                        stored,
-                        bytes: sample.payload().to_vec(),
-                    });
-                    return Ok(false);
-                }
-                // A repeated submission of a job this shard already holds.
+                // A repeated submission of a job this shard holds, queued or running.
                 let meta = stored.meta;
                 self.store_job(job, &meta, sample.payload()).map(|()| true)
             });
@@ -231,50 +215,65 @@ impl Handler for GraspEnum {
         }
         if let Some(done) = self.admission.finished() {
             work = Work::Busy;
-            let job = self.admitting_job.take().unwrap_or_default();
             match done {
                 Ok((pending, result)) => self.admitted(pending, result),
-                Err(panic) => self.rejected(
-                    job,
-                    ErrorResponse::new(ErrorCode::Internal, &format!("admission failed: {panic}")),
-                ),
+                Err(panic) => {
+                    let msg = format!("admission failed: {panic}");
+                    if let Some(job) = self.work.first(|s| matches!(s, JobState::Admitting)) {
+                        self.work.remove(job);
+                        self.rejected(job, ErrorResponse::new(ErrorCode::Internal, &msg));
+                    }
+                }
             }
         }
         if !self.admission.is_busy()
-            && let Some(pending) = self.to_admit.pop_front()
+            && let Some(job) = self.work.first(|s| matches!(s, JobState::ToAdmit { .. }))
+            && let Some(JobState::ToAdmit { stored, bytes }) =
+                self.work.set(job, JobState::Admitting)
         {
             work = Work::Busy;
-            self.admit(pending);
+            self.admit(ToAdmit { job, stored, bytes });
         }
         self.stop_if_abandoned();
         if let Some(result) = self.worker.finished() {
             work = Work::Busy;
-            let job = self.current.take().unwrap_or_default();
-            if self.cancelled.remove(&job) {
-                debug!(
+            let job = self
+                .work
+                .first(|s| matches!(s, JobState::Running | JobState::Dropping));
+            match job.and_then(|j| self.work.remove(j).map(|s| (j, s))) {
+                Some((job, JobState::Dropping)) => debug!(
                     job,
                     "result of a cancelled job, or of one that could not be stored, dropped"
-                );
-            } else {
-                self.computed(job, result.unwrap_or_else(|e| Err(e.into())));
+                ),
+                Some((job, _)) => self.computed(job, result.unwrap_or_else(|e| Err(e.into()))),
+                None => {}
             }
         }
-        if let Some(c) = self.ready.take() {
+        if let Some(job) = self.work.first(|s| matches!(s, JobState::Ready(_)))
+            && let Some(JobState::Ready(c)) = self.work.remove(job)
+        {
             // Published after the receive loop, so only once the job is stored.
             work = Work::Busy;
             self.hook.point("enumerate");
-            self.current = None;
-            self.computed(c.job, Ok(c));
+            self.computed(job, Ok(c));
         }
         if let Some(result) = self.persist.finished() {
             work = Work::Busy;
-            self.persisting = None;
             // On failure `pending-<i>` stays: a restart recomputes and republishes the
             // shard.
             match result {
-                Ok((_, Ok(()))) => {}
-                Ok((job, Err(e))) => error!(job, error = %e, "storing a published shard failed"),
-                Err(panic) => error!(error = %panic, "storing a published shard failed"),
+                Ok((job, done)) => {
+                    self.work.remove(job);
+                    if let Err(e) = done {
+                        error!(job, error = %e, "storing a published shard failed");
+                    }
+                }
+                Err(panic) => {
+                    if let Some(job) = self.work.first(|s| matches!(s, JobState::Persisting)) {
+                        self.work.remove(job);
+                    }
+                    error!(error = %panic, "storing a published shard failed");
+                }
             }
         }
         if !self.persist.is_busy()
@@ -282,14 +281,19 @@ impl Handler for GraspEnum {
         {
             work = Work::Busy;
             let (store, shard) = (self.store.clone(), self.shard);
-            self.persisting = Some(job);
             if let Err(e) = self.persist.start_background("store-shard", move || {
                 (job, persist_shard(&store, job, shard, shards, &grasps))
             }) {
+                self.work.remove(job);
                 error!(job, error = %e, "cannot start the shard writer; the shard stays pending");
             }
         }
-        if !self.worker.is_busy() && !self.queue.is_empty() {
+        if !self.worker.is_busy()
+            && self
+                .work
+                .first(|s| matches!(s, JobState::Queued(_)))
+                .is_some()
+        {
             work = Work::Busy;
             self.start_next();
         }
@@ -308,7 +312,7 @@ impl Handler for GraspEnum {
 
     fn on_stop(&mut self, _ctx: &Context<'_>) {
         // A graceful stop is not a death: the running attempt ends here.
-        if let Some(job) = self.current
+        if let Some(job) = self.work.first(JobState::is_current)
             && let Err(e) = self.store.end_attempt(job, self.shard)
         {
             warn!(job, error = %e, "cannot record the end of the attempt");
@@ -317,10 +321,12 @@ impl Handler for GraspEnum {
         let deadline = Instant::now() + std::time::Duration::from_secs(2);
         while Instant::now() < deadline {
             if self.persist.finished().is_some() || !self.persist.is_busy() {
-                let Some((_, (job, shards, grasps))) = self.to_persist.pop_front() else {
+                let Some(job) = self.work.first(|s| matches!(s, JobState::ToPersist { .. })) else {
                     break;
                 };
-                if let Err(e) = persist_shard(&self.store, job, self.shard, shards, &grasps) {
+                if let Some(JobState::ToPersist { shards, grasps, .. }) = self.work.remove(job)
+                    && let Err(e) = persist_shard(&self.store, job, self.shard, shards, &grasps)
+                {
                     error!(job, error = %e, "storing a published shard failed");
                 }
             } else {
@@ -338,9 +344,17 @@ impl GraspEnum {
             warn!(job, error = %e, "cannot record the end of the attempt");
         }
         match result.and_then(|c| self.publish_shard(c)) {
-            Ok(Some(write)) => self
-                .to_persist
-                .push_back((Instant::now() + self.cfg.persist_after(), write)),
+            Ok(Some((job, shards, grasps))) => {
+                let due = Instant::now() + self.cfg.persist_after();
+                self.work.insert(
+                    job,
+                    JobState::ToPersist {
+                        due,
+                        shards,
+                        grasps,
+                    },
+                );
+            }
             Ok(None) => {}
             Err(e) if e.for_good() => self.fail_for_good(job, ErrorCode::Internal, &e.to_string()),
             Err(e) => self.shard_failed(job, &e.to_string()),
@@ -351,14 +365,18 @@ impl GraspEnum {
     /// is published as it is, any other is computed by the worker at background
     /// priority. Each start is an attempt, counted in the store first.
     fn start_next(&mut self) {
-        if self.worker.is_busy() || self.ready.is_some() {
+        if self.worker.is_busy() || self.work.first(JobState::is_current).is_some() {
             return;
         }
-        let Some((job, accepted)) = self.queue.pop_front() else {
+        let Some(job) = self.work.first(|s| matches!(s, JobState::Queued(_))) else {
+            return;
+        };
+        let Some(JobState::Queued(accepted)) = self.work.set(job, JobState::Running) else {
             return;
         };
         if let Some(why) = self.abandoned(job) {
             debug!(job, why, "not starting an abandoned job");
+            self.work.remove(job);
             let _ = self.store.clear_pending(job, self.shard);
             return self.start_next();
         }
@@ -382,6 +400,7 @@ impl GraspEnum {
                     None
                 };
                 if let Some(why) = why {
+                    self.work.remove(job);
                     self.fail_for_good(job, ErrorCode::Internal, &why);
                     return self.start_next();
                 }
@@ -403,7 +422,6 @@ impl GraspEnum {
                 0
             }
         };
-        self.current = Some(job);
         let mut ev = self.event(JobPhase::Started, job);
         ev.count = attempt;
         self.events.send(ev);
@@ -411,13 +429,14 @@ impl GraspEnum {
         let accepted = match accepted {
             Some((stored, mut admitted)) if admitted.grasps.is_some() => {
                 let grasps = admitted.grasps.take().unwrap_or_default();
-                self.ready = Some(Computed {
+                let c = Computed {
                     job,
                     shards: stored.meta.shard_count,
                     grasps,
                     stored: false,
                     started: Instant::now(),
-                });
+                };
+                self.work.set(job, JobState::Ready(c));
                 return;
             }
             other => other,
@@ -429,7 +448,7 @@ impl GraspEnum {
             hook.point("enumerate");
             compute_shard(&store, &pool, (job, shard), accepted, budget, &stop)
         }) {
-            self.current = None;
+            self.work.remove(job);
             let _ = self.store.end_attempt(job, self.shard);
             self.shard_failed(job, &format!("cannot start the worker: {e}"));
         }

@@ -7,28 +7,41 @@ use tracing::{debug, info};
 
 use super::GraspEnum;
 use super::compute::{Computed, ShardError, ShardWrite};
+use super::state::JobState;
 use pingrip_runtime::iox_err;
 
 impl GraspEnum {
-    /// The first published shard whose file is due: its graph is published (the
-    /// artifact is saved, graph-build and its clients are done with the job), or it
-    /// waited [`GraspEnumConfig::persist_after`](crate::GraspEnumConfig::persist_after).
+    /// The first published shard whose file is due, now [`JobState::Persisting`]: its
+    /// graph is published (the artifact is saved, graph-build and its clients are done
+    /// with the job), or it waited
+    /// [`GraspEnumConfig::persist_after`](crate::GraspEnumConfig::persist_after).
     pub(super) fn next_to_persist(&mut self) -> Option<ShardWrite> {
         let now = Instant::now();
-        let i = self
-            .to_persist
-            .iter()
-            .position(|(due, (job, ..))| now >= *due || self.store.is_published(*job))?;
-        self.to_persist.remove(i).map(|(_, w)| w)
+        let job = self
+            .work
+            .all(|s| matches!(s, JobState::ToPersist { .. }))
+            .into_iter()
+            .find(|&j| {
+                self.store.is_published(j)
+                    || self.work.is(
+                        j,
+                        |s| matches!(s, JobState::ToPersist { due, .. } if now >= *due),
+                    )
+            })?;
+        match self.work.set(job, JobState::Persisting) {
+            Some(JobState::ToPersist { shards, grasps, .. }) => Some((job, shards, grasps)),
+            _ => None,
+        }
     }
 
     /// Whether a waiting shard's graph is built (graph-ready woke the loop): it is
     /// published within milliseconds, so poll again soon rather than at the next
     /// heartbeat.
     pub(super) fn persist_imminent(&self) -> bool {
-        self.to_persist
-            .iter()
-            .any(|(_, (job, ..))| self.store.is_built(*job))
+        self.work
+            .all(|s| matches!(s, JobState::ToPersist { .. }))
+            .into_iter()
+            .any(|job| self.store.is_built(job))
     }
 
     /// Publishes a computed shard as batches. A stored shard's pending mark is cleared
