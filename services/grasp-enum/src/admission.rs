@@ -17,7 +17,7 @@ use pingrip_geometry::Part;
 use pingrip_planner::Enumeration;
 use pingrip_planner::WorkPlan;
 use pingrip_planner::{Budget, GRASP_BYTES};
-use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart, Pruning};
+use pingrip_planner::{EnumerateOptions, Grasp, Gripper, PreparedPart, Pruning, UnitRun};
 use pingrip_planner::{Estimate, SAMPLE_SHARE};
 
 /// An admitted job's share: what the enumeration reuses, and the estimate.
@@ -29,11 +29,21 @@ pub struct Admitted {
     pub plan: WorkPlan,
     /// What the share is estimated to cost.
     pub estimate: Estimate,
-    /// The share's grasps, in the enumeration's order, when the sample took in every
-    /// unit (a small job): nothing is left to enumerate.
-    pub grasps: Option<Vec<Grasp>>,
+    /// What the sample enumerated.
+    pub sample: Sample,
     /// How long admission took.
     pub took: Duration,
+}
+
+/// What admission's sample enumerated of a share, handed on so that no unit is
+/// enumerated twice.
+#[derive(Debug, Clone)]
+pub enum Sample {
+    /// Every unit (a small job): the share's grasps, in the enumeration's order; nothing
+    /// is left to enumerate.
+    Whole(Vec<Grasp>),
+    /// Some units: `Enumeration::run_with_known` runs the rest.
+    Part(Vec<Option<UnitRun>>),
 }
 
 /// Why a job's share is refused before it starts.
@@ -86,8 +96,8 @@ pub fn options(shard: u32, shards: u32, budget: Budget) -> EnumerateOptions {
 }
 
 /// Estimates the enumeration of `opts`' shard of `prep` over `plan` on `threads`
-/// threads, sampling its units for at most `sample` (at least one unit); with the
-/// shard's grasps when the sample took in every unit.
+/// threads, sampling its units for at most `sample` (at least one unit); with what the
+/// sample enumerated.
 pub fn estimate_within(
     prep: &PreparedPart,
     gripper: &Gripper,
@@ -95,30 +105,39 @@ pub fn estimate_within(
     opts: &EnumerateOptions,
     threads: usize,
     sample: Duration,
-) -> (Estimate, Option<Vec<Grasp>>) {
+) -> (Estimate, Sample) {
     let run = Enumeration::new(prep, gripper, plan, opts);
     let units = run.units();
     let cost: u64 = units.iter().map(|&u| plan.units[u].cost).sum();
     let stride = (SAMPLE_SHARE as usize).min(units.len()).max(1);
     let t = Instant::now();
     let (mut sampled_cost, mut sampled_grasps) = (0u64, 0u64);
-    // Each unit's grasps, by its place in the shard (kept while the sample may still
-    // take in every unit).
-    let mut found: Vec<Option<Vec<Grasp>>> = vec![None; units.len()];
+    // What each unit gave, by its place in the shard.
+    let mut found: Vec<Option<UnitRun>> = vec![None; units.len()];
     let mut complete = true;
     'sample: for round in 0..stride {
         for (i, &u) in units.iter().enumerate().skip(round).step_by(stride) {
             sampled_cost += plan.units[u].cost;
-            let g = run.unit_grasps(u);
-            sampled_grasps += g.len() as u64;
-            found[i] = Some(g);
+            let r = run.run_unit(u);
+            sampled_grasps += r.as_ref().map_or(0, |r| r.grasps().len() as u64);
+            found[i] = r;
             if t.elapsed() > sample && found.iter().any(Option::is_none) {
                 complete = false;
                 break 'sample;
             }
         }
     }
-    let grasps = complete.then(|| found.into_iter().flatten().flatten().collect());
+    let sample = if complete {
+        Sample::Whole(
+            found
+                .iter()
+                .flatten()
+                .flat_map(|r| r.grasps().iter().copied())
+                .collect(),
+        )
+    } else {
+        Sample::Part(found)
+    };
     let scale = if complete {
         1.0
     } else {
@@ -144,7 +163,7 @@ pub fn estimate_within(
         seconds: t.elapsed().as_secs_f64() * scale / threads.max(1) as f64,
         bytes: prep.approx_bytes() + count * GRASP_BYTES,
     };
-    (est, grasps)
+    (est, sample)
 }
 
 /// Estimates shard `shard` of `shards` of `part` on `gripper` (enumerated on `threads`
@@ -163,7 +182,7 @@ pub fn admit(
     let plan = WorkPlan::new(&prep, gripper.grid);
     let opts = options(shard, shards, *budget);
     let left = sample.saturating_sub(t.elapsed());
-    let (est, grasps) = estimate_within(&prep, gripper, &plan, &opts, threads, left);
+    let (est, sample) = estimate_within(&prep, gripper, &plan, &opts, threads, left);
     if let Some(over) = est.exceeds(budget) {
         return Err(Refusal::Estimate {
             over,
@@ -176,7 +195,7 @@ pub fn admit(
         prep,
         plan,
         estimate: est,
-        grasps,
+        sample,
         took: t.elapsed(),
     })
 }
@@ -231,14 +250,22 @@ mod tests {
             "{:?}",
             ok.estimate
         );
-        assert_eq!(
-            ok.grasps.as_ref(),
-            Some(&all.grasps),
+        assert!(
+            matches!(&ok.sample, Sample::Whole(g) if *g == all.grasps),
             "the share, in its order"
         );
-        // A sample cut short extrapolates, and hands on no grasps.
-        let (est, grasps) = estimate_within(&ok.prep, &g, &ok.plan, &opts, 1, Duration::ZERO);
-        assert!(grasps.is_none() || est.units <= 1, "{est:?}");
+        // A sample cut short extrapolates, and hands on the units it ran: with them the
+        // worker's run is the whole enumeration.
+        let (est, cut) = estimate_within(&ok.prep, &g, &ok.plan, &opts, 1, Duration::ZERO);
+        let Sample::Part(known) = cut else {
+            panic!(
+                "a zero sample time takes one unit, not all of {}",
+                est.units
+            );
+        };
+        assert_eq!(known.iter().filter(|k| k.is_some()).count(), 1);
+        let run = Enumeration::new(&ok.prep, &g, &ok.plan, &opts);
+        assert_eq!(run.run_with_known(false, known), all);
         assert!(ok.estimate.grasps > 10, "{:?}", ok.estimate);
         let tight = Budget {
             max_grasps: Some(ok.estimate.grasps / 4),

@@ -45,7 +45,7 @@ pub use graph::nodes::{Layer, Node, NodeSet, ics_input, node_pose};
 pub use graph::persist;
 pub use graph::{BuildTimes, ManipulationGraph};
 pub use grasp::budget::{Budget, GRASP_BYTES, Limit, Partial};
-pub use grasp::enumerate::{Enumeration, enumerate};
+pub use grasp::enumerate::{Enumeration, UnitRun, enumerate};
 pub use grasp::estimate::{Estimate, SAMPLE_SHARE, estimate};
 pub use grasp::feasibility::{Feasibility, Reason};
 pub use grasp::units::WorkPlan;

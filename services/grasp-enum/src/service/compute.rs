@@ -11,7 +11,7 @@ use pingrip_runtime::{RuntimeError, WorkerPanic};
 use pingrip_store::{JobStore, StoreError, StoredJob};
 use tracing::{debug, info};
 
-use crate::admission::{Admitted, options};
+use crate::admission::{Admitted, Sample, options};
 
 /// Why a shard's work failed.
 #[derive(Debug, thiserror::Error)]
@@ -94,12 +94,19 @@ pub(super) fn compute_shard(
         });
     }
     let gripper = &stored.meta.gripper;
-    let (prep, plan) = match prepared {
-        Some(a) => (a.prep, a.plan),
+    // An admitted job hands on the units its admission sampled: they are not run again.
+    let (prep, plan, known) = match prepared {
+        Some(a) => {
+            let known = match a.sample {
+                Sample::Part(known) => known,
+                Sample::Whole(_) => Vec::new(),
+            };
+            (a.prep, a.plan, known)
+        }
         None => {
             let prep = pingrip_planner::PreparedPart::new(&stored.part, gripper);
             let plan = WorkPlan::new(&prep, gripper.grid);
-            (prep, plan)
+            (prep, plan, Vec::new())
         }
     };
     let opts = options(shard, shards, budget);
@@ -107,9 +114,9 @@ pub(super) fn compute_shard(
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.
     let set = if pool.current_num_threads() == 1 {
-        run.run(false)
+        run.run_with_known(false, known)
     } else {
-        pool.install(|| run.run(true))
+        pool.install(|| run.run_with_known(true, known))
     };
     if let Some(p) = set.partial {
         // Part of a shard's grasps would make a graph with missing edges: fail the job.

@@ -26,7 +26,7 @@ use pingrip_wire_convert::gripper_from_params;
 use tracing::{debug, error, info, warn};
 
 use crate::GraspEnumConfig;
-use crate::admission::{Admitted, Refusal};
+use crate::admission::{Admitted, Refusal, Sample};
 
 mod lifecycle;
 
@@ -427,8 +427,10 @@ impl GraspEnum {
         self.events.send(ev);
         info!(job, attempt, "attempt started");
         let accepted = match accepted {
-            Some((stored, mut admitted)) if admitted.grasps.is_some() => {
-                let grasps = admitted.grasps.take().unwrap_or_default();
+            Some((stored, admitted)) if matches!(admitted.sample, Sample::Whole(_)) => {
+                let Sample::Whole(grasps) = admitted.sample else {
+                    return;
+                };
                 let c = Computed {
                     job,
                     shards: stored.meta.shard_count,

@@ -53,6 +53,18 @@ pub struct Enumeration<'a> {
     cancel: Option<&'a AtomicBool>,
 }
 
+/// What one unit gave: its grasps and its tallies ([`Enumeration::run_unit`]), to hand
+/// back to [`Enumeration::run_with_known`] so that the unit is not run twice.
+#[derive(Debug, Clone, Default)]
+pub struct UnitRun(UnitResult);
+
+impl UnitRun {
+    /// The unit's grasps, in the enumeration's order.
+    pub fn grasps(&self) -> &[Grasp] {
+        &self.0.grasps
+    }
+}
+
 /// What one unit gave.
 #[derive(Debug, Clone, Default)]
 struct UnitResult {
@@ -101,13 +113,25 @@ impl<'a> Enumeration<'a> {
 
     /// Runs every unit of the shard, on the rayon pool when `parallel`.
     pub fn run(&self, parallel: bool) -> GraspSet {
+        self.run_with_known(parallel, Vec::new())
+    }
+
+    /// [`Self::run`], with some units already run: `known[i]`, when there, is what
+    /// [`Self::run_unit`] gave for `self.units()[i]` (an admission's sample, say). Those
+    /// units are not run again; their grasps and tallies take their place, and their
+    /// grasps count against the budget. The result is [`Self::run`]'s.
+    pub fn run_with_known(&self, parallel: bool, mut known: Vec<Option<UnitRun>>) -> GraspSet {
         let meter = Meter::new(self.opts.budget, self.prep.approx_bytes(), self.cancel);
         let picked = self.units();
-        let work = |&u: &usize| self.unit(u, &meter);
+        known.resize_with(picked.len(), || None);
+        let work = |(&u, k): (&usize, Option<UnitRun>)| match k {
+            Some(UnitRun(r)) => meter.add_grasps(r.grasps.len() as u64).then_some(r),
+            None => self.unit(u, &meter),
+        };
         let results: Vec<Option<UnitResult>> = if parallel {
-            picked.par_iter().map(work).collect()
+            picked.par_iter().zip(known).map(work).collect()
         } else {
-            picked.iter().map(work).collect()
+            picked.iter().zip(known).map(work).collect()
         };
         let done = results.iter().filter(|r| r.is_some()).count() as u64;
         let partial = meter.limit().map(|limit| Partial {
@@ -125,8 +149,14 @@ impl<'a> Enumeration<'a> {
     /// [`Self::units`], one after the other, are the shard's (for a caller that must
     /// keep heartbeating between steps). Empty if the budget ran out.
     pub fn unit_grasps(&self, u: usize) -> Vec<Grasp> {
+        self.run_unit(u).map(|r| r.0.grasps).unwrap_or_default()
+    }
+
+    /// Unit `u` alone, with its tallies (for [`Self::run_with_known`]); `None` if the run
+    /// was cancelled first.
+    pub fn run_unit(&self, u: usize) -> Option<UnitRun> {
         let meter = Meter::new(Budget::UNLIMITED, 0, self.cancel);
-        self.unit(u, &meter).map(|r| r.grasps).unwrap_or_default()
+        self.unit(u, &meter).map(UnitRun)
     }
 
     /// Runs unit `u`; `None` when the meter stopped the run before it finished.

@@ -1,6 +1,8 @@
 //! A shard enumerated unit by unit (`Enumeration::units` + `Enumeration::unit_grasps`,
-//! as grasp-enum's loop does) gives exactly the shard's `enumerate` grasps, in order,
-//! and the shards together hold every unit once.
+//! as grasp-enum's admission samples it) gives exactly the shard's `enumerate` grasps,
+//! in order, and the shards together hold every unit once; a run handed some units
+//! already run (`Enumeration::run_with_known`, grasp-enum's worker after admission) is
+//! the whole run, tallies included.
 
 use pingrip_test_fixtures as fixtures;
 
@@ -35,6 +37,22 @@ fn unit_steps_are_the_shards_enumeration() {
                 let stepped: Vec<_> = picked.iter().flat_map(|&u| run.unit_grasps(u)).collect();
                 assert!(!want.is_empty() || shards > 1, "{name}: no grasp at all");
                 assert_eq!(stepped, want, "{name} shard {shard}/{shards}");
+                // Every third unit (and, separately, every unit) known beforehand.
+                let whole = run.run(false);
+                for every_nth in [3, 1] {
+                    let known: Vec<_> = picked
+                        .iter()
+                        .enumerate()
+                        .map(|(i, &u)| (i % every_nth == 0).then(|| run.run_unit(u)).flatten())
+                        .collect();
+                    for parallel in [false, true] {
+                        assert_eq!(
+                            run.run_with_known(parallel, known.clone()),
+                            whole,
+                            "{name} shard {shard}/{shards}: 1 in {every_nth} known"
+                        );
+                    }
+                }
             }
             every.sort_unstable();
             assert_eq!(
