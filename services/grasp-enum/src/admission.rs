@@ -9,8 +9,9 @@
 //! planner's own sample, one unit in 64, is one unit for a small part, often one
 //! without grasps (an estimate of 0); here a small job is enumerated whole and its
 //! estimate is exact, and a large one is refused within the sample time plus the time
-//! to prepare the part. The prepared part and the work plan are handed on to the
-//! enumeration, so an admitted job does not make them twice.
+//! to prepare the part. The prepared part, the work plan and the units the sample ran
+//! ([`Sample`]) are handed on to the enumeration, so an admitted job does none of them
+//! twice.
 use std::time::{Duration, Instant};
 
 use pingrip_geometry::Part;
