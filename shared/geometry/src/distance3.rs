@@ -46,8 +46,9 @@ pub fn closest_point_triangle(p: &V, t: &[V; 3]) -> V {
     a + ab * (vb / denom) + ac * (vc / denom)
 }
 
-/// Distance between segments `p0–p1` and `q0–q1`.
-pub fn segment_segment_distance(p0: &V, p1: &V, q0: &V, q1: &V) -> f64 {
+/// The closest points of segments `p0–p1` and `q0–q1` (Ericson, *Real-Time Collision
+/// Detection*, 5.1.9): `(on p, on q)`.
+pub fn segment_segment_closest(p0: &V, p1: &V, q0: &V, q1: &V) -> (V, V) {
     let d1 = p1 - p0;
     let d2 = q1 - q0;
     let r = p0 - q0;
@@ -56,7 +57,7 @@ pub fn segment_segment_distance(p0: &V, p1: &V, q0: &V, q1: &V) -> f64 {
     let f = d2.dot(&r);
     let (s, t);
     if a <= 1e-300 && e <= 1e-300 {
-        return r.norm();
+        return (*p0, *q0);
     }
     if a <= 1e-300 {
         s = 0.0;
@@ -86,7 +87,13 @@ pub fn segment_segment_distance(p0: &V, p1: &V, q0: &V, q1: &V) -> f64 {
             t = t0;
         }
     }
-    ((p0 + d1 * s) - (q0 + d2 * t)).norm()
+    (p0 + d1 * s, q0 + d2 * t)
+}
+
+/// Distance between segments `p0–p1` and `q0–q1`.
+pub fn segment_segment_distance(p0: &V, p1: &V, q0: &V, q1: &V) -> f64 {
+    let (p, q) = segment_segment_closest(p0, p1, q0, q1);
+    (p - q).norm()
 }
 
 /// Distance between segment `p0–p1` and triangle `t` (0 when they meet).

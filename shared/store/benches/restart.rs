@@ -1,6 +1,6 @@
 //! A restarted grasp-enum instance republishes a job's shard either from its shard file
 //! (read the job, read the file) or by recomputing it (read the job, prepare the part,
-//! plan the work, enumerate the shard). This measures both on the demo's job and on CAD
+//! plan the work and enumerate the shard). This measures both on the demo's job and on CAD
 //! parts, to decide whether shard files earn their keep (issue 15).
 //!
 //! `cargo bench -p pingrip-store --bench restart` prints a markdown table. The store is
@@ -9,7 +9,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, WorkPlan, enumerate};
+use pingrip_planner::{EnumerateOptions, Gripper, PreparedPart, Pruning, enumerate};
 use pingrip_store::{JobMeta, JobStore};
 use pingrip_test_fixtures::{cad_path, gripper, part_path};
 
@@ -94,7 +94,7 @@ fn main() {
             let t = Instant::now();
             let stored = store.read_job(job).expect("read the job");
             let prep = PreparedPart::new(&stored.part, &stored.meta.gripper);
-            let _plan = WorkPlan::new(&prep, stored.meta.gripper.grid);
+            // `enumerate` plans the work itself.
             grasps = enumerate(&prep, &stored.meta.gripper, &opts).grasps;
             recompute.push(t.elapsed());
         }

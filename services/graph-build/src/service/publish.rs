@@ -52,9 +52,7 @@ impl GraphBuild {
         rayon::join(
             || write_copy(t, targets),
             || {
-                for (d, s) in g.iter_mut().zip(&built.records) {
-                    d.write(*s);
-                }
+                write_copy(g, &built.records);
                 write_copy(o, offsets);
                 for (d, s) in n.iter_mut().zip(nodes) {
                     d.write(graph_node(s));
@@ -99,7 +97,7 @@ impl GraphBuild {
 }
 
 /// Copies `src` into the loaned `dst` of the same length.
-fn write_copy(dst: &mut [MaybeUninit<u32>], src: &[u32]) {
+fn write_copy<T: Copy>(dst: &mut [MaybeUninit<T>], src: &[T]) {
     debug_assert_eq!(dst.len(), src.len());
     for (d, s) in dst.iter_mut().zip(src) {
         d.write(*s);

@@ -39,9 +39,8 @@ impl GraspEnum {
     /// heartbeat.
     pub(super) fn persist_imminent(&self) -> bool {
         self.work
-            .all(|s| matches!(s, JobState::ToPersist { .. }))
-            .into_iter()
-            .any(|job| self.store.is_built(job))
+            .iter()
+            .any(|(job, s)| matches!(s, JobState::ToPersist { .. }) && self.store.is_built(job))
     }
 
     /// Publishes a computed shard as batches. A stored shard's pending mark is cleared

@@ -109,6 +109,11 @@ impl Jobs {
             .map(|(j, _)| *j)
     }
 
+    /// Every job with its state, in no particular order.
+    pub(super) fn iter(&self) -> impl Iterator<Item = (u64, &JobState)> {
+        self.map.iter().map(|(j, e)| (*j, &e.state))
+    }
+
     /// Every job in a state `pred` accepts, in arrival order.
     pub(super) fn all(&self, pred: impl Fn(&JobState) -> bool) -> Vec<u64> {
         let mut v: Vec<(u64, u64)> = self

@@ -1,49 +1,10 @@
-//! Closest points between a segment and a segment, and between a segment and a convex
-//! planar polygon, in 3-D.
+//! Closest points between a segment and a convex planar polygon, in 3-D (between two
+//! segments they are [`pingrip_geometry::distance3::segment_segment_closest`]).
 
 use nalgebra::Vector3;
+use pingrip_geometry::distance3::segment_segment_closest as segment_segment;
 
 type V = Vector3<f64>;
-
-/// The closest points of segments `p0–p1` and `q0–q1` (Ericson, *Real-Time Collision
-/// Detection*, 5.1.9): `(on p, on q)`.
-pub fn segment_segment(p0: &V, p1: &V, q0: &V, q1: &V) -> (V, V) {
-    let d1 = p1 - p0;
-    let d2 = q1 - q0;
-    let r = p0 - q0;
-    let a = d1.norm_squared();
-    let e = d2.norm_squared();
-    let f = d2.dot(&r);
-    const EPS: f64 = 1e-18;
-    let (s, t) = if a <= EPS && e <= EPS {
-        (0.0, 0.0)
-    } else if a <= EPS {
-        (0.0, (f / e).clamp(0.0, 1.0))
-    } else {
-        let c = d1.dot(&r);
-        if e <= EPS {
-            ((-c / a).clamp(0.0, 1.0), 0.0)
-        } else {
-            let b = d1.dot(&d2);
-            let denom = a * e - b * b;
-            let mut s = if denom > EPS * a * e {
-                ((b * f - c * e) / denom).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let mut t = (b * s + f) / e;
-            if t < 0.0 {
-                t = 0.0;
-                s = (-c / a).clamp(0.0, 1.0);
-            } else if t > 1.0 {
-                t = 1.0;
-                s = ((b - c) / a).clamp(0.0, 1.0);
-            }
-            (s, t)
-        }
-    };
-    (p0 + d1 * s, q0 + d2 * t)
-}
 
 /// Whether `p`, lying in the plane of the convex polygon `corners` (counter-clockwise
 /// about `normal`), is inside it or on its boundary.

@@ -4,32 +4,8 @@ use nalgebra::Vector3;
 use pingrip_geometry::distance3::segment_triangle_distance;
 use pingrip_gripper::sim::{Config, PinArray, Scene};
 
-/// SplitMix64: a small seeded generator, so failures reproduce.
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in 0..n.
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % n as u64) as usize
-    }
-}
+/// The planner's seeded generator (SplitMix64), so failures reproduce.
+pub use pingrip_planner::ics::sample::SplitMix64 as Rng;
 
 /// The pin's axis (tip centre to top plate) in the scene frame at `pose`.
 fn axis(

@@ -25,7 +25,7 @@ fn closing_motions_end_clear_of_the_part_by_an_independent_check() {
     let mut rng = Rng::new(4);
     let (mut cases, mut moved, mut clear) = (0, 0, 0);
     while cases < 300 {
-        let scene = &scenes[rng.below(scenes.len())];
+        let scene = &scenes[rng.below(scenes.len() as u64) as usize];
         let pose = [
             rng.range(5.0, 25.0),
             rng.range(5.0, 25.0),
@@ -47,7 +47,7 @@ fn closing_motions_end_clear_of_the_part_by_an_independent_check() {
             ext: vec![0.0; 16],
         };
         for _ in 0..3 {
-            from.ext[over[rng.below(over.len())]] = rng.range(0.0, 10.0);
+            from.ext[over[rng.below(over.len() as u64) as usize]] = rng.range(0.0, 10.0);
         }
         let longest = from.ext.iter().cloned().fold(0.0, f64::max);
         from.jaw = scene.top + longest + pins.radius + 0.01;

@@ -33,7 +33,7 @@ fn settled_poses_have_no_penetration_by_an_independent_check() {
     let mut rng = Rng::new(17);
     let (mut cases, mut penetrating, mut settled, mut pushed) = (0, 0, 0, 0);
     while cases < 6000 {
-        let scene = &scenes[rng.below(scenes.len())];
+        let scene = &scenes[rng.below(scenes.len() as u64) as usize];
         let pose = [
             rng.range(0.0, 30.0),
             rng.range(0.0, 30.0),
@@ -57,7 +57,7 @@ fn settled_poses_have_no_penetration_by_an_independent_check() {
             continue;
         }
         for _ in 0..4 {
-            config.ext[over[rng.below(over.len())]] =
+            config.ext[over[rng.below(over.len() as u64) as usize]] =
                 (jaw - rng.range(0.0, scene.top + 2.0)).max(0.0);
         }
         let before = brute_depth(scene, &pins, &config, pose);
