@@ -7,9 +7,10 @@ use std::fmt;
 use std::net::SocketAddr;
 use std::str::FromStr;
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 use pingrip_gripper::verify::on_branch;
-use pingrip_gripper::{DeviceError, ExecuteError, GripperDevice, acquire, execute_step};
+use pingrip_gripper::{DeviceError, ExecuteError, GripperDevice, acquire, execute_step, holds};
 use pingrip_gripper_modbus::{LinkSettings, ModbusGripper, emergency_stop_line};
 use pingrip_planner::{Gripper, PinCommand, PlanStep};
 use thiserror::Error;
@@ -102,6 +103,10 @@ pub struct StepJob {
     /// The grasp to acquire first (pins, δ0) when the step is the first of a run: the
     /// device may hold the part elsewhere, or not at all.
     pub acquire: Option<(Vec<PinCommand>, f64)>,
+    /// The step may already have ended on the device: the actuator was restarted while
+    /// the controller ran it. When the device, once still, holds the step's end grasp,
+    /// the step is not run again.
+    pub maybe_done: bool,
     /// The state recorded before the step, kept when the device cannot be read after.
     pub before: SimGripper,
     /// Reset the device first (the first step after a resume from an emergency stop).
@@ -225,12 +230,16 @@ fn run_step(
         Ok(())
     };
     let result = reset
-        .and_then(|()| {
+        .and_then(|()| ended_before(&mut dev, &job))
+        .and_then(|ended| {
+            if ended {
+                return Ok(());
+            }
             job.acquire.as_ref().map_or(Ok(false), |(pins, close)| {
                 acquire(&mut dev, g, job.index, pins, *close)
-            })
+            })?;
+            execute_step(&mut dev, g, job.index, &job.step)
         })
-        .and_then(|_| execute_step(&mut dev, g, job.index, &job.step))
         .map_err(StepFailure::from);
     let planned = job.step.pose_after;
     let pose = match dev.part_pose() {
@@ -241,6 +250,31 @@ fn run_step(
     };
     let state = device::record(&mut dev, g.height_step, pose);
     (Some(dev), StepDone { result, state })
+}
+
+/// Whether `job`'s step already ended on the device (asked only when it may have, see
+/// [`StepJob::maybe_done`]): waits until the motion under way, if any, has ended, then
+/// looks whether the device holds the step's end grasp.
+fn ended_before(dev: &mut ModbusGripper, job: &StepJob) -> Result<bool, ExecuteError> {
+    if !job.maybe_done {
+        return Ok(false);
+    }
+    let fail = |source| ExecuteError::Device {
+        step: job.index,
+        phase: "read state",
+        source,
+    };
+    let g = &job.gripper;
+    // No motion lasts longer than a full jaw stroke or a full pin stroke.
+    let longest =
+        (g.jaw_max / g.jaw_speed).max(f64::from(g.height_levels) * g.height_step / g.pin_speed);
+    let deadline = Instant::now() + Duration::from_secs_f64(2.0 * longest + 1.0);
+    let mut state = dev.state().map_err(fail)?;
+    while state.moving && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+        state = dev.state().map_err(fail)?;
+    }
+    Ok(!state.moving && holds(&state, g, &job.step.set, job.step.close_to))
 }
 
 #[cfg(test)]

@@ -61,8 +61,13 @@ enum Run {
     },
     /// The controller ([`Actuator::controller`]); `started`: the current step was
     /// handed to it; `acquire`: the next step is the first of this run, which first
-    /// brings the device to the start node's grasp.
-    Controller { started: bool, acquire: bool },
+    /// brings the device to the start node's grasp; `resumed`: the run continues a
+    /// journaled plan, whose next step may have ended on the device before the restart.
+    Controller {
+        started: bool,
+        acquire: bool,
+        resumed: bool,
+    },
 }
 
 /// The actuator service (see the crate docs).
@@ -311,6 +316,7 @@ impl Actuator {
         }
         let hash = plan_hash(&wire);
         let n = plan.steps.len() as u32;
+        let mut resumed = false;
         let mut progress = Progress {
             job: h.job_id,
             plan_hash: hash,
@@ -330,6 +336,7 @@ impl Actuator {
                 "resuming a plan after a restart"
             );
             progress = p;
+            resumed = true;
             if progress.done > 0 {
                 // Tell the client where the plan stands before continuing.
                 send_state(
@@ -350,6 +357,7 @@ impl Actuator {
             Run::Controller {
                 started: false,
                 acquire: true,
+                resumed,
             }
         } else {
             match device::device_for(
@@ -420,7 +428,11 @@ impl Actuator {
                     },
                 }
             }
-            Run::Controller { started, acquire } => {
+            Run::Controller {
+                started,
+                acquire,
+                resumed,
+            } => {
                 let Some(ctl) = self.controller.as_mut() else {
                     return Work::Idle;
                 };
@@ -436,6 +448,7 @@ impl Actuator {
                         step: step.clone(),
                         gripper: exec.job.gripper.clone(),
                         acquire: first,
+                        maybe_done: *acquire && *resumed,
                         before: self.gripper.clone(),
                         reset: false,
                     });

@@ -166,8 +166,8 @@ pub fn execute_step(
 }
 
 /// Whether `state` holds exactly `pins` (every other pin retracted) with the jaw at
-/// `close_mm`.
-fn holds(state: &DeviceState, gripper: &Gripper, pins: &[PinCommand], close_mm: f64) -> bool {
+/// `close_mm`: the device holds the part in that grasp.
+pub fn holds(state: &DeviceState, gripper: &Gripper, pins: &[PinCommand], close_mm: f64) -> bool {
     let k = state.grid as i32;
     let mut want = vec![0.0; state.pins_mm.len()];
     for p in pins {

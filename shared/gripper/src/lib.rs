@@ -30,4 +30,4 @@ pub mod verify;
 
 pub use device::{DeviceState, GripperDevice, JawLimit, JawMove};
 pub use error::{DeviceError, Fault};
-pub use execute::{ExecuteError, acquire, check_plan, execute_plan, execute_step};
+pub use execute::{ExecuteError, acquire, check_plan, execute_plan, execute_step, holds};

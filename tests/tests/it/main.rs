@@ -21,6 +21,7 @@ mod pipeline_persist;
 mod pipeline_plan_published;
 mod pipeline_reference;
 mod pipeline_shards;
+mod restarts;
 mod runtime_in_process;
 mod status_service;
 mod supervision;
