@@ -6,6 +6,8 @@
 //!   answers "shortest plan from any start" in time proportional to the plan;
 //!   [`TreeCache`] keeps the trees of the last few goals.
 //! * [`dijkstra_path`]: cheapest path for non-negative edge costs.
+//! * [`lazy_path`]: cheapest path through edges that pass a costly check, checking
+//!   only the edges of candidate paths.
 //! * [`components`] (weak connectivity) and [`reachable_from`].
 //!
 //! All results are deterministic: successor lists are sorted, and ties are broken by
@@ -27,6 +29,7 @@ mod bfs;
 mod components;
 mod dijkstra;
 mod goal_tree;
+mod lazy;
 #[cfg(test)]
 mod reference;
 #[cfg(test)]
@@ -37,6 +40,7 @@ pub use bfs::bfs_path;
 pub use components::{components, reachable_from};
 pub use dijkstra::dijkstra_path;
 pub use goal_tree::GoalTree;
+pub use lazy::{LazyPath, lazy_path};
 pub use tree_cache::TreeCache;
 
 /// "No node": unvisited, or no predecessor.

@@ -89,6 +89,42 @@ proptest! {
     }
 
     #[test]
+    fn lazy_path_is_dijkstra_on_the_passing_edges(g in graphs(), seed in any::<u64>()) {
+        let cost = weight(seed);
+        // About a third of the edges fail their check.
+        let passes = |u: u32, v: u32| weight(seed.rotate_left(17))(u, v) >= 3.0;
+        let mut kept: Vec<_> = g.edges().filter(|&(u, v)| passes(u, v)).collect();
+        let filtered = Csr::from_edges(g.num_nodes(), &mut kept).unwrap();
+        for from in 0..g.num_nodes() {
+            let reference = bellman_ford(&filtered, from, &cost);
+            for to in 0..g.num_nodes() {
+                let mut asked = Vec::new();
+                let found = lazy_path(&g, from, to, &cost, |edges| {
+                    asked.extend_from_slice(edges);
+                    Ok::<_, ()>(edges.iter().map(|&(u, v)| passes(u, v)).collect())
+                })
+                .unwrap();
+                match &found.path {
+                    Some(path) => {
+                        assert_walk(&filtered, path, from, to);
+                        prop_assert_eq!(found.cost, reference[to as usize]);
+                    }
+                    None => prop_assert!(reference[to as usize].is_infinite()),
+                }
+                // Every edge checked once, the counts are the checks made.
+                let mut unique = asked.clone();
+                unique.sort_unstable();
+                unique.dedup();
+                prop_assert_eq!(unique.len(), asked.len());
+                prop_assert_eq!(found.checked, asked.len());
+                let failed = asked.iter().filter(|&&(u, v)| !passes(u, v)).count();
+                prop_assert_eq!(found.rejected, failed);
+                prop_assert!(found.rounds <= failed + 2);
+            }
+        }
+    }
+
+    #[test]
     fn components_and_reachability_match_the_closure(g in graphs()) {
         let d = floyd_warshall(&g);
         let n = g.num_nodes() as usize;
@@ -116,6 +152,24 @@ proptest! {
             }
         }
     }
+}
+
+#[test]
+fn a_failing_check_error_ends_the_lazy_search() {
+    let g = Csr::from_edges(3, &mut [(0, 1), (1, 2)]).unwrap();
+    let mut calls = 0;
+    let got = lazy_path(
+        &g,
+        0,
+        2,
+        |_, _| 1.0,
+        |_| {
+            calls += 1;
+            Err::<Vec<bool>, _>("over budget")
+        },
+    );
+    assert_eq!(got, Err("over budget"));
+    assert_eq!(calls, 1);
 }
 
 #[test]
