@@ -11,7 +11,7 @@ use thiserror::Error;
 
 use crate::error::DeviceError;
 use crate::execute::{ExecuteError, execute_step};
-use crate::sim::{Scene, SceneError, SimulatedGripper, Timing};
+use crate::sim::{ActuatorError, MotionSettings, Scene, SceneError, SimulatedGripper, Timing};
 
 /// Default distance (mm) within which a simulated pose counts as the planned one: the
 /// largest displacement of any vertex between the two poses.
@@ -87,6 +87,28 @@ pub fn device_at_node(
     node: u32,
     timing: Timing,
 ) -> Result<SimulatedGripper, VerifyError> {
+    device_at_node_with(
+        part,
+        graph,
+        gripper,
+        node,
+        timing,
+        MotionSettings::default(),
+        ActuatorError::default(),
+    )
+}
+
+/// [`device_at_node`] with the motion's settings (the plate's friction among them) and
+/// the actuators' errors; the node's pins are placed with those errors.
+pub fn device_at_node_with(
+    part: &Part,
+    graph: &ManipulationGraph,
+    gripper: &Gripper,
+    node: u32,
+    timing: Timing,
+    settings: MotionSettings,
+    errors: ActuatorError,
+) -> Result<SimulatedGripper, VerifyError> {
     let count = graph.nodes.nodes.len();
     let Some(n) = graph.nodes.nodes.get(node as usize) else {
         return Err(VerifyError::NoNode { node, count });
@@ -96,7 +118,9 @@ pub fn device_at_node(
     let [x, y, th] = node_pose(&graph.grasps, n);
     let (pins, close, _) = node_placement(graph, gripper, node);
     let pose = [x * gripper.pitch, y * gripper.pitch, th];
-    let mut dev = SimulatedGripper::new(scene, gripper, timing, close, pose);
+    let mut dev = SimulatedGripper::new(scene, gripper, timing, close, pose)
+        .with_settings(settings)
+        .with_errors(errors);
     dev.place_pins(&pins).map_err(|e| {
         VerifyError::Execute(ExecuteError::Device {
             step: 0,

@@ -10,7 +10,7 @@ use pingrip_planner::Gripper;
 use pingrip_planner::PinCommand;
 
 use super::gaps::{Config, Contact, PinArray};
-use super::motion::{MotionOutcome, MotionSettings, run_motion};
+use super::motion::{MotionOutcome, MotionSettings, TracePoint, run_motion};
 use super::scene::Scene;
 use super::timing::Timing;
 use crate::device::{DeviceState, GripperDevice, JawLimit, JawMove};
@@ -22,6 +22,41 @@ pub const CONTROL_PERIOD_S: f64 = 0.01;
 
 /// Jaw position tolerance of the simulated device (mm).
 pub const JAW_TOLERANCE_MM: f64 = 1e-6;
+
+/// How far the simulated actuators miss their commands: the jaw and each pin really go
+/// this much further than told, while the device reports the commanded positions (a
+/// controller knows its actuators only through their own encoders).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActuatorError {
+    /// Added to every jaw target (mm): positive, the jaw stops above it.
+    pub jaw_mm: f64,
+    /// Added to each extended pin's extension (mm), row-major; missing entries are 0.
+    pub pin_mm: Vec<f64>,
+    /// In-position window of the jaw (mm): a force-limited close that stalls within it
+    /// of its target counts as arrived and reports the target.
+    pub in_position_mm: f64,
+}
+
+impl Default for ActuatorError {
+    /// Exact actuators and the device's own jaw tolerance.
+    fn default() -> Self {
+        ActuatorError {
+            jaw_mm: 0.0,
+            pin_mm: Vec::new(),
+            in_position_mm: JAW_TOLERANCE_MM,
+        }
+    }
+}
+
+impl ActuatorError {
+    fn pin(&self, i: usize, h: i32) -> f64 {
+        if h > 0 {
+            self.pin_mm.get(i).copied().unwrap_or(0.0)
+        } else {
+            0.0
+        }
+    }
+}
 
 /// A simulated pin-array gripper with a part on its plate.
 #[derive(Debug)]
@@ -37,6 +72,13 @@ pub struct SimulatedGripper {
     fault: Option<Fault>,
     estop: Arc<AtomicBool>,
     clock: f64,
+    errors: ActuatorError,
+    /// Pin extensions as commanded (the config holds where the pins really are).
+    commanded: Vec<f64>,
+    /// The last jaw target when the jaw is in position at it.
+    jaw_in_position: Option<f64>,
+    trace: Vec<(usize, TracePoint)>,
+    motions: usize,
 }
 
 impl SimulatedGripper {
@@ -64,7 +106,46 @@ impl SimulatedGripper {
             fault: None,
             estop: Arc::new(AtomicBool::new(false)),
             clock: 0.0,
+            errors: ActuatorError::default(),
+            commanded: vec![0.0; n],
+            jaw_in_position: Some(jaw_mm),
+            trace: Vec::new(),
+            motions: 0,
         }
+    }
+
+    /// The motion's numerical parameters and the plate's friction (builder style).
+    pub fn with_settings(mut self, settings: MotionSettings) -> Self {
+        self.settings = settings;
+        self
+    }
+
+    /// The actuators' errors from the next command on (builder style).
+    pub fn with_errors(mut self, errors: ActuatorError) -> Self {
+        self.errors = errors;
+        self
+    }
+
+    /// The motion's parameters.
+    pub fn settings(&self) -> &MotionSettings {
+        &self.settings
+    }
+
+    /// Every increment of every motion since the last [`Self::take_trace`], with the
+    /// motion's number (counted from 0 since the device was made), when
+    /// [`MotionSettings::trace`] is set.
+    pub fn take_trace(&mut self) -> Vec<(usize, TracePoint)> {
+        std::mem::take(&mut self.trace)
+    }
+
+    /// Where the actuators really are.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Motions run so far.
+    pub fn motions(&self) -> usize {
+        self.motions
     }
 
     /// Puts pins at extensions (steps) at once, without simulating their motion: the
@@ -72,7 +153,8 @@ impl SimulatedGripper {
     pub fn place_pins(&mut self, pins: &[PinCommand]) -> Result<(), DeviceError> {
         for p in pins {
             let i = self.index(p)?;
-            self.config.ext[i] = f64::from(p.h) * self.gripper.height_step;
+            self.commanded[i] = f64::from(p.h) * self.gripper.height_step;
+            self.config.ext[i] = self.commanded[i] + self.errors.pin(i, p.h);
         }
         Ok(())
     }
@@ -125,6 +207,13 @@ impl SimulatedGripper {
         Ok((p.r * k + p.q) as usize)
     }
 
+    /// The jaw as its encoder reports it: the target while in position, else where it
+    /// is less the error it was commanded with.
+    fn jaw_readback(&self) -> f64 {
+        self.jaw_in_position
+            .unwrap_or(self.config.jaw - self.errors.jaw_mm)
+    }
+
     fn ready(&self) -> Result<(), DeviceError> {
         if self.estop.load(Ordering::SeqCst) {
             return Err(DeviceError::EmergencyStop);
@@ -163,6 +252,8 @@ impl SimulatedGripper {
             1
         };
         let estop = Arc::clone(&self.estop);
+        let motion = self.motions;
+        self.motions += 1;
         let mut done = 0.0;
         let mut out = None;
         for k in 1..=periods {
@@ -185,6 +276,7 @@ impl SimulatedGripper {
             self.config = o.config.clone();
             self.pose = o.pose;
             self.contacts = o.contacts.clone();
+            self.trace.extend(o.trace.iter().map(|t| (motion, *t)));
             let stop = o.jam.is_some() || estop.load(Ordering::SeqCst);
             out = Some(o);
             if stop {
@@ -244,7 +336,8 @@ impl GripperDevice for SimulatedGripper {
         let mut to = self.config.clone();
         for p in pins {
             let i = self.index(p)?;
-            to.ext[i] = f64::from(p.h) * self.gripper.height_step;
+            self.commanded[i] = f64::from(p.h) * self.gripper.height_step;
+            to.ext[i] = self.commanded[i] + self.errors.pin(i, p.h);
         }
         let travel = self
             .config
@@ -287,23 +380,34 @@ impl GripperDevice for SimulatedGripper {
                 self.timing.jaw_speed
             )));
         }
+        let actual = target_mm + self.errors.jaw_mm;
         let to = Config {
-            jaw: target_mm,
+            jaw: actual,
             ext: self.config.ext.clone(),
         };
         let seconds = self
             .timing
-            .jaw((target_mm - self.config.jaw).abs(), speed_mm_s);
+            .jaw((actual - self.config.jaw).abs(), speed_mm_s);
         let what = format!("jaw to {target_mm:.3} mm");
+        self.jaw_in_position = None;
         match (self.motion(what, to, seconds, timeout), limit) {
-            (Ok(out), _) => Ok(JawMove {
-                position_mm: out.config.jaw,
-                reached: true,
-            }),
-            (Err(DeviceError::Jammed { .. }), JawLimit::Force(_)) => Ok(JawMove {
-                position_mm: self.config.jaw,
-                reached: (self.config.jaw - target_mm).abs() <= JAW_TOLERANCE_MM,
-            }),
+            (Ok(_), _) => {
+                self.jaw_in_position = Some(target_mm);
+                Ok(JawMove {
+                    position_mm: target_mm,
+                    reached: true,
+                })
+            }
+            (Err(DeviceError::Jammed { .. }), JawLimit::Force(_)) => {
+                let reached = (self.config.jaw - actual).abs() <= self.errors.in_position_mm;
+                if reached {
+                    self.jaw_in_position = Some(target_mm);
+                }
+                Ok(JawMove {
+                    position_mm: self.jaw_readback(),
+                    reached,
+                })
+            }
             (Err(e @ DeviceError::Jammed { .. }), JawLimit::Position) => {
                 self.fault = Some(Fault::Jam);
                 Err(e)
@@ -315,8 +419,8 @@ impl GripperDevice for SimulatedGripper {
     fn state(&mut self) -> Result<DeviceState, DeviceError> {
         Ok(DeviceState {
             grid: self.gripper.grid,
-            pins_mm: self.config.ext.clone(),
-            jaw_mm: self.config.jaw,
+            pins_mm: self.commanded.clone(),
+            jaw_mm: self.jaw_readback(),
             moving: false,
             fault: if self.estop.load(Ordering::SeqCst) {
                 Some(Fault::EmergencyStop)

@@ -1,4 +1,5 @@
-//! The simulated gripper: the real part on a frictionless bottom plate, pins as
+//! The simulated gripper: the real part on the bottom plate (frictionless, or with
+//! Coulomb friction μ), pins as
 //! capsules, the part's motion found quasi-statically (no use of the planner's
 //! equilibrium, region or δ* formulas), and the device timing of the cell.
 //!
@@ -18,8 +19,10 @@ pub mod project;
 pub mod scene;
 pub mod timing;
 
-pub use device::SimulatedGripper;
+pub use device::{ActuatorError, SimulatedGripper};
 pub use gaps::{Config, Contact, PinArray};
-pub use motion::{JamReason, MotionOutcome, MotionSettings, run_motion, settle};
+pub use motion::{
+    JamReason, MotionOutcome, MotionSettings, TracePoint, drive_ratio, run_motion, settle,
+};
 pub use scene::{Scene, SceneError};
 pub use timing::Timing;

@@ -1,11 +1,24 @@
 //! Quasi-static motion: the actuators move from one configuration to another in small
 //! increments; after each one the part takes the smallest pose change that removes
 //! every penetration (the QP of [`super::project`], iterated on the true gaps until
-//! none is deeper than the tolerance). The plate is frictionless and the part only
-//! slides and turns on it. The motion jams when no increment, however small, can be
-//! followed: the QP is infeasible, the part would have to move further than the
-//! linearization can be trusted, a pin's axis meets the part, or the top plate reaches
-//! the part's top.
+//! none is deeper than the tolerance). The part only slides and turns on the plate. The
+//! motion jams when no increment, however small, can be followed: the QP is infeasible,
+//! the part would have to move further than the linearization can be trusted, a pin's
+//! axis meets the part, or the top plate reaches the part's top.
+//!
+//! **Friction.** The bottom plate may have Coulomb friction μ
+//! ([`MotionSettings::friction`]). The pins are position-driven and the part's weight
+//! is negligible beside their forces, so the plate's normal force N is the pins' press
+//! on the part and the friction dissipates at most μ·N·|m| over a move m, measured as
+//! the centroid's shift and the turn times the part's radius. The pins' work over an
+//! increment is at most N·t, t the furthest any pin tip descends in it (for a jaw
+//! motion every tip descends the jaw travel, and the bound is the work). So the part
+//! can slide only when t ≥ μ·|m|: the increment's **drive ratio** t/|m|
+//! ([`drive_ratio`]) must exceed μ. Otherwise the part sticks, the pins cannot
+//! advance, and the motion stops: [`JamReason::Wedged`]. A part that slides far for a
+//! little jaw travel (a shallow wedge) is the one friction stops; on a single face
+//! whose normal leans α from the vertical the ratio is tan α. With μ = 0 the plate is
+//! frictionless, as in the paper.
 
 use serde::{Deserialize, Serialize};
 
@@ -28,6 +41,14 @@ pub struct MotionSettings {
     pub near: f64,
     /// QP iterations per increment.
     pub iterations: usize,
+    /// Coulomb friction coefficient of the bottom plate (0: frictionless).
+    pub friction: f64,
+    /// Record every increment in [`MotionOutcome::trace`].
+    pub trace: bool,
+    /// Shrink the increments towards the target (at most a fifth of the remaining
+    /// travel), so that a trace resolves the last micrometres of a close, where the part
+    /// moves fastest.
+    pub refine_end: bool,
 }
 
 impl Default for MotionSettings {
@@ -39,6 +60,9 @@ impl Default for MotionSettings {
             tolerance: 1e-6,
             near: 1.5,
             iterations: 40,
+            friction: 0.0,
+            trace: false,
+            refine_end: false,
         }
     }
 }
@@ -56,6 +80,8 @@ pub enum JamReason {
     Pierced,
     /// The top plate reaches the part's highest point.
     TopPlate,
+    /// The plate's friction holds the part: the pins' push cannot slide it.
+    Wedged,
 }
 
 impl JamReason {
@@ -66,6 +92,7 @@ impl JamReason {
             JamReason::Blocked => "the part cannot move out of the way of the pins",
             JamReason::Pierced => "a pin's axis meets the part",
             JamReason::TopPlate => "the top plate reaches the part",
+            JamReason::Wedged => "the plate's friction holds the part against the pins",
         }
     }
 }
@@ -83,6 +110,24 @@ pub struct MotionOutcome {
     pub pose: [f64; 3],
     /// Pins touching the part there (gap within 1e-3 mm).
     pub contacts: Vec<Contact>,
+    /// Every increment taken, when [`MotionSettings::trace`] is set.
+    pub trace: Vec<TracePoint>,
+}
+
+/// One increment of a traced motion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TracePoint {
+    /// Jaw separation before the increment (mm).
+    pub jaw_before: f64,
+    /// Jaw separation after it (mm).
+    pub jaw: f64,
+    /// The part's pose before it.
+    pub pose_before: [f64; 3],
+    /// The part's pose after it.
+    pub pose: [f64; 3],
+    /// The increment's drive ratio: the largest plate friction at which it still
+    /// happens (`None`: the pins did not press the part, no friction to overcome).
+    pub drive: Option<f64>,
 }
 
 /// Moves the actuators from `from` to `to` with the part starting at `pose`; `stop` is
@@ -97,7 +142,7 @@ pub fn run_motion(
     stop: &dyn Fn() -> bool,
 ) -> MotionOutcome {
     let length = from.travel(to);
-    let mut s = 0.0;
+    let mut s: f64 = 0.0;
     let mut pose = pose;
     let mut ds = if length > 0.0 {
         (settings.step / length).min(1.0)
@@ -110,27 +155,54 @@ pub fn run_motion(
         1.0
     };
     let mut jam = None;
+    let mut trace = Vec::new();
+    let mut record = |before: &Config, after: &Config, from: [f64; 3], to: [f64; 3]| {
+        if settings.trace {
+            trace.push(TracePoint {
+                jaw_before: before.jaw,
+                jaw: after.jaw,
+                pose_before: from,
+                pose: to,
+                drive: drive_ratio(scene, before, after, from, to),
+            });
+        }
+    };
     // Settle the start itself (it may already penetrate).
-    if let Err(why) = settle(scene, pins, &from.lerp(to, 0.0), &mut pose, settings) {
-        jam = Some(why);
+    let start = from.lerp(to, 0.0);
+    let mut trial = pose;
+    match settle(scene, pins, &start, &mut trial, settings) {
+        Ok(()) => {
+            record(&start, &start, pose, trial);
+            pose = trial;
+        }
+        Err(why) => jam = Some(why),
     }
     while jam.is_none() && s < 1.0 && !stop() {
-        let next = (s + ds).min(1.0);
+        let d = if settings.refine_end {
+            ds.min((0.2 * (1.0 - s)).max(min_ds))
+        } else {
+            ds
+        };
+        let next = (s + d).min(1.0);
         let config = from.lerp(to, next);
         let mut trial = pose;
         let result = if config.jaw < scene.top {
             Err(JamReason::TopPlate)
         } else {
+            let before = from.lerp(to, s);
             settle(scene, pins, &config, &mut trial, settings)
+                .and_then(|()| sticks(scene, (&before, &config), (pose, trial), settings))
+                .map(|()| before)
         };
         match result {
-            Ok(()) => {
+            Ok(before) => {
+                record(&before, &config, pose, trial);
                 s = next;
                 pose = trial;
                 ds = (ds * 2.0).min(settings.step / length.max(1e-300));
             }
-            Err(why) if ds <= min_ds => jam = Some(why),
-            Err(_) => ds = (ds / 2.0).max(min_ds),
+            Err(why) if d <= min_ds => jam = Some(why),
+            Err(_) => ds = (d / 2.0).max(min_ds),
         }
     }
     let config = from.lerp(to, s);
@@ -141,7 +213,49 @@ pub fn run_motion(
         config,
         pose,
         contacts,
+        trace,
     }
+}
+
+/// [`JamReason::Wedged`] when the plate's friction holds the part against the
+/// increment from `configs.0` to `configs.1` that moves it between `poses`.
+fn sticks(
+    scene: &Scene,
+    configs: (&Config, &Config),
+    poses: ([f64; 3], [f64; 3]),
+    settings: &MotionSettings,
+) -> Result<(), JamReason> {
+    if settings.friction <= 0.0 {
+        return Ok(());
+    }
+    match drive_ratio(scene, configs.0, configs.1, poses.0, poses.1) {
+        Some(r) if r <= settings.friction => Err(JamReason::Wedged),
+        _ => Ok(()),
+    }
+}
+
+/// The drive ratio of an increment from `before` to `after` that moves the part from
+/// `from` to `to` (see the module docs): the furthest descent of a pin tip over the
+/// part's move. `None` when the part does not move (nothing for friction to stop) or
+/// no tip descends (the pins cannot push it).
+pub fn drive_ratio(
+    scene: &Scene,
+    before: &Config,
+    after: &Config,
+    from: [f64; 3],
+    to: [f64; 3],
+) -> Option<f64> {
+    let jaw = before.jaw - after.jaw;
+    let descent = before
+        .ext
+        .iter()
+        .zip(&after.ext)
+        .map(|(b, a)| jaw + (a - b))
+        .fold(jaw, f64::max);
+    let [c0, c1] = [centroid(scene, from), centroid(scene, to)];
+    let turn = (to[2] - from[2]) * scene.radius;
+    let moved = ((c1[0] - c0[0]).powi(2) + (c1[1] - c0[1]).powi(2) + turn * turn).sqrt();
+    (moved > 1e-12 && descent > 0.0).then(|| descent / moved)
 }
 
 /// Moves the part at `config` until no gap is below −tolerance (the QP iterated on the
