@@ -25,6 +25,7 @@
 pub mod device;
 pub mod error;
 pub mod execute;
+pub mod robust;
 pub mod sim;
 pub mod verify;
 

@@ -1,8 +1,14 @@
-//! Shared helpers: a seeded generator and the brute-force pin–part check.
+//! Shared helpers: a seeded generator, the brute-force pin–part check, and the
+//! tetrahedron's graph on a 4×4 plate.
+
+use std::sync::OnceLock;
 
 use nalgebra::Vector3;
 use pingrip_geometry::distance3::segment_triangle_distance;
-use pingrip_gripper::sim::{Config, PinArray, Scene};
+use pingrip_gripper::sim::{Config, PinArray, Scene, Timing};
+use pingrip_planner::{
+    Budget, EnumerateOptions, Gripper, ManipulationGraph, build_graph, enumerate,
+};
 
 /// The planner's seeded generator (SplitMix64), so failures reproduce.
 pub use pingrip_planner::ics::sample::SplitMix64 as Rng;
@@ -56,4 +62,36 @@ pub fn brute_depth(scene: &Scene, pins: &PinArray, config: &Config, pose: [f64; 
         depth = depth.max(pen);
     }
     depth
+}
+
+/// A part, its gripper and its manipulation graph.
+pub struct Fixture {
+    pub part: pingrip_geometry::Part,
+    pub gripper: Gripper,
+    pub graph: ManipulationGraph,
+}
+
+/// The tetrahedron on a 4×4 plate, built once.
+pub fn tetra() -> &'static Fixture {
+    static F: OnceLock<Fixture> = OnceLock::new();
+    F.get_or_init(|| {
+        let part = pingrip_test_fixtures::bundled("tetrahedron.obj");
+        let (gripper, prep) = pingrip_test_fixtures::prepared("tetrahedron.obj", 4);
+        let set = enumerate(&prep, &gripper, &EnumerateOptions::default());
+        let graph = build_graph(&prep, set, &gripper, Budget::UNLIMITED).unwrap();
+        assert!(
+            graph.edges.num_edges() > 20,
+            "the fixture graph needs edges"
+        );
+        Fixture {
+            part,
+            gripper,
+            graph,
+        }
+    })
+}
+
+/// Gripper speeds with a short settle.
+pub fn timing(g: &Gripper) -> Timing {
+    Timing::of(g, 0.05)
 }

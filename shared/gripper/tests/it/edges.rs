@@ -3,46 +3,16 @@
 //! of the tetrahedron's graph reach their planned pose (the paper's inescapability
 //! argument, checked on the real geometry).
 
-use std::sync::OnceLock;
 use std::time::Duration;
 
-use pingrip_gripper::sim::Timing;
 use pingrip_gripper::verify::{Outcome, device_at_node, run_edge};
+
+use crate::common::{Fixture, tetra, timing};
 use pingrip_gripper::{GripperDevice, JawLimit};
 use pingrip_planner::Budget;
-use pingrip_planner::ManipulationGraph;
 use pingrip_planner::enumerate;
 use pingrip_planner::node_placement;
-use pingrip_planner::{EnumerateOptions, Gripper, build_graph};
-
-struct Fixture {
-    part: pingrip_geometry::Part,
-    gripper: Gripper,
-    graph: ManipulationGraph,
-}
-
-fn tetra() -> &'static Fixture {
-    static F: OnceLock<Fixture> = OnceLock::new();
-    F.get_or_init(|| {
-        let part = pingrip_test_fixtures::bundled("tetrahedron.obj");
-        let (gripper, prep) = pingrip_test_fixtures::prepared("tetrahedron.obj", 4);
-        let set = enumerate(&prep, &gripper, &EnumerateOptions::default());
-        let graph = build_graph(&prep, set, &gripper, Budget::UNLIMITED).unwrap();
-        assert!(
-            graph.edges.num_edges() > 20,
-            "the fixture graph needs edges"
-        );
-        Fixture {
-            part,
-            gripper,
-            graph,
-        }
-    })
-}
-
-fn timing(g: &Gripper) -> Timing {
-    Timing::of(g, 0.05)
-}
+use pingrip_planner::{EnumerateOptions, build_graph};
 
 /// Every 7th node, at most 12.
 fn some_nodes(f: &Fixture) -> Vec<u32> {

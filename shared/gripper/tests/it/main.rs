@@ -7,4 +7,5 @@ mod common;
 mod device;
 mod edges;
 mod motion_twin;
+mod robust_twin;
 mod settle_twin;
