@@ -72,6 +72,17 @@ pub struct ActuationSection {
         deserialize_with = "non_negative_seconds"
     )]
     pub settle_s: f64,
+    /// Coulomb friction coefficient of the bottom plate, 0 or more: what the simulated
+    /// gripper and `plan --robust` assume. Default 0 (the paper's frictionless plate).
+    #[serde(default, deserialize_with = "non_negative")]
+    pub plate_friction: f64,
+    /// How far the jaw may stop from its target (mm), 0 or more; also its in-position
+    /// window. Default 0.
+    #[serde(default, deserialize_with = "non_negative")]
+    pub jaw_error_mm: f64,
+    /// How far a pin may stop from its extension (mm), 0 or more. Default 0.
+    #[serde(default, deserialize_with = "non_negative")]
+    pub pin_error_mm: f64,
 }
 
 fn default_settle_s() -> f64 {
@@ -82,6 +93,9 @@ impl Default for ActuationSection {
     fn default() -> Self {
         ActuationSection {
             settle_s: DEFAULT_SETTLE_S,
+            plate_friction: 0.0,
+            jaw_error_mm: 0.0,
+            pin_error_mm: 0.0,
         }
     }
 }
@@ -95,6 +109,19 @@ fn non_negative_seconds<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error
     } else {
         Err(serde::de::Error::custom(format!(
             "{s} s: must be a finite number of seconds, 0 or more"
+        )))
+    }
+}
+
+/// A quantity that is finite and not negative, refused at parse time like
+/// [`non_negative_seconds`].
+fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let s = f64::deserialize(d)?;
+    if s.is_finite() && s >= 0.0 {
+        Ok(s)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "{s}: must be a finite number, 0 or more"
         )))
     }
 }
@@ -249,6 +276,36 @@ mod tests {
         let (_, msg) = parse(&text).unwrap_err();
         assert!(msg.starts_with("actuation.settle: "), "{msg}");
         assert!(msg.contains("unknown field"), "{msg}");
+    }
+
+    #[test]
+    fn friction_and_actuator_errors_default_to_exact_and_refuse_negatives() {
+        let base = EMBEDDED_CELL
+            .split("[actuation]")
+            .next()
+            .unwrap()
+            .to_owned();
+        let a = parse(&base).unwrap().actuation;
+        assert_eq!(
+            (a.plate_friction, a.jaw_error_mm, a.pin_error_mm),
+            (0.0, 0.0, 0.0)
+        );
+        let text = format!(
+            "{base}[actuation]\nplate-friction = 0.15\njaw-error-mm = 0.02\npin-error-mm = 0.01\n"
+        );
+        let a = parse(&text).unwrap().actuation;
+        assert_eq!(
+            (a.plate_friction, a.jaw_error_mm, a.pin_error_mm),
+            (0.15, 0.02, 0.01)
+        );
+        let lines = base.lines().count();
+        for key in ["plate-friction", "jaw-error-mm", "pin-error-mm"] {
+            let text = format!("{base}[actuation]\n{key} = -0.5\n");
+            let (line, msg) = parse(&text).unwrap_err();
+            assert_eq!(line, Some(lines + 2), "{key}");
+            assert!(msg.starts_with(&format!("actuation.{key}: ")), "{msg}");
+            assert!(msg.contains("0 or more"), "{msg}");
+        }
     }
 
     #[test]
