@@ -10,6 +10,7 @@ use crate::graph_args::GraphSourceArgs;
 use crate::gripper_args::GripperArgs;
 use crate::node_spec::NodeSpec;
 use crate::part_args::PartArgs;
+use crate::robust_args::RobustArgs;
 
 /// The whole command line.
 #[derive(Debug, Parser)]
@@ -375,6 +376,16 @@ pub struct PlanArgs {
     /// weakly connected components of each bottom support.
     #[arg(long, value_name = "NODE", conflicts_with_all = ["from", "to"])]
     pub reach: Option<NodeSpec>,
+    /// Keep to edges that survive the plate's friction and the actuators' errors: each
+    /// candidate plan's unchecked edges are simulated (in parallel), the ones whose
+    /// part sticks, or ends beyond --tolerance-mm with the jaw or a pin off by its
+    /// error, are dropped and the search plans again. The plan is the shortest through
+    /// surviving edges; each step's friction tolerance and sensitivity are reported.
+    #[arg(long, conflicts_with = "reach")]
+    pub robust: bool,
+    /// The demands of --robust.
+    #[command(flatten)]
+    pub demands: RobustArgs,
     /// Also write the plan (schema pingrip/plan@1) or the reachability report (schema
     /// pingrip/reach@1) as JSON to FILE, or to stdout with `-` (the text then goes to
     /// stderr).

@@ -41,7 +41,7 @@ pub struct Cell {
     pub gripper: Gripper,
     /// Mesh coplanarity tolerance (relative to the bounding-box diagonal).
     pub coplanar_tolerance: f64,
-    /// The actuators' settle time, for the simulated gripper.
+    /// The actuators (settle time, plate friction, errors), for the simulated gripper.
     pub actuation: ActuationSection,
     /// Where the file values came from.
     pub source: CellSource,

@@ -41,6 +41,8 @@ pub mod ranking;
 pub mod reach;
 pub mod render_args;
 pub mod report;
+pub mod robust_args;
+pub mod robust_search;
 pub mod sim_args;
 
 use std::io::Write;

@@ -1,13 +1,14 @@
 //! `pingrip plan PART --from NODE --to NODE`: the regrasps from one node to another
 //! (fewest by default, fastest with `--fastest`), checked against the cell; or
-//! `--reach NODE`, what a node can reach.
+//! `--reach NODE`, what a node can reach. With `--robust` the plan keeps to edges that
+//! survive the plate's friction and the actuators' errors in the simulator.
 
 use std::io::Write;
 
 use anyhow::{anyhow, bail};
-use pingrip_planner::Objective;
 use pingrip_planner::check_limits;
 use pingrip_planner::search::{components, reachable_from};
+use pingrip_planner::{Objective, Plan};
 
 use crate::cli::PlanArgs;
 use crate::graph_source::{self, GraphRun};
@@ -18,6 +19,7 @@ use crate::report::graph_summary::write_graph_lines;
 use crate::report::plan_json::PlanDoc;
 use crate::report::plan_text::{PlanText, write_plan};
 use crate::report::reach_text::write_reach;
+use crate::robust_search::{RobustPlan, robust_plan};
 
 /// Plans, or reports reachability.
 pub fn run(args: &PlanArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
@@ -54,19 +56,29 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow:
     } else {
         Objective::FewestRegrasps
     };
-    let Some(plan) = pingrip_planner::plan(graph, gripper, a, b, objective) else {
+    let Some(nominal) = pingrip_planner::plan(graph, gripper, a, b, objective) else {
         return Err(unreachable(&run, a, b, &labels));
     };
-    let limits = check_limits(&plan, gripper);
+    let robust = if args.robust {
+        Some(robust_search(&run, (a, b), args, &nominal)?)
+    } else {
+        None
+    };
+    let plan = match robust.as_ref().and_then(|r| r.plan.as_ref()) {
+        Some(p) => p,
+        None => &nominal,
+    };
+    let limits = check_limits(plan, gripper);
     tracing::info!(steps = plan.steps.len(), seconds = plan.seconds, "planned");
-    let doc = PlanDoc::new(
+    let mut doc = PlanDoc::new(
         &run.part.name,
         a,
         b,
         args.fastest,
-        &plan,
+        plan,
         limits.as_ref().err().map(ToString::to_string),
     );
+    doc.robust = robust.as_ref();
     emit(
         json,
         out,
@@ -80,14 +92,74 @@ pub fn run(args: &PlanArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow:
                 &PlanText {
                     graph,
                     gripper,
-                    plan: &plan,
+                    plan,
                     fastest: args.fastest,
                     limits: &limits,
                 },
-            )
+            )?;
+            match &robust {
+                Some(r) => write_robust(w, r, nominal.steps.len()),
+                None => Ok(()),
+            }
         },
     )?;
     limits.map_err(|e| anyhow!("the plan exceeds the cell's limits: {e}"))
+}
+
+/// The `--robust` search; an error when no plan survives the demands.
+fn robust_search(
+    run: &GraphRun,
+    (a, b): (u32, u32),
+    args: &PlanArgs,
+    nominal: &Plan,
+) -> anyhow::Result<RobustPlan> {
+    let demands = args.demands.demands(&run.cell.actuation);
+    let found = robust_plan(run, (a, b), args.fastest, &demands, |checked, rejected| {
+        tracing::info!(checked, rejected, "robust search: edges simulated");
+    })?;
+    if found.plan.is_none() {
+        bail!(
+            "no robust plan from node {a} to node {b}: every path has an edge that fails \
+             under plate friction {}, jaw ±{} mm, pins ±{} mm and tolerance {} mm \
+             ({} edges simulated, {} rejected; the nominal plan has {} steps)",
+            demands.friction,
+            demands.jaw_error_mm,
+            demands.pin_error_mm,
+            demands.tolerance_mm,
+            found.checked,
+            found.rejected,
+            nominal.steps.len()
+        );
+    }
+    Ok(found)
+}
+
+/// The robust search's lines: the demands, the search's cost and each step's margins.
+fn write_robust(w: &mut dyn Write, r: &RobustPlan, nominal_steps: usize) -> std::io::Result<()> {
+    let d = &r.demands;
+    writeln!(
+        w,
+        "robust:  every step survives plate friction {}, jaw ±{} mm, pins ±{} mm \
+         (tolerance {} mm)",
+        d.friction, d.jaw_error_mm, d.pin_error_mm, d.tolerance_mm
+    )?;
+    writeln!(
+        w,
+        "search:  {} edges simulated, {} rejected, {} rounds; the nominal plan has {} steps",
+        r.checked, r.rejected, r.rounds, nominal_steps
+    )?;
+    for (i, e) in r.steps.iter().enumerate() {
+        writeln!(
+            w,
+            "  step {}: friction tolerance {}, misplacement {:.4} mm, sensitivity {:.3} mm/mm",
+            i + 1,
+            e.friction_tolerance
+                .map_or_else(|| "any".to_owned(), |m| format!("{m:.3}")),
+            e.misplacement_mm(),
+            e.sensitivity
+        )?;
+    }
+    Ok(())
 }
 
 /// Why there is no plan from `a` to `b`, with the sizes of their components.

@@ -4,8 +4,9 @@
 use std::io::Write;
 
 use anyhow::{Context, anyhow, bail};
-use pingrip_gripper::sim::Timing;
-use pingrip_gripper::verify::{Outcome, device_at_node, run_step};
+use pingrip_gripper::sim::device::JAW_TOLERANCE_MM;
+use pingrip_gripper::sim::{ActuatorError, MotionSettings, Timing};
+use pingrip_gripper::verify::{Outcome, device_at_node_with, run_step};
 use pingrip_planner::PlanStep;
 use serde::Deserialize;
 
@@ -48,15 +49,29 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> anyhow::Result<()> {
     let run = graph_source::obtain(&args.source)?;
     let gripper = &run.cell.gripper;
     let timing = Timing::of(gripper, run.cell.actuation.settle_s);
-    let mut dev = device_at_node(&run.part, &run.graph, gripper, first.from, timing)
-        .map_err(|e| anyhow!("--plan {name}: the start node: {e}"))?;
+    // The cell's plate friction; its jaw error as the jaw's in-position window (the
+    // errors are bounds, not offsets: the actuators go where they are told).
+    let a = &run.cell.actuation;
+    let settings = MotionSettings {
+        friction: a.plate_friction,
+        ..MotionSettings::default()
+    };
+    let errors = ActuatorError {
+        in_position_mm: a.jaw_error_mm.max(JAW_TOLERANCE_MM),
+        ..ActuatorError::default()
+    };
+    let mut dev = device_at_node_with(
+        &run.part, &run.graph, gripper, first.from, timing, settings, errors,
+    )
+    .map_err(|e| anyhow!("--plan {name}: the start node: {e}"))?;
     writeln!(
         out,
-        "simulating {} steps of {name} on {} (bottom {}), tolerance {} mm",
+        "simulating {} steps of {name} on {} (bottom {}), tolerance {} mm, plate friction {}",
         plan.steps.len(),
         run.part.name,
         dev.scene().bottom,
-        args.tolerance_mm
+        args.tolerance_mm,
+        a.plate_friction
     )?;
     writeln!(
         out,

@@ -4,12 +4,16 @@
 use std::io::Write;
 
 use anyhow::anyhow;
+use pingrip_gripper::robust::{EdgeRobustness, edge_analysis};
 use pingrip_gripper::sim::Timing;
-use pingrip_gripper::verify::{StepRun, run_edge};
+use pingrip_gripper::verify::StepRun;
 use rayon::prelude::*;
+
+use std::sync::atomic::Ordering;
 
 use crate::graph_source;
 use crate::json_out::{JsonOut, emit, write_doc};
+use crate::progress::with_progress;
 use crate::report::verify_json::VerifyDoc;
 use crate::sim_args::VerifyGraphArgs;
 
@@ -26,22 +30,21 @@ pub fn run(args: &VerifyGraphArgs, out: &mut dyn Write, err: &mut dyn Write) -> 
         sample(&mut edges, args.sample, args.seed);
     }
     let timing = Timing::of(gripper, run.cell.actuation.settle_s);
-    let runs: Vec<StepRun> = edges
-        .par_iter()
-        .map(|&(s, t)| {
-            run_edge(
-                &run.part,
-                &run.graph,
-                gripper,
-                s,
-                t,
-                timing,
-                args.tolerance_mm,
-            )
-            .map_err(|e| anyhow!("edge {s} → {t}: {e}"))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let doc = VerifyDoc::new(&runs);
+    let demands = args.demands.demands(&run.cell.actuation);
+    let analysed: Vec<(StepRun, EdgeRobustness)> =
+        with_progress(edges.len() as u64, "simulating edges", |done| {
+            edges
+                .par_iter()
+                .map(|&e| {
+                    let r = edge_analysis(&run.part, &run.graph, gripper, e, timing, &demands)
+                        .map_err(|err| anyhow!("edge {} → {}: {err}", e.0, e.1));
+                    done.fetch_add(1, Ordering::Relaxed);
+                    r
+                })
+                .collect::<anyhow::Result<_>>()
+        })?;
+    let (runs, robust): (Vec<StepRun>, Vec<EdgeRobustness>) = analysed.into_iter().unzip();
+    let doc = VerifyDoc::new(&runs, robust, demands);
     let total = run.graph.edges.num_edges();
     emit(
         json,
@@ -61,7 +64,7 @@ pub fn run(args: &VerifyGraphArgs, out: &mut dyn Write, err: &mut dyn Write) -> 
                 "simulated:  {} edges{} (tolerance {} mm)",
                 doc.sampled,
                 if args.all { ", all" } else { " at random" },
-                args.tolerance_mm
+                demands.tolerance_mm
             )?;
             writeln!(w, "reached:    {}", doc.reached)?;
             writeln!(w, "other pose: {}", doc.other_pose)?;
@@ -81,9 +84,50 @@ pub fn run(args: &VerifyGraphArgs, out: &mut dyn Write, err: &mut dyn Write) -> 
             if doc.failures.len() > SHOWN {
                 writeln!(w, "  … {} more failures", doc.failures.len() - SHOWN)?;
             }
-            Ok(())
+            write_robustness(w, &doc)
         },
     )
+}
+
+/// The robustness lines: survivors of the demands and of each listed friction, and
+/// the least robust edges.
+fn write_robustness(w: &mut dyn Write, doc: &VerifyDoc) -> std::io::Result<()> {
+    let d = &doc.demands;
+    writeln!(
+        w,
+        "robust:     {} edges survive friction {}, jaw ±{} mm, pins ±{} mm",
+        doc.survivors, d.friction, d.jaw_error_mm, d.pin_error_mm
+    )?;
+    let at: Vec<String> = doc
+        .friction_survivors
+        .iter()
+        .map(|f| format!("μ {}: {}", f.friction, f.edges))
+        .collect();
+    writeln!(w, "friction:   edges that still work at {}", at.join(", "))?;
+    let mut weakest: Vec<&EdgeRobustness> = doc
+        .edges
+        .iter()
+        .filter(|e| e.outcome == pingrip_gripper::verify::Outcome::Reached)
+        .collect();
+    weakest.sort_by(|a, b| tolerance(a).total_cmp(&tolerance(b)));
+    for e in weakest.iter().take(SHOWN) {
+        writeln!(
+            w,
+            "  {:>6} → {:<6} friction tolerance {:<8} misplacement {:.4} mm, sensitivity {:.3} mm/mm",
+            e.from,
+            e.to,
+            e.friction_tolerance
+                .map_or_else(|| "any".to_owned(), |m| format!("{m:.3}")),
+            e.misplacement_mm(),
+            e.sensitivity
+        )?;
+    }
+    Ok(())
+}
+
+/// The friction an edge tolerates, `None` (any) as infinity.
+fn tolerance(e: &EdgeRobustness) -> f64 {
+    e.friction_tolerance.unwrap_or(f64::INFINITY)
 }
 
 /// Keeps `n` of `edges` chosen at random (a seeded partial Fisher–Yates shuffle), in

@@ -3,9 +3,14 @@
 //! `from`, `to`, `fastest`, `steps` (the planner's `PlanStep`: `from`, `to`, `retract`
 //! [[q, r]…], `set` [{q, r, h}…] absolute, `open_to` and `close_to` mm, `pose_after`
 //! [x mm, y mm, θ rad], `seconds`) and `seconds`. Extra fields: `part`,
-//! `nodes` (the node path) and `violation` (the limit check's message, or `null`).
+//! `nodes` (the node path) and `violation` (the limit check's message, or `null`);
+//! with `--robust`, `robust`: the `demands`, one robustness analysis per step
+//! (`steps`, as in `pingrip/verify@1`'s `edges`), and the search's `checked`,
+//! `rejected` and `rounds`.
 
 use pingrip_planner::{Plan, PlanStep};
+
+use crate::robust_search::RobustPlan;
 use serde::Serialize;
 
 /// The schema name and version.
@@ -32,6 +37,9 @@ pub struct PlanDoc<'a> {
     pub seconds: f64,
     /// Why the cell cannot execute the plan, or `null`.
     pub violation: Option<String>,
+    /// The robust search, with `--robust`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robust: Option<&'a RobustPlan>,
 }
 
 impl<'a> PlanDoc<'a> {
@@ -54,6 +62,7 @@ impl<'a> PlanDoc<'a> {
             steps: &plan.steps,
             seconds: plan.seconds,
             violation,
+            robust: None,
         }
     }
 }

@@ -5,7 +5,17 @@
 //! an edge that did not jam (0 when every edge jammed); `failures` every edge that did
 //! not reach, worst error first: `from`, `to`, `outcome` (`other_pose` or `jammed`) and
 //! `error_mm` (for a jam, the distance from where the part stopped).
+//!
+//! The robustness of the sampled edges: `demands` (`friction`, `jaw_error_mm`,
+//! `pin_error_mm`, `tolerance_mm`), `survivors` the edges that survive them,
+//! `friction_survivors` [{`friction`, `edges`}] the edges that reach and tolerate each
+//! of the plate frictions 0.05, 0.1 and 0.2, and `edges` every edge's analysis:
+//! `from`, `to`, `outcome`, `error_mm`, `friction_tolerance` (it works below this
+//! friction; `null`: at any), `friction_fails_above` (`null`: fails at none),
+//! `jaw_misplacement_mm`, `pin_misplacement_mm`, `pin_misplacements_mm` and
+//! `sensitivity` (mm/mm; `null` for an edge that does not reach).
 
+use pingrip_gripper::robust::{Demands, EdgeRobustness};
 use pingrip_gripper::verify::{Outcome, StepRun};
 use serde::Serialize;
 
@@ -29,6 +39,26 @@ pub struct VerifyDoc {
     pub max_error_mm: f64,
     /// The edges that did not reach, worst first.
     pub failures: Vec<Failure>,
+    /// What the robustness was judged against.
+    pub demands: Demands,
+    /// Edges that survive the demands.
+    pub survivors: usize,
+    /// Edges that reach and tolerate each of [`FRICTIONS`].
+    pub friction_survivors: Vec<FrictionSurvivors>,
+    /// Every sampled edge's robustness, in graph order.
+    pub edges: Vec<EdgeRobustness>,
+}
+
+/// The plate frictions whose survivors are counted.
+pub const FRICTIONS: [f64; 3] = [0.05, 0.1, 0.2];
+
+/// How many edges work at one plate friction.
+#[derive(Debug, Serialize)]
+pub struct FrictionSurvivors {
+    /// The friction coefficient.
+    pub friction: f64,
+    /// Edges that reach and tolerate it.
+    pub edges: usize,
 }
 
 /// One edge that did not reach its planned pose.
@@ -45,8 +75,8 @@ pub struct Failure {
 }
 
 impl VerifyDoc {
-    /// The summary of `runs`.
-    pub fn new(runs: &[StepRun]) -> Self {
+    /// The summary of `runs` and their robustness under `demands`.
+    pub fn new(runs: &[StepRun], edges: Vec<EdgeRobustness>, demands: Demands) -> Self {
         let count = |o| runs.iter().filter(|r| r.outcome == o).count();
         let mut failures: Vec<Failure> = runs
             .iter()
@@ -71,6 +101,19 @@ impl VerifyDoc {
                 .map(|r| r.error_mm)
                 .fold(0.0, f64::max),
             failures,
+            demands,
+            survivors: edges.iter().filter(|e| e.survives(&demands)).count(),
+            friction_survivors: FRICTIONS
+                .iter()
+                .map(|&friction| FrictionSurvivors {
+                    friction,
+                    edges: edges
+                        .iter()
+                        .filter(|e| e.tolerates_friction(friction))
+                        .count(),
+                })
+                .collect(),
+            edges,
         }
     }
 }
@@ -100,7 +143,36 @@ mod tests {
             run(3, Outcome::OtherPose, 2.0),
             run(4, Outcome::Reached, 0.02),
         ];
-        let d = VerifyDoc::new(&runs);
+        let demands = Demands {
+            friction: 0.1,
+            jaw_error_mm: 0.0,
+            pin_error_mm: 0.0,
+            tolerance_mm: 0.1,
+        };
+        let tolerating = |from, mu: Option<f64>| EdgeRobustness {
+            from,
+            to: from + 1,
+            outcome: Outcome::Reached,
+            error_mm: 0.0,
+            friction_tolerance: mu,
+            friction_fails_above: mu,
+            jaw_misplacement_mm: 0.0,
+            pin_misplacement_mm: 0.0,
+            pin_misplacements_mm: Vec::new(),
+            sensitivity: 0.0,
+        };
+        let edges = vec![
+            tolerating(0, Some(0.07)),
+            tolerating(4, None),
+            EdgeRobustness {
+                outcome: Outcome::OtherPose,
+                ..tolerating(1, Some(0.0))
+            },
+        ];
+        let d = VerifyDoc::new(&runs, edges, demands);
+        assert_eq!(d.survivors, 1);
+        let counts: Vec<usize> = d.friction_survivors.iter().map(|f| f.edges).collect();
+        assert_eq!(counts, [2, 1, 1]);
         assert_eq!((d.sampled, d.reached, d.other_pose, d.jammed), (5, 2, 2, 1));
         assert_eq!(d.max_error_mm, 2.0);
         let order: Vec<(u32, &str)> = d.failures.iter().map(|f| (f.from, f.outcome)).collect();
@@ -108,5 +180,10 @@ mod tests {
         let json = serde_json::to_value(&d).unwrap();
         assert_eq!(json["schema"], "pingrip/verify@1");
         assert_eq!(json["failures"][0]["to"], 3);
+        assert_eq!(
+            json["edges"][1]["friction_tolerance"],
+            serde_json::Value::Null
+        );
+        assert_eq!(json["friction_survivors"][2]["friction"], 0.2);
     }
 }

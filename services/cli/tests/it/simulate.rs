@@ -152,13 +152,17 @@ fn verify_graph_reports_in_the_verify_schema() {
     assert_eq!(
         keys,
         [
+            "demands",
+            "edges",
             "failures",
+            "friction_survivors",
             "jammed",
             "max_error_mm",
             "other_pose",
             "reached",
             "sampled",
-            "schema"
+            "schema",
+            "survivors"
         ]
     );
     assert_eq!(doc["schema"], "pingrip/verify@1");
@@ -175,6 +179,146 @@ fn verify_graph_reports_in_the_verify_schema() {
     // The paper's argument holds on the tetrahedron: most edges reach their pose.
     assert!(n("reached") >= 27, "{doc}");
     assert!(doc["max_error_mm"].as_f64().unwrap() >= 0.0);
+    // One analysis per edge; with the cell's exact, frictionless default every edge
+    // that reaches survives, and fewer work as the friction grows.
+    let edges = doc["edges"].as_array().unwrap();
+    assert_eq!(edges.len(), 30);
+    for e in edges {
+        let mut k: Vec<&str> = e.as_object().unwrap().keys().map(String::as_str).collect();
+        k.sort_unstable();
+        assert_eq!(
+            k,
+            [
+                "error_mm",
+                "friction_fails_above",
+                "friction_tolerance",
+                "from",
+                "jaw_misplacement_mm",
+                "outcome",
+                "pin_misplacement_mm",
+                "pin_misplacements_mm",
+                "sensitivity",
+                "to"
+            ]
+        );
+    }
+    assert_eq!(n("survivors"), n("reached"));
+    assert_eq!(doc["demands"]["friction"], 0.0);
+    let at: Vec<u64> = doc["friction_survivors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["edges"].as_u64().unwrap())
+        .collect();
+    assert_eq!(at.len(), 3);
+    assert!(
+        at.windows(2).all(|w| w[0] >= w[1]) && at[0] <= n("reached"),
+        "{at:?}"
+    );
+}
+
+/// A cell file of the default cell with `[actuation]` values of the test's own.
+fn cell_with(name: &str, actuation: &str) -> String {
+    let file = temp_dir(name).join("cell.toml");
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../deploy/cell.toml"
+    ))
+    .unwrap();
+    let cut = base.find("[actuation]").unwrap();
+    std::fs::write(&file, format!("{}[actuation]\n{actuation}\n", &base[..cut])).unwrap();
+    file.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn a_robust_plan_keeps_to_edges_that_survive_and_runs_under_that_friction() {
+    let p = plan();
+    let (from, to) = (p["from"].to_string(), p["to"].to_string());
+    let base = small();
+    let robust = |extra: &[&str]| {
+        let mut args = vec![
+            "--artifact",
+            artifact(),
+            "--from",
+            &from,
+            "--to",
+            &to,
+            "--robust",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--json", "-"]);
+        pingrip(&small_args("plan", &base, &args))
+    };
+    // Exact and frictionless: the nominal plan, every step checked once.
+    let out = robust(&["--friction", "0"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["nodes"], p["nodes"]);
+    let r = &doc["robust"];
+    let steps = p["steps"].as_array().unwrap().len() as u64;
+    assert_eq!(r["steps"].as_array().unwrap().len() as u64, steps);
+    assert_eq!(
+        (r["checked"].as_u64(), r["rejected"].as_u64()),
+        (Some(steps), Some(0))
+    );
+
+    // Friction no edge tolerates: an error that says so, and what the search did.
+    let out = robust(&["--friction", "5"]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(err.contains("no robust plan from node"), "{err}");
+    assert!(err.contains("plate friction 5"), "{err}");
+    assert!(err.contains("edges simulated"), "{err}");
+
+    // Some friction and a jaw error: a plan whose every step tolerates them.
+    let (mu, jaw, tol) = (0.02, 0.005, 0.5);
+    let demands = [
+        "--friction",
+        "0.02",
+        "--jaw-error",
+        "0.005",
+        "--tolerance-mm",
+        "0.5",
+    ];
+    let out = robust(&demands);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for e in doc["robust"]["steps"].as_array().unwrap() {
+        assert_eq!(e["outcome"], "reached", "{e}");
+        assert!(
+            e["friction_tolerance"].as_f64().is_none_or(|m| m > mu),
+            "{e}"
+        );
+        let worst = e["jaw_misplacement_mm"].as_f64().unwrap();
+        assert!(worst <= tol, "{e}");
+    }
+    // The simulator, with that friction and window in the cell, agrees.
+    let cell = cell_with(
+        "robust-cell",
+        &format!("plate-friction = {mu}\njaw-error-mm = {jaw}"),
+    );
+    let file = temp_dir("robust-plan").join("plan.json");
+    std::fs::write(&file, doc.to_string()).unwrap();
+    let out = pingrip(&small_args(
+        "simulate",
+        &base,
+        &[
+            "--artifact",
+            artifact(),
+            "--cell",
+            &cell,
+            "--plan",
+            file.to_str().unwrap(),
+            "--tolerance-mm",
+            "0.5",
+        ],
+    ));
+    assert!(out.status.success(), "{}\n{}", stdout(&out), stderr(&out));
+    assert!(
+        stdout(&out).contains("plate friction 0.02"),
+        "{}",
+        stdout(&out)
+    );
 }
 
 #[test]
