@@ -419,17 +419,22 @@ fn the_actuator_killed_in_the_middle_of_a_step_resumes_on_the_controller() {
     };
 
     // Watch the controller over a connection of its own: its registers show the pins
-    // of a motion once it ended, and `moving` while the next one runs. Step 1's pins
-    // standing and the jaw moving: its close is under way.
+    // of a motion once it ended, and `moving` while the next one runs. A state is two
+    // reads, the status first: a read that shows step 1's pins after one that already
+    // did, and moving, sees a motion that started after step 1's pins were set, its
+    // close.
     let mut dev = device_at(port);
     let start = std::time::Instant::now();
+    let mut set_seen = false;
     loop {
         assert!(start.elapsed() < DEADLINE, "step 1's close never seen");
         assert!(!runner.is_finished(), "the plan ended before the kill");
         let s = dev.state().expect("the device's state");
-        if s.moving && !seen.lock().unwrap().is_empty() && standing(&s, height_step) == grasps[1] {
+        let pins_of_1 = !seen.lock().unwrap().is_empty() && standing(&s, height_step) == grasps[1];
+        if set_seen && pins_of_1 && s.moving {
             break;
         }
+        set_seen = pins_of_1;
         std::thread::sleep(std::time::Duration::from_millis(1));
     }
     sigkill(actuator.pid);
