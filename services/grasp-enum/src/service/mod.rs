@@ -97,6 +97,13 @@ impl Handler for GraspEnum {
             .create()
             .map_err(iox_err("create grasps publisher"))?;
         let batches_wake = setup.notifier(pingrip_wire::pipeline::GRASPS)?;
+        // A subscriber counts as connected to a new publisher only once it calls
+        // `receive()`; until then the publisher skips it. Wake the grasps' subscribers
+        // now, so that after a restart they connect before this process's first batch
+        // (else a restarted shard's batches are lost to every consumer).
+        if let Err(e) = batches_wake.notify() {
+            warn!(error = ?e, "waking the grasps subscribers failed");
+        }
         let events = JobEventSender::create(node)?;
         setup.wake_on(names::JOBS)?;
         // A built graph makes its shards' files due soon (see `persist_imminent`).
