@@ -156,23 +156,27 @@ pub fn run_motion(
     };
     let mut jam = None;
     let mut trace = Vec::new();
-    let mut record = |before: &Config, after: &Config, from: [f64; 3], to: [f64; 3]| {
-        if settings.trace {
-            trace.push(TracePoint {
-                jaw_before: before.jaw,
-                jaw: after.jaw,
-                pose_before: from,
-                pose: to,
-                drive: drive_ratio(scene, before, after, from, to),
-            });
-        }
-    };
+    let mut record =
+        |before: &Config, after: &Config, from: [f64; 3], to: [f64; 3], drive: Option<f64>| {
+            if settings.trace {
+                trace.push(TracePoint {
+                    jaw_before: before.jaw,
+                    jaw: after.jaw,
+                    pose_before: from,
+                    pose: to,
+                    drive,
+                });
+            }
+        };
+    // The drive ratio is needed only to trace or to apply friction.
+    let wants_drive = settings.trace || settings.friction > 0.0;
     // Settle the start itself (it may already penetrate).
     let start = from.lerp(to, 0.0);
     let mut trial = pose;
     match settle(scene, pins, &start, &mut trial, settings) {
         Ok(()) => {
-            record(&start, &start, pose, trial);
+            // No actuator moved: nothing drove the part.
+            record(&start, &start, pose, trial, None);
             pose = trial;
         }
         Err(why) => jam = Some(why),
@@ -190,13 +194,16 @@ pub fn run_motion(
             Err(JamReason::TopPlate)
         } else {
             let before = from.lerp(to, s);
-            settle(scene, pins, &config, &mut trial, settings)
-                .and_then(|()| sticks(scene, (&before, &config), (pose, trial), settings))
-                .map(|()| before)
+            settle(scene, pins, &config, &mut trial, settings).and_then(|()| {
+                let drive = wants_drive
+                    .then(|| drive_ratio(scene, &before, &config, pose, trial))
+                    .flatten();
+                sticks(drive, settings).map(|()| (before, drive))
+            })
         };
         match result {
-            Ok(before) => {
-                record(&before, &config, pose, trial);
+            Ok((before, drive)) => {
+                record(&before, &config, pose, trial, drive);
                 s = next;
                 pose = trial;
                 ds = (ds * 2.0).min(settings.step / length.max(1e-300));
@@ -217,19 +224,11 @@ pub fn run_motion(
     }
 }
 
-/// [`JamReason::Wedged`] when the plate's friction holds the part against the
-/// increment from `configs.0` to `configs.1` that moves it between `poses`.
-fn sticks(
-    scene: &Scene,
-    configs: (&Config, &Config),
-    poses: ([f64; 3], [f64; 3]),
-    settings: &MotionSettings,
-) -> Result<(), JamReason> {
-    if settings.friction <= 0.0 {
-        return Ok(());
-    }
-    match drive_ratio(scene, configs.0, configs.1, poses.0, poses.1) {
-        Some(r) if r <= settings.friction => Err(JamReason::Wedged),
+/// [`JamReason::Wedged`] when the plate's friction holds the part against an increment
+/// of drive ratio `drive`.
+fn sticks(drive: Option<f64>, settings: &MotionSettings) -> Result<(), JamReason> {
+    match drive {
+        Some(r) if settings.friction > 0.0 && r <= settings.friction => Err(JamReason::Wedged),
         _ => Ok(()),
     }
 }
