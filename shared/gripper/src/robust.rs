@@ -140,10 +140,7 @@ pub fn edge_analysis(
     timing: Timing,
     demands: &Demands,
 ) -> Result<(StepRun, EdgeRobustness), VerifyError> {
-    let errors = ActuatorError {
-        in_position_mm: demands.window_mm(),
-        ..ActuatorError::default()
-    };
+    let errors = ActuatorError::in_position(demands.jaw_error_mm);
     let mut dev = device_at_node_with(part, graph, gripper, s, timing, traced(), errors)?;
     dev.take_trace();
     let plan = plan_from_path(graph, gripper, vec![s, t]);

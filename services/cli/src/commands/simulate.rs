@@ -4,7 +4,6 @@
 use std::io::Write;
 
 use anyhow::{Context, anyhow, bail};
-use pingrip_gripper::sim::device::JAW_TOLERANCE_MM;
 use pingrip_gripper::sim::{ActuatorError, MotionSettings, Timing};
 use pingrip_gripper::verify::{Outcome, device_at_node_with, run_step};
 use pingrip_planner::PlanStep;
@@ -56,10 +55,7 @@ pub fn run(args: &SimulateArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         friction: a.plate_friction,
         ..MotionSettings::default()
     };
-    let errors = ActuatorError {
-        in_position_mm: a.jaw_error_mm.max(JAW_TOLERANCE_MM),
-        ..ActuatorError::default()
-    };
+    let errors = ActuatorError::in_position(a.jaw_error_mm);
     let mut dev = device_at_node_with(
         &run.part, &run.graph, gripper, first.from, timing, settings, errors,
     )

@@ -49,6 +49,15 @@ impl Default for ActuatorError {
 }
 
 impl ActuatorError {
+    /// Exact actuators and a jaw in-position window of `window_mm`, never tighter than
+    /// the device's own tolerance.
+    pub fn in_position(window_mm: f64) -> Self {
+        ActuatorError {
+            in_position_mm: window_mm.max(JAW_TOLERANCE_MM),
+            ..ActuatorError::default()
+        }
+    }
+
     fn pin(&self, i: usize, h: i32) -> f64 {
         if h > 0 {
             self.pin_mm.get(i).copied().unwrap_or(0.0)
@@ -124,11 +133,6 @@ impl SimulatedGripper {
     pub fn with_errors(mut self, errors: ActuatorError) -> Self {
         self.errors = errors;
         self
-    }
-
-    /// The motion's parameters.
-    pub fn settings(&self) -> &MotionSettings {
-        &self.settings
     }
 
     /// Every increment of every motion since the last [`Self::take_trace`], with the
