@@ -103,25 +103,28 @@ impl Default for ActuationSection {
 /// A duration in seconds that is finite and not negative; refused at parse time, so
 /// the message names the line and the key.
 fn non_negative_seconds<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    let s = f64::deserialize(d)?;
-    if s.is_finite() && s >= 0.0 {
-        Ok(s)
-    } else {
-        Err(serde::de::Error::custom(format!(
-            "{s} s: must be a finite number of seconds, 0 or more"
-        )))
-    }
+    finite_non_negative(d, " s", "a finite number of seconds")
 }
 
 /// A quantity that is finite and not negative, refused at parse time like
 /// [`non_negative_seconds`].
 fn non_negative<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    finite_non_negative(d, "", "a finite number")
+}
+
+/// The number, or an error that shows it with `unit` and says it must be `what`, 0 or
+/// more.
+fn finite_non_negative<'de, D: Deserializer<'de>>(
+    d: D,
+    unit: &str,
+    what: &str,
+) -> Result<f64, D::Error> {
     let s = f64::deserialize(d)?;
     if s.is_finite() && s >= 0.0 {
         Ok(s)
     } else {
         Err(serde::de::Error::custom(format!(
-            "{s}: must be a finite number, 0 or more"
+            "{s}{unit}: must be {what}, 0 or more"
         )))
     }
 }
