@@ -32,6 +32,19 @@ pub struct RobustPlan {
     pub rounds: usize,
 }
 
+/// An edge's margins as the text reports show them: friction tolerance, misplacement,
+/// sensitivity.
+pub fn margins(e: &EdgeRobustness) -> String {
+    let tolerance = e
+        .friction_tolerance
+        .map_or_else(|| "any".to_owned(), |m| format!("{m:.3}"));
+    format!(
+        "friction tolerance {tolerance}, misplacement {:.4} mm, sensitivity {:.3} mm/mm",
+        e.misplacement_mm(),
+        e.sensitivity
+    )
+}
+
 /// The shortest plan from `from` to `to` (fewest regrasps, or least actuation time
 /// with `fastest`) through edges that survive `demands`. `progress` hears after each
 /// round how many edges were simulated and rejected so far.

@@ -19,7 +19,7 @@ use crate::report::graph_summary::write_graph_lines;
 use crate::report::plan_json::PlanDoc;
 use crate::report::plan_text::{PlanText, write_plan};
 use crate::report::reach_text::write_reach;
-use crate::robust_search::{RobustPlan, robust_plan};
+use crate::robust_search::{RobustPlan, margins, robust_plan};
 
 /// Plans, or reports reachability.
 pub fn run(args: &PlanArgs, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<()> {
@@ -149,15 +149,7 @@ fn write_robust(w: &mut dyn Write, r: &RobustPlan, nominal_steps: usize) -> std:
         r.checked, r.rejected, r.rounds, nominal_steps
     )?;
     for (i, e) in r.steps.iter().enumerate() {
-        writeln!(
-            w,
-            "  step {}: friction tolerance {}, misplacement {:.4} mm, sensitivity {:.3} mm/mm",
-            i + 1,
-            e.friction_tolerance
-                .map_or_else(|| "any".to_owned(), |m| format!("{m:.3}")),
-            e.misplacement_mm(),
-            e.sensitivity
-        )?;
+        writeln!(w, "  step {}: {}", i + 1, margins(e))?;
     }
     Ok(())
 }

@@ -15,6 +15,7 @@ use crate::graph_source;
 use crate::json_out::{JsonOut, emit, write_doc};
 use crate::progress::with_progress;
 use crate::report::verify_json::VerifyDoc;
+use crate::robust_search::margins;
 use crate::sim_args::VerifyGraphArgs;
 
 /// Failures listed in the text output.
@@ -111,16 +112,7 @@ fn write_robustness(w: &mut dyn Write, doc: &VerifyDoc) -> std::io::Result<()> {
         .collect();
     weakest.sort_by(|a, b| tolerance(a).total_cmp(&tolerance(b)));
     for e in weakest.iter().take(SHOWN) {
-        writeln!(
-            w,
-            "  {:>6} → {:<6} friction tolerance {:<8} misplacement {:.4} mm, sensitivity {:.3} mm/mm",
-            e.from,
-            e.to,
-            e.friction_tolerance
-                .map_or_else(|| "any".to_owned(), |m| format!("{m:.3}")),
-            e.misplacement_mm(),
-            e.sensitivity
-        )?;
+        writeln!(w, "  {:>6} → {:<6} {}", e.from, e.to, margins(e))?;
     }
     Ok(())
 }
