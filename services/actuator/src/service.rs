@@ -1,7 +1,11 @@
 //! The actuator handler: one plan at a time, one step at a time. Each step runs on a
 //! thread of its own (the simulated gripper in its scaled time, a controller in real
 //! time) and the loop polls for its end, so it keeps heartbeating and answering (an
-//! emergency stop, a second client) while the gripper moves.
+//! emergency stop, a second client) while the gripper moves. The graphs plans are
+//! checked against arrive as graph-build publishes them ([`GraphFeed`]); the newest
+//! [`HELD_GRAPHS`] are kept.
+use std::collections::VecDeque;
+use std::rc::Rc;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::thread::JoinHandle;
@@ -9,6 +13,7 @@ use std::thread::JoinHandle;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
+use pingrip_graph_feed::GraphFeed;
 use pingrip_gripper::execute_step;
 use pingrip_gripper::sim::SimulatedGripper;
 use pingrip_gripper::verify::on_branch;
@@ -26,9 +31,12 @@ use tracing::{debug, error, info, warn};
 
 use crate::ActuatorConfig;
 use crate::backend::{Controller, DeviceSpec, StepDone, StepFailure, StepJob};
-use crate::device::{self, JobGraph};
+use crate::device::{self, HeldGraph, JobGraph};
 use crate::journal::{Journal, Progress, plan_hash};
 use crate::sim::SimGripper;
+
+/// Published graphs kept for the plans that may come for them (the oldest is dropped).
+pub const HELD_GRAPHS: usize = 4;
 
 type Active =
     iceoryx2::active_request::ActiveRequest<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>;
@@ -84,6 +92,10 @@ pub struct Actuator {
     state_wake: Notifier<Ipc>,
     journal: Journal,
     store: JobStore,
+    /// The graphs' samples as they arrive.
+    feed: GraphFeed,
+    /// The newest published graphs, oldest first, by job.
+    graphs: VecDeque<(u64, Rc<HeldGraph>, Gripper)>,
     gripper: SimGripper,
     running: Option<Execution>,
     /// An emergency stop is in force: no plan runs until a resume.
@@ -112,6 +124,7 @@ impl Handler for Actuator {
             .create()
             .map_err(iox_err("create gripper-state publisher"))?;
         setup.wake_on(names::EXECUTE)?;
+        let feed = GraphFeed::new(setup)?;
         let config = setup.config();
         let journal = Journal::open(&cfg.common.data_dir, config.instance)?;
         let gripper = journal.read().map(|p| p.gripper).unwrap_or_default();
@@ -126,6 +139,8 @@ impl Handler for Actuator {
             state_wake: setup.notifier(names::GRIPPER_STATE)?,
             journal,
             store: JobStore::open(&cfg.common.data_dir)?,
+            feed,
+            graphs: VecDeque::new(),
             gripper,
             running: None,
             stopped: false,
@@ -141,6 +156,9 @@ impl Handler for Actuator {
 
     fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
         let mut work = Work::Idle;
+        if self.receive_graphs() {
+            work = Work::Busy;
+        }
         loop {
             let active = match self.server.receive() {
                 Ok(Some(a)) => a,
@@ -196,6 +214,34 @@ impl Handler for Actuator {
 }
 
 impl Actuator {
+    /// Takes in the graph samples waiting, and holds each graph that is complete;
+    /// whether there was one.
+    fn receive_graphs(&mut self) -> bool {
+        let any = self.feed.receive();
+        while let Some((job, p)) = self.feed.take_complete() {
+            match HeldGraph::published(job, p) {
+                Ok((graph, gripper)) => {
+                    debug!(job, nodes = graph.edges.num_nodes(), "graph received");
+                    self.graphs.retain(|(j, ..)| *j != job);
+                    if self.graphs.len() >= HELD_GRAPHS {
+                        self.graphs.pop_front();
+                    }
+                    self.graphs.push_back((job, Rc::new(graph), gripper));
+                }
+                Err(e) => warn!(job, error = %e, "published graph dropped"),
+            }
+        }
+        any
+    }
+
+    /// The published graph of job `job`, when held.
+    fn held(&self, job: u64) -> Option<(Rc<HeldGraph>, Gripper)> {
+        self.graphs
+            .iter()
+            .find(|(j, ..)| *j == job)
+            .map(|(_, g, gr)| (Rc::clone(g), gr.clone()))
+    }
+
     /// The emergency stop: the controller's stop line is written, or the simulated
     /// gripper's stop set, at once; the motion under way halts within a control period
     /// and the step's thread ends with the device's emergency-stop error, which ends the
@@ -303,7 +349,7 @@ impl Actuator {
             return Err((active, ErrorCode::BadRequest, msg));
         }
         // The plan must come from the job's graph: every step one of its edges.
-        let job = match device::load(&self.store, h.job_id) {
+        let job = match device::load(&self.store, h.job_id, self.held(h.job_id)) {
             Ok(j) => j,
             Err(e) => return Err((active, e.code(), e.to_string())),
         };
@@ -376,7 +422,12 @@ impl Actuator {
                 Err(e) => return Err((active, e.code(), e.to_string())),
             }
         };
-        info!(job = h.job_id, steps = n, "executing a plan");
+        info!(
+            job = h.job_id,
+            steps = n,
+            graph = job.graph.table.source(),
+            "executing a plan"
+        );
         Ok(Some(Execution {
             active,
             steps: plan.steps,
@@ -440,7 +491,7 @@ impl Actuator {
                     let node = device::start_node(&exec.steps, i);
                     let first = acquire.then(|| {
                         let (pins, close, _) =
-                            node_placement(&exec.job.graph, &exec.job.gripper, node);
+                            node_placement(&exec.job.graph.table, &exec.job.gripper, node);
                         (pins.to_vec(), close)
                     });
                     *started = ctl.start(StepJob {

@@ -3,59 +3,18 @@
 //! restart of this replica, the graph read back from its artifact.
 use std::collections::HashMap;
 
+pub use pingrip_graph_feed::Table;
+use pingrip_graph_feed::split_edges;
 use pingrip_planner::search::{TreeCache, dijkstra_path};
-use pingrip_planner::{Csr, Gripper, ManipulationGraph, NodeGrasp, NodeTable, Plan};
-use pingrip_runtime::Received;
+use pingrip_planner::{Csr, Gripper, ManipulationGraph, NodeTable, Plan};
 use pingrip_store::{JobStore, StoreError};
-use pingrip_wire::{ErrorCode, GraphGrasp, GraphGraspsHeader, GraphNode};
-use pingrip_wire_convert::PublishedTable;
+use pingrip_wire::ErrorCode;
 
 /// A query that has no plan: the wire code and a message.
 pub type QueryError = (ErrorCode, String);
 
 /// Goal trees kept per graph.
 const GOAL_TREES: usize = 16;
-
-/// Where a held graph's nodes come from.
-#[derive(Debug)]
-pub enum Table {
-    /// The records as published on `pingrip/graph-nodes` and `pingrip/graph-grasps`.
-    Published {
-        /// The nodes.
-        nodes: Received<GraphNode>,
-        /// The grasps the nodes name.
-        grasps: Received<GraphGrasp, GraphGraspsHeader>,
-    },
-    /// The graph of the job's artifact.
-    Artifact(Box<ManipulationGraph>),
-}
-
-impl Table {
-    /// Where the table came from, for the log.
-    pub fn source(&self) -> &'static str {
-        match self {
-            Table::Published { .. } => "published samples",
-            Table::Artifact(_) => "artifact",
-        }
-    }
-}
-
-impl NodeTable for Table {
-    fn num_nodes(&self) -> u32 {
-        match self {
-            Table::Published { nodes, .. } => nodes.len() as u32,
-            Table::Artifact(g) => g.num_nodes(),
-        }
-    }
-
-    fn node_grasp(&self, n: u32) -> NodeGrasp {
-        match self {
-            // Checked consistent when it was received (`PublishedTable::new`).
-            Table::Published { nodes, grasps } => PublishedTable { nodes, grasps }.node_grasp(n),
-            Table::Artifact(g) => g.node_grasp(n),
-        }
-    }
-}
 
 /// The search index of a graph: its edges (Dijkstra) and the goal-tree cache over their
 /// reverse. Built off the loop ([`Index::new`]).
@@ -88,7 +47,7 @@ pub struct Loaded {
 /// A graph read back from its artifact, with its index (made on the worker).
 #[derive(Debug)]
 pub struct FromArtifact {
-    /// The graph.
+    /// The graph, its edges moved to the index.
     pub graph: ManipulationGraph,
     /// Its gripper.
     pub gripper: Gripper,
@@ -200,14 +159,12 @@ pub fn load(store: &JobStore, id: u64) -> Result<FromArtifact, QueryError> {
     }
     let internal = |e: StoreError| (ErrorCode::Internal, e.to_string());
     let job = store.read_job(id).map_err(internal)?;
-    let (_, mut graph) = store.load_graph(&job).map_err(internal)?;
+    let (_, graph) = store.load_graph(&job).map_err(internal)?;
     // The table reads the graph's nodes and grasps; its edges move to the index.
-    let no_edges = Csr::from_parts(vec![0; graph.nodes.nodes.len() + 1], Vec::new())
-        .map_err(|e| (ErrorCode::Internal, e.to_string()))?;
-    let index = Index::new(std::mem::replace(&mut graph.edges, no_edges));
+    let (graph, edges) = split_edges(graph);
     Ok(FromArtifact {
         graph,
         gripper: job.meta.gripper,
-        index,
+        index: Index::new(edges),
     })
 }

@@ -2,7 +2,7 @@
 //! the graphs graph-build publishes. One or more replicas; each subscribes to
 //! `pingrip/graph` (the CSR), `pingrip/graph-nodes` and `pingrip/graph-grasps` (what a
 //! plan needs of each node, and the gripper), keeps the node and grasp samples and
-//! plans on them in place ([`graphs::Table`]), and builds a search index of the edges
+//! plans on them in place ([`pingrip_graph_feed::Table`]), and builds a search index of the edges
 //! with a goal-tree cache, so a repeated goal is a walk down a cached tree. A replica
 //! that missed a graph's samples (it restarted since) reads the graph back from its
 //! artifact in the job store, the crash cache. `fastest = 1` runs Dijkstra on the
@@ -15,7 +15,6 @@
 //! blocks (low latency while busy, no CPU while idle).
 #![warn(missing_docs)]
 
-pub mod arrivals;
 pub mod graphs;
 mod service;
 

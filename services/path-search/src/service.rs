@@ -1,5 +1,5 @@
 //! The path-search handler. Graphs arrive as graph-build publishes them (offsets,
-//! targets, nodes and grasps: [`crate::arrivals`]); their search index is built on a
+//! targets, nodes and grasps: [`pingrip_graph_feed::GraphFeed`]); their search index is built on a
 //! worker thread, as is a graph read back from its artifact when this replica missed its
 //! samples (it restarted since). Requests for a graph that is not in yet wait (parked)
 //! and are answered when it is.
@@ -9,9 +9,7 @@ use std::time::Instant;
 use iceoryx2::port::ReceiveError;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::server::Server;
-use iceoryx2::port::subscriber::Subscriber;
-use iceoryx2::prelude::{AllocationStrategy, ZeroCopySend};
-use iceoryx2::sample::Sample;
+use iceoryx2::prelude::AllocationStrategy;
 use pingrip_planner::{Csr, CsrError, Gripper, Plan};
 use pingrip_runtime::{
     Context, Handler, HandlerResult, Hook, Ipc, Received, Setup, Work, Worker, catalog, iox_err,
@@ -21,14 +19,14 @@ use pingrip_store::JobStore;
 use pingrip_wire::services as names;
 use pingrip_wire::{
     ErrorCode, ErrorResponse, GraphGrasp, GraphGraspsHeader, GraphNode, MessageKind, PlanRequest,
-    PlanStep, ReplyHeader, WireError, WireHeader,
+    PlanStep, ReplyHeader, WireHeader,
 };
-use pingrip_wire_convert::{PublishedTable, steps};
+use pingrip_wire_convert::steps;
 use tracing::{debug, error, info, warn};
 
 use crate::PathSearchConfig;
-use crate::arrivals::Arrivals;
-use crate::graphs::{self, FromArtifact, Graphs, Index, Loaded, QueryError, Table};
+use crate::graphs::{self, FromArtifact, Graphs, Index, Loaded, QueryError};
+use pingrip_graph_feed::{GraphFeed, Table};
 
 type Active =
     iceoryx2::active_request::ActiveRequest<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>;
@@ -66,10 +64,7 @@ struct Records {
 pub struct PathSearch {
     server: Server<Ipc, PlanRequest, WireHeader, [PlanStep], ReplyHeader>,
     wake: Notifier<Ipc>,
-    graph_sub: Subscriber<Ipc, [u32], WireHeader>,
-    nodes_sub: Subscriber<Ipc, [GraphNode], WireHeader>,
-    grasps_sub: Subscriber<Ipc, [GraphGrasp], GraphGraspsHeader>,
-    arrivals: Arrivals,
+    feed: GraphFeed,
     /// Published graphs whose index the worker is building (or will).
     indexing: HashMap<u64, Records>,
     graphs: Graphs,
@@ -104,34 +99,13 @@ impl Handler for PathSearch {
             .allocation_strategy(AllocationStrategy::Static)
             .create()
             .map_err(iox_err("create plan server"))?;
-        let graph_sub = catalog::graph(node)?
-            .subscriber_builder()
-            .create()
-            .map_err(iox_err("create graph subscriber"))?;
-        let nodes_sub = catalog::graph_nodes(node)?
-            .subscriber_builder()
-            .create()
-            .map_err(iox_err("create graph-nodes subscriber"))?;
-        let grasps_sub = catalog::graph_grasps(node)?
-            .subscriber_builder()
-            .create()
-            .map_err(iox_err("create graph-grasps subscriber"))?;
-        for name in [
-            names::PLAN,
-            names::GRAPH,
-            names::GRAPH_NODES,
-            names::GRAPH_GRASPS,
-        ] {
-            setup.wake_on(name)?;
-        }
+        let feed = GraphFeed::new(setup)?;
+        setup.wake_on(names::PLAN)?;
         let config = setup.config();
         Ok(Self {
             server,
             wake: setup.notifier(names::PLAN)?,
-            graph_sub,
-            nodes_sub,
-            grasps_sub,
-            arrivals: Arrivals::new(),
+            feed,
             indexing: HashMap::new(),
             graphs: Graphs::new(cfg.max_graphs),
             store: JobStore::open(&cfg.common.data_dir)?,
@@ -164,10 +138,10 @@ impl Handler for PathSearch {
         }
         // The graphs first: a client asks for a plan once it holds the graph, and by then
         // its samples are in this replica's queues too.
-        if self.receive_graphs() {
+        if self.feed.receive() {
             work = Work::Busy;
         }
-        while let Some((job, p)) = self.arrivals.take_complete() {
+        while let Some((job, p)) = self.feed.take_complete() {
             work = Work::Busy;
             debug!(
                 job,
@@ -228,15 +202,6 @@ impl Handler for PathSearch {
 }
 
 impl PathSearch {
-    /// Takes in every graph sample waiting; whether there was one.
-    fn receive_graphs(&mut self) -> bool {
-        let a = &mut self.arrivals;
-        let csr = drain(&self.graph_sub, "graph slice", |s| a.csr(&s));
-        let nodes = drain(&self.nodes_sub, "node slice", |s| a.nodes(s));
-        let grasps = drain(&self.grasps_sub, "grasp slice", |s| a.grasps(s));
-        csr || nodes || grasps
-    }
-
     /// Queues an artifact load for each parked request whose graph is neither held nor
     /// on its way (this replica missed its samples).
     fn load_missed(&mut self) {
@@ -244,7 +209,7 @@ impl PathSearch {
             let id = self.parked[i].0.payload().graph_id;
             let coming = self.graphs.contains(id)
                 || self.indexing.contains_key(&id)
-                || self.arrivals.is_arriving(id)
+                || self.feed.is_arriving(id)
                 || self.working == Some(id)
                 || self
                     .tasks
@@ -431,39 +396,9 @@ fn reply_error(active: &Active, job: u64, code: ErrorCode, msg: &str) {
     }
 }
 
-/// Receives every sample waiting on `sub` into `take`, logging the ones it refuses;
-/// whether there was one.
-fn drain<T, H>(
-    sub: &Subscriber<Ipc, [T], H>,
-    what: &str,
-    mut take: impl FnMut(Sample<Ipc, [T], H>) -> Result<(), WireError>,
-) -> bool
-where
-    T: ZeroCopySend + std::fmt::Debug + 'static,
-    H: ZeroCopySend + std::fmt::Debug + 'static,
-{
-    let mut any = false;
-    loop {
-        match sub.receive() {
-            Ok(Some(s)) => {
-                any = true;
-                if let Err(e) = take(s) {
-                    warn!(error = %e, "{what} dropped");
-                }
-            }
-            Ok(None) => return any,
-            Err(e) => {
-                error!(error = ?e, "receiving a {what} failed");
-                return any;
-            }
-        }
-    }
-}
-
 /// A published graph made ready: its records checked against each other and its index.
 fn published(job: u64, r: Records, index: Index) -> Result<Loaded, QueryError> {
     let bad = |m: String| (ErrorCode::Internal, format!("graph {job}: {m}"));
-    PublishedTable::new(&r.nodes, &r.grasps).map_err(|e| bad(e.to_string()))?;
     if index.edges.num_nodes() as usize != r.nodes.len() {
         return Err(bad(format!(
             "{} CSR rows for {} nodes",
@@ -472,10 +407,7 @@ fn published(job: u64, r: Records, index: Index) -> Result<Loaded, QueryError> {
         )));
     }
     Ok(Loaded {
-        table: Table::Published {
-            nodes: r.nodes,
-            grasps: r.grasps,
-        },
+        table: Table::published(r.nodes, r.grasps).map_err(|e| bad(e.to_string()))?,
         gripper: r.gripper,
         index,
     })

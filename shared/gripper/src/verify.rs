@@ -4,7 +4,7 @@
 use pingrip_geometry::Part;
 use pingrip_planner::Gripper;
 use pingrip_planner::ManipulationGraph;
-use pingrip_planner::node_pose;
+use pingrip_planner::NodeTable;
 use pingrip_planner::{PlanStep, node_placement, plan_from_path};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -80,9 +80,9 @@ pub enum VerifyError {
 
 /// The simulated gripper holding the part at node `node`: the part on the node's
 /// bottom at its pose, its pins set at their execution heights, the jaw at δ0.
-pub fn device_at_node(
+pub fn device_at_node<T: NodeTable + ?Sized>(
     part: &Part,
-    graph: &ManipulationGraph,
+    graph: &T,
     gripper: &Gripper,
     node: u32,
     timing: Timing,
@@ -100,22 +100,25 @@ pub fn device_at_node(
 
 /// [`device_at_node`] with the motion's settings (the plate's friction among them) and
 /// the actuators' errors; the node's pins are placed with those errors.
-pub fn device_at_node_with(
+pub fn device_at_node_with<T: NodeTable + ?Sized>(
     part: &Part,
-    graph: &ManipulationGraph,
+    graph: &T,
     gripper: &Gripper,
     node: u32,
     timing: Timing,
     settings: MotionSettings,
     errors: ActuatorError,
 ) -> Result<SimulatedGripper, VerifyError> {
-    let count = graph.nodes.nodes.len();
-    let Some(n) = graph.nodes.nodes.get(node as usize) else {
-        return Err(VerifyError::NoNode { node, count });
-    };
-    let bottom = graph.grasps[n.grasp as usize].bottom as usize;
-    let scene = Scene::on_bottom(part, bottom)?;
-    let [x, y, th] = node_pose(&graph.grasps, n);
+    let count = graph.num_nodes();
+    if node >= count {
+        return Err(VerifyError::NoNode {
+            node,
+            count: count as usize,
+        });
+    }
+    let n = graph.node_grasp(node);
+    let scene = Scene::on_bottom(part, n.bottom as usize)?;
+    let [x, y, th] = n.node_pose();
     let (pins, close, _) = node_placement(graph, gripper, node);
     let pose = [x * gripper.pitch, y * gripper.pitch, th];
     let mut dev = SimulatedGripper::new(scene, gripper, timing, close, pose)

@@ -90,11 +90,13 @@ pub enum LimitError {
     },
 }
 
-/// What a plan needs of one node: its grasp's pins at the prototype placement, the
-/// node's shift, the grasp's closed and open jaw, and the part's pose. Grid units, as in
-/// [`Grasp`](crate::Grasp).
+/// What a plan (and a simulated gripper placed at the node) needs of one node: its
+/// grasp's bottom, pins at the prototype placement, the node's shift, the grasp's closed
+/// and open jaw, and the part's pose. Grid units, as in [`Grasp`](crate::Grasp).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NodeGrasp {
+    /// The grasp's bottom support (the part's face on the plate).
+    pub bottom: u32,
     /// The three pins (column, row, extension), normalised.
     pub pins: [[i32; 3]; 3],
     /// The node's shift of the prototype (q, r).
@@ -105,6 +107,17 @@ pub struct NodeGrasp {
     pub delta_star: f64,
     /// The part's pose at the prototype placement (x, y, θ).
     pub pose: [f64; 3],
+}
+
+impl NodeGrasp {
+    /// The part's pose at the node: the prototype's pose moved by the node's shift.
+    pub fn node_pose(&self) -> [f64; 3] {
+        [
+            self.pose[0] + f64::from(self.shift[0]),
+            self.pose[1] + f64::from(self.shift[1]),
+            self.pose[2],
+        ]
+    }
 }
 
 /// A graph's nodes as plans read them: a [`ManipulationGraph`], or the node and grasp
@@ -125,6 +138,7 @@ impl NodeTable for ManipulationGraph {
         let node = self.nodes.nodes[n as usize];
         let g = &self.grasps[node.grasp as usize];
         NodeGrasp {
+            bottom: g.bottom,
             pins: g.pins.map(|p| [p.q, p.r, p.h]),
             shift: [i32::from(node.sq), i32::from(node.sr)],
             delta: g.delta,
@@ -191,11 +205,7 @@ pub fn plan_from_path<T: NodeTable + ?Sized>(graph: &T, gripper: &Gripper, path:
             break;
         };
         let (g, (pt, close, open)) = next;
-        let [x, y, th] = [
-            g.pose[0] + f64::from(g.shift[0]),
-            g.pose[1] + f64::from(g.shift[1]),
-            g.pose[2],
-        ];
+        let [x, y, th] = g.node_pose();
         steps.push(PlanStep {
             from: s,
             to: t,

@@ -56,9 +56,9 @@ const MAX_NODES: usize = 32;
 /// them; past that they copy.
 pub const GRAPH_BORROWED: usize = 8;
 
-/// Subscribers of each graph service: the clients that wait for graphs and every
-/// path-search replica.
-const GRAPH_SUBSCRIBERS: usize = 8;
+/// Subscribers of each graph service: the clients that wait for graphs, every
+/// path-search replica and the actuator.
+const GRAPH_SUBSCRIBERS: usize = 10;
 
 fn ctx(name: &str) -> String {
     format!("open or create service `{name}`")

@@ -19,7 +19,7 @@ pub fn graph_node(n: &Node) -> GraphNode {
 pub fn graph_grasp(g: &Grasp, region: &Ics) -> GraphGrasp {
     GraphGrasp {
         pins: g.pins.map(|p| [p.q, p.r, p.h]),
-        reserved: 0,
+        bottom: g.bottom,
         delta: g.delta,
         delta_star: region.delta_star,
         pose: [g.x, g.y, g.theta],
@@ -77,6 +77,7 @@ impl NodeTable for PublishedTable<'_> {
         let node = &self.nodes[n as usize];
         let g = &self.grasps[node.grasp_id as usize];
         NodeGrasp {
+            bottom: g.bottom,
             pins: g.pins,
             shift: [node.shift_q, node.shift_r],
             delta: g.delta,

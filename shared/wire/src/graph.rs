@@ -24,17 +24,18 @@ pub struct GraphNode {
     pub reserved: u32,
 }
 
-/// What a plan needs of one grasp of the graph: its pins at the prototype placement,
-/// its closed and open jaw, and the part's pose. Grid units as in the planner's
-/// `Grasp`; the steps of a plan are computed from these and the gripper.
+/// What a plan needs of one grasp of the graph: its bottom, its pins at the prototype
+/// placement, its closed and open jaw, and the part's pose. Grid units as in the
+/// planner's `Grasp`; the steps of a plan are computed from these and the gripper, and
+/// a simulated gripper is placed from these and the part.
 #[derive(Debug, Clone, Copy, PartialEq, Default, ZeroCopySend)]
 #[repr(C)]
 #[type_name("pingrip::GraphGrasp")]
 pub struct GraphGrasp {
     /// The three pins: grid column, row and extension (steps), normalised (min 0).
     pub pins: [[i32; 3]; 3],
-    /// Zero.
-    pub reserved: u32,
+    /// The grasp's bottom support (index of the part's hull facet on the plate).
+    pub bottom: u32,
     /// Jaw separation δ0 with the normalised heights (grid units).
     pub delta: f64,
     /// The maximal opening δ* of its inescapable region (grid units).

@@ -6,7 +6,7 @@ use crate::kind::MessageKind;
 
 /// Version of the wire format. Bump it on **any** layout or meaning change of a type in
 /// this crate; `tests::schema_is_pinned` fails until you do.
-pub const SCHEMA_VERSION: u32 = 7;
+pub const SCHEMA_VERSION: u32 = 8;
 
 /// Bit flags in [`WireHeader::flags`].
 pub mod flags {

@@ -8,7 +8,7 @@ use pingrip_wire::*;
 #[test]
 fn schema_is_pinned() {
     // If this fails you changed a wire type: bump SCHEMA_VERSION and update the table.
-    assert_eq!(SCHEMA_VERSION, 7);
+    assert_eq!(SCHEMA_VERSION, 8);
     let layout: &[(&str, usize, usize)] = &[
         (
             "WireHeader",

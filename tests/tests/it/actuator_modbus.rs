@@ -17,13 +17,13 @@ use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::sync::{Arc, Mutex};
 
-use pingrip_actuator::device::{JobGraph, resolve_nodes};
+use pingrip_actuator::device::{HeldGraph, JobGraph, resolve_nodes};
 use pingrip_client::Client;
 use pingrip_gripper::sim::Scene;
 use pingrip_gripper::verify::{DEFAULT_TOLERANCE_MM, on_branch};
 use pingrip_gripper::{DeviceState, GripperDevice};
 use pingrip_gripper_modbus::{LinkSettings, ModbusGripper};
-use pingrip_planner::{PlanStep as Step, node_pose};
+use pingrip_planner::{NodeTable, PlanStep as Step};
 use pingrip_test_fixtures::{bundled, gripper, part_bytes, part_path};
 use pingrip_tests::harness::{DEADLINE, poll_until};
 use pingrip_tests::pipeline::{
@@ -154,10 +154,10 @@ fn set_by(step: &Step) -> Vec<(i32, i32, i32)> {
 /// starts the plan at (it resolves the wire steps' nodes itself).
 fn start_of(job: &JobGraph, steps: &[PlanStep]) -> (usize, [f64; 3]) {
     let planned = planned(job, steps);
-    let node = &job.graph.nodes.nodes[planned[0].from as usize];
-    let bottom = job.graph.grasps[node.grasp as usize].bottom as usize;
-    let [x, y, th] = node_pose(&job.graph.grasps, node);
-    (bottom, [x * job.gripper.pitch, y * job.gripper.pitch, th])
+    let node = job.graph.table.node_grasp(planned[0].from);
+    let [x, y, th] = node.node_pose();
+    let pitch = job.gripper.pitch;
+    (node.bottom as usize, [x * pitch, y * pitch, th])
 }
 
 /// A cell whose actuator drives the controller at `127.0.0.1:port`, with a job of the
@@ -194,7 +194,7 @@ impl ModbusCell {
         let graph = JobGraph {
             part: bundled(name),
             gripper: g,
-            graph: want.graph,
+            graph: std::rc::Rc::new(HeldGraph::of(want.graph)),
         };
         ModbusCell {
             port,

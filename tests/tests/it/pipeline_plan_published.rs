@@ -1,7 +1,9 @@
-//! path-search plans on the graph as graph-build published it, not on the artifact: with
-//! graph-build's save thread stalled before the artifact is written, plan queries right
-//! after the graph is published are answered, and they are the in-process planner's
-//! plans (fewest regrasps and fastest). No child restarts.
+//! path-search plans, and the actuator checks and executes plans, on the graph as
+//! graph-build published it, not on the artifact: with graph-build's save thread stalled
+//! before the artifact is written, plan queries right after the graph is published are
+//! answered, they are the in-process planner's plans (fewest regrasps and fastest), and
+//! the actuator runs one to its end (it used to need the artifact). No child
+//! restarts.
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job};
 
@@ -30,6 +32,16 @@ fn plans_come_from_the_published_graph_before_any_artifact() {
             "plan {from} -> {goal} (fastest {fastest})"
         );
     }
+    let plan = client
+        .plan(got.job, from, goal, false, REQUEST)
+        .expect("a plan");
+    // Without the published graph the actuator would wait for the artifact, which is
+    // never written here, and refuse the plan ("no graph to check the plan against").
+    let mut steps = Vec::new();
+    client
+        .execute(got.job, &plan, REQUEST, |s| steps.push(s.step))
+        .expect("the actuator runs the plan without the artifact");
+    assert_eq!(steps, (0..plan.len() as u32).collect::<Vec<_>>());
     assert!(
         !artifact.exists(),
         "the artifact {} was not saved: the plans came from the samples",
