@@ -82,7 +82,7 @@ pub use memory::{
 pub use ports::{
     BACKPRESSURE_WAIT, BACKPRESSURE_WAIT_STALLED, JobEventSender, bounded_backpressure,
 };
-pub use priority::lower_this_thread;
+pub use priority::{BACKGROUND_NICE, lower_this_thread, nice_this_thread};
 pub use process_group::signal_group;
 pub use received::{Leases, Received};
 pub use service::{Context, Handler, PENDING_POLL, Setup, StopReason, Work, run};

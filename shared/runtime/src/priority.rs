@@ -22,6 +22,22 @@ pub fn lower_this_thread() {
     }
 }
 
+/// Lowers the calling thread's nice value to `nice` (never raises it: a value below the
+/// thread's own is ignored). The thread keeps the normal policy: it still takes a core
+/// that nothing else wants at once, and CFS gives a runnable thread of nice 0 about
+/// nine times its share at nice 10.
+pub fn nice_this_thread(nice: i32) {
+    // SAFETY: getpriority(2) and setpriority(2) on the calling thread (who = 0 is the
+    // calling thread under NPTL); no memory is passed.
+    #[allow(unsafe_code, reason = "getpriority/setpriority need libc")]
+    unsafe {
+        let now = libc::getpriority(libc::PRIO_PROCESS, 0);
+        if nice > now {
+            libc::setpriority(libc::PRIO_PROCESS, 0, nice);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -43,5 +59,34 @@ mod tests {
         #[allow(unsafe_code, reason = "sched_getscheduler needs libc")]
         let mine = unsafe { libc::sched_getscheduler(0) };
         assert_eq!(mine, libc::SCHED_OTHER);
+    }
+
+    #[test]
+    fn a_niced_thread_keeps_the_normal_policy_and_is_never_raised() {
+        let (before, policy, nice, kept) = std::thread::spawn(|| {
+            // SAFETY: getpriority(2) of the calling thread.
+            #[allow(unsafe_code, reason = "getpriority needs libc")]
+            let before = unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) };
+            nice_this_thread(BACKGROUND_NICE);
+            nice_this_thread(BACKGROUND_NICE - 5);
+            // SAFETY: sched_getscheduler(2) and getpriority(2) of the calling thread.
+            #[allow(unsafe_code, reason = "sched_getscheduler/getpriority need libc")]
+            unsafe {
+                let p = libc::sched_getscheduler(0);
+                let n = libc::getpriority(libc::PRIO_PROCESS, 0);
+                // A thread it starts inherits the value.
+                let child = std::thread::spawn(|| libc::getpriority(libc::PRIO_PROCESS, 0))
+                    .join()
+                    .expect("thread");
+                (before, p, n, child)
+            }
+        })
+        .join()
+        .expect("thread");
+        // A test run under a higher nice value than 10 keeps its own.
+        let want = before.max(BACKGROUND_NICE);
+        assert_eq!(policy, libc::SCHED_OTHER);
+        assert_eq!(nice, want);
+        assert_eq!(kept, want);
     }
 }

@@ -17,6 +17,17 @@ type Slot<T> = Arc<Mutex<Option<Result<T, WorkerPanic>>>>;
 #[error("the worker thread panicked: {0}")]
 pub struct WorkerPanic(pub String);
 
+/// The scheduling of a worker thread.
+#[derive(Debug, Clone, Copy)]
+enum Priority {
+    /// As the service.
+    Normal,
+    /// Nice [`BACKGROUND_NICE`](crate::BACKGROUND_NICE).
+    Lowered,
+    /// `SCHED_IDLE` ([`lower_this_thread`](crate::lower_this_thread)).
+    Background,
+}
+
 /// A background computation returning `T`.
 #[derive(Debug)]
 pub struct Worker<T> {
@@ -75,7 +86,7 @@ impl<T: Send + 'static> Worker<T> {
         name: &str,
         f: impl FnOnce() -> T + Send + 'static,
     ) -> std::io::Result<()> {
-        self.spawn(name, false, f)
+        self.spawn(name, Priority::Normal, f)
     }
 
     /// [`Worker::start`] at background priority ([`lower_this_thread`](crate::lower_this_thread)):
@@ -85,13 +96,26 @@ impl<T: Send + 'static> Worker<T> {
         name: &str,
         f: impl FnOnce() -> T + Send + 'static,
     ) -> std::io::Result<()> {
-        self.spawn(name, true, f)
+        self.spawn(name, Priority::Background, f)
+    }
+
+    /// [`Worker::start`] at a lowered priority
+    /// ([`nice_this_thread`](crate::nice_this_thread) to
+    /// [`BACKGROUND_NICE`](crate::BACKGROUND_NICE)): for heavy work on a job's critical
+    /// path that must still yield to the plan path (a graph's build). Threads it starts
+    /// (a rayon pool made there) inherit the nice value.
+    pub fn start_lowered(
+        &mut self,
+        name: &str,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> std::io::Result<()> {
+        self.spawn(name, Priority::Lowered, f)
     }
 
     fn spawn(
         &mut self,
         name: &str,
-        background: bool,
+        priority: Priority,
         f: impl FnOnce() -> T + Send + 'static,
     ) -> std::io::Result<()> {
         let span = tracing::Span::current();
@@ -101,8 +125,10 @@ impl<T: Send + 'static> Worker<T> {
             std::thread::Builder::new()
                 .name(name.into())
                 .spawn(move || {
-                    if background {
-                        crate::lower_this_thread();
+                    match priority {
+                        Priority::Normal => {}
+                        Priority::Lowered => crate::nice_this_thread(crate::BACKGROUND_NICE),
+                        Priority::Background => crate::lower_this_thread(),
                     }
                     let result = {
                         let _entered = span.enter();

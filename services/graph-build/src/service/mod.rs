@@ -215,9 +215,12 @@ impl GraphBuild {
         }
         let stored = job.stored.take();
         let store = self.store.clone();
-        // A large graph's build is heavy work: at background priority, so the plan path
-        // and the service loops keep their cores meanwhile.
-        if let Err(e) = self.worker.start_background("build", move || {
+        // A large graph's build is heavy work: at a lowered priority (nice 10, its rayon
+        // pool too), so the plan path and the service loops keep their cores meanwhile.
+        // Not SCHED_IDLE like the persistence threads: there every wake-up of another
+        // thread preempted the build, and the demo's took 10.4 ms instead of 9.8
+        // (in-process 9.3–9.6).
+        if let Err(e) = self.worker.start_lowered("build", move || {
             (id, build_graph(&store, id, merged, stored))
         }) {
             self.failed(id, &JobError::Start(e));

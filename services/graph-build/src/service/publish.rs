@@ -49,16 +49,12 @@ impl GraphBuild {
         // most of the publish.
         let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
         let g = gra.payload_mut();
-        rayon::join(
-            || write_copy(t, targets),
-            || {
-                write_copy(g, &built.records);
-                write_copy(o, offsets);
-                for (d, s) in n.iter_mut().zip(nodes) {
-                    d.write(graph_node(s));
-                }
-            },
-        );
+        write_copy(t, targets);
+        write_copy(g, &built.records);
+        write_copy(o, offsets);
+        for (d, s) in n.iter_mut().zip(nodes) {
+            d.write(graph_node(s));
+        }
         #[allow(unsafe_code, reason = "each slice was written whole just above")]
         // SAFETY: the two `write_copy`s and the loop wrote every element of the
         // three slices (each was loaned with its source's length).
