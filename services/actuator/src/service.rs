@@ -222,16 +222,22 @@ impl Actuator {
             match HeldGraph::published(job, p) {
                 Ok((graph, gripper)) => {
                     debug!(job, nodes = graph.edges.num_nodes(), "graph received");
-                    self.graphs.retain(|(j, ..)| *j != job);
-                    if self.graphs.len() >= HELD_GRAPHS {
-                        self.graphs.pop_front();
-                    }
-                    self.graphs.push_back((job, Rc::new(graph), gripper));
+                    self.hold(job, Rc::new(graph), gripper);
                 }
                 Err(e) => warn!(job, error = %e, "published graph dropped"),
             }
         }
         any
+    }
+
+    /// Keeps job `job`'s graph for its next plans, dropping the oldest one held when
+    /// [`HELD_GRAPHS`] are.
+    fn hold(&mut self, job: u64, graph: Rc<HeldGraph>, gripper: Gripper) {
+        self.graphs.retain(|(j, ..)| *j != job);
+        if self.graphs.len() >= HELD_GRAPHS {
+            self.graphs.pop_front();
+        }
+        self.graphs.push_back((job, graph, gripper));
     }
 
     /// The published graph of job `job`, when held.
@@ -349,10 +355,17 @@ impl Actuator {
             return Err((active, ErrorCode::BadRequest, msg));
         }
         // The plan must come from the job's graph: every step one of its edges.
-        let job = match device::load(&self.store, h.job_id, self.held(h.job_id)) {
+        let held = self.held(h.job_id);
+        let from_artifact = held.is_none();
+        let job = match device::load(&self.store, h.job_id, held) {
             Ok(j) => j,
             Err(e) => return Err((active, e.code(), e.to_string())),
         };
+        if from_artifact {
+            // Read back once (this actuator restarted since the graph was published):
+            // the job's later plans use it as they would the published one.
+            self.hold(h.job_id, Rc::clone(&job.graph), job.gripper.clone());
+        }
         let mut plan = plan;
         if let Err(e) = device::resolve_nodes(&job, &mut plan.steps)
             .and_then(|()| device::check_against_graph(&job, &plan.steps))
