@@ -121,7 +121,7 @@ impl NodeGrasp {
 }
 
 /// A graph's nodes as plans read them: a [`ManipulationGraph`], or the node and grasp
-/// records a service received (path-search plans on those without the graph).
+/// records a service received (path-search and the actuator use those without the graph).
 pub trait NodeTable {
     /// The nodes.
     fn num_nodes(&self) -> u32;
