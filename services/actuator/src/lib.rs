@@ -36,6 +36,7 @@
 
 mod backend;
 pub mod device;
+pub mod graphs;
 pub mod journal;
 mod service;
 pub mod sim;

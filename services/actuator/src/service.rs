@@ -2,9 +2,7 @@
 //! thread of its own (the simulated gripper in its scaled time, a controller in real
 //! time) and the loop polls for its end, so it keeps heartbeating and answering (an
 //! emergency stop, a second client) while the gripper moves. The graphs plans are
-//! checked against arrive as graph-build publishes them ([`GraphFeed`]); the newest
-//! [`HELD_GRAPHS`] are kept.
-use std::collections::VecDeque;
+//! checked against are [`crate::graphs`].
 use std::rc::Rc;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -13,7 +11,6 @@ use std::thread::JoinHandle;
 use iceoryx2::port::notifier::Notifier;
 use iceoryx2::port::publisher::Publisher;
 use iceoryx2::port::server::Server;
-use pingrip_graph_feed::GraphFeed;
 use pingrip_gripper::execute_step;
 use pingrip_gripper::sim::SimulatedGripper;
 use pingrip_gripper::verify::on_branch;
@@ -31,12 +28,10 @@ use tracing::{debug, error, info, warn};
 
 use crate::ActuatorConfig;
 use crate::backend::{Controller, DeviceSpec, StepDone, StepFailure, StepJob};
-use crate::device::{self, HeldGraph, JobGraph};
+use crate::device::{self, JobGraph};
+use crate::graphs::Graphs;
 use crate::journal::{Journal, Progress, plan_hash};
 use crate::sim::SimGripper;
-
-/// Published graphs kept for the plans that may come for them (the oldest is dropped).
-pub const HELD_GRAPHS: usize = 4;
 
 type Active =
     iceoryx2::active_request::ActiveRequest<Ipc, [PlanStep], WireHeader, GripperState, ReplyHeader>;
@@ -92,10 +87,8 @@ pub struct Actuator {
     state_wake: Notifier<Ipc>,
     journal: Journal,
     store: JobStore,
-    /// The graphs' samples as they arrive.
-    feed: GraphFeed,
-    /// The newest published graphs, oldest first, by job.
-    graphs: VecDeque<(u64, Rc<HeldGraph>, Gripper)>,
+    /// The jobs' graphs, as published or read back.
+    graphs: Graphs,
     gripper: SimGripper,
     running: Option<Execution>,
     /// An emergency stop is in force: no plan runs until a resume.
@@ -124,7 +117,7 @@ impl Handler for Actuator {
             .create()
             .map_err(iox_err("create gripper-state publisher"))?;
         setup.wake_on(names::EXECUTE)?;
-        let feed = GraphFeed::new(setup)?;
+        let graphs = Graphs::new(setup)?;
         let config = setup.config();
         let journal = Journal::open(&cfg.common.data_dir, config.instance)?;
         let gripper = journal.read().map(|p| p.gripper).unwrap_or_default();
@@ -139,8 +132,7 @@ impl Handler for Actuator {
             state_wake: setup.notifier(names::GRIPPER_STATE)?,
             journal,
             store: JobStore::open(&cfg.common.data_dir)?,
-            feed,
-            graphs: VecDeque::new(),
+            graphs,
             gripper,
             running: None,
             stopped: false,
@@ -156,7 +148,7 @@ impl Handler for Actuator {
 
     fn poll(&mut self, _ctx: &Context<'_>) -> HandlerResult<Work> {
         let mut work = Work::Idle;
-        if self.receive_graphs() {
+        if self.graphs.receive() {
             work = Work::Busy;
         }
         loop {
@@ -214,40 +206,6 @@ impl Handler for Actuator {
 }
 
 impl Actuator {
-    /// Takes in the graph samples waiting, and holds each graph that is complete;
-    /// whether there was one.
-    fn receive_graphs(&mut self) -> bool {
-        let any = self.feed.receive();
-        while let Some((job, p)) = self.feed.take_complete() {
-            match HeldGraph::published(job, p) {
-                Ok((graph, gripper)) => {
-                    debug!(job, nodes = graph.edges.num_nodes(), "graph received");
-                    self.hold(job, Rc::new(graph), gripper);
-                }
-                Err(e) => warn!(job, error = %e, "published graph dropped"),
-            }
-        }
-        any
-    }
-
-    /// Keeps job `job`'s graph for its next plans, dropping the oldest one held when
-    /// [`HELD_GRAPHS`] are.
-    fn hold(&mut self, job: u64, graph: Rc<HeldGraph>, gripper: Gripper) {
-        self.graphs.retain(|(j, ..)| *j != job);
-        if self.graphs.len() >= HELD_GRAPHS {
-            self.graphs.pop_front();
-        }
-        self.graphs.push_back((job, graph, gripper));
-    }
-
-    /// The published graph of job `job`, when held.
-    fn held(&self, job: u64) -> Option<(Rc<HeldGraph>, Gripper)> {
-        self.graphs
-            .iter()
-            .find(|(j, ..)| *j == job)
-            .map(|(_, g, gr)| (Rc::clone(g), gr.clone()))
-    }
-
     /// The emergency stop: the controller's stop line is written, or the simulated
     /// gripper's stop set, at once; the motion under way halts within a control period
     /// and the step's thread ends with the device's emergency-stop error, which ends the
@@ -355,7 +313,7 @@ impl Actuator {
             return Err((active, ErrorCode::BadRequest, msg));
         }
         // The plan must come from the job's graph: every step one of its edges.
-        let held = self.held(h.job_id);
+        let held = self.graphs.get(h.job_id);
         let from_artifact = held.is_none();
         let job = match device::load(&self.store, h.job_id, held) {
             Ok(j) => j,
@@ -364,7 +322,8 @@ impl Actuator {
         if from_artifact {
             // Read back once (this actuator restarted since the graph was published):
             // the job's later plans use it as they would the published one.
-            self.hold(h.job_id, Rc::clone(&job.graph), job.gripper.clone());
+            self.graphs
+                .hold(h.job_id, Rc::clone(&job.graph), job.gripper.clone());
         }
         let mut plan = plan;
         if let Err(e) = device::resolve_nodes(&job, &mut plan.steps)
