@@ -97,14 +97,8 @@ impl HeldGraph {
     pub fn published(job: u64, p: Published) -> Result<(Self, Gripper), String> {
         let edges =
             Csr::from_parts(p.offsets, p.targets).map_err(|e| format!("graph {job}: {e}"))?;
-        if edges.num_nodes() as usize != p.nodes.len() {
-            return Err(format!(
-                "graph {job}: {} CSR rows for {} nodes",
-                edges.num_nodes(),
-                p.nodes.len()
-            ));
-        }
-        let table = Table::published(p.nodes, p.grasps).map_err(|e| format!("graph {job}: {e}"))?;
+        let table =
+            Table::published(&edges, p.nodes, p.grasps).map_err(|e| format!("graph {job}: {e}"))?;
         Ok((Self { table, edges }, p.gripper))
     }
 }

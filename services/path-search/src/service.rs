@@ -398,16 +398,10 @@ fn reply_error(active: &Active, job: u64, code: ErrorCode, msg: &str) {
 
 /// A published graph made ready: its records checked against each other and its index.
 fn published(job: u64, r: Records, index: Index) -> Result<Loaded, QueryError> {
-    let bad = |m: String| (ErrorCode::Internal, format!("graph {job}: {m}"));
-    if index.edges.num_nodes() as usize != r.nodes.len() {
-        return Err(bad(format!(
-            "{} CSR rows for {} nodes",
-            index.edges.num_nodes(),
-            r.nodes.len()
-        )));
-    }
+    let table = Table::published(&index.edges, r.nodes, r.grasps)
+        .map_err(|m| (ErrorCode::Internal, format!("graph {job}: {m}")))?;
     Ok(Loaded {
-        table: Table::published(r.nodes, r.grasps).map_err(|e| bad(e.to_string()))?,
+        table,
         gripper: r.gripper,
         index,
     })

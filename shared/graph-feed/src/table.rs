@@ -20,13 +20,22 @@ pub enum Table {
 }
 
 impl Table {
-    /// The table of published records; an error when a node names a grasp that is not
-    /// among them.
+    /// The table of a published graph whose edges are `edges`, checked: one CSR row per
+    /// node, and every node's grasp among the grasp records. The error says which
+    /// failed.
     pub fn published(
+        edges: &Csr,
         nodes: Received<GraphNode>,
         grasps: Received<GraphGrasp, GraphGraspsHeader>,
-    ) -> Result<Self, pingrip_wire_convert::TableError> {
-        PublishedTable::new(&nodes, &grasps)?;
+    ) -> Result<Self, String> {
+        if edges.num_nodes() as usize != nodes.len() {
+            return Err(format!(
+                "{} CSR rows for {} nodes",
+                edges.num_nodes(),
+                nodes.len()
+            ));
+        }
+        PublishedTable::new(&nodes, &grasps).map_err(|e| e.to_string())?;
         Ok(Table::Published { nodes, grasps })
     }
 
@@ -70,6 +79,22 @@ pub fn split_edges(mut graph: ManipulationGraph) -> (ManipulationGraph, Csr) {
 mod tests {
     use super::*;
     use pingrip_planner::{Budget, EnumerateOptions, build_graph, enumerate};
+
+    #[test]
+    fn published_records_are_checked_against_the_edges_and_each_other() {
+        let edges = Csr::from_parts(vec![0, 0, 0], Vec::new()).expect("two nodes, no edge");
+        let node = |grasp_id| GraphNode {
+            grasp_id,
+            ..GraphNode::default()
+        };
+        let grasps = || Received::from(vec![GraphGrasp::default()]);
+        let ok = Table::published(&edges, vec![node(0), node(0)].into(), grasps());
+        assert_eq!(ok.map(|t| t.num_nodes()), Ok(2));
+        let rows = Table::published(&edges, vec![node(0)].into(), grasps()).unwrap_err();
+        assert_eq!(rows, "2 CSR rows for 1 nodes");
+        let named = Table::published(&edges, vec![node(0), node(1)].into(), grasps());
+        assert!(named.unwrap_err().contains("refers to grasp 1"));
+    }
 
     #[test]
     fn the_artifact_table_keeps_the_nodes_and_gives_up_the_edges() {
