@@ -45,8 +45,8 @@ impl GraphBuild {
             wire: WireHeader::new(MessageKind::GraphGrasps, job).with_seq(0, 1),
             gripper: params_from_gripper(&built.gripper),
         };
-        // The targets on one core, the offsets, nodes and grasps on the other: the copy is
-        // most of the publish.
+        // The copy is most of the publish; on one thread it is as fast as split over
+        // both cores (BENCHMARKS.md, section 5).
         let (o, t, n) = (off.payload_mut(), tgt.payload_mut(), nod.payload_mut());
         let g = gra.payload_mut();
         write_copy(t, targets);
