@@ -16,6 +16,8 @@ use crate::gripper::Gripper;
 use crate::prepared::{Bottom, PreparedPart};
 use nalgebra::Vector3;
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 /// Every grasp of `prep` on `gripper` with `opts`, in parallel over the units on the
@@ -120,27 +122,83 @@ impl<'a> Enumeration<'a> {
     /// [`Self::run_unit`] gave for `self.units()[i]` (an admission's sample, say). Those
     /// units are not run again; their grasps and tallies take their place, and their
     /// grasps count against the budget. The result is [`Self::run`]'s.
-    pub fn run_with_known(&self, parallel: bool, mut known: Vec<Option<UnitRun>>) -> GraspSet {
+    pub fn run_with_known(&self, parallel: bool, known: Vec<Option<UnitRun>>) -> GraspSet {
+        let units = self.units();
+        let known = units
+            .iter()
+            .zip(known)
+            .filter_map(|(&u, k)| k.map(|k| (u, k)))
+            .collect();
+        let total = units.len() as u64;
+        let mut whole = Some(units);
+        let mut set = self.run_chunks(parallel, known, || whole.take());
+        if let Some(p) = set.partial.as_mut() {
+            p.units_total = total;
+        }
+        set
+    }
+
+    /// Runs the units `next` hands out, a chunk (unit indices into the plan) at a time,
+    /// until it hands out none or the budget stops the run; each chunk on the rayon
+    /// pool when `parallel`. `known` holds units already run, by unit index: those are
+    /// not run again when a chunk holds them (the others are dropped). The grasps come
+    /// out in unit order, whatever the order of the chunks: the chunks of every shard
+    /// together give [`Self::run`] on the whole plan. `next` is not called once the run
+    /// has stopped, so a chunk it hands out is either run or the result is partial (its
+    /// `units_total` counts the units handed out).
+    pub fn run_chunks(
+        &self,
+        parallel: bool,
+        known: Vec<(usize, UnitRun)>,
+        mut next: impl FnMut() -> Option<Vec<usize>> + Send,
+    ) -> GraspSet {
         let meter = Meter::new(self.opts.budget, self.prep.approx_bytes(), self.cancel);
-        let picked = self.units();
-        known.resize_with(picked.len(), || None);
-        let work = |(&u, k): (&usize, Option<UnitRun>)| match k {
-            Some(UnitRun(r)) => meter.add_grasps(r.grasps.len() as u64).then_some(r),
+        let known: Mutex<HashMap<usize, UnitResult>> =
+            Mutex::new(known.into_iter().map(|(u, UnitRun(r))| (u, r)).collect());
+        let work = |u: usize, k: Option<UnitResult>| match k {
+            Some(r) => meter.add_grasps(r.grasps.len() as u64).then_some(r),
             None => self.unit(u, &meter),
         };
-        let results: Vec<Option<UnitResult>> = if parallel {
-            picked.par_iter().zip(known).map(work).collect()
-        } else {
-            picked.iter().zip(known).map(work).collect()
+        let take_known = |chunk: &[usize]| -> Vec<Option<UnitResult>> {
+            let mut k = known.lock().unwrap_or_else(|e| e.into_inner());
+            chunk.iter().map(|u| k.remove(u)).collect()
         };
-        let done = results.iter().filter(|r| r.is_some()).count() as u64;
+        let source = std::iter::from_fn(|| if meter.should_stop() { None } else { next() });
+        // In parallel a thread asks for the next chunk as it runs out of work, and each
+        // chunk's units are spread over the pool too.
+        let mut results: Vec<(usize, Option<UnitResult>)> = if parallel {
+            source
+                .par_bridge()
+                .flat_map(|chunk| {
+                    let mine = take_known(&chunk);
+                    chunk
+                        .into_par_iter()
+                        .zip(mine)
+                        .map(|(u, k)| (u, work(u, k)))
+                })
+                .collect()
+        } else {
+            source
+                .flat_map(|chunk| {
+                    let mine = take_known(&chunk);
+                    let got: Vec<_> = chunk
+                        .into_iter()
+                        .zip(mine)
+                        .map(|(u, k)| (u, work(u, k)))
+                        .collect();
+                    got
+                })
+                .collect()
+        };
+        results.sort_by_key(|&(u, _)| u);
+        let done = results.iter().filter(|(_, r)| r.is_some()).count() as u64;
         let partial = meter.limit().map(|limit| Partial {
             limit,
             units_done: done,
-            units_total: picked.len() as u64,
+            units_total: results.len() as u64,
             seconds: meter.seconds(),
         });
-        let mut set = self.combine(results.into_iter().flatten().collect());
+        let mut set = self.combine(results.into_iter().filter_map(|(_, r)| r).collect());
         set.partial = partial;
         set
     }

@@ -87,6 +87,59 @@ impl WorkPlan {
     }
 }
 
+/// A piece of one shard's units, handed out whole when instances share a job's work on
+/// demand ([`WorkPlan::chunks`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Chunk {
+    /// The shard whose units these are ([`WorkPlan::shard`]).
+    pub shard: u32,
+    /// Unit indices, increasing.
+    pub units: Vec<usize>,
+}
+
+impl WorkPlan {
+    /// Every shard's units of a `count`-way split, each shard's cut into at most
+    /// `per_shard` chunks of consecutive units (in index order) of about equal estimated
+    /// cost; shard 0's chunks first, in order. Every unit is in exactly one chunk, and
+    /// the chunks of shard `s` hold exactly `self.shard(Some((s, count)))`. A shard
+    /// without units has no chunk.
+    pub fn chunks(&self, count: u32, per_shard: usize) -> Vec<Chunk> {
+        let count = count.max(1);
+        let per_shard = per_shard.max(1);
+        let mut out = Vec::new();
+        for s in 0..count {
+            let units = self.shard(Some((s, count)));
+            let total: u64 = units.iter().map(|&u| self.units[u].cost).sum();
+            // Chunk c ends once the cost so far reaches (c + 1) / per_shard of the total;
+            // a unit of cost 0 joins the chunk it falls in.
+            let mut chunk = Vec::new();
+            let mut so_far = 0u64;
+            let mut c = 0u64;
+            for (i, &u) in units.iter().enumerate() {
+                chunk.push(u);
+                so_far += self.units[u].cost;
+                let left = units.len() - i - 1;
+                let due = (c + 1) as u128 * total as u128 <= so_far as u128 * per_shard as u128;
+                let last_chunk = c + 1 == per_shard as u64;
+                if left > 0 && !last_chunk && due {
+                    out.push(Chunk {
+                        shard: s,
+                        units: std::mem::take(&mut chunk),
+                    });
+                    c += 1;
+                }
+            }
+            if !chunk.is_empty() {
+                out.push(Chunk {
+                    shard: s,
+                    units: chunk,
+                });
+            }
+        }
+        out
+    }
+}
+
 /// Every face quadruple of a part, bottom by bottom, in lexicographic order: all
 /// `C(n, 3)` triples of each bottom, for the brute-force reference on small parts.
 pub fn all_quadruples(prep: &PreparedPart) -> impl Iterator<Item = Quadruple> + '_ {
