@@ -9,12 +9,14 @@
 //! | `built` | graph-build | the graph is built and about to go out; its artifact follows |
 //! | `graph.pgraph` | graph-build | the graph artifact (`pingrip_planner::persist`), saved after publishing |
 //! | `published` | graph-build | the graph went out on `pingrip/graph` and its artifact is saved |
+//! | `claims-<n>x<c>` | grasp-enum shards | one byte per chunk of the job's work units: which shard took it ([`Claims`]: own chunks first, then other shards' free ones) |
 //! | `attempts-<i>.json` | grasp-enum shard `i` | its attempts at the job: begun, died during (killed or hung), one running now |
 //! | `failed` | grasp-enum | the job failed for good (the reason): never resumed |
 //! | `cancelled` | grasp-enum | an operator cancelled the job: never resumed |
 //!
-//! Every file is written to a temporary name and renamed, so a reader never sees half a
-//! file, and rewriting identical content (a restarted shard) is harmless.
+//! Every file but the claims is written to a temporary name and renamed, so a reader
+//! never sees half a file, and rewriting identical content (a restarted shard) is
+//! harmless. The claims are written in place, one byte at a time, under `flock`.
 //!
 //! Finished jobs (published, no shard pending) beyond the newest few are removed by
 //! [`JobStore::prune`]: graph-build calls it after each artifact it saves and, while its
@@ -39,6 +41,7 @@
 #![warn(missing_docs)]
 
 mod atomic;
+mod claims;
 mod error;
 mod job;
 mod job_store;
@@ -46,6 +49,7 @@ mod prune;
 mod state;
 
 pub use atomic::write_atomic;
+pub use claims::Claims;
 pub use error::StoreError;
 pub use job::{JobMeta, StoredJob};
 pub use job_store::JobStore;
