@@ -152,6 +152,9 @@ pub struct CellSpec {
     pub jobs: String,
     /// More keys of grasp-enum's `[[service]]` (e.g. `memory-max-mib = 1024`).
     pub grasp_enum_keys: String,
+    /// More arguments of grasp-enum, as TOML array items (e.g.
+    /// `"--admission-sample-ms", "0"`).
+    pub grasp_enum_args: String,
     /// The actuator's `--time-scale` (real seconds per simulated second).
     pub actuator_time_scale: f64,
     /// More arguments of the actuator, as TOML array items (e.g.
@@ -168,6 +171,7 @@ impl Default for CellSpec {
             batch_size: 64,
             jobs: String::new(),
             grasp_enum_keys: String::new(),
+            grasp_enum_args: String::new(),
             actuator_time_scale: 0.001,
             actuator_args: String::new(),
         }
@@ -216,17 +220,21 @@ impl TestCell {
             data.display(),
             hooks.display()
         );
-        let actuator_args = if spec.actuator_args.is_empty() {
-            String::new()
-        } else {
-            format!(", {}", spec.actuator_args)
+        let more = |args: &str| {
+            if args.is_empty() {
+                String::new()
+            } else {
+                format!(", {args}")
+            }
         };
+        let (actuator_args, grasp_enum_args) =
+            (more(&spec.actuator_args), more(&spec.grasp_enum_args));
         let services = vec![
             // Not a service: the `[jobs]` table, which must come before the services.
             format!("[jobs]\n{}\n", spec.jobs),
             format!(
                 "[[service]]\nname = \"grasp-enum\"\nbinary = \"pingrip-grasp-enum\"\ninstances = {}\n\
-                 args = [{common}, \"--batch-size\", \"{}\", \"--max-part-bytes\", \"{}\"]\n{}\n",
+                 args = [{common}, \"--batch-size\", \"{}\", \"--max-part-bytes\", \"{}\"{grasp_enum_args}]\n{}\n",
                 spec.grasp_enum, spec.batch_size, spec.max_part_bytes, spec.grasp_enum_keys
             ),
             format!(

@@ -6,8 +6,10 @@
 //! [`JobEvent`](pingrip_wire::pipeline::JobEvent)), stores it in the job store
 //! (`pingrip_store`), enumerates its share of the work units (a bottom and the first pin
 //! face of its triples, dealt out to the shards by estimated cost:
-//! `pingrip_planner::WorkPlan::shard`; on a worker: started as soon as the
-//! job is validated, overlapping the store writes; on the loop: once stored), publishes
+//! `pingrip_planner::WorkPlan::shard`, cut into [`CHUNKS_PER_SHARD`] chunks that an
+//! instance out of work takes from another's end, see `service/handout.rs`; on a
+//! worker: started as soon as the job is validated, overlapping the store writes; on the
+//! loop: once stored), publishes
 //! the feasible ones as zero-copy `[Grasp]` batches on `pingrip/grasps` (the
 //! `ShardDone` event counts every grasp and the infeasible ones by reason; header: job,
 //! shard, seq/total, `LAST` on the last batch; a shard without grasps sends one empty
@@ -64,6 +66,11 @@ use pingrip_planner::Budget;
 use pingrip_runtime::{CommonArgs, RuntimeError, ServiceConfig, Shutdown, StopReason};
 
 pub use service::GraspEnum;
+
+/// Chunks each shard's work units are cut into, to be handed out on demand between the
+/// instances: a chunk is the most work an instance can be left alone with at the end of
+/// a job (1/64 of a share: 0.1 s of a 6 s CAD share).
+pub const CHUNKS_PER_SHARD: usize = 64;
 
 /// Configuration of a grasp-enum instance (its command line; the shard is the
 /// runtime's instance). [`Default`] is the defaults below.

@@ -16,8 +16,8 @@
 //! space until an allocation fails (as a job that outgrows its memory limit; the
 //! failed allocation aborts the process), stalling if none failed after 64 GiB.
 //!
-//! Points: grasp-enum `batch` (after the first batch of a shard) and `enumerate` (an
-//! attempt at a job begins), graph-build `build` (all shards held, before the build)
+//! Points: grasp-enum `batch` (after the first batch of a shard), `enumerate` (an
+//! attempt at a job begins) and `chunk` (a chunk of a job's work taken, on the worker), graph-build `build` (all shards held, before the build)
 //! and `save` (on the save thread, before a published graph's artifact is saved),
 //! path-search `request` (a plan request received), actuator `step` (after the first
 //! executed step).

@@ -7,10 +7,11 @@ use pingrip_planner::Enumeration;
 use pingrip_planner::Grasp;
 use pingrip_planner::WorkPlan;
 use pingrip_planner::{Budget, Limit, Partial};
-use pingrip_runtime::{RuntimeError, WorkerPanic};
+use pingrip_runtime::{Hook, RuntimeError, WorkerPanic};
 use pingrip_store::{JobStore, StoreError, StoredJob};
 use tracing::{debug, info};
 
+use super::handout::Handout;
 use crate::admission::{Admitted, Sample, options};
 
 /// Why a shard's work failed.
@@ -74,10 +75,11 @@ pub(super) fn compute_shard(
     pool: &rayon::ThreadPool,
     (job, shard): (u64, u32),
     accepted: Option<(StoredJob, Box<Admitted>)>,
-    budget: Budget,
-    stop: &AtomicBool,
+    (budget, stop, hook): (Budget, &AtomicBool, &Hook),
 ) -> Result<Computed, ShardError> {
     let started = Instant::now();
+    // A first attempt (the job as just admitted) may take other shards' chunks.
+    let steal = accepted.is_some();
     let (stored, prepared) = match accepted {
         Some((s, a)) => (s, Some(a)),
         None => (store.read_job(job)?, None),
@@ -113,10 +115,25 @@ pub(super) fn compute_shard(
     let run = Enumeration::new(&prep, gripper, &plan, &opts).cancel(Some(stop));
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.
-    let set = if pool.current_num_threads() == 1 {
-        run.run_with_known(false, known)
-    } else {
+    let parallel = pool.current_num_threads() > 1;
+    let set = if shards > 1 {
+        // The work handed out on demand between the instances ([`super::handout`]).
+        let handout = Handout::open(store, &plan, (job, shard, shards))?;
+        let known = run
+            .units()
+            .into_iter()
+            .zip(known)
+            .filter_map(|(u, k)| k.map(|k| (u, k)))
+            .collect();
+        if parallel {
+            pool.install(|| handout.run(&run, (true, steal), known, hook))?
+        } else {
+            handout.run(&run, (false, steal), known, hook)?
+        }
+    } else if parallel {
         pool.install(|| run.run_with_known(true, known))
+    } else {
+        run.run_with_known(false, known)
     };
     if let Some(p) = set.partial {
         // Part of a shard's grasps would make a graph with missing edges: fail the job.

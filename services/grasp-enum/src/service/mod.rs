@@ -73,10 +73,12 @@ pub struct GraspEnum {
 }
 
 mod compute;
+mod handout;
 mod publish;
 mod state;
 
 use compute::{Computed, ShardError, compute_shard, persist_shard};
+use handout::Handout;
 use state::{JobState, Jobs};
 
 impl Handler for GraspEnum {
@@ -438,9 +440,25 @@ impl GraspEnum {
                 let Sample::Whole(grasps) = admitted.sample else {
                     return;
                 };
+                let shards = stored.meta.shard_count;
+                // Of the static share, the chunks no other instance took first.
+                let held = if shards > 1 {
+                    Handout::open(&self.store, &admitted.plan, (job, self.shard, shards))
+                        .and_then(|h| h.keep_held(grasps))
+                } else {
+                    Ok(grasps)
+                };
+                let grasps = match held {
+                    Ok(g) => g,
+                    Err(e) => {
+                        self.work.remove(job);
+                        let _ = self.store.end_attempt(job, self.shard);
+                        return self.shard_failed(job, &e.to_string());
+                    }
+                };
                 let c = Computed {
                     job,
-                    shards: stored.meta.shard_count,
+                    shards,
                     grasps,
                     stored: false,
                     started: Instant::now(),
@@ -455,7 +473,13 @@ impl GraspEnum {
         let (budget, stop, hook) = (self.cfg.budget(), self.stop.clone(), self.hook.clone());
         if let Err(e) = self.worker.start_background("enumerate", move || {
             hook.point("enumerate");
-            compute_shard(&store, &pool, (job, shard), accepted, budget, &stop)
+            compute_shard(
+                &store,
+                &pool,
+                (job, shard),
+                accepted,
+                (budget, &stop, &hook),
+            )
         }) {
             self.work.remove(job);
             let _ = self.store.end_attempt(job, self.shard);
