@@ -144,16 +144,22 @@ impl Claims {
     pub fn take_all_own(&self) -> Result<Vec<usize>, StoreError> {
         self.locked(|c, bytes| {
             let mut held = Vec::new();
+            let mut taken = false;
             for i in 0..bytes.len() {
                 if c.owners[i] != c.shard {
                     continue;
                 }
                 if bytes[i] == 0 {
-                    c.take(bytes, i)?;
+                    bytes[i] = mark(c.shard);
+                    taken = true;
                 }
                 if bytes[i] == mark(c.shard) {
                     held.push(i);
                 }
+            }
+            if taken {
+                // One write for them all (a small job's share takes all its chunks here).
+                c.file.write_all_at(bytes, 0).map_err(io(&c.path))?;
             }
             Ok(held)
         })
