@@ -145,15 +145,15 @@ impl Claims {
         self.locked(|c, bytes| {
             let mut held = Vec::new();
             let mut taken = false;
-            for i in 0..bytes.len() {
-                if c.owners[i] != c.shard {
+            for (i, (b, &owner)) in bytes.iter_mut().zip(&c.owners).enumerate() {
+                if owner != c.shard {
                     continue;
                 }
-                if bytes[i] == 0 {
-                    bytes[i] = mark(c.shard);
+                if *b == 0 {
+                    *b = mark(c.shard);
                     taken = true;
                 }
-                if bytes[i] == mark(c.shard) {
+                if *b == mark(c.shard) {
                     held.push(i);
                 }
             }
