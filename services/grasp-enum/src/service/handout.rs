@@ -7,6 +7,10 @@
 //! slower one's last chunks, and the job ends when the work is done, not when the slowest
 //! shard is.
 //!
+//! The chunks an instance takes from another count against its own budget
+//! (`jobs.max-seconds`, `max-grasps`, `max-memory-mib` are per instance), and the units
+//! another instance's admission sampled in them are run again (at most its sample time).
+//!
 //! Why a resumed attempt takes no other shard's chunk: a shard published before its
 //! restart (its file not yet written) publishes again, and graph-build keeps the first
 //! copy of each batch; the second must hold the same grasps. Every own chunk was taken
@@ -107,5 +111,82 @@ impl Handout {
                     .unwrap_or(false)
             })
             .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pingrip_planner::EnumerateOptions;
+
+    type TestResult = Result<(), Box<dyn std::error::Error>>;
+
+    /// Shard 1 took some of shard 0's chunks before shard 0's admission had enumerated
+    /// its whole share: shard 0 keeps the grasps of the chunks it holds, shard 1 runs
+    /// its own and the taken ones, and together they are the whole run. Shard 1 started
+    /// again (a restart) runs exactly the same chunks.
+    #[test]
+    fn a_whole_share_keeps_what_it_holds_and_the_taker_runs_the_rest() -> TestResult {
+        let dir = tempfile::tempdir()?;
+        let store = JobStore::open(dir.path())?;
+        let (g, prep) = pingrip_test_fixtures::prepared("poly10.obj", 4);
+        let plan = WorkPlan::new(&prep, g.grid);
+        let all = EnumerateOptions::default();
+        let whole = Enumeration::new(&prep, &g, &plan, &all).run(false).grasps;
+        let share0 = EnumerateOptions {
+            shard: Some((0, 2)),
+            ..all
+        };
+        let static0 = Enumeration::new(&prep, &g, &plan, &share0)
+            .run(false)
+            .grasps;
+        let (a, b) = (
+            Handout::open(&store, &plan, (1, 0, 2))?,
+            Handout::open(&store, &plan, (1, 1, 2))?,
+        );
+        // Shard 1 takes shard 0's chunks from the end until one of them has grasps.
+        let has_grasps = |c: usize| {
+            static0
+                .iter()
+                .any(|g| a.chunks[c].contains(&(g.quadruple as usize)))
+        };
+        let mut taken = Vec::new();
+        while let Some(c) = b.claims.steal()? {
+            assert_eq!(plan.chunks(2, crate::CHUNKS_PER_SHARD)[c].shard, 0);
+            taken.push(c);
+            if has_grasps(c) {
+                break;
+            }
+        }
+        assert!(
+            taken.last().is_some_and(|&c| has_grasps(c)),
+            "a chunk with grasps taken"
+        );
+        let in_taken = |g: &Grasp| {
+            taken
+                .iter()
+                .any(|&c| a.chunks[c].contains(&(g.quadruple as usize)))
+        };
+        let kept = a.keep_held(static0.clone())?;
+        assert!(
+            kept.iter().all(|g| !in_taken(g)),
+            "no grasp of a taken chunk kept"
+        );
+        assert_eq!(
+            kept.len() + static0.iter().filter(|g| in_taken(g)).count(),
+            static0.len()
+        );
+        let run = Enumeration::new(&prep, &g, &plan, &all);
+        let hook = Hook::default();
+        let got_b = b.run(&run, (false, true), Vec::new(), &hook)?.grasps;
+        let mut union: Vec<Grasp> = kept.into_iter().chain(got_b.iter().copied()).collect();
+        union.sort_by_key(|g| g.quadruple);
+        assert_eq!(union, whole);
+        let again = Handout::open(&store, &plan, (1, 1, 2))?;
+        assert_eq!(
+            again.run(&run, (false, false), Vec::new(), &hook)?.grasps,
+            got_b
+        );
+        Ok(())
     }
 }
