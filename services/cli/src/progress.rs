@@ -94,3 +94,82 @@ impl Drop for StopOnDrop<'_> {
         self.watcher.unpark();
     }
 }
+
+/// A bar over a job's enumeration in a cell, fed by its shards' `Progress` events (each
+/// shard's part of the job, in parts per million): drawn on a terminal only, from the
+/// first event on, and cleared by [`CellProgress::finish`] or when dropped.
+#[derive(Debug)]
+pub struct CellProgress {
+    bar: Option<ProgressBar>,
+    /// The newest count of each shard.
+    shards: std::collections::BTreeMap<u32, u32>,
+}
+
+impl CellProgress {
+    /// No bar yet.
+    pub fn new() -> Self {
+        CellProgress {
+            bar: None,
+            shards: Default::default(),
+        }
+    }
+
+    /// Takes shard `shard`'s newest count (parts per million of the job); gives the
+    /// job's, the shards' counts added.
+    pub fn update(&mut self, shard: u32, parts_per_million: u32) -> u64 {
+        self.shards.insert(shard, parts_per_million);
+        let whole: u64 = self.shards.values().map(|&c| u64::from(c)).sum();
+        let whole = whole.min(u64::from(pingrip_wire::pipeline::PROGRESS_WHOLE));
+        if self.bar.is_none() && std::io::stderr().is_terminal() {
+            let total = u64::from(pingrip_wire::pipeline::PROGRESS_WHOLE);
+            let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+            if let Ok(style) = ProgressStyle::with_template(
+                "enumerating in the cell [{bar:40}] {percent:>3}% of the estimated work, {elapsed} (eta {eta})",
+            ) {
+                bar.set_style(style.progress_chars("=> "));
+            }
+            self.bar = Some(bar);
+        }
+        if let Some(bar) = &self.bar {
+            bar.set_position(whole);
+        }
+        whole
+    }
+
+    /// Clears the bar (the enumeration is over).
+    pub fn finish(&mut self) {
+        if let Some(bar) = self.bar.take() {
+            bar.finish_and_clear();
+        }
+    }
+}
+
+impl Default for CellProgress {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Drop for CellProgress {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_job_s_progress_is_the_newest_count_of_each_shard_added() {
+        let mut p = CellProgress::new();
+        assert_eq!(p.update(0, 100_000), 100_000);
+        assert_eq!(p.update(1, 250_000), 350_000);
+        assert_eq!(
+            p.update(0, 300_000),
+            550_000,
+            "shard 0's newer count replaces its older"
+        );
+        assert_eq!(p.update(1, 900_000), 1_000_000, "never past the whole job");
+    }
+}

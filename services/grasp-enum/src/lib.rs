@@ -118,7 +118,15 @@ pub struct GraspEnumConfig {
     /// How long admission samples a job's work for its estimate (ms) at most.
     #[arg(long, default_value_t = ADMISSION_SAMPLE_MS)]
     pub admission_sample_ms: u64,
+    /// How often a running share reports its progress to the job's submitter (ms): a
+    /// `Progress` job event, then one more when the share is done. The loop sends it at
+    /// its next wake-up after that time (at most a heartbeat period later).
+    #[arg(long, default_value_t = PROGRESS_MS)]
+    pub progress_ms: u64,
 }
+
+/// Default of [`GraspEnumConfig::progress_ms`].
+pub const PROGRESS_MS: u64 = 500;
 
 /// Default of [`GraspEnumConfig::admission_sample_ms`].
 pub const ADMISSION_SAMPLE_MS: u64 = 200;
@@ -160,6 +168,11 @@ impl GraspEnumConfig {
     /// The longest wait for a shard's graph before its file is written anyway.
     pub fn persist_after(&self) -> Duration {
         Duration::from_millis(self.persist_after_ms)
+    }
+
+    /// [`Self::progress_ms`] as a duration.
+    pub fn progress_every(&self) -> Duration {
+        Duration::from_millis(self.progress_ms)
     }
 
     /// The enumeration threads: `threads`, or for 0 the available cores divided by the

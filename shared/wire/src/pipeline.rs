@@ -61,7 +61,17 @@ pub enum JobPhase {
     /// The shard stopped the job on an operator's request (its share is dropped; the
     /// job is never resumed).
     Cancelled = 8,
+    /// A shard's enumeration is under way: `count` parts per million of the whole
+    /// job's estimated work done by this shard so far, out of `total` =
+    /// [`PROGRESS_WHOLE`]; the shards' newest counts add up to the job's progress. Sent
+    /// at most every half second while a share runs (receivers skip phases they do not
+    /// know, so it needs no schema change).
+    Progress = 9,
 }
+
+/// The `total` of a [`JobPhase::Progress`] event: its `count` is in parts per million
+/// of the job.
+pub const PROGRESS_WHOLE: u32 = 1_000_000;
 
 impl JobPhase {
     /// Decodes a raw phase.
@@ -75,6 +85,7 @@ impl JobPhase {
             6 => Self::Failed,
             7 => Self::Started,
             8 => Self::Cancelled,
+            9 => Self::Progress,
             _ => return None,
         })
     }

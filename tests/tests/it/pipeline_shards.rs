@@ -1,10 +1,16 @@
 //! One and three grasp-enum instances give the identical grasp set, graph and plan
-//! (and both equal the in-process planner's unsharded result).
+//! (and both equal the in-process planner's unsharded result); the chunks of a stalled
+//! instance are taken by the other; the shards' progress adds up to the whole job.
+use std::collections::BTreeMap;
+
+use pingrip_client::JobSpec;
 use pingrip_grasp_enum::CHUNKS_PER_SHARD;
 use pingrip_planner::WorkPlan;
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, poll_until};
 use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job, sigkill};
+use pingrip_wire::PartFormat;
+use pingrip_wire::pipeline::{JobPhase, PROGRESS_WHOLE};
 
 fn check_with_shards(grasp_enum: u32) {
     let spec = CellSpec {
@@ -96,4 +102,48 @@ fn a_stalled_instance_s_chunks_are_taken_by_the_other() {
     }
     let after = std::fs::read(cell.store().claims_path(got.job, 2, n)).expect("claims");
     assert_eq!(after, claims, "the restarted instance took no other chunk");
+}
+
+/// A running share reports its progress, and each shard's last report is its part of
+/// the job's estimated work (its own chunks, those it took, those its admission ran):
+/// the shards' last reports add up to the whole job, within rounding.
+#[test]
+fn the_shards_progress_adds_up_to_the_whole_job() {
+    let spec = CellSpec {
+        grasp_enum: 2,
+        path_search: 1,
+        grasp_enum_args: "\"--admission-sample-ms\", \"0\", \"--progress-ms\", \"1\"".into(),
+        ..CellSpec::default()
+    };
+    let cell = TestCell::start("pipeline_shards_progress", &spec);
+    let mut client = cell.client();
+    let name = "poly10.obj";
+    let (bytes, g) = (part_bytes(name), gripper(4));
+    let want = reference(name, &bytes, &g);
+    let job_spec = JobSpec {
+        name,
+        bytes: &bytes,
+        format: PartFormat::Obj,
+        gripper: &g,
+    };
+    let job = client.submit(&job_spec, DEADLINE).expect("submit the job");
+    let mut reports: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
+    let got = client
+        .wait_graph(job, DEADLINE, |p| {
+            if p.phase == JobPhase::Progress {
+                assert_eq!(p.total, PROGRESS_WHOLE);
+                reports.entry(p.shard).or_default().push(p.count);
+            }
+        })
+        .expect("the graph");
+    want.assert_matches(&got);
+    assert_eq!(reports.len(), 2, "both shards reported: {reports:?}");
+    for (shard, counts) in &reports {
+        assert!(counts.is_sorted(), "shard {shard} went back: {counts:?}");
+    }
+    let whole: u32 = reports.values().filter_map(|c| c.last()).sum();
+    assert!(
+        (PROGRESS_WHOLE - 2..=PROGRESS_WHOLE).contains(&whole),
+        "the last reports add up to {whole} parts per million: {reports:?}"
+    );
 }

@@ -11,7 +11,7 @@ use pingrip_client::{Client, ConnectOptions, DemoOptions, JobSpec, exe_dir};
 use pingrip_deployment::DeployConfig;
 use pingrip_runtime::{StatusError, query_status, write_status_table};
 use pingrip_wire::PartFormat;
-use pingrip_wire::pipeline::INFEASIBLE_REASONS;
+use pingrip_wire::pipeline::{INFEASIBLE_REASONS, JobPhase};
 
 use crate::cli::{ActuatorArgs, DemoArgs, DeployArg, ExecuteArgs, SubmitArgs};
 use crate::commands::execution::{StepProgress, pose_error};
@@ -119,11 +119,23 @@ pub fn submit(args: &SubmitArgs, out: &mut dyn Write) -> anyhow::Result<()> {
         "job {job} accepted ({:.1} ms)",
         t.elapsed().as_secs_f64() * 1e3
     )?;
+    // The shards report their progress on a long job; a bar shows it on a terminal.
+    let mut bar = crate::progress::CellProgress::new();
     let result = client
         .wait_graph(job, Duration::from_secs(args.timeout_s), |p| {
             tracing::info!(job = p.job, phase = ?p.phase, count = p.count, total = p.total, "progress");
+            match p.phase {
+                JobPhase::Progress => {
+                    bar.update(p.shard, p.count);
+                }
+                JobPhase::Building | JobPhase::Ready | JobPhase::Failed | JobPhase::Cancelled => {
+                    bar.finish()
+                }
+                _ => {}
+            }
         })
         .context("waiting for the job's graph")?;
+    drop(bar);
     writeln!(
         out,
         "job {job}: {} grasps, {} feasible; graph of {} nodes and {} edges ({:.1} ms)",

@@ -1,6 +1,7 @@
 //! The shard's work on its worker and persist threads: enumerating (or reloading) a
 //! shard under the cell's budget, and writing a published one.
-use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 use pingrip_planner::Enumeration;
@@ -51,6 +52,36 @@ fn limit_words(limit: Limit) -> &'static str {
     }
 }
 
+/// What watches a share's run on the worker: its budget, its stop flag (a cancelled or
+/// abandoned job), the test hook, and the counters the loop reports as progress.
+#[derive(Debug, Clone)]
+pub(super) struct Watch {
+    pub(super) budget: Budget,
+    pub(super) stop: Arc<AtomicBool>,
+    pub(super) hook: Hook,
+    pub(super) progress: Arc<ShareProgress>,
+}
+
+/// A running share's progress, in the work plan's estimated cost: the units it has
+/// finished (its own and those it took from others; a unit its admission ran counts
+/// once its result is taken) of the whole job's. The shards' parts add up to the job.
+#[derive(Debug, Default)]
+pub(super) struct ShareProgress {
+    pub(super) done: AtomicU64,
+    pub(super) total: AtomicU64,
+}
+
+impl ShareProgress {
+    /// This share's progress in parts per million of the job (`None` before the work
+    /// plan is known).
+    pub(super) fn parts_per_million(&self) -> Option<u32> {
+        let total = self.total.load(Ordering::Relaxed);
+        let done = self.done.load(Ordering::Relaxed).min(total);
+        let whole = u128::from(pingrip_wire::pipeline::PROGRESS_WHOLE);
+        (total > 0).then(|| (u128::from(done) * whole / u128::from(total)) as u32)
+    }
+}
+
 /// A published shard to write: job, shard count, grasps.
 pub(super) type ShardWrite = (u64, u32, Vec<Grasp>);
 
@@ -75,7 +106,7 @@ pub(super) fn compute_shard(
     pool: &rayon::ThreadPool,
     (job, shard): (u64, u32),
     accepted: Option<(StoredJob, Box<Admitted>)>,
-    (budget, stop, hook): (Budget, &AtomicBool, &Hook),
+    watch: &Watch,
 ) -> Result<Computed, ShardError> {
     let started = Instant::now();
     // A first attempt (the job as just admitted) may take other shards' chunks.
@@ -111,8 +142,12 @@ pub(super) fn compute_shard(
             (prep, plan, Vec::new())
         }
     };
-    let opts = options(shard, shards, budget);
-    let run = Enumeration::new(&prep, gripper, &plan, &opts).cancel(Some(stop));
+    let opts = options(shard, shards, watch.budget);
+    let progress = &watch.progress;
+    progress.total.store(plan.total_cost(), Ordering::Relaxed);
+    let run = Enumeration::new(&prep, gripper, &plan, &opts)
+        .cancel(Some(&watch.stop))
+        .progress(Some(&progress.done));
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.
     let parallel = pool.current_num_threads() > 1;
@@ -126,9 +161,9 @@ pub(super) fn compute_shard(
             .filter_map(|(u, k)| k.map(|k| (u, k)))
             .collect();
         if parallel {
-            pool.install(|| handout.run(&run, (true, steal), known, hook))?
+            pool.install(|| handout.run(&run, (true, steal), known, &watch.hook))?
         } else {
-            handout.run(&run, (false, steal), known, hook)?
+            handout.run(&run, (false, steal), known, &watch.hook)?
         }
     } else if parallel {
         pool.install(|| run.run_with_known(true, known))

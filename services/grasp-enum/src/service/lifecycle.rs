@@ -223,6 +223,18 @@ impl GraspEnum {
         self.events.send(ev);
     }
 
+    /// Tells the submitter how far this share's enumeration is: a `Progress` event with
+    /// its part of the job's estimated work done, in parts per million.
+    pub(super) fn report_progress(&self, job: u64) {
+        let Some(ppm) = self.progress.parts_per_million() else {
+            return;
+        };
+        let mut ev = self.event(JobPhase::Progress, job);
+        ev.count = ppm;
+        ev.total = pingrip_wire::pipeline::PROGRESS_WHOLE;
+        self.events.send(ev);
+    }
+
     /// An event of this shard.
     pub(super) fn event(&self, phase: JobPhase, job: u64) -> JobEvent {
         let mut ev = JobEvent::new(phase, job);

@@ -61,6 +61,10 @@ pub struct GraspEnum {
     worker: Worker<Result<Computed, ShardError>>,
     /// Stops the worker's enumeration (a cancelled or abandoned job).
     stop: Arc<AtomicBool>,
+    /// The running share's progress, reported by the loop ([`Self::report_progress`]).
+    progress: Arc<ShareProgress>,
+    /// When the next progress report is due.
+    progress_due: Instant,
     /// Writes one published shard at a time to the store, then clears its
     /// `pending-<i>` mark ([`JobState::Persisting`]).
     persist: Worker<(u64, Result<(), StoreError>)>,
@@ -77,7 +81,7 @@ mod handout;
 mod publish;
 mod state;
 
-use compute::{Computed, ShardError, compute_shard, persist_shard};
+use compute::{Computed, ShardError, ShareProgress, Watch, compute_shard, persist_shard};
 use handout::Handout;
 use state::{JobState, Jobs};
 
@@ -155,6 +159,8 @@ impl Handler for GraspEnum {
             admission: Worker::with_waker(setup.waker()),
             worker: Worker::with_waker(setup.waker()),
             stop: Arc::new(AtomicBool::new(false)),
+            progress: Arc::new(ShareProgress::default()),
+            progress_due: Instant::now(),
             persist: Worker::with_waker(setup.waker()),
             out_of_memory,
         };
@@ -254,7 +260,13 @@ impl Handler for GraspEnum {
                     job,
                     "result of a cancelled job, or of one that could not be stored, dropped"
                 ),
-                Some((job, _)) => self.computed(job, result.unwrap_or_else(|e| Err(e.into()))),
+                Some((job, _)) => {
+                    if matches!(result, Ok(Ok(_))) {
+                        // The share's last progress: all of its part of the job.
+                        self.report_progress(job);
+                    }
+                    self.computed(job, result.unwrap_or_else(|e| Err(e.into())))
+                }
                 None => {}
             }
         }
@@ -296,6 +308,12 @@ impl Handler for GraspEnum {
                 self.work.remove(job);
                 error!(job, error = %e, "cannot start the shard writer; the shard stays pending");
             }
+        }
+        if let Some(job) = self.work.first(|s| matches!(s, JobState::Running))
+            && Instant::now() >= self.progress_due
+        {
+            self.progress_due = Instant::now() + self.cfg.progress_every();
+            self.report_progress(job);
         }
         if !self.worker.is_busy()
             && self
@@ -470,16 +488,17 @@ impl GraspEnum {
         };
         self.stop = Arc::new(AtomicBool::new(false));
         let (store, shard, pool) = (self.store.clone(), self.shard, self.pool.clone());
-        let (budget, stop, hook) = (self.cfg.budget(), self.stop.clone(), self.hook.clone());
+        self.progress = Arc::new(ShareProgress::default());
+        self.progress_due = Instant::now() + self.cfg.progress_every();
+        let watch = Watch {
+            budget: self.cfg.budget(),
+            stop: self.stop.clone(),
+            hook: self.hook.clone(),
+            progress: self.progress.clone(),
+        };
         if let Err(e) = self.worker.start_background("enumerate", move || {
-            hook.point("enumerate");
-            compute_shard(
-                &store,
-                &pool,
-                (job, shard),
-                accepted,
-                (budget, &stop, &hook),
-            )
+            watch.hook.point("enumerate");
+            compute_shard(&store, &pool, (job, shard), accepted, &watch)
         }) {
             self.work.remove(job);
             let _ = self.store.end_attempt(job, self.shard);

@@ -96,7 +96,8 @@ impl<'a> Enumeration<'a> {
         }
     }
 
-    /// Counts each finished unit's cost in `progress`.
+    /// Counts each finished unit's cost in `progress` (a unit run before and handed in
+    /// as known counts when its result is taken).
     pub fn progress(mut self, progress: Option<&'a AtomicU64>) -> Self {
         self.progress = progress;
         self
@@ -156,7 +157,12 @@ impl<'a> Enumeration<'a> {
         let known: Mutex<HashMap<usize, UnitResult>> =
             Mutex::new(known.into_iter().map(|(u, UnitRun(r))| (u, r)).collect());
         let work = |u: usize, k: Option<UnitResult>| match k {
-            Some(r) => meter.add_grasps(r.grasps.len() as u64).then_some(r),
+            Some(r) => {
+                if let Some(p) = self.progress {
+                    p.fetch_add(self.plan.units[u].cost, Ordering::Relaxed);
+                }
+                meter.add_grasps(r.grasps.len() as u64).then_some(r)
+            }
             None => self.unit(u, &meter),
         };
         let take_known = |chunk: &[usize]| -> Vec<Option<UnitResult>> {
