@@ -69,8 +69,8 @@ impl JobStore {
             shard,
             owners,
         };
-        // The first to open it sizes it; a same-size `set_len` keeps what is there.
-        claims.locked(|c, _| {
+        // The first to open it sizes it; the others find it sized.
+        claims.with_lock(|c| {
             let len = c.file.metadata().map_err(io(&c.path))?.len();
             if len != c.owners.len() as u64 {
                 if len != 0 {
@@ -88,26 +88,30 @@ impl JobStore {
 }
 
 impl Claims {
-    /// Runs `f` on the chunks' bytes with the file locked.
-    fn locked<T>(
+    /// Runs `f` with the file locked.
+    fn with_lock<T>(
         &self,
-        f: impl FnOnce(&Self, &mut [u8]) -> Result<T, StoreError>,
+        f: impl FnOnce(&Self) -> Result<T, StoreError>,
     ) -> Result<T, StoreError> {
         self.file.lock().map_err(io(&self.path))?;
-        let result = (|| {
-            let mut bytes = vec![0u8; self.owners.len()];
-            let len = self.file.metadata().map_err(io(&self.path))?.len();
-            if len >= bytes.len() as u64 {
-                self.file
-                    .read_exact_at(&mut bytes, 0)
-                    .map_err(io(&self.path))?;
-            }
-            f(self, &mut bytes)
-        })();
+        let result = f(self);
         let unlocked = self.file.unlock().map_err(io(&self.path));
         let value = result?;
         unlocked?;
         Ok(value)
+    }
+
+    /// Runs `f` on the chunks' bytes with the file locked (sized by
+    /// [`JobStore::claims`]).
+    fn locked<T>(
+        &self,
+        f: impl FnOnce(&Self, &mut [u8]) -> Result<T, StoreError>,
+    ) -> Result<T, StoreError> {
+        self.with_lock(|c| {
+            let mut bytes = vec![0u8; c.owners.len()];
+            c.file.read_exact_at(&mut bytes, 0).map_err(io(&c.path))?;
+            f(c, &mut bytes)
+        })
     }
 
     /// Marks chunk `c` taken by this shard.
