@@ -150,26 +150,20 @@ pub(super) fn compute_shard(
         .progress(Some(&progress.done));
     // One thread: enumerate on this (new) worker thread, which the scheduler places on
     // the idlest core, rather than wake the pool's thread wherever it last ran.
-    let parallel = pool.current_num_threads() > 1;
-    let set = if shards > 1 {
-        // The work handed out on demand between the instances ([`super::handout`]).
-        let handout = Handout::open(store, &plan, (job, shard, shards))?;
-        let known = run
-            .units()
-            .into_iter()
-            .zip(known)
-            .filter_map(|(u, k)| k.map(|k| (u, k)))
-            .collect();
-        if parallel {
-            pool.install(|| handout.run(&run, (true, steal), known, &watch.hook))?
-        } else {
-            handout.run(&run, (false, steal), known, &watch.hook)?
-        }
-    } else if parallel {
-        pool.install(|| run.run_with_known(true, known))
-    } else {
-        run.run_with_known(false, known)
+    // With several instances, the work is handed out on demand between them
+    // ([`super::handout`]).
+    let handout = (shards > 1)
+        .then(|| Handout::open(store, &plan, (job, shard, shards)))
+        .transpose()?;
+    let enumerate = |parallel: bool| match &handout {
+        Some(h) => h.run(&run, (parallel, steal), run.by_unit(known), &watch.hook),
+        None => Ok(run.run_with_known(parallel, known)),
     };
+    let set = if pool.current_num_threads() > 1 {
+        pool.install(|| enumerate(true))
+    } else {
+        enumerate(false)
+    }?;
     if let Some(p) = set.partial {
         // Part of a shard's grasps would make a graph with missing edges: fail the job.
         return Err(ShardError::Stopped(p));

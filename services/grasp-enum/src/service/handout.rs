@@ -96,7 +96,8 @@ impl Handout {
     /// those another shard took first.
     pub(super) fn keep_held(&self, grasps: Vec<Grasp>) -> Result<Vec<Grasp>, StoreError> {
         let held = self.claims.take_all_own()?;
-        let mut unit_held = vec![false; self.chunks.iter().flatten().max().map_or(0, |&u| u + 1)];
+        // Every unit is in one chunk.
+        let mut unit_held = vec![false; self.chunks.iter().map(Vec::len).sum()];
         for c in held {
             for &u in &self.chunks[c] {
                 unit_held[u] = true;

@@ -469,9 +469,7 @@ impl GraspEnum {
                 let grasps = match held {
                     Ok(g) => g,
                     Err(e) => {
-                        self.work.remove(job);
-                        let _ = self.store.end_attempt(job, self.shard);
-                        return self.shard_failed(job, &e.to_string());
+                        return self.attempt_failed(job, &e.to_string());
                     }
                 };
                 let c = Computed {
@@ -500,9 +498,7 @@ impl GraspEnum {
             watch.hook.point("enumerate");
             compute_shard(&store, &pool, (job, shard), accepted, &watch)
         }) {
-            self.work.remove(job);
-            let _ = self.store.end_attempt(job, self.shard);
-            self.shard_failed(job, &format!("cannot start the worker: {e}"));
+            self.attempt_failed(job, &format!("cannot start the worker: {e}"));
         }
     }
 
@@ -554,6 +550,14 @@ impl GraspEnum {
         let internal = |e: StoreError| ErrorResponse::new(ErrorCode::Internal, &e.to_string());
         self.store.write_job(job, meta, bytes).map_err(internal)?;
         self.store.mark_pending(job, self.shard).map_err(internal)
+    }
+
+    /// An attempt that failed before its work ran: the job leaves the map, the attempt
+    /// ends (not a death) and the job stays pending.
+    fn attempt_failed(&mut self, job: u64, e: &str) {
+        self.work.remove(job);
+        let _ = self.store.end_attempt(job, self.shard);
+        self.shard_failed(job, e);
     }
 
     fn shard_failed(&self, job: u64, e: &str) {

@@ -124,12 +124,8 @@ impl<'a> Enumeration<'a> {
     /// units are not run again; their grasps and tallies take their place, and their
     /// grasps count against the budget. The result is [`Self::run`]'s.
     pub fn run_with_known(&self, parallel: bool, known: Vec<Option<UnitRun>>) -> GraspSet {
+        let known = self.by_unit(known);
         let units = self.units();
-        let known = units
-            .iter()
-            .zip(known)
-            .filter_map(|(&u, k)| k.map(|k| (u, k)))
-            .collect();
         let total = units.len() as u64;
         let mut whole = Some(units);
         let mut set = self.run_chunks(parallel, known, || whole.take());
@@ -137,6 +133,17 @@ impl<'a> Enumeration<'a> {
             p.units_total = total;
         }
         set
+    }
+
+    /// Units already run, given by their place in [`Self::units`] (as
+    /// [`Self::run_with_known`] takes them), keyed by unit index instead (as
+    /// [`Self::run_chunks`] takes them).
+    pub fn by_unit(&self, known: Vec<Option<UnitRun>>) -> Vec<(usize, UnitRun)> {
+        self.units()
+            .into_iter()
+            .zip(known)
+            .filter_map(|(u, k)| k.map(|k| (u, k)))
+            .collect()
     }
 
     /// Runs the units `next` hands out, a chunk (unit indices into the plan) at a time,
