@@ -11,19 +11,10 @@
 #   The cells use deploy/pingrip.toml (so no other cell may run).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+. tests/benches/idle.sh
 a=$1 b=$2 part=$3 runs=${4:-5}
 logs=${LOGS:-/tmp}
 cli=target/release/pingrip
-idle() {
-  local x y busy total
-  while true; do
-    read -r -a x < <(head -1 /proc/stat); sleep 0.5; read -r -a y < <(head -1 /proc/stat)
-    busy=$(( (y[1]+y[2]+y[3]+y[6]+y[7]+y[8]) - (x[1]+x[2]+x[3]+x[6]+x[7]+x[8]) ))
-    total=$(( busy + (y[4]+y[5]) - (x[4]+x[5]) ))
-    (( total > 0 && busy * 100 / total < 5 )) && return
-  done
-}
-wall() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null 2>&1; t1=$(date +%s.%N); echo "$t1 - $t0" | bc; }
 for run in $(seq "$runs"); do
   for side in A B; do
     dir=$a; [[ $side == B ]] && dir=$b
