@@ -486,15 +486,21 @@ impl Reference {
     }
 }
 
-/// Submits a bundled part and waits for its graph.
-pub fn run_job(client: &mut Client, name: &str, bytes: &[u8], gripper: &Gripper) -> JobResult {
-    let spec = JobSpec {
+/// The job of an OBJ part's `bytes` named `name` on `gripper`.
+pub fn obj_job<'a>(name: &'a str, bytes: &'a [u8], gripper: &'a Gripper) -> JobSpec<'a> {
+    JobSpec {
         name,
         bytes,
         format: PartFormat::Obj,
         gripper,
-    };
-    let job = client.submit(&spec, DEADLINE).expect("submit the job");
+    }
+}
+
+/// Submits a bundled part and waits for its graph.
+pub fn run_job(client: &mut Client, name: &str, bytes: &[u8], gripper: &Gripper) -> JobResult {
+    let job = client
+        .submit(&obj_job(name, bytes, gripper), DEADLINE)
+        .expect("submit the job");
     client
         .wait_graph(job, DEADLINE, |p| {
             eprintln!(

@@ -13,18 +13,13 @@ use pingrip_client::{ClientError, JobSpec};
 use pingrip_store::JobState;
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, poll_until};
-use pingrip_tests::pipeline::{CellSpec, TestCell, reference, run_job};
+use pingrip_tests::pipeline::{CellSpec, TestCell, obj_job, reference, run_job};
 use pingrip_wire::PartFormat;
 
 /// Submits a bundled part and waits for its graph; the error if the job failed.
 fn try_job(client: &mut pingrip_client::Client, name: &str, grid: u32) -> Result<u64, ClientError> {
     let (bytes, g) = (part_bytes(name), gripper(grid));
-    let spec = JobSpec {
-        name,
-        bytes: &bytes,
-        format: PartFormat::Obj,
-        gripper: &g,
-    };
+    let spec = obj_job(name, &bytes, &g);
     let job = client.submit(&spec, DEADLINE)?;
     client.wait_graph(job, DEADLINE, |_| {})?;
     Ok(job)
@@ -274,12 +269,7 @@ fn a_worker_killed_as_hung_names_the_job_it_was_on() {
     std::fs::write(cell.hooks.join("grasp-enum.enumerate"), "stall").expect("arm the hook");
     let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
-    let spec = JobSpec {
-        name,
-        bytes: &bytes,
-        format: PartFormat::Obj,
-        gripper: &g,
-    };
+    let spec = obj_job(name, &bytes, &g);
     let job = client.submit(&spec, DEADLINE).expect("accepted");
     let (instance, _) = TestCell::wait_stalled(&cell.hooks, "grasp-enum");
     // While it hangs, the status shows the job it is on.
@@ -322,12 +312,7 @@ fn plan_queries_answer_during_a_heavy_job() {
     let mut client = cell.client_without_grasps();
     let (name, bytes, g) = ("tetrahedron.obj", part_bytes("tetrahedron.obj"), gripper(4));
     let want = reference(name, &bytes, &g);
-    let spec_small = JobSpec {
-        name,
-        bytes: &bytes,
-        format: PartFormat::Obj,
-        gripper: &g,
-    };
+    let spec_small = obj_job(name, &bytes, &g);
     let small = client.submit(&spec_small, DEADLINE).expect("accepted");
     client
         .wait_graph(small, DEADLINE, |_| {})

@@ -6,14 +6,13 @@ use std::path::Path;
 use std::time::{Duration, Instant, SystemTime};
 
 use iceoryx2::prelude::*;
-use pingrip_client::{Client, JobSpec};
+use pingrip_client::Client;
 use pingrip_graph_build::GraphBuildConfig;
 use pingrip_runtime::{Shutdown, catalog, create_node};
 use pingrip_store::JobStore;
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, TestDomain, poll_until};
-use pingrip_tests::pipeline::{in_process_service, run_job, spawn_grasp_enums, stop_all};
-use pingrip_wire::PartFormat;
+use pingrip_tests::pipeline::{in_process_service, obj_job, run_job, spawn_grasp_enums, stop_all};
 
 /// Runs two grasp-enum instances (waiting at most `persist_after`) and, when `graph`,
 /// graph-build, all on `data`; `f` gets a connected client. Stops them afterwards.
@@ -96,12 +95,7 @@ fn without_a_graph_shard_files_are_written_after_persist_after() {
     with_services("pipeline_persist_deadline", wait, false, |client, store| {
         let gripper = gripper(4);
         let bytes = part_bytes("tetrahedron.obj");
-        let spec = JobSpec {
-            name: "tetrahedron.obj",
-            bytes: &bytes,
-            format: PartFormat::Obj,
-            gripper: &gripper,
-        };
+        let spec = obj_job("tetrahedron.obj", &bytes, &gripper);
         // Each shard publishes after it got the job, so after this point: its file is
         // due `wait` after this at the earliest, however slow the machine.
         let submitted = Instant::now();

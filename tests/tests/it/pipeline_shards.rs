@@ -3,13 +3,11 @@
 //! instance are taken by the other; the shards' progress adds up to the whole job.
 use std::collections::BTreeMap;
 
-use pingrip_client::JobSpec;
 use pingrip_grasp_enum::CHUNKS_PER_SHARD;
 use pingrip_planner::WorkPlan;
 use pingrip_test_fixtures::{gripper, part_bytes};
 use pingrip_tests::harness::{DEADLINE, poll_until};
-use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, reference, run_job, sigkill};
-use pingrip_wire::PartFormat;
+use pingrip_tests::pipeline::{CellSpec, REQUEST, TestCell, obj_job, reference, run_job, sigkill};
 use pingrip_wire::pipeline::{JobPhase, PROGRESS_WHOLE};
 
 fn check_with_shards(grasp_enum: u32) {
@@ -120,12 +118,7 @@ fn the_shards_progress_adds_up_to_the_whole_job() {
     let name = "poly10.obj";
     let (bytes, g) = (part_bytes(name), gripper(4));
     let want = reference(name, &bytes, &g);
-    let job_spec = JobSpec {
-        name,
-        bytes: &bytes,
-        format: PartFormat::Obj,
-        gripper: &g,
-    };
+    let job_spec = obj_job(name, &bytes, &g);
     let job = client.submit(&job_spec, DEADLINE).expect("submit the job");
     let mut reports: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
     let got = client
