@@ -161,8 +161,9 @@ pub fn resolve_nodes(g: &JobGraph, steps: &mut [PlanStep]) -> Result<(), PlanErr
     for (i, s) in steps.iter_mut().enumerate() {
         let to = (0..n)
             .find(|&t| {
-                let (pins, c, o) = node_placement(table, &g.gripper, t);
-                let [x, y, th] = table.node_grasp(t).node_pose();
+                let node = table.node_grasp(t);
+                let (pins, c, o) = node.placement(&g.gripper);
+                let [x, y, th] = node.node_pose();
                 pins == s.set
                     && close(c, s.close_to)
                     && close(o, s.open_to)

@@ -5,7 +5,7 @@ use pingrip_geometry::Part;
 use pingrip_planner::Gripper;
 use pingrip_planner::ManipulationGraph;
 use pingrip_planner::NodeTable;
-use pingrip_planner::{PlanStep, node_placement, plan_from_path};
+use pingrip_planner::{PlanStep, plan_from_path};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -119,7 +119,7 @@ pub fn device_at_node_with<T: NodeTable + ?Sized>(
     let n = graph.node_grasp(node);
     let scene = Scene::on_bottom(part, n.bottom as usize)?;
     let [x, y, th] = n.node_pose();
-    let (pins, close, _) = node_placement(graph, gripper, node);
+    let (pins, close, _) = n.placement(gripper);
     let pose = [x * gripper.pitch, y * gripper.pitch, th];
     let mut dev = SimulatedGripper::new(scene, gripper, timing, close, pose)
         .with_settings(settings)

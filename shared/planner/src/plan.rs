@@ -154,7 +154,14 @@ pub fn node_placement<T: NodeTable + ?Sized>(
     gripper: &Gripper,
     n: u32,
 ) -> ([PinCommand; 3], f64, f64) {
-    placement(&graph.node_grasp(n), gripper)
+    graph.node_grasp(n).placement(gripper)
+}
+
+impl NodeGrasp {
+    /// [`node_placement`] of the node this record was read for.
+    pub fn placement(&self, gripper: &Gripper) -> ([PinCommand; 3], f64, f64) {
+        placement(self, gripper)
+    }
 }
 
 fn placement(g: &NodeGrasp, gripper: &Gripper) -> ([PinCommand; 3], f64, f64) {
